@@ -1,0 +1,93 @@
+# One build for three front doors: catkin (catkin_make / catkin build), colcon, and
+# scikit-build-core (`pip install .`). The core library and the pybind11 module are the same
+# targets in all three; only install destinations and the optional ROS targets differ.
+cmake_minimum_required(VERSION 3.10)  # Ubuntu 18.04 (Melodic) ships 3.10
+project(orchard_plugins VERSION 0.1.0 LANGUAGES CXX)
+
+# C++17 without features GCC 7 lacks (no <filesystem>, no std::execution, no CTAD-heavy code).
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)  # the core is linked into the Python module
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(ORCHARD_BUILD_PYTHON "Build the pybind11 module orchard_plugins._core" ON)
+option(ORCHARD_BUILD_TESTS "Build the gtest suite of the core" ON)
+option(ORCHARD_INPLACE_MODULE
+       "Development: put _core next to the sources in python/orchard_plugins (PYTHONPATH=python)" OFF)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+
+# catkin is looked for only when not driven by pip; the ROS targets live in cmake/ros.cmake.
+set(ORCHARD_WITH_CATKIN OFF)
+if(NOT DEFINED SKBUILD_PROJECT_NAME AND NOT ORCHARD_NO_ROS)
+  find_package(catkin QUIET)
+  if(catkin_FOUND)
+    set(ORCHARD_WITH_CATKIN ON)
+  endif()
+endif()
+
+# ---------------------------------------------------------------------------------------------
+# The ROS-free core: every .cpp directly in src/ is core by definition (adapters are in src/ros,
+# bindings in src/bindings), so the glob cannot pull in a ROS file.
+file(GLOB ORCHARD_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(orchard_core STATIC ${ORCHARD_CORE_SOURCES})
+target_include_directories(orchard_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:include>)
+target_link_libraries(orchard_core PUBLIC Eigen3::Eigen)
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_options(orchard_core PRIVATE -Wall -Wextra -Wpedantic)
+endif()
+
+if(ORCHARD_WITH_CATKIN)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/ros.cmake)
+endif()
+
+# ---------------------------------------------------------------------------------------------
+# Python module: private _core, re-exported by orchard_plugins/__init__.py.
+if(ORCHARD_BUILD_PYTHON)
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 2.4 CONFIG REQUIRED)
+  file(GLOB ORCHARD_BINDING_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/bindings/*.cpp)
+  pybind11_add_module(_core MODULE ${ORCHARD_BINDING_SOURCES})
+  target_link_libraries(_core PRIVATE orchard_core)
+  if(DEFINED SKBUILD_PROJECT_NAME)
+    install(TARGETS _core LIBRARY DESTINATION orchard_plugins)
+  elseif(ORCHARD_WITH_CATKIN)
+    set_target_properties(_core PROPERTIES LIBRARY_OUTPUT_DIRECTORY
+      ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_PYTHON_DESTINATION})
+    install(TARGETS _core LIBRARY DESTINATION ${CATKIN_PACKAGE_PYTHON_DESTINATION})
+  elseif(ORCHARD_INPLACE_MODULE)
+    set_target_properties(_core PROPERTIES LIBRARY_OUTPUT_DIRECTORY
+      ${CMAKE_CURRENT_SOURCE_DIR}/python/orchard_plugins)
+  else()
+    set_target_properties(_core PROPERTIES LIBRARY_OUTPUT_DIRECTORY
+      ${CMAKE_BINARY_DIR}/python/orchard_plugins)
+  endif()
+endif()
+
+# ---------------------------------------------------------------------------------------------
+# gtests: one executable per test/cpp/test_*.cpp, linked against the core only (so the core
+# building and passing without any ROS header is proven by every test run).
+if(ORCHARD_BUILD_TESTS AND NOT DEFINED SKBUILD_PROJECT_NAME)
+  find_package(GTest CONFIG QUIET)
+  if(NOT GTest_FOUND)
+    find_package(GTest MODULE)
+  endif()
+  if(GTest_FOUND OR GTEST_FOUND)
+    enable_testing()
+    include(GoogleTest)
+    file(GLOB ORCHARD_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/cpp/test_*.cpp)
+    foreach(test_source ${ORCHARD_TEST_SOURCES})
+      get_filename_component(test_name ${test_source} NAME_WE)
+      add_executable(${test_name} ${test_source})
+      target_link_libraries(${test_name} PRIVATE orchard_core GTest::gtest GTest::gtest_main)
+      gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60)
+    endforeach()
+  else()
+    message(WARNING "googletest not found: the C++ tests are not built")
+  endif()
+endif()

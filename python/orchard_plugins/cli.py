@@ -1,0 +1,37 @@
+"""`orchard-nav`: the project's command line.
+
+Each sub-command lives beside the code it drives and registers itself through a
+``register(subparsers)`` function that sets ``func`` on its parser:
+
+- ``plan``    (orchard_plugins.plan_cli): plan once on a generated orchard and draw the path
+- ``demo``, ``bench`` (orchard_plugins.bench.cli): simulated runs and scenario benchmarks
+- ``analyze`` (orchard_plugins.analysis.cli): the paper's tracking figures from a recorded bag
+"""
+import argparse
+import importlib
+import sys
+
+COMMAND_MODULES = (
+    "orchard_plugins.plan_cli",
+    "orchard_plugins.bench.cli",
+    "orchard_plugins.analysis.cli",
+)
+
+
+def build_parser():
+    parser = argparse.ArgumentParser(prog="orchard-nav", description="Orchard navigation tools")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    sub.required = True
+    for name in COMMAND_MODULES:
+        importlib.import_module(name).register(sub)
+    return parser
+
+
+def main(argv=None):
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    return int(args.func(args) or 0)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,24 @@
+// orchard_plugins._core: the pybind11 module. One bind_*.cpp per topic defines its part.
+#include <pybind11/pybind11.h>
+
+#include "orchard_plugins/version.h"
+
+namespace py = pybind11;
+
+namespace orchard_plugins {
+namespace bindings {
+void defineGrid(py::module& m);            // bind_grid.cpp: Costmap views, distance field
+void defineGlobalPlanner(py::module& m);   // bind_global_planner.cpp: improved A*, smoother
+void defineLocalPlanner(py::module& m);    // bind_local_planner.cpp: DWA, tracker, fusion, kinematics
+void defineProtocols(py::module& m);       // bind_protocols.cpp: RPLIDAR A1 and STM32 codecs
+}  // namespace bindings
+}  // namespace orchard_plugins
+
+PYBIND11_MODULE(_core, m) {
+  m.doc() = "ROS-free C++17 core of orchard_plugins (improved A*-DWA fusion, Xu et al.)";
+  m.attr("__version__") = orchard_plugins::version();
+  orchard_plugins::bindings::defineGrid(m);
+  orchard_plugins::bindings::defineGlobalPlanner(m);
+  orchard_plugins::bindings::defineLocalPlanner(m);
+  orchard_plugins::bindings::defineProtocols(m);
+}
