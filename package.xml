@@ -15,11 +15,43 @@
   <buildtool_depend>catkin</buildtool_depend>
   <build_depend>eigen</build_depend>
   <build_depend>pybind11-dev</build_depend>
+
+  <!-- Everything below is in Debian 12's ROS packages: the package builds and its nodes run there. -->
   <depend>roscpp</depend>
+  <depend>geometry_msgs</depend>
+  <depend>nav_msgs</depend>
+  <depend>sensor_msgs</depend>
+  <depend>visualization_msgs</depend>
+  <depend>tf2</depend>
+  <depend>tf2_ros</depend>
+  <depend>tf2_geometry_msgs</depend>
+  <depend>move_base_msgs</depend>
+  <exec_depend>rospy</exec_depend>
+  <exec_depend>actionlib</exec_depend>
+  <exec_depend>actionlib_msgs</exec_depend>
+  <exec_depend>rosgraph_msgs</exec_depend>
+  <exec_depend>std_srvs</exec_depend>
+
+  <!-- The move_base plugins: built only where the navigation stack is found (cmake/ros.cmake).
+       Debian 12 has none of it; on Melodic / Noetic rosdep installs it. -->
+  <depend condition="$ROS_DISTRO == melodic or $ROS_DISTRO == noetic">nav_core</depend>
+  <depend condition="$ROS_DISTRO == melodic or $ROS_DISTRO == noetic">costmap_2d</depend>
+  <depend condition="$ROS_DISTRO == melodic or $ROS_DISTRO == noetic">base_local_planner</depend>
+  <depend condition="$ROS_DISTRO == melodic or $ROS_DISTRO == noetic">pluginlib</depend>
+  <depend condition="$ROS_DISTRO == melodic or $ROS_DISTRO == noetic">mbf_costmap_core</depend>
+  <depend condition="$ROS_DISTRO == melodic or $ROS_DISTRO == noetic">mbf_msgs</depend>
+
+  <!-- The robot bring-up (launch/robot.launch) runs these; they are not needed to build. -->
+  <exec_depend condition="$ROS_DISTRO == melodic or $ROS_DISTRO == noetic">move_base</exec_depend>
+  <exec_depend condition="$ROS_DISTRO == melodic or $ROS_DISTRO == noetic">amcl</exec_depend>
+  <exec_depend condition="$ROS_DISTRO == melodic or $ROS_DISTRO == noetic">map_server</exec_depend>
+
   <test_depend>rostest</test_depend>
   <test_depend>rosunit</test_depend>
-  <exec_depend>rospy</exec_depend>
 
   <export>
+    <nav_core plugin="${prefix}/orchard_plugins_global.xml"/>
+    <nav_core plugin="${prefix}/orchard_plugins_local.xml"/>
+    <mbf_costmap_core plugin="${prefix}/orchard_plugins_mbf.xml"/>
   </export>
 </package>

@@ -1,13 +1,121 @@
 # ROS 1 targets, included from CMakeLists.txt only under catkin.
-# The navigation-stack plugins are built only where nav_core and costmap_2d are found
-# (Debian 12 ships neither); everything else needs only Debian's ROS packages.
-find_package(catkin REQUIRED COMPONENTS roscpp)
+#
+# Everything here except the move_base plugins needs only packages that Debian 12 ships
+# (roscpp, the message packages, tf2_ros). The plugins are built only where the navigation stack
+# is found: nav_core + costmap_2d (+ base_local_planner for the local planner's odometry helper),
+# and pluginlib. The move_base_flex (mbf_costmap_core) interface is added where that is found.
+#
+# Note for Debian 12: its `pluginlib-dev` is ROS 2's pluginlib (ament), whose CMake config fails
+# under catkin, so pluginlib is looked for only once nav_core and costmap_2d were found (they
+# never are on Debian, where a navigation stack built from source brings ROS 1's pluginlib too).
+
+set(ORCHARD_ROS_COMPONENTS roscpp geometry_msgs nav_msgs sensor_msgs visualization_msgs
+    tf2 tf2_ros tf2_geometry_msgs)
+find_package(catkin REQUIRED COMPONENTS ${ORCHARD_ROS_COMPONENTS})
+
+# catkin finds its interpreter as PYTHON_EXECUTABLE; make pybind11's FindPython use the same
+# one (Debian's rospy and catkin live on /usr/bin/python3, not on whichever python3 is on PATH).
+if(DEFINED PYTHON_EXECUTABLE AND NOT DEFINED Python_EXECUTABLE)
+  set(Python_EXECUTABLE ${PYTHON_EXECUTABLE})
+endif()
+
+# --- optional navigation stack --------------------------------------------------------------
+set(ORCHARD_WITH_NAV OFF)
+set(ORCHARD_WITH_MBF OFF)
+find_package(nav_core QUIET)
+find_package(costmap_2d QUIET)
+if(nav_core_FOUND AND costmap_2d_FOUND)
+  find_package(pluginlib QUIET)
+  find_package(base_local_planner QUIET)
+  if(pluginlib_FOUND AND base_local_planner_FOUND)
+    set(ORCHARD_WITH_NAV ON)
+    find_package(mbf_costmap_core QUIET)
+    find_package(mbf_msgs QUIET)
+    if(mbf_costmap_core_FOUND AND mbf_msgs_FOUND)
+      set(ORCHARD_WITH_MBF ON)
+    endif()
+  endif()
+endif()
+if(ORCHARD_WITH_NAV)
+  message(STATUS "orchard_plugins: navigation stack found, building the move_base plugins"
+                 " (move_base_flex interface: ${ORCHARD_WITH_MBF})")
+else()
+  message(STATUS "orchard_plugins: nav_core / costmap_2d / base_local_planner / pluginlib not all"
+                 " found: the move_base plugins are not built")
+endif()
+
+set(ORCHARD_CATKIN_DEPENDS ${ORCHARD_ROS_COMPONENTS})
+set(ORCHARD_NAV_INCLUDE_DIRS "")
+set(ORCHARD_NAV_LIBRARIES "")
+if(ORCHARD_WITH_NAV)
+  list(APPEND ORCHARD_CATKIN_DEPENDS nav_core costmap_2d base_local_planner pluginlib)
+  list(APPEND ORCHARD_NAV_INCLUDE_DIRS ${nav_core_INCLUDE_DIRS} ${costmap_2d_INCLUDE_DIRS}
+       ${pluginlib_INCLUDE_DIRS} ${base_local_planner_INCLUDE_DIRS})
+  list(APPEND ORCHARD_NAV_LIBRARIES ${nav_core_LIBRARIES} ${costmap_2d_LIBRARIES}
+       ${pluginlib_LIBRARIES} ${base_local_planner_LIBRARIES})
+  if(ORCHARD_WITH_MBF)
+    list(APPEND ORCHARD_CATKIN_DEPENDS mbf_costmap_core mbf_msgs)
+    list(APPEND ORCHARD_NAV_INCLUDE_DIRS ${mbf_costmap_core_INCLUDE_DIRS} ${mbf_msgs_INCLUDE_DIRS})
+    list(APPEND ORCHARD_NAV_LIBRARIES ${mbf_costmap_core_LIBRARIES} ${mbf_msgs_LIBRARIES})
+  endif()
+endif()
+
 catkin_python_setup()
+set(ORCHARD_CATKIN_LIBRARIES orchard_core)
+if(ORCHARD_WITH_NAV)
+  list(APPEND ORCHARD_CATKIN_LIBRARIES orchard_global_planner orchard_local_planner)
+endif()
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES orchard_core
-  CATKIN_DEPENDS roscpp
+  LIBRARIES ${ORCHARD_CATKIN_LIBRARIES}
+  CATKIN_DEPENDS ${ORCHARD_CATKIN_DEPENDS}
   DEPENDS EIGEN3)
+
+# --- the move_base plugins (thin adapters over orchard_core) --------------------------------
+if(ORCHARD_WITH_NAV)
+  # Transforms, plan pruning and message conversion shared by both adapters.
+  add_library(orchard_ros_utils STATIC ${CMAKE_CURRENT_SOURCE_DIR}/src/ros/ros_utils.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/src/ros/ros_params.cpp)
+  target_include_directories(orchard_ros_utils PUBLIC
+    ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR}/src/ros)
+  target_include_directories(orchard_ros_utils SYSTEM PUBLIC
+    ${catkin_INCLUDE_DIRS} ${ORCHARD_NAV_INCLUDE_DIRS})
+  target_link_libraries(orchard_ros_utils PUBLIC orchard_core ${catkin_LIBRARIES}
+    ${ORCHARD_NAV_LIBRARIES})
+
+  add_library(orchard_global_planner SHARED
+    ${CMAKE_CURRENT_SOURCE_DIR}/src/ros/improved_astar_planner.cpp)
+  add_library(orchard_local_planner SHARED
+    ${CMAKE_CURRENT_SOURCE_DIR}/src/ros/improved_dwa_planner.cpp)
+  foreach(plugin orchard_global_planner orchard_local_planner)
+    target_link_libraries(${plugin} PRIVATE orchard_ros_utils)
+    if(ORCHARD_WITH_MBF)
+      target_compile_definitions(${plugin} PRIVATE ORCHARD_WITH_MBF=1)
+    endif()
+    if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+      target_compile_options(${plugin} PRIVATE -Wall -Wextra)
+    endif()
+    if(catkin_EXPORTED_TARGETS)
+      add_dependencies(${plugin} ${catkin_EXPORTED_TARGETS})
+    endif()
+  endforeach()
+
+  install(TARGETS orchard_global_planner orchard_local_planner
+    ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+    LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
+endif()
+
+# --- installed files -------------------------------------------------------------------------
+# The rospy nodes (shebang `/usr/bin/env python3`, each calls a main() in orchard_plugins.ros or
+# orchard_plugins.drivers): every executable in nodes/.
+file(GLOB ORCHARD_NODE_SCRIPTS ${CMAKE_CURRENT_SOURCE_DIR}/nodes/*)
+if(ORCHARD_NODE_SCRIPTS)
+  catkin_install_python(PROGRAMS ${ORCHARD_NODE_SCRIPTS}
+    DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+endif()
+install(FILES orchard_plugins_global.xml orchard_plugins_local.xml orchard_plugins_mbf.xml
+  DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY launch config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(TARGETS orchard_core
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}

@@ -1,0 +1,23 @@
+# orchard_plugins/ImprovedAStarPlanner (move_base: ~ImprovedAStarPlanner/). Every value here is
+# the C++ default of AStarParams (include/orchard_plugins/improved_astar.h);
+# test/python/test_config_planners.py keeps the two equal. Eq. 5: f = l1 g + l2 h + l3 P,
+# eq. 6: P(d) = exp(alpha (r_safe - d)) for d < r_safe.
+ImprovedAStarPlanner:
+  preset: improved        # "improved" or "traditional" (l3 = 0, no smoothing); fields below override
+  l1: 1.0                 # [-] weight of the path length g
+  l2: 1.0                 # [-] weight of the heuristic h
+  l3: 1.0                 # [1/m] weight of the clearance penalty P (0 = traditional A*)
+  alpha: 10.0             # [1/m] growth rate of P inside r_safe
+  r_safe: 0.4             # [m] safety distance (paper)
+  inscribed_radius: 0.25  # [m] cells closer than this to an obstacle are never on a path
+  allow_unknown: true     # unknown cells are traversable
+  default_tolerance: 0.0  # [m] plan to the nearest free cell within this of a blocked goal
+  heuristic: octile       # octile | euclidean | zero
+  lethal_cost: 254        # [cost] cells at or above this are obstacles
+  max_expansions: 0       # [-] cap on expansions (0 = none)
+  smooth: true            # eq. 7 Bezier smoothing
+  resample_step: 0.0      # [m] pose spacing of the smoothed path (0 = one cell)
+  corner_fraction: 0.5    # [-] share of a segment a corner curve may use
+  max_corner_cut: 1.0     # [m] farthest a curve may start before its corner
+  # adapter only (not in AStarParams)
+  publish_clearance: true # publish ~clearance (eq. 6 penalty as an OccupancyGrid) when listened to

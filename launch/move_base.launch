@@ -1,0 +1,27 @@
+<!-- move_base with the orchard costmaps and (by default) the two orchard_plugins planners.
+     Included by robot.launch and move_base_sim.launch. -->
+<launch>
+  <arg name="map_frame" default="map"/>
+  <arg name="odom_frame" default="odom"/>
+  <arg name="base_frame" default="base_link"/>
+  <arg name="global_planner" default="orchard_plugins/ImprovedAStarPlanner"/>
+  <arg name="local_planner" default="orchard_plugins/ImprovedDWAPlanner"/>
+  <arg name="odom_topic" default="odom"/>
+
+  <node pkg="move_base" type="move_base" name="move_base" output="screen">
+    <rosparam file="$(find orchard_plugins)/config/costmap_common.yaml" command="load" ns="global_costmap"/>
+    <rosparam file="$(find orchard_plugins)/config/costmap_common.yaml" command="load" ns="local_costmap"/>
+    <rosparam file="$(find orchard_plugins)/config/global_costmap.yaml" command="load"/>
+    <rosparam file="$(find orchard_plugins)/config/local_costmap.yaml" command="load"/>
+    <rosparam file="$(find orchard_plugins)/config/move_base.yaml" command="load"/>
+    <rosparam file="$(find orchard_plugins)/config/improved_astar.yaml" command="load"/>
+    <rosparam file="$(find orchard_plugins)/config/improved_dwa.yaml" command="load"/>
+    <param name="base_global_planner" value="$(arg global_planner)"/>
+    <param name="base_local_planner" value="$(arg local_planner)"/>
+    <param name="global_costmap/global_frame" value="$(arg map_frame)"/>
+    <param name="global_costmap/robot_base_frame" value="$(arg base_frame)"/>
+    <param name="local_costmap/global_frame" value="$(arg odom_frame)"/>
+    <param name="local_costmap/robot_base_frame" value="$(arg base_frame)"/>
+    <param name="ImprovedDWAPlanner/odom_topic" value="$(arg odom_topic)"/>
+  </node>
+</launch>

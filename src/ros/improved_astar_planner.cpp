@@ -1,0 +1,224 @@
+#include "improved_astar_planner.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <nav_msgs/OccupancyGrid.h>
+#include <nav_msgs/Path.h>
+#include <pluginlib/class_list_macros.hpp>
+#ifdef ORCHARD_WITH_MBF
+#include <mbf_msgs/GetPathResult.h>
+#endif
+
+#include "ros_utils.h"
+
+PLUGINLIB_EXPORT_CLASS(orchard_plugins::ImprovedAStarPlanner, nav_core::BaseGlobalPlanner)
+#ifdef ORCHARD_WITH_MBF
+PLUGINLIB_EXPORT_CLASS(orchard_plugins::ImprovedAStarPlanner, mbf_costmap_core::CostmapPlanner)
+#endif
+
+namespace orchard_plugins {
+
+namespace {
+
+bool parseHeuristic(const std::string& s, Heuristic& out) {
+  if (s == "octile") out = Heuristic::kOctile;
+  else if (s == "euclidean") out = Heuristic::kEuclidean;
+  else if (s == "zero" || s == "dijkstra") out = Heuristic::kZero;
+  else return false;
+  return true;
+}
+
+const char* heuristicName(Heuristic h) {
+  switch (h) {
+    case Heuristic::kOctile: return "octile";
+    case Heuristic::kEuclidean: return "euclidean";
+    case Heuristic::kZero: return "zero";
+  }
+  return "octile";
+}
+
+/// AStarParams from ~<name>/: the preset first, then every field that is set.
+AStarParams loadParams(const ros::NodeHandle& nh) {
+  std::string preset = "improved";
+  nh.param("preset", preset, preset);
+  AStarParams p;
+  try {
+    p = AStarParams::preset(preset);
+  } catch (const std::exception& e) {
+    ROS_ERROR("%s/preset: %s; using \"improved\"", nh.getNamespace().c_str(), e.what());
+  }
+  using ros_utils::loadParam;
+  loadParam(nh, "l1", p.l1);
+  loadParam(nh, "l2", p.l2);
+  loadParam(nh, "l3", p.l3);
+  loadParam(nh, "alpha", p.alpha);
+  loadParam(nh, "r_safe", p.r_safe);
+  loadParam(nh, "inscribed_radius", p.inscribed_radius);
+  loadParam(nh, "allow_unknown", p.allow_unknown);
+  loadParam(nh, "default_tolerance", p.default_tolerance);
+  std::string h = heuristicName(p.heuristic);
+  nh.param("heuristic", h, h);
+  if (!parseHeuristic(h, p.heuristic)) {
+    ROS_ERROR("%s/heuristic \"%s\" is not octile, euclidean or zero; keeping %s",
+              nh.getNamespace().c_str(), h.c_str(), heuristicName(p.heuristic));
+  }
+  loadParam(nh, "lethal_cost", p.lethal_cost);
+  loadParam(nh, "max_expansions", p.max_expansions);
+  loadParam(nh, "smooth", p.smooth);
+  loadParam(nh, "resample_step", p.resample_step);
+  loadParam(nh, "corner_fraction", p.corner_fraction);
+  loadParam(nh, "max_corner_cut", p.max_corner_cut);
+  return p;
+}
+
+}  // namespace
+
+ImprovedAStarPlanner::ImprovedAStarPlanner(std::string name, costmap_2d::Costmap2DROS* costmap_ros) {
+  initialize(name, costmap_ros);
+}
+
+void ImprovedAStarPlanner::initialize(std::string name, costmap_2d::Costmap2DROS* costmap_ros) {
+  if (initialized_) {
+    ROS_WARN("ImprovedAStarPlanner %s is already initialized", name.c_str());
+    return;
+  }
+  name_ = name;
+  costmap_ros_ = costmap_ros;
+  frame_ = ros_utils::stripSlash(costmap_ros->getGlobalFrameID());
+  ros::NodeHandle nh("~/" + name);
+  params_ = loadParams(nh);
+  const std::string problems = params_.validate();
+  if (!problems.empty()) {
+    ROS_ERROR("ImprovedAStarPlanner %s: invalid parameters (%s); every plan will fail",
+              name.c_str(), problems.c_str());
+  }
+  nh.param("publish_clearance", publish_clearance_, publish_clearance_);
+  planner_.reset(new ImprovedAStar(params_));
+  plan_pub_ = nh.advertise<nav_msgs::Path>("plan", 1);
+  clearance_pub_ = nh.advertise<nav_msgs::OccupancyGrid>("clearance", 1, true);
+  initialized_ = true;
+  ROS_INFO("ImprovedAStarPlanner %s: frame %s, r_safe %.2f m, l3 %.2f, alpha %.1f /m, "
+           "default_tolerance %.2f m, smooth %s", name.c_str(), frame_.c_str(), params_.r_safe,
+           params_.l3, params_.alpha, params_.default_tolerance, params_.smooth ? "on" : "off");
+}
+
+bool ImprovedAStarPlanner::makePlan(const geometry_msgs::PoseStamped& start,
+                                    const geometry_msgs::PoseStamped& goal,
+                                    std::vector<geometry_msgs::PoseStamped>& plan) {
+  return compute(start, goal, -1.0, plan).ok();
+}
+
+bool ImprovedAStarPlanner::makePlan(const geometry_msgs::PoseStamped& start,
+                                    const geometry_msgs::PoseStamped& goal,
+                                    std::vector<geometry_msgs::PoseStamped>& plan, double& cost) {
+  const PlanResult r = compute(start, goal, -1.0, plan);
+  cost = r.ok() ? r.length : 0.0;
+  return r.ok();
+}
+
+#ifdef ORCHARD_WITH_MBF
+uint32_t ImprovedAStarPlanner::makePlan(const geometry_msgs::PoseStamped& start,
+                                        const geometry_msgs::PoseStamped& goal, double tolerance,
+                                        std::vector<geometry_msgs::PoseStamped>& plan, double& cost,
+                                        std::string& message) {
+  const PlanResult r = compute(start, goal, tolerance, plan);
+  cost = r.ok() ? r.length : 0.0;
+  message = r.message;
+  switch (r.status) {
+    case PlanStatus::kOk: return mbf_msgs::GetPathResult::SUCCESS;
+    case PlanStatus::kStartOffMap: return mbf_msgs::GetPathResult::OUT_OF_MAP;
+    case PlanStatus::kGoalOffMap: return mbf_msgs::GetPathResult::OUT_OF_MAP;
+    case PlanStatus::kStartOccupied: return mbf_msgs::GetPathResult::BLOCKED_START;
+    case PlanStatus::kGoalOccupied: return mbf_msgs::GetPathResult::BLOCKED_GOAL;
+    case PlanStatus::kNoPath: return mbf_msgs::GetPathResult::NO_PATH_FOUND;
+    case PlanStatus::kExpansionLimit: return mbf_msgs::GetPathResult::PAT_EXCEEDED;
+    case PlanStatus::kNonFiniteStart:
+    case PlanStatus::kNonFiniteGoal: return mbf_msgs::GetPathResult::INVALID_START;
+    default: return mbf_msgs::GetPathResult::INTERNAL_ERROR;
+  }
+}
+#endif
+
+PlanResult ImprovedAStarPlanner::compute(const geometry_msgs::PoseStamped& start,
+                                      const geometry_msgs::PoseStamped& goal, double tolerance,
+                                      std::vector<geometry_msgs::PoseStamped>& plan) {
+  plan.clear();
+  PlanResult r;
+  if (!initialized_) {
+    r.status = PlanStatus::kInvalidParams;
+    r.message = "planner not initialized";
+    ROS_ERROR("ImprovedAStarPlanner: makePlan before initialize");
+    return r;
+  }
+  std::lock_guard<std::mutex> guard(mutex_);
+  const std::string gf = ros_utils::stripSlash(goal.header.frame_id);
+  const std::string sf = ros_utils::stripSlash(start.header.frame_id);
+  if (gf != frame_ || sf != frame_) {
+    r.status = PlanStatus::kInvalidMap;
+    r.message = "start (" + sf + ") and goal (" + gf + ") must be in the costmap frame " + frame_;
+    ROS_ERROR("ImprovedAStarPlanner %s: %s", name_.c_str(), r.message.c_str());
+    last_ = r;
+    return r;
+  }
+  if (tolerance > 0.0 && tolerance != planner_->params().default_tolerance) {
+    AStarParams p = params_;
+    p.default_tolerance = tolerance;
+    planner_->setParams(p);
+  } else if (planner_->params().default_tolerance != params_.default_tolerance) {
+    planner_->setParams(params_);
+  }
+
+  const Pose2D s = ros_utils::pose2DOf(start.pose);
+  const Pose2D g = ros_utils::pose2DOf(goal.pose);
+  {
+    costmap_2d::Costmap2D* costmap = costmap_ros_->getCostmap();
+    boost::unique_lock<costmap_2d::Costmap2D::mutex_t> lock(*costmap->getMutex());
+    r = planner_->plan(ros_utils::gridViewOf(*costmap), s, g);
+  }
+  const ros::Time now = ros::Time::now();
+  if (r.ok()) {
+    plan = ros_utils::toPoseStamped(r.poses, frame_, now);
+    // The goal's own orientation (and exact position when it was not moved by the tolerance).
+    if (!plan.empty()) {
+      plan.back().pose.orientation = goal.pose.orientation;
+      if (!r.goal_adjusted) plan.back().pose.position = goal.pose.position;
+    }
+    ROS_DEBUG("ImprovedAStarPlanner %s: %zu poses, %.2f m, min clearance %.2f m, %lld expansions, "
+              "%.1f ms", name_.c_str(), plan.size(), r.length, r.min_clearance,
+              static_cast<long long>(r.expansions), r.compute_ms);
+  } else {
+    ROS_WARN_THROTTLE(1.0, "ImprovedAStarPlanner %s: no plan (%s): %s", name_.c_str(),
+                      planStatusName(r.status), r.message.c_str());
+  }
+  plan_pub_.publish(ros_utils::toPathMsg(plan, frame_, now));
+  if (publish_clearance_ && clearance_pub_.getNumSubscribers() > 0) publishClearance(frame_, now);
+  last_ = r;
+  return r;
+}
+
+void ImprovedAStarPlanner::publishClearance(const std::string& frame, const ros::Time& stamp) {
+  // Eq. 6 penalty P(d) = exp(alpha (r_safe - d)) for d < r_safe, shown as 100 P(d) / P(0).
+  const DistanceField& df = planner_->distanceField();
+  if (df.width() == 0) return;
+  nav_msgs::OccupancyGrid grid;
+  grid.header.frame_id = frame;
+  grid.header.stamp = stamp;
+  grid.info.resolution = static_cast<float>(df.resolution());
+  grid.info.width = static_cast<unsigned>(df.width());
+  grid.info.height = static_cast<unsigned>(df.height());
+  grid.info.origin.position.x = df.originX();
+  grid.info.origin.position.y = df.originY();
+  grid.info.origin.orientation.w = 1.0;
+  grid.data.resize(static_cast<std::size_t>(df.width()) * static_cast<std::size_t>(df.height()));
+  const double p0 = std::exp(params_.alpha * params_.r_safe);
+  const std::vector<float>& d = df.data();
+  for (std::size_t i = 0; i < grid.data.size(); ++i) {
+    const double di = d[i];
+    const double p = di < params_.r_safe ? std::exp(params_.alpha * (params_.r_safe - di)) : 0.0;
+    grid.data[i] = static_cast<int8_t>(std::lround(std::min(100.0, 100.0 * p / p0)));
+  }
+  clearance_pub_.publish(grid);
+}
+
+}  // namespace orchard_plugins
