@@ -6,6 +6,8 @@
 #include <cstring>
 #include <limits>
 
+#include <Eigen/Core>
+
 namespace orchard_plugins {
 
 namespace {
@@ -99,57 +101,59 @@ void DistanceField::compute(const GridView& grid) {
   constexpr float kInf = std::numeric_limits<float>::infinity();
 
   // Pass 1: distance (in cells) along each column to the nearest obstacle of that column, as a
-  // forward and a backward sweep over whole rows.
-  bool any = false;
-  for (int x = 0; x < w; ++x) {
-    const bool obs = c[x] >= thr && c[x] != cost::kUnknown;
-    out[x] = obs ? 0.0f : kInf;
-    any = any || obs;
-  }
-  for (int y = 1; y < hgt; ++y) {
-    const std::uint8_t* cr = c + static_cast<std::size_t>(y) * w;
-    float* o = out + static_cast<std::size_t>(y) * w;
-    const float* prev = o - w;
-    bool row_any = false;
+  // forward and a backward sweep over whole rows with one integer counter per column (branch-
+  // free, so the compiler vectorises it). kFar marks "no obstacle in this column so far".
+  constexpr std::int32_t kFar = 1 << 28;
+  cnt_.assign(static_cast<std::size_t>(w), kFar);
+  std::int32_t* __restrict__ cnt = cnt_.data();
+  for (int y = 0; y < hgt; ++y) {
+    const std::uint8_t* __restrict__ cr = c + static_cast<std::size_t>(y) * w;
+    float* __restrict__ o = out + static_cast<std::size_t>(y) * w;
     for (int x = 0; x < w; ++x) {
-      const bool obs = cr[x] >= thr && cr[x] != cost::kUnknown;
-      row_any |= obs;
-      o[x] = obs ? 0.0f : prev[x] + 1.0f;
+      const std::int32_t cv = cr[x];
+      const std::int32_t keep = (cv < thr) | (cv == cost::kUnknown);  // 1: not an obstacle
+      const std::int32_t nc = (cnt[x] + 1) * keep;
+      cnt[x] = nc;
+      o[x] = static_cast<float>(nc);
     }
-    any = any || row_any;
   }
-  has_obstacles_ = any;
-  if (!any) {
+  // After the forward sweep a column holds an obstacle iff its counter is below kFar.
+  cols_.clear();
+  for (int x = 0; x < w; ++x)
+    if (cnt[x] < kFar) cols_.push_back(x);
+  has_obstacles_ = !cols_.empty();
+  if (!has_obstacles_) {
     std::fill(out, out + n, kInf);
     return;
   }
-  for (int y = hgt - 2; y >= 0; --y) {
-    float* o = out + static_cast<std::size_t>(y) * w;
-    const float* next = o + w;
+  std::fill(cnt_.begin(), cnt_.end(), kFar);
+  for (int y = hgt - 1; y >= 0; --y) {
+    const std::uint8_t* __restrict__ cr = c + static_cast<std::size_t>(y) * w;
+    float* __restrict__ o = out + static_cast<std::size_t>(y) * w;
     for (int x = 0; x < w; ++x) {
-      const float cand = next[x] + 1.0f;
-      if (cand < o[x]) o[x] = cand;
+      const std::int32_t cv = cr[x];
+      const std::int32_t keep = (cv < thr) | (cv == cost::kUnknown);
+      const std::int32_t nc = (cnt[x] + 1) * keep;
+      cnt[x] = nc;
+      o[x] = std::min(o[x], static_cast<float>(nc));
     }
   }
 
   // Pass 2: along each row, the lower envelope of the parabolas (q - x)^2 + g(x)^2 over the
-  // columns x with a finite column distance g (F&H 2012, algorithm DT(f)); then metres.
+  // columns x that hold an obstacle (every other column is infinitely far in every row)
+  // (F&H 2012, algorithm DT(f)); then metres.
   row_.resize(static_cast<std::size_t>(w));
   v_.resize(static_cast<std::size_t>(w));
   z_.resize(static_cast<std::size_t>(w) + 1);
-  const double res = grid.resolution;
+  const float resf = static_cast<float>(grid.resolution);
   for (int y = 0; y < hgt; ++y) {
     float* o = out + static_cast<std::size_t>(y) * w;
     float* f = row_.data();
     int* v = v_.data();
     double* z = z_.data();
     int k = -1;
-    for (int q = 0; q < w; ++q) {
+    for (const int q : cols_) {
       const float g = o[q];
-      if (g == kInf) {
-        f[q] = kInf;
-        continue;
-      }
       f[q] = g * g;  // exact: g <= 2^12 for any sane map, g^2 well below 2^24
       if (k < 0) {
         k = 0;
@@ -173,12 +177,21 @@ void DistanceField::compute(const GridView& grid) {
       z[k + 1] = std::numeric_limits<double>::infinity();
     }
     if (k < 0) continue;  // no finite column distance in this row: impossible when any obstacle
-    int j = 0;
-    for (int q = 0; q < w; ++q) {
-      while (z[j + 1] < q) ++j;
-      const double dx = static_cast<double>(q - v[j]);
-      o[q] = static_cast<float>(std::sqrt(dx * dx + static_cast<double>(f[v[j]])) * res);
+    // Parabola j is the lowest for the integer q in (z[j], z[j + 1]]: squared distances in a
+    // plain loop per run, then one vectorised sqrt * resolution over the whole row.
+    for (int j = 0; j <= k; ++j) {
+      const int qs = (j == 0 || z[j] < 0.0) ? 0 : static_cast<int>(std::floor(z[j])) + 1;
+      const double ze = z[j + 1];
+      const int qe = ze >= w - 1 ? w - 1 : static_cast<int>(std::floor(ze));
+      const float fv = f[v[j]];
+      const int vj = v[j];
+      for (int q = qs; q <= qe; ++q) {
+        const float dx = static_cast<float>(q - vj);
+        o[q] = dx * dx + fv;
+      }
     }
+    Eigen::Map<Eigen::ArrayXf> row(o, w);
+    row = row.sqrt() * resf;
   }
 }
 

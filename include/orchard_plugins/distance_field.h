@@ -75,6 +75,8 @@ class DistanceField {
   std::vector<double> z_;  // row scratch: parabola boundaries
   std::vector<int> v_;     // row scratch: parabola vertices
   std::vector<float> row_; // row scratch: squared column distances
+  std::vector<std::int32_t> cnt_;  // column counters of pass 1
+  std::vector<int> cols_;          // columns holding an obstacle
   int width_ = 0;
   int height_ = 0;
   double resolution_ = 0.0;

@@ -1,0 +1,145 @@
+// Improved A* global planner on a costmap grid (paper eq. 5-6) with eq. 7 smoothing.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "orchard_plugins/distance_field.h"
+#include "orchard_plugins/grid.h"
+#include "orchard_plugins/path_smoother.h"
+#include "orchard_plugins/pose.h"
+
+namespace orchard_plugins {
+
+/// Heuristic of the search (h in eq. 5), in metres.
+enum class Heuristic : std::uint8_t {
+  kOctile = 0,     ///< exact on an empty 8-connected grid (default)
+  kEuclidean = 1,  ///< admissible, weaker
+  kZero = 2,       ///< h = 0: Dijkstra
+};
+
+/// Parameters of ImprovedAStar. Eq. 5: f = l1 * g + l2 * h + l3 * P, with P (eq. 6) accumulated
+/// along the path: each step of length s to a cell at clearance d adds s * (l1 + l3 * P(d)) to the
+/// cost, P(d) = exp(alpha * (r_safe - d)) for d < r_safe, else 0; h is the heuristic length.
+///
+/// Defaults (see docs/global_planner.md for the measurements behind them):
+/// l1 = l2 = 1 keeps the heuristic admissible and consistent, so the search is optimal for the
+/// penalised cost; l3 = 1 makes a metre driven just inside r_safe cost at least twice a metre
+/// outside, enough to buy the few-centimetre detours an orchard lattice needs to keep r_safe;
+/// alpha = 10 /m makes the penalty grow by e per 0.1 m closer (4.5x at 0.25 m from a trunk cell).
+struct AStarParams {
+  double l1 = 1.0;                ///< [-] weight of the path length g (> 0)
+  double l2 = 1.0;                ///< [-] weight of the heuristic h (>= 0; > l1 trades optimality for speed)
+  double l3 = 1.0;                ///< [1/m of path] weight of the clearance penalty P; 0 = traditional A*
+  double alpha = 10.0;            ///< [1/m] growth rate of P inside r_safe (eq. 6)
+  double r_safe = 0.4;            ///< [m] safety distance of eq. 6 (paper default)
+  double inscribed_radius = 0.25; ///< [m] hard constraint: cells with d < this are never on a path
+  bool allow_unknown = true;      ///< unknown (255) cells are traversable (as move_base's global_planner)
+  double default_tolerance = 0.0; ///< [m] move_base's: plan to the nearest reachable free cell within it
+  Heuristic heuristic = Heuristic::kOctile;  ///< h of eq. 5
+  int lethal_cost = cost::kLethal;           ///< [cost] cells with cost >= this are obstacles (1..254)
+  std::int64_t max_expansions = 0;           ///< [-] safety cap on expansions; 0 = none (each cell once)
+  bool smooth = true;             ///< eq. 7 smoothing of the cell path; false = cell centres
+  double resample_step = 0.0;     ///< [m] smoothed pose spacing; 0 = one grid resolution
+  double corner_fraction = 0.5;   ///< [-] smoother: share (0, 0.5] of a segment a corner may use
+  double max_corner_cut = 1.0;    ///< [m] smoother: farthest a curve may start before its corner
+
+  /// Empty when usable, else every problem found.
+  std::string validate() const;
+  /// Named parameter sets: "improved" (the defaults) and "traditional" (l3 = 0, no smoothing:
+  /// the paper's baseline A*). Throws std::invalid_argument for another name.
+  static AStarParams preset(const std::string& name);
+  /// The smoother parameters these planner parameters imply.
+  SmootherParams smootherParams() const;
+};
+
+/// Why a plan failed (or kOk).
+enum class PlanStatus : std::uint8_t {
+  kOk = 0,
+  kInvalidMap,         ///< null data or a non-finite origin
+  kEmptyMap,           ///< zero width or height
+  kInvalidResolution,  ///< resolution not finite or <= 0
+  kNonFiniteStart,     ///< NaN or infinite start pose
+  kNonFiniteGoal,      ///< NaN or infinite goal pose
+  kStartOffMap,
+  kGoalOffMap,
+  kStartOccupied,      ///< start cell not traversable (obstacle, unknown, within inscribed radius)
+  kGoalOccupied,       ///< goal cell not traversable and no free cell within default_tolerance
+  kNoPath,             ///< the goal (and every cell within tolerance) is unreachable
+  kExpansionLimit,     ///< max_expansions reached
+  kInvalidParams,      ///< AStarParams::validate() failed
+};
+/// snake_case name of a status ("goal_occupied"), as the Python PlanningError reports it.
+const char* planStatusName(PlanStatus s);
+
+/// Outcome of ImprovedAStar::plan().
+struct PlanResult {
+  PlanStatus status = PlanStatus::kInvalidParams;
+  std::string message;            ///< human-readable reason (also on success: notes like tolerance)
+  std::vector<Pose2D> poses;      ///< path in the grid's world frame, start first, goal yaw last
+  double length = 0.0;            ///< [m] polyline length of poses
+  double min_clearance = 0.0;     ///< [m] min distance-field value at the poses (+inf: no obstacle)
+  std::int64_t expansions = 0;    ///< cells expanded (closed) by the search
+  std::size_t raw_cells = 0;      ///< cells on the searched path
+  bool goal_adjusted = false;     ///< the goal cell was replaced within default_tolerance
+  bool distance_field_cached = false;  ///< the distance field was reused unchanged
+  double compute_ms = 0.0;        ///< [ms] whole plan() call
+  double distance_field_ms = 0.0; ///< [ms] distance field update (hash, and EDT when not cached)
+  double search_ms = 0.0;         ///< [ms] A* search and path extraction
+  double smooth_ms = 0.0;         ///< [ms] simplification, smoothing, resampling
+  SmoothStats smoothing;          ///< smoother counts
+  bool ok() const { return status == PlanStatus::kOk; }
+};
+
+/// 8-connected A* over a GridView with the eq. 6 clearance penalty, the inscribed hard
+/// constraint, no corner cutting past blocked cells, and deterministic tie-breaking (lower f,
+/// then lower h, then lower cell index; f carries h * (1 + 1e-6) so that equal-cost paths
+/// resolve toward the goal). Buffers: the distance field (float), g (double) and a state byte
+/// (parent direction + flags) per cell, plus the binary-heap open list: 13 bytes per cell.
+/// The distance field is cached between calls while the map is unchanged.
+class ImprovedAStar {
+ public:
+  explicit ImprovedAStar(const AStarParams& params = AStarParams());
+  const AStarParams& params() const { return params_; }
+  /// New parameters; the distance field is kept unless lethal_cost changes.
+  void setParams(const AStarParams& params);
+
+  /// Plans from start to goal (world frame of `grid`). Never throws for bad input: the status
+  /// says what was wrong.
+  PlanResult plan(const GridView& grid, const Pose2D& start, const Pose2D& goal);
+
+  /// The cached distance field of the last map.
+  const DistanceField& distanceField() const { return df_; }
+  /// Bytes held by the planner's own buffers now (distance field, g, state, heap).
+  std::size_t memoryBytes() const;
+  /// Largest open-list size of the last search.
+  std::size_t heapPeak() const { return heap_peak_; }
+  /// Fixed bytes per cell of the buffers (distance 4 + g 8 + state 1).
+  static constexpr int kBytesPerCell = 13;
+
+ private:
+  struct Node {
+    double f;
+    float h;
+    std::int32_t idx;
+  };
+  bool traversable(std::size_t idx) const;
+  double heuristic(int x, int y) const;
+  void search(PlanResult& r, std::int32_t s_idx, std::int32_t g_idx, bool& found);
+  bool pickToleranceGoal(const Pose2D& goal, bool require_closed, std::int32_t& out) const;
+
+  AStarParams params_;
+  PathSmoother smoother_;
+  DistanceField df_;
+  std::vector<double> g_;
+  std::vector<std::uint8_t> state_;
+  std::vector<Node> heap_;
+  std::size_t heap_peak_ = 0;
+  // Per-call context.
+  GridView grid_;
+  int gx_ = 0, gy_ = 0;
+  std::uint8_t block_ = cost::kInscribed;
+};
+
+}  // namespace orchard_plugins

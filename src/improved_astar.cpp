@@ -1,0 +1,399 @@
+// Improved A* (paper eq. 5-6), see improved_astar.h.
+#include "orchard_plugins/improved_astar.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+namespace orchard_plugins {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+constexpr double kSqrt2 = 1.4142135623730951;
+constexpr double kTieBreak = 1e-6;  // f = g + h * (1 + kTieBreak): equal costs resolve to the goal
+// Neighbour order (fixed: part of the deterministic tie-breaking): E NE N NW W SW S SE.
+constexpr int kDx[8] = {1, 1, 0, -1, -1, -1, 0, 1};
+constexpr int kDy[8] = {0, 1, 1, 1, 0, -1, -1, -1};
+// State byte: bits 0-2 direction from the parent, then flags.
+constexpr std::uint8_t kDirMask = 0x07;
+constexpr std::uint8_t kSeen = 0x08;
+constexpr std::uint8_t kClosed = 0x10;
+constexpr std::uint8_t kHasParent = 0x20;
+}  // namespace
+
+const char* planStatusName(PlanStatus s) {
+  switch (s) {
+    case PlanStatus::kOk: return "ok";
+    case PlanStatus::kInvalidMap: return "invalid_map";
+    case PlanStatus::kEmptyMap: return "empty_map";
+    case PlanStatus::kInvalidResolution: return "invalid_resolution";
+    case PlanStatus::kNonFiniteStart: return "non_finite_start";
+    case PlanStatus::kNonFiniteGoal: return "non_finite_goal";
+    case PlanStatus::kStartOffMap: return "start_off_map";
+    case PlanStatus::kGoalOffMap: return "goal_off_map";
+    case PlanStatus::kStartOccupied: return "start_occupied";
+    case PlanStatus::kGoalOccupied: return "goal_occupied";
+    case PlanStatus::kNoPath: return "no_path";
+    case PlanStatus::kExpansionLimit: return "expansion_limit";
+    case PlanStatus::kInvalidParams: return "invalid_params";
+  }
+  return "unknown";
+}
+
+std::string AStarParams::validate() const {
+  std::ostringstream e;
+  auto finite_ge = [&e](const char* name, double v, double lo) {
+    if (!std::isfinite(v) || v < lo) e << name << " must be finite and >= " << lo << " (got " << v << "); ";
+  };
+  if (!std::isfinite(l1) || l1 <= 0.0) e << "l1 must be finite and > 0 (got " << l1 << "); ";
+  finite_ge("l2", l2, 0.0);
+  finite_ge("l3", l3, 0.0);
+  finite_ge("alpha", alpha, 0.0);
+  finite_ge("r_safe", r_safe, 0.0);
+  finite_ge("inscribed_radius", inscribed_radius, 0.0);
+  finite_ge("default_tolerance", default_tolerance, 0.0);
+  finite_ge("resample_step", resample_step, 0.0);
+  finite_ge("max_corner_cut", max_corner_cut, 0.0);
+  if (!(corner_fraction > 0.0 && corner_fraction <= 0.5))
+    e << "corner_fraction must be in (0, 0.5] (got " << corner_fraction << "); ";
+  if (lethal_cost < 1 || lethal_cost > 254) e << "lethal_cost must be in 1..254 (got " << lethal_cost << "); ";
+  if (max_expansions < 0) e << "max_expansions must be >= 0 (got " << max_expansions << "); ";
+  if (static_cast<int>(heuristic) > 2) e << "heuristic must be octile, euclidean or zero; ";
+  if (std::isfinite(alpha) && std::isfinite(r_safe) && alpha * r_safe > 80.0)
+    e << "alpha * r_safe must be <= 80 (exp overflow guard); ";
+  std::string s = e.str();
+  if (s.size() >= 2) s.resize(s.size() - 2);
+  return s;
+}
+
+AStarParams AStarParams::preset(const std::string& name) {
+  AStarParams p;
+  if (name == "improved" || name.empty()) return p;
+  if (name == "traditional") {
+    p.l3 = 0.0;
+    p.smooth = false;
+    return p;
+  }
+  throw std::invalid_argument("unknown preset '" + name + "' (known: improved, traditional)");
+}
+
+SmootherParams AStarParams::smootherParams() const {
+  SmootherParams s;
+  s.resample_step = resample_step;
+  s.r_safe = r_safe;
+  s.inscribed_radius = inscribed_radius;
+  s.corner_fraction = corner_fraction;
+  s.max_corner_cut = max_corner_cut;
+  return s;
+}
+
+ImprovedAStar::ImprovedAStar(const AStarParams& params) : params_(params), smoother_(params.smootherParams()) {}
+
+void ImprovedAStar::setParams(const AStarParams& params) {
+  if (params.lethal_cost != params_.lethal_cost) df_.invalidate();
+  params_ = params;
+  smoother_.setParams(params.smootherParams());
+}
+
+std::size_t ImprovedAStar::memoryBytes() const {
+  return df_.data().capacity() * sizeof(float) + g_.capacity() * sizeof(double) +
+         state_.capacity() * sizeof(std::uint8_t) + heap_.capacity() * sizeof(Node);
+}
+
+inline bool ImprovedAStar::traversable(std::size_t idx) const {
+  const std::uint8_t c = grid_.data[idx];
+  if (c == cost::kUnknown) {
+    if (!params_.allow_unknown) return false;
+  } else if (c >= block_) {
+    return false;
+  }
+  return df_.data()[idx] >= static_cast<float>(params_.inscribed_radius);
+}
+
+inline double ImprovedAStar::heuristic(int x, int y) const {
+  const int dx = std::abs(x - gx_);
+  const int dy = std::abs(y - gy_);
+  switch (params_.heuristic) {
+    case Heuristic::kOctile: {
+      const int mn = std::min(dx, dy), mx = std::max(dx, dy);
+      return (mx + (kSqrt2 - 1.0) * mn) * grid_.resolution;
+    }
+    case Heuristic::kEuclidean:
+      return std::sqrt(static_cast<double>(dx) * dx + static_cast<double>(dy) * dy) * grid_.resolution;
+    case Heuristic::kZero:
+      break;
+  }
+  return 0.0;
+}
+
+bool ImprovedAStar::pickToleranceGoal(const Pose2D& goal, bool require_closed, std::int32_t& out) const {
+  const double tol = params_.default_tolerance;
+  if (!(tol > 0.0)) return false;
+  const double res = grid_.resolution;
+  const int r = static_cast<int>(std::ceil(tol / res)) + 1;
+  Cell gc;
+  grid_.worldToCell(goal.x, goal.y, gc);
+  double best = std::numeric_limits<double>::infinity();
+  std::int32_t best_idx = -1;
+  for (int y = std::max(0, gc.y - r); y <= std::min(grid_.height - 1, gc.y + r); ++y) {
+    for (int x = std::max(0, gc.x - r); x <= std::min(grid_.width - 1, gc.x + r); ++x) {
+      double wx, wy;
+      grid_.cellToWorld(x, y, wx, wy);
+      const double d = std::hypot(wx - goal.x, wy - goal.y);
+      if (d > tol || d >= best) continue;  // strict: the lowest index wins a tie (row-major scan)
+      const std::size_t idx = grid_.index(x, y);
+      if (!traversable(idx)) continue;
+      if (require_closed && !(state_[idx] & kClosed)) continue;
+      best = d;
+      best_idx = static_cast<std::int32_t>(idx);
+    }
+  }
+  if (best_idx < 0) return false;
+  out = best_idx;
+  return true;
+}
+
+void ImprovedAStar::search(PlanResult& r, std::int32_t s_idx, std::int32_t g_idx, bool& found) {
+  const int w = grid_.width;
+  const int h = grid_.height;
+  const double res = grid_.resolution;
+  const double l1 = params_.l1;
+  const double l2 = params_.l2 * (1.0 + kTieBreak);
+  const double l3 = params_.l3;
+  const double alpha = params_.alpha;
+  const float r_safe = static_cast<float>(params_.r_safe);
+  const bool penalty = l3 > 0.0 && params_.r_safe > 0.0;
+  const float* d = df_.data().data();
+  double* g = g_.data();
+  std::uint8_t* st = state_.data();
+  const std::int64_t cap = params_.max_expansions;
+  const std::ptrdiff_t off[8] = {1, 1 + w, w, w - 1, -1, -1 - w, -w, 1 - w};
+  const double step[8] = {res, res * kSqrt2, res, res * kSqrt2, res, res * kSqrt2, res, res * kSqrt2};
+
+  auto worse = [](const Node& a, const Node& b) {
+    if (a.f != b.f) return a.f > b.f;
+    if (a.h != b.h) return a.h > b.h;
+    return a.idx > b.idx;
+  };
+  heap_.clear();
+  gx_ = g_idx % w;
+  gy_ = g_idx / w;
+  g[s_idx] = 0.0;
+  st[s_idx] = kSeen;
+  {
+    const double hs = heuristic(s_idx % w, s_idx / w);
+    heap_.push_back(Node{l2 * hs, static_cast<float>(hs), s_idx});
+  }
+  heap_peak_ = 1;
+  std::int64_t expansions = 0;
+  found = false;
+  while (!heap_.empty()) {
+    std::pop_heap(heap_.begin(), heap_.end(), worse);
+    const Node cur = heap_.back();
+    heap_.pop_back();
+    const std::int32_t ci = cur.idx;
+    if (st[ci] & kClosed) continue;  // stale duplicate
+    st[ci] |= kClosed;
+    ++expansions;
+    if (ci == g_idx) {
+      found = true;
+      break;
+    }
+    if (cap > 0 && expansions >= cap) break;
+    const int cx = ci % w;
+    const int cy = ci / w;
+    const double gc = g[ci];
+    // Blocked state of the 4 orthogonal neighbours (for the no-corner-cutting rule).
+    bool open4[4];
+    for (int k = 0; k < 4; ++k) {
+      const int nx = cx + kDx[2 * k], ny = cy + kDy[2 * k];
+      open4[k] = nx >= 0 && ny >= 0 && nx < w && ny < h && traversable(static_cast<std::size_t>(ci + off[2 * k]));
+    }
+    for (int k = 0; k < 8; ++k) {
+      if (k & 1) {
+        // Diagonal k lies between orthogonals k-1 and k+1 (mod 8): both must be open.
+        if (!open4[k >> 1] || !open4[((k + 1) & 7) >> 1]) continue;
+        const int nx = cx + kDx[k], ny = cy + kDy[k];
+        if (nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
+        if (!traversable(static_cast<std::size_t>(ci + off[k]))) continue;
+      } else if (!open4[k >> 1]) {
+        continue;
+      }
+      const std::int32_t ni = static_cast<std::int32_t>(ci + off[k]);
+      const std::uint8_t ns = st[ni];
+      if (ns & kClosed) continue;
+      double c = l1;
+      if (penalty) {
+        const float dn = d[ni];
+        if (dn < r_safe) c += l3 * std::exp(alpha * (r_safe - dn));  // eq. 6
+      }
+      const double ng = gc + step[k] * c;
+      if ((ns & kSeen) && ng >= g[ni]) continue;
+      g[ni] = ng;
+      st[ni] = static_cast<std::uint8_t>(kSeen | kHasParent | k);
+      const double hn = heuristic(cx + kDx[k], cy + kDy[k]);
+      heap_.push_back(Node{ng + l2 * hn, static_cast<float>(hn), ni});
+      std::push_heap(heap_.begin(), heap_.end(), worse);
+    }
+    if (heap_.size() > heap_peak_) heap_peak_ = heap_.size();
+  }
+  r.expansions = expansions;
+}
+
+PlanResult ImprovedAStar::plan(const GridView& grid, const Pose2D& start, const Pose2D& goal) {
+  const auto t0 = Clock::now();
+  PlanResult r;
+  auto fail = [&](PlanStatus s, const std::string& msg) {
+    r.status = s;
+    r.message = msg;
+    r.compute_ms = msSince(t0);
+    return r;
+  };
+  const std::string perr = params_.validate();
+  if (!perr.empty()) return fail(PlanStatus::kInvalidParams, "invalid parameters: " + perr);
+  if (grid.width <= 0 || grid.height <= 0) return fail(PlanStatus::kEmptyMap, "the map has no cells");
+  if (!std::isfinite(grid.resolution) || grid.resolution <= 0.0) {
+    std::ostringstream s;
+    s << "resolution must be finite and > 0 (got " << grid.resolution << ")";
+    return fail(PlanStatus::kInvalidResolution, s.str());
+  }
+  if (grid.data == nullptr) return fail(PlanStatus::kInvalidMap, "the map has no data");
+  if (!std::isfinite(grid.origin_x) || !std::isfinite(grid.origin_y))
+    return fail(PlanStatus::kInvalidMap, "the map origin is not finite");
+  if (grid.size() > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()))
+    return fail(PlanStatus::kInvalidMap, "the map has more than 2^31 cells");
+  if (!start.finite()) return fail(PlanStatus::kNonFiniteStart, "start pose has a NaN or infinite value");
+  if (!goal.finite()) return fail(PlanStatus::kNonFiniteGoal, "goal pose has a NaN or infinite value");
+  Cell sc, gc;
+  if (!grid.worldToCell(start.x, start.y, sc)) {
+    std::ostringstream s;
+    s << "start (" << start.x << ", " << start.y << ") is outside the map";
+    return fail(PlanStatus::kStartOffMap, s.str());
+  }
+  if (!grid.worldToCell(goal.x, goal.y, gc)) {
+    std::ostringstream s;
+    s << "goal (" << goal.x << ", " << goal.y << ") is outside the map";
+    return fail(PlanStatus::kGoalOffMap, s.str());
+  }
+
+  // Distance field (cached while the map is unchanged).
+  const auto td = Clock::now();
+  r.distance_field_cached = !df_.update(grid, static_cast<std::uint8_t>(params_.lethal_cost));
+  r.distance_field_ms = msSince(td);
+
+  const auto ts = Clock::now();
+  grid_ = grid;
+  block_ = static_cast<std::uint8_t>(std::min<int>(params_.lethal_cost, cost::kInscribed));
+  const std::size_t n = grid.size();
+  if (g_.size() != n) {
+    g_.assign(n, 0.0);
+    state_.assign(n, 0);
+  } else {
+    std::memset(state_.data(), 0, n);
+  }
+  const auto s_idx = static_cast<std::int32_t>(grid.index(sc.x, sc.y));
+  auto g_idx = static_cast<std::int32_t>(grid.index(gc.x, gc.y));
+  if (!traversable(static_cast<std::size_t>(s_idx))) {
+    std::ostringstream s;
+    s << "start cell (" << sc.x << ", " << sc.y << ") is not traversable (cost "
+      << int(grid.at(sc.x, sc.y)) << ", clearance " << df_.distance(sc.x, sc.y) << " m)";
+    return fail(PlanStatus::kStartOccupied, s.str());
+  }
+  if (!traversable(static_cast<std::size_t>(g_idx))) {
+    std::int32_t alt;
+    if (!pickToleranceGoal(goal, false, alt)) {
+      std::ostringstream s;
+      s << "goal cell (" << gc.x << ", " << gc.y << ") is not traversable (cost "
+        << int(grid.at(gc.x, gc.y)) << ", clearance " << df_.distance(gc.x, gc.y)
+        << " m) and no free cell lies within default_tolerance " << params_.default_tolerance << " m";
+      return fail(PlanStatus::kGoalOccupied, s.str());
+    }
+    g_idx = alt;
+    r.goal_adjusted = true;
+  }
+  bool found = false;
+  search(r, s_idx, g_idx, found);
+  if (!found) {
+    const bool limited = params_.max_expansions > 0 && r.expansions >= params_.max_expansions;
+    if (limited) {
+      r.search_ms = msSince(ts);
+      std::ostringstream s;
+      s << "search stopped at max_expansions " << params_.max_expansions;
+      return fail(PlanStatus::kExpansionLimit, s.str());
+    }
+    std::int32_t alt;
+    if (!pickToleranceGoal(goal, true, alt)) {
+      r.search_ms = msSince(ts);
+      std::ostringstream s;
+      s << "no path from (" << start.x << ", " << start.y << ") to (" << goal.x << ", " << goal.y
+        << ") after " << r.expansions << " expansions";
+      return fail(PlanStatus::kNoPath, s.str());
+    }
+    g_idx = alt;
+    r.goal_adjusted = true;
+  }
+  // Path extraction (goal -> start through the parent directions).
+  std::vector<std::int32_t> cells;
+  for (std::int32_t c = g_idx;;) {
+    cells.push_back(c);
+    const std::uint8_t s = state_[c];
+    if (!(s & kHasParent) || c == s_idx) break;
+    const int k = s & kDirMask;
+    c = static_cast<std::int32_t>(c - (kDx[k] + static_cast<std::ptrdiff_t>(kDy[k]) * grid.width));
+  }
+  std::reverse(cells.begin(), cells.end());
+  r.raw_cells = cells.size();
+  std::vector<PathSmoother::Vec2> pts;
+  pts.reserve(cells.size() + 1);
+  pts.emplace_back(start.x, start.y);
+  for (std::size_t i = 1; i + 1 < cells.size(); ++i) {
+    double wx, wy;
+    grid.cellToWorld(cells[i] % grid.width, cells[i] / grid.width, wx, wy);
+    pts.emplace_back(wx, wy);
+  }
+  if (r.goal_adjusted) {
+    double wx, wy;
+    grid.cellToWorld(g_idx % grid.width, g_idx / grid.width, wx, wy);
+    pts.emplace_back(wx, wy);
+  } else {
+    pts.emplace_back(goal.x, goal.y);
+  }
+  r.search_ms = msSince(ts);
+
+  const auto tm = Clock::now();
+  if (params_.smooth) {
+    r.poses = smoother_.smooth(pts, goal.yaw, df_, &r.smoothing);
+  } else {
+    r.poses = PathSmoother::resample(pts, 0.0, goal.yaw);
+  }
+  r.smooth_ms = msSince(tm);
+  double len = 0.0;
+  double minc = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < r.poses.size(); ++i) {
+    if (i > 0) len += std::hypot(r.poses[i].x - r.poses[i - 1].x, r.poses[i].y - r.poses[i - 1].y);
+    minc = std::min(minc, static_cast<double>(df_.distanceAt(r.poses[i].x, r.poses[i].y)));
+  }
+  r.length = len;
+  r.min_clearance = minc;
+  r.status = PlanStatus::kOk;
+  if (r.goal_adjusted) {
+    double wx, wy;
+    grid.cellToWorld(g_idx % grid.width, g_idx / grid.width, wx, wy);
+    std::ostringstream s;
+    s << "goal moved within default_tolerance to (" << wx << ", " << wy << ")";
+    r.message = s.str();
+  } else {
+    r.message = "ok";
+  }
+  r.compute_ms = msSince(t0);
+  return r;
+}
+
+}  // namespace orchard_plugins
