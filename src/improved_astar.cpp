@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <limits>
 #include <sstream>
@@ -102,9 +103,11 @@ void ImprovedAStar::setParams(const AStarParams& params) {
   smoother_.setParams(params.smootherParams());
 }
 
+void ImprovedAStar::FreeDeleter::operator()(void* p) const { std::free(p); }
+
 std::size_t ImprovedAStar::memoryBytes() const {
-  return df_.data().capacity() * sizeof(float) + g_.capacity() * sizeof(double) +
-         state_.capacity() * sizeof(std::uint8_t) + heap_.capacity() * sizeof(Node);
+  return df_.data().capacity() * sizeof(float) + cells_ * (sizeof(double) + sizeof(std::uint8_t)) +
+         heap_.capacity() * sizeof(Node) + touched_.capacity() * sizeof(std::int32_t);
 }
 
 inline bool ImprovedAStar::traversable(std::size_t idx) const {
@@ -171,8 +174,9 @@ void ImprovedAStar::search(PlanResult& r, std::int32_t s_idx, std::int32_t g_idx
   const float r_safe = static_cast<float>(params_.r_safe);
   const bool penalty = l3 > 0.0 && params_.r_safe > 0.0;
   const float* d = df_.data().data();
-  double* g = g_.data();
-  std::uint8_t* st = state_.data();
+  double* g = g_.get();
+  std::uint8_t* st = state_.get();
+  std::vector<std::int32_t>& touched = touched_;
   const std::int64_t cap = params_.max_expansions;
   const std::ptrdiff_t off[8] = {1, 1 + w, w, w - 1, -1, -1 - w, -w, 1 - w};
   const double step[8] = {res, res * kSqrt2, res, res * kSqrt2, res, res * kSqrt2, res, res * kSqrt2};
@@ -187,6 +191,7 @@ void ImprovedAStar::search(PlanResult& r, std::int32_t s_idx, std::int32_t g_idx
   gy_ = g_idx / w;
   g[s_idx] = 0.0;
   st[s_idx] = kSeen;
+  touched.push_back(s_idx);
   {
     const double hs = heuristic(s_idx % w, s_idx / w);
     heap_.push_back(Node{l2 * hs, static_cast<float>(hs), s_idx});
@@ -235,7 +240,11 @@ void ImprovedAStar::search(PlanResult& r, std::int32_t s_idx, std::int32_t g_idx
         if (dn < r_safe) c += l3 * std::exp(alpha * (r_safe - dn));  // eq. 6
       }
       const double ng = gc + step[k] * c;
-      if ((ns & kSeen) && ng >= g[ni]) continue;
+      if (ns & kSeen) {
+        if (ng >= g[ni]) continue;
+      } else {
+        touched.push_back(ni);
+      }
       g[ni] = ng;
       st[ni] = static_cast<std::uint8_t>(kSeen | kHasParent | k);
       const double hn = heuristic(cx + kDx[k], cy + kDy[k]);
@@ -292,11 +301,22 @@ PlanResult ImprovedAStar::plan(const GridView& grid, const Pose2D& start, const 
   grid_ = grid;
   block_ = static_cast<std::uint8_t>(std::min<int>(params_.lethal_cost, cost::kInscribed));
   const std::size_t n = grid.size();
-  if (g_.size() != n) {
-    g_.assign(n, 0.0);
-    state_.assign(n, 0);
+  if (cells_ != n) {
+    // g is never read before it is written (the state byte says so); the state comes zeroed.
+    state_.reset();
+    g_.reset(new double[n]);
+    state_.reset(static_cast<std::uint8_t*>(std::calloc(n, 1)));
+    if (!state_) {
+      g_.reset();
+      cells_ = 0;
+      return fail(PlanStatus::kInvalidMap, "out of memory for the search buffers");
+    }
+    cells_ = n;
+    touched_.clear();
   } else {
-    std::memset(state_.data(), 0, n);
+    // Reset only the cells the previous search touched.
+    for (const std::int32_t i : touched_) state_[static_cast<std::size_t>(i)] = 0;
+    touched_.clear();
   }
   const auto s_idx = static_cast<std::int32_t>(grid.index(sc.x, sc.y));
   auto g_idx = static_cast<std::int32_t>(grid.index(gc.x, gc.y));

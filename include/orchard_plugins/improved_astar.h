@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -132,8 +133,13 @@ class ImprovedAStar {
   AStarParams params_;
   PathSmoother smoother_;
   DistanceField df_;
-  std::vector<double> g_;
-  std::vector<std::uint8_t> state_;
+  struct FreeDeleter {
+    void operator()(void* p) const;
+  };
+  std::size_t cells_ = 0;                                 // size of g_ and state_
+  std::unique_ptr<double[]> g_;                           // read only where state_ says seen
+  std::unique_ptr<std::uint8_t[], FreeDeleter> state_;    // calloc'ed: zero pages are free
+  std::vector<std::int32_t> touched_;                     // cells whose state_ is non-zero
   std::vector<Node> heap_;
   std::size_t heap_peak_ = 0;
   // Per-call context.

@@ -1,0 +1,204 @@
+// Improved A* (eq. 5-6): exact paths on small maps, the penalty, every status, caching.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "orchard_plugins/improved_astar.h"
+
+using namespace orchard_plugins;
+
+namespace {
+constexpr double kSqrt2 = 1.4142135623730951;
+AStarParams traditional() {
+  AStarParams p = AStarParams::preset("traditional");
+  return p;
+}
+}  // namespace
+
+TEST(ImprovedAStar, DiagonalOnEmptyMap) {
+  std::vector<std::uint8_t> c(100, 0);
+  ImprovedAStar a(traditional());
+  const auto r = a.plan(GridView(c.data(), 10, 10, 1.0, 0, 0), Pose2D(0.5, 0.5, 0), Pose2D(9.5, 9.5, 1.0));
+  ASSERT_TRUE(r.ok()) << r.message;
+  ASSERT_EQ(r.poses.size(), 10u);
+  EXPECT_NEAR(r.length, 9 * kSqrt2, 1e-12);
+  // Tie-breaking toward the goal: only the cells on the path are expanded.
+  EXPECT_EQ(r.expansions, 10);
+  EXPECT_TRUE(std::isinf(r.min_clearance));
+  for (std::size_t i = 0; i < r.poses.size(); ++i) {
+    EXPECT_DOUBLE_EQ(r.poses[i].x, 0.5 + i);
+    EXPECT_DOUBLE_EQ(r.poses[i].y, 0.5 + i);
+  }
+  EXPECT_NEAR(r.poses[0].yaw, M_PI / 4, 1e-12);
+  EXPECT_DOUBLE_EQ(r.poses.back().yaw, 1.0);  // goal yaw on the last pose
+}
+
+TEST(ImprovedAStar, WallWithGapExactLength) {
+  // 7 x 7 cells of 1 m, wall at x = 3 for y = 0..5, gap at y = 6. No corner cutting past the
+  // wall's top cell, so the path is (0,0) -> (2,6) -> (3,6) -> (4,6) -> (6,0):
+  // (2 sqrt2 + 4) + 1 + 1 + (2 sqrt2 + 4) = 4 sqrt2 + 10.
+  std::vector<std::uint8_t> c(49, 0);
+  for (int y = 0; y <= 5; ++y) c[y * 7 + 3] = cost::kLethal;
+  AStarParams p = traditional();
+  p.inscribed_radius = 0.5;
+  ImprovedAStar a(p);
+  const auto r = a.plan(GridView(c.data(), 7, 7, 1.0, 0, 0), Pose2D(0.5, 0.5, 0), Pose2D(6.5, 0.5, 0));
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_NEAR(r.length, 4 * kSqrt2 + 10, 1e-9);
+  EXPECT_FLOAT_EQ(static_cast<float>(r.min_clearance), 1.0f);
+  // Dijkstra (h = 0) finds the same cost with more expansions.
+  p.heuristic = Heuristic::kZero;
+  ImprovedAStar dj(p);
+  const auto rd = dj.plan(GridView(c.data(), 7, 7, 1.0, 0, 0), Pose2D(0.5, 0.5, 0), Pose2D(6.5, 0.5, 0));
+  ASSERT_TRUE(rd.ok());
+  EXPECT_NEAR(rd.length, r.length, 1e-9);
+  EXPECT_GT(rd.expansions, r.expansions);
+}
+
+TEST(ImprovedAStar, PenaltyKeepsSafeDistance) {
+  // 0.1 m cells, one obstacle cell at (20, 10), centre (2.05, 1.05), on the straight line.
+  const int w = 41, h = 21;
+  std::vector<std::uint8_t> c(w * h, 0);
+  c[10 * w + 20] = cost::kLethal;
+  const GridView g(c.data(), w, h, 0.1, 0, 0);
+  ImprovedAStar trad(traditional());
+  ImprovedAStar impr;  // defaults: r_safe 0.4, l3 1, alpha 10
+  const auto rt = trad.plan(g, Pose2D(0.05, 1.05, 0), Pose2D(4.05, 1.05, 0));
+  const auto ri = impr.plan(g, Pose2D(0.05, 1.05, 0), Pose2D(4.05, 1.05, 0));
+  ASSERT_TRUE(rt.ok());
+  ASSERT_TRUE(ri.ok());
+  // The hard constraint alone lets the baseline pass at the first cell with d >= 0.25: 0.3 m.
+  EXPECT_NEAR(rt.min_clearance, 0.3, 1e-6);
+  EXPECT_GE(ri.min_clearance, 0.4 - 1e-6);
+  EXPECT_GT(ri.expansions, 0);
+  EXPECT_GE(ri.smoothing.vertices, 3);
+}
+
+TEST(ImprovedAStar, Deterministic) {
+  std::vector<std::uint8_t> c(60 * 40, 0);
+  for (const int i : {20 * 60 + 20, 10 * 60 + 30, 25 * 60 + 40, 30 * 60 + 12}) c[i] = cost::kLethal;
+  const GridView g(c.data(), 60, 40, 0.05, -1, 2);
+  ImprovedAStar a, b;
+  const auto r1 = a.plan(g, Pose2D(-0.9, 2.1, 0), Pose2D(1.9, 3.9, 0));
+  const auto r2 = b.plan(g, Pose2D(-0.9, 2.1, 0), Pose2D(1.9, 3.9, 0));
+  const auto r3 = a.plan(g, Pose2D(-0.9, 2.1, 0), Pose2D(1.9, 3.9, 0));
+  ASSERT_TRUE(r1.ok()) << r1.message;
+  EXPECT_GT(r1.expansions, 0);
+  ASSERT_EQ(r1.poses.size(), r2.poses.size());
+  ASSERT_EQ(r1.poses.size(), r3.poses.size());
+  for (std::size_t i = 0; i < r1.poses.size(); ++i) {
+    EXPECT_EQ(r1.poses[i].x, r2.poses[i].x);
+    EXPECT_EQ(r1.poses[i].y, r3.poses[i].y);
+  }
+  EXPECT_EQ(r1.expansions, r3.expansions);
+  EXPECT_FALSE(r1.distance_field_cached);
+  EXPECT_TRUE(r3.distance_field_cached);
+  c[5] = cost::kLethal;  // a changed map is recomputed
+  EXPECT_FALSE(a.plan(g, Pose2D(-0.9, 2.1, 0), Pose2D(1.9, 3.9, 0)).distance_field_cached);
+}
+
+TEST(ImprovedAStar, EveryBadInputHasItsStatus) {
+  std::vector<std::uint8_t> c(100, 0);
+  c[55] = cost::kLethal;  // cell (5, 5)
+  const GridView g(c.data(), 10, 10, 1.0, 0, 0);
+  ImprovedAStar a(traditional());
+  const Pose2D s(0.5, 0.5, 0), e(9.5, 9.5, 0);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(a.plan(GridView(c.data(), 0, 10, 1.0, 0, 0), s, e).status, PlanStatus::kEmptyMap);
+  EXPECT_EQ(a.plan(GridView(c.data(), 10, 10, 0.0, 0, 0), s, e).status, PlanStatus::kInvalidResolution);
+  EXPECT_EQ(a.plan(GridView(c.data(), 10, 10, -1.0, 0, 0), s, e).status, PlanStatus::kInvalidResolution);
+  EXPECT_EQ(a.plan(GridView(c.data(), 10, 10, nan, 0, 0), s, e).status, PlanStatus::kInvalidResolution);
+  EXPECT_EQ(a.plan(GridView(nullptr, 10, 10, 1.0, 0, 0), s, e).status, PlanStatus::kInvalidMap);
+  EXPECT_EQ(a.plan(GridView(c.data(), 10, 10, 1.0, inf, 0), s, e).status, PlanStatus::kInvalidMap);
+  EXPECT_EQ(a.plan(g, Pose2D(nan, 0.5, 0), e).status, PlanStatus::kNonFiniteStart);
+  EXPECT_EQ(a.plan(g, Pose2D(0.5, 0.5, inf), e).status, PlanStatus::kNonFiniteStart);
+  EXPECT_EQ(a.plan(g, s, Pose2D(9.5, inf, 0)).status, PlanStatus::kNonFiniteGoal);
+  EXPECT_EQ(a.plan(g, Pose2D(-0.1, 0.5, 0), e).status, PlanStatus::kStartOffMap);
+  EXPECT_EQ(a.plan(g, Pose2D(0.5, 10.0, 0), e).status, PlanStatus::kStartOffMap);
+  EXPECT_EQ(a.plan(g, s, Pose2D(10.5, 9.5, 0)).status, PlanStatus::kGoalOffMap);
+  EXPECT_EQ(a.plan(g, Pose2D(5.5, 5.5, 0), e).status, PlanStatus::kStartOccupied);
+  const auto go = a.plan(g, s, Pose2D(5.5, 5.5, 0));
+  EXPECT_EQ(go.status, PlanStatus::kGoalOccupied);
+  EXPECT_NE(go.message.find("not traversable"), std::string::npos);
+  EXPECT_STREQ(planStatusName(go.status), "goal_occupied");
+  // Within the inscribed radius is occupied too (hard constraint).
+  AStarParams p = traditional();
+  p.inscribed_radius = 1.5;  // cells at d = 1 and sqrt2 around (5, 5) are forbidden
+  ImprovedAStar big(p);
+  EXPECT_EQ(big.plan(g, s, Pose2D(6.5, 6.5, 0)).status, PlanStatus::kGoalOccupied);
+  EXPECT_EQ(big.plan(g, Pose2D(4.5, 5.5, 0), e).status, PlanStatus::kStartOccupied);
+  // Invalid parameters.
+  p.l1 = 0.0;
+  EXPECT_FALSE(p.validate().empty());
+  EXPECT_EQ(ImprovedAStar(p).plan(g, s, e).status, PlanStatus::kInvalidParams);
+  p = traditional();
+  p.r_safe = nan;
+  EXPECT_EQ(ImprovedAStar(p).plan(g, s, e).status, PlanStatus::kInvalidParams);
+  EXPECT_THROW(AStarParams::preset("fancy"), std::invalid_argument);
+}
+
+TEST(ImprovedAStar, ToleranceNoPathAndLimits) {
+  // 10 x 10 of 1 m; a closed box of lethal cells around (7..9, 7..9) with (8, 8) inside free.
+  std::vector<std::uint8_t> c(100, 0);
+  for (int x = 6; x <= 9; ++x) c[6 * 10 + x] = cost::kLethal;
+  for (int y = 6; y <= 9; ++y) c[y * 10 + 6] = cost::kLethal;
+  const GridView g(c.data(), 10, 10, 1.0, 0, 0);
+  AStarParams p = traditional();
+  p.inscribed_radius = 0.5;
+  ImprovedAStar a(p);
+  const Pose2D s(0.5, 0.5, 0);
+  const auto np = a.plan(g, s, Pose2D(8.5, 8.5, 0));
+  EXPECT_EQ(np.status, PlanStatus::kNoPath);
+  EXPECT_EQ(np.expansions, 100 - 7 - 9);  // the whole reachable area, then stop (no hang)
+  // With a tolerance the planner ends at the nearest reachable cell: (8, 5) and (5, 8), centres
+  // 3.0 m from (8.5, 8.5), tie; the lower index (8, 5) wins.
+  p.default_tolerance = 3.2;
+  a.setParams(p);
+  const auto tol = a.plan(g, s, Pose2D(8.5, 8.5, 0.3));
+  ASSERT_TRUE(tol.ok()) << tol.message;
+  EXPECT_TRUE(tol.goal_adjusted);
+  EXPECT_DOUBLE_EQ(tol.poses.back().x, 8.5);
+  EXPECT_DOUBLE_EQ(tol.poses.back().y, 5.5);
+  EXPECT_DOUBLE_EQ(tol.poses.back().yaw, 0.3);
+  // An occupied goal within tolerance of a free cell.
+  const auto occ = a.plan(g, s, Pose2D(6.5, 3.5, 0));
+  ASSERT_TRUE(occ.ok());
+  EXPECT_FALSE(occ.goal_adjusted);
+  const auto occ2 = a.plan(g, s, Pose2D(6.5, 6.5, 0));  // the box corner, lethal
+  ASSERT_TRUE(occ2.ok()) << occ2.message;
+  EXPECT_TRUE(occ2.goal_adjusted);
+  // Expansion cap.
+  p.default_tolerance = 0.0;
+  p.max_expansions = 5;
+  a.setParams(p);
+  EXPECT_EQ(a.plan(g, s, Pose2D(5.5, 0.5, 0)).status, PlanStatus::kExpansionLimit);
+  // Unknown cells.
+  c[0 * 10 + 3] = cost::kUnknown;
+  c[1 * 10 + 3] = cost::kUnknown;
+  p.max_expansions = 0;
+  p.allow_unknown = true;
+  a.setParams(p);
+  EXPECT_NEAR(a.plan(g, s, Pose2D(5.5, 0.5, 0)).length, 5.0, 1e-12);
+  p.allow_unknown = false;
+  a.setParams(p);
+  const auto ru = a.plan(g, s, Pose2D(5.5, 0.5, 0));
+  ASSERT_TRUE(ru.ok());
+  // Around the unknown pair without cutting its corners:
+  // (0,0) (1,1) (2,2) (3,2) (4,2) (5,1) (5,0) = 3 sqrt2 + 3.
+  EXPECT_NEAR(ru.length, 3.0 + 3.0 * kSqrt2, 1e-9);
+}
+
+TEST(ImprovedAStar, SameCellAndMemory) {
+  std::vector<std::uint8_t> c(16, 0);
+  ImprovedAStar a;
+  const auto r = a.plan(GridView(c.data(), 4, 4, 0.5, 0, 0), Pose2D(0.1, 0.1, 0), Pose2D(0.2, 0.3, 2.0));
+  ASSERT_TRUE(r.ok());
+  ASSERT_GE(r.poses.size(), 2u);
+  EXPECT_DOUBLE_EQ(r.poses.front().x, 0.1);
+  EXPECT_DOUBLE_EQ(r.poses.back().y, 0.3);
+  EXPECT_DOUBLE_EQ(r.poses.back().yaw, 2.0);
+  EXPECT_GE(a.memoryBytes(), 16u * ImprovedAStar::kBytesPerCell);
+}
