@@ -1,0 +1,273 @@
+"""The simulator's single doorway to the rest of the project (core and teammates' front ends).
+
+Every call into ``orchard_plugins._core``, the planners, the tracker and the bag writer goes
+through here, so an API change is fixed in one place. Where a dependency has not landed yet a
+clearly marked private stand-in is used (``_fallback_*``); each is TO BE REPLACED by the real
+implementation and is not part of the simulator's API.
+"""
+from __future__ import annotations
+
+import math
+from types import SimpleNamespace
+from typing import Tuple
+
+import numpy as np
+
+try:  # the compiled core
+    from .. import _core
+except ImportError:  # pragma: no cover - the package is unusable without it
+    _core = None
+
+
+def _has(name: str) -> bool:
+    return _core is not None and hasattr(_core, name)
+
+
+# --------------------------------------------------------------------------- kinematics (eq. 1, 2)
+def _fallback_diff_drive():
+    """TO BE REPLACED by _core.wheel_speeds_from_twist / twist_from_wheel_speeds / integrate_arc
+    (branch `drivers`). The one place the simulator writes eq. 1 and eq. 2 itself."""
+
+    def wheels(v, w, track, vmax):
+        vl, vr = v - w * track / 2.0, v + w * track / 2.0          # eq. 1
+        m = max(abs(vl), abs(vr))
+        if vmax > 0 and m > vmax:                                   # keep the curvature
+            vl, vr = vl * vmax / m, vr * vmax / m
+        return vl, vr
+
+    def twist(vl, vr, track):
+        return (vl + vr) / 2.0, (vr - vl) / track                   # eq. 1 inverted
+
+    def arc(x, y, yaw, v, w, dt):                                   # eq. 2, exact on an arc
+        if abs(w) < 1e-9:
+            return x + v * dt * math.cos(yaw), y + v * dt * math.sin(yaw), yaw
+        r = v / w
+        yaw2 = yaw + w * dt
+        return x + r * (math.sin(yaw2) - math.sin(yaw)), y - r * (math.cos(yaw2) - math.cos(yaw)), yaw2
+
+    return wheels, twist, arc
+
+
+_fb_wheels, _fb_twist, _fb_arc = _fallback_diff_drive()
+
+
+def wheel_speeds_from_twist(v: float, w: float, track: float, vmax: float) -> Tuple[float, float]:
+    """(v_left, v_right) [m/s] for a body twist, eq. 1, scaled to the wheel-speed limit."""
+    if _has("wheel_speeds_from_twist"):
+        r = _core.wheel_speeds_from_twist(v, w, track, vmax)
+        return float(r[0]), float(r[1])
+    return _fb_wheels(v, w, track, vmax)
+
+
+def twist_from_wheel_speeds(vl: float, vr: float, track: float) -> Tuple[float, float]:
+    """(v, w) [m/s, rad/s] from wheel speeds, eq. 1."""
+    if _has("twist_from_wheel_speeds"):
+        r = _core.twist_from_wheel_speeds(vl, vr, track)
+        return float(r[0]), float(r[1])
+    return _fb_twist(vl, vr, track)
+
+
+def integrate_arc(x: float, y: float, yaw: float, v: float, w: float, dt: float):
+    """Pose after driving (v, w) for dt, eq. 2."""
+    if _has("integrate_arc"):
+        r = _core.integrate_arc(x, y, yaw, v, w, dt)
+        return float(r[0]), float(r[1]), float(r[2])
+    return _fb_arc(x, y, yaw, v, w, dt)
+
+
+# --------------------------------------------------------------------------- rasterisation
+def _cell_centres(width_m, height_m, res, origin):
+    w = int(math.ceil(width_m / res - 1e-9))
+    h = int(math.ceil(height_m / res - 1e-9))
+    xs = origin[0] + (np.arange(w) + 0.5) * res
+    ys = origin[1] + (np.arange(h) + 0.5) * res
+    return xs, ys, w, h
+
+
+def _fallback_rasterize_discs(centers, radii, width_m, height_m, res, origin):
+    """TO BE REPLACED by orchard_plugins.maps.rasterize_discs (branch `global`): a cell is
+    occupied when the disc covers any part of it (centre distance <= r + half a cell diagonal
+    is not used: the test is the exact closest point of the cell square)."""
+    xs, ys, w, h = _cell_centres(width_m, height_m, res, origin)
+    occ = np.zeros((h, w), dtype=bool)
+    half = res / 2.0
+    for (cx, cy), r in zip(np.asarray(centers).reshape(-1, 2), np.asarray(radii).ravel()):
+        i0 = max(int((cx - r - origin[0]) / res) - 1, 0)
+        i1 = min(int((cx + r - origin[0]) / res) + 2, w)
+        j0 = max(int((cy - r - origin[1]) / res) - 1, 0)
+        j1 = min(int((cy + r - origin[1]) / res) + 2, h)
+        if i0 >= i1 or j0 >= j1:
+            continue
+        dx = np.maximum(np.abs(xs[i0:i1] - cx) - half, 0.0)
+        dy = np.maximum(np.abs(ys[j0:j1] - cy) - half, 0.0)
+        occ[j0:j1, i0:i1] |= (dx[None, :] ** 2 + dy[:, None] ** 2) < r * r
+    return occ
+
+
+def rasterize_boxes(boxes, width_m, height_m, res, origin):
+    """(H, W) bool: cells whose centre lies inside an oriented box (M, 5) (the simulator's own
+    geometry; boxes are not in the planner's map API)."""
+    xs, ys, w, h = _cell_centres(width_m, height_m, res, origin)
+    occ = np.zeros((h, w), dtype=bool)
+    for cx, cy, hl, hw, yaw in np.asarray(boxes, dtype=float).reshape(-1, 5):
+        rr = math.hypot(hl, hw) + res
+        i0, i1 = max(int((cx - rr - origin[0]) / res), 0), min(int((cx + rr - origin[0]) / res) + 1, w)
+        j0, j1 = max(int((cy - rr - origin[1]) / res), 0), min(int((cy + rr - origin[1]) / res) + 1, h)
+        if i0 >= i1 or j0 >= j1:
+            continue
+        X, Y = np.meshgrid(xs[i0:i1] - cx, ys[j0:j1] - cy)
+        c, s = math.cos(yaw), math.sin(yaw)
+        lx, ly = X * c + Y * s, -X * s + Y * c
+        occ[j0:j1, i0:i1] |= (np.abs(lx) <= hl + res / 2) & (np.abs(ly) <= hw + res / 2)
+    return occ
+
+
+def rasterize_static(discs, boxes, width_m, height_m, res, origin):
+    """(H, W) bool occupancy of discs (N, 3) and boxes (M, 5) on a grid with the given origin."""
+    discs = np.asarray(discs, dtype=float).reshape(-1, 3)
+    try:
+        from ..maps import rasterize_discs
+    except ImportError:
+        rasterize_discs = None
+    if rasterize_discs is not None:
+        occ = np.asarray(rasterize_discs(discs[:, :2], discs[:, 2], width_m, height_m, res, origin))
+        occ = occ.astype(bool) if occ.dtype == bool else occ >= 254
+    else:
+        occ = _fallback_rasterize_discs(discs[:, :2], discs[:, 2], width_m, height_m, res, origin)
+    if len(boxes):
+        occ = occ | rasterize_boxes(boxes, width_m, height_m, res, origin)
+    return occ
+
+
+# --------------------------------------------------------------------------- costmaps
+def make_costmap(costs: np.ndarray, resolution: float, origin):
+    """The planners' ``orchard_plugins.Costmap`` over a uint8 cost array."""
+    try:
+        from .. import Costmap
+    except ImportError:
+        Costmap = None
+    if Costmap is not None:
+        return Costmap(costs, resolution, origin)
+    return SimpleNamespace(costs=costs, resolution=resolution, origin=tuple(origin))  # TO BE REPLACED
+
+
+def _fallback_inflate(costs, resolution, inflation_radius, cost_scaling_factor, inscribed_radius):
+    """TO BE REPLACED by _core.inflate_costs (branch `global`): costmap_2d's inflation formula
+    over an exact Euclidean distance transform (scipy)."""
+    from scipy.ndimage import distance_transform_edt
+    lethal = costs == 254
+    out = costs.copy()
+    if not lethal.any():
+        return out
+    d = distance_transform_edt(~lethal) * resolution
+    infl = np.zeros(costs.shape, dtype=np.float64)
+    band = (d <= inflation_radius) & ~lethal
+    infl[band] = np.where(d[band] <= inscribed_radius, 253.0,
+                          252.0 * np.exp(-cost_scaling_factor * (d[band] - inscribed_radius)))
+    infl = np.floor(infl).astype(np.uint8)
+    keep = costs == 255
+    out = np.where(keep & (infl == 0), costs, np.maximum(out, infl))
+    out[lethal] = 254
+    return out.astype(np.uint8)
+
+
+def inflate(costs: np.ndarray, resolution: float, inflation_radius: float, cost_scaling_factor: float,
+            inscribed_radius: float) -> np.ndarray:
+    """Inflation layer (costmap_2d formula, exact EDT) over a uint8 grid, returns a new grid."""
+    if _has("inflate_costs"):
+        p = _core.InflationParams()
+        for k, v in (("inflation_radius", inflation_radius), ("cost_scaling_factor", cost_scaling_factor),
+                     ("inscribed_radius", inscribed_radius)):
+            if hasattr(p, k):
+                setattr(p, k, v)
+        return np.asarray(_core.inflate_costs(np.ascontiguousarray(costs), resolution, p))
+    return _fallback_inflate(costs, resolution, inflation_radius, cost_scaling_factor, inscribed_radius)
+
+
+# --------------------------------------------------------------------------- planners
+class PlanFailed(RuntimeError):
+    """A global plan could not be made; ``status`` names why (the planner's PlanningError)."""
+
+    def __init__(self, status: str, reason: str = ""):
+        super().__init__(f"{status}: {reason}" if reason else status)
+        self.status = status
+
+
+class LocalCommand(SimpleNamespace):
+    """v [m/s], w [rad/s], mode (str), trajectory (M, 3) or None, compute_ms, lateral_error."""
+
+
+def _as_path(result) -> np.ndarray:
+    """(N, 3) float array from whatever the global planner returns (array, list of poses, or a
+    result with ``.path`` / ``.poses``)."""
+    for attr in ("path", "poses"):
+        if hasattr(result, attr) and not isinstance(result, np.ndarray):
+            result = getattr(result, attr)
+            break
+    arr = np.asarray(result, dtype=float)
+    if arr.ndim == 2 and arr.shape[1] == 2:
+        yaw = np.arctan2(np.gradient(arr[:, 1]), np.gradient(arr[:, 0])) if arr.shape[0] > 1 else np.zeros(1)
+        arr = np.column_stack([arr, yaw])
+    if arr.ndim != 2 or arr.shape[1] < 3 or arr.shape[0] == 0:
+        raise PlanFailed("bad_path", f"planner returned an unusable path of shape {arr.shape}")
+    return np.ascontiguousarray(arr[:, :3])
+
+
+def _tracks_array(tracks) -> np.ndarray:
+    rows = [(float(o.x), float(o.y), float(o.vx), float(o.vy), float(o.radius)) for o in tracks]
+    return np.array(rows, dtype=float).reshape(-1, 5)
+
+
+class DefaultPlanners:
+    """The project's planners as the simulator drives them: ImprovedAStar on the global
+    costmap, ImprovedDWA on the rolling local costmap, ObstacleTracker on the scans.
+
+    ``planner_params = {"global": {...}, "local": {...}, "tracker": {...}}``; a ``preset`` key
+    inside "global"/"local" is passed as the preset argument.
+    """
+
+    def __init__(self, planner_params=None):
+        import orchard_plugins as op
+        pp = dict(planner_params or {})
+        g = dict(pp.get("global") or {})
+        loc = dict(pp.get("local") or {})
+        tr = dict(pp.get("tracker") or {})
+        self._op = op
+        self.global_planner = op.ImprovedAStar(g.pop("preset", None), **g)
+        self.local_planner = op.ImprovedDWA(loc.pop("preset", None), **loc)
+        self.tracker = op.ObstacleTracker(**tr)
+        self._Obstacle = getattr(op, "Obstacle", None)
+        self._PlanningError = getattr(op, "PlanningError", RuntimeError)
+
+    def reset(self):
+        if hasattr(self.local_planner, "reset"):
+            self.local_planner.reset()
+
+    def plan(self, costmap, start, goal) -> np.ndarray:
+        try:
+            res = self.global_planner.plan(costmap, tuple(map(float, start)), tuple(map(float, goal)))
+        except self._PlanningError as e:  # noqa: B014 - may be RuntimeError before `global` lands
+            raise PlanFailed(str(getattr(e, "status", "planning_error")), str(e)) from e
+        return _as_path(res)
+
+    def track(self, scan, sensor_pose, static_costmap):
+        tracks = self.tracker.update(scan.ranges, scan.angle_min, scan.angle_increment,
+                                     tuple(map(float, sensor_pose)), scan.stamp, static_costmap)
+        return list(tracks)
+
+    def tracks_array(self, tracks) -> np.ndarray:
+        return _tracks_array(tracks)
+
+    def compute(self, local_costmap, pose, velocity, path, tracks) -> LocalCommand:
+        obs = tracks
+        if self._Obstacle is not None:
+            obs = [t if isinstance(t, self._Obstacle) else
+                   self._Obstacle(float(t.x), float(t.y), float(t.vx), float(t.vy), float(t.radius))
+                   for t in tracks]
+        cmd = self.local_planner.compute(local_costmap, tuple(map(float, pose)), tuple(map(float, velocity)),
+                                         path, obstacles=obs)
+        traj = getattr(cmd, "trajectory", None)
+        traj = None if traj is None else np.asarray(traj, dtype=float)
+        return LocalCommand(v=float(cmd.v), w=float(cmd.w), mode=str(getattr(cmd, "mode", "normal")),
+                            trajectory=traj, compute_ms=float(getattr(cmd, "compute_ms", float("nan"))),
+                            lateral_error=float(getattr(cmd, "lateral_error", float("nan"))))

@@ -1,0 +1,219 @@
+"""Costmaps built the way costmap_2d builds them, vectorised with numpy.
+
+* static layer: the map (254 on occupied cells, 0 elsewhere);
+* obstacle layer: from laser scans, ``ObstacleLayer`` style: each scan first clears the cells
+  its beams pass through (ray-trace clearing up to ``raytrace_range``, the end cell excluded),
+  then marks the end points closer than ``obstacle_range`` as lethal; with ``footprint_clearing``
+  the robot's own footprint is cleared; ``inf`` returns clear to ``raytrace_range`` only when
+  ``inf_is_valid`` (costmap_2d's default is False);
+* inflation layer: costmap_2d's formula over an exact Euclidean distance transform, in the core
+  (``_core.inflate_costs``).
+
+One obstacle grid on the map frame serves both costmaps: the global costmap is the master (max
+of static and obstacle layers) inflated; the local costmap is a rolling window of
+``local_width`` x ``local_height`` centred on the robot, its origin snapped to the map's cells as
+costmap_2d's ``updateOrigin`` does, inflated over the window only (what lies outside the window
+is unknown to it). Cells outside the map are free (``track_unknown_space: false``).
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+from typing import Optional, Tuple
+
+import numpy as np
+
+from ._deps import inflate, make_costmap
+
+__all__ = ["CostmapSpec", "OrchardCostmaps", "LETHAL", "INSCRIBED", "FREE"]
+
+FREE, INSCRIBED, LETHAL, UNKNOWN = 0, 253, 254, 255
+
+
+@dataclass
+class CostmapSpec:
+    """costmap_2d parameters (same names) for both costmaps."""
+
+    resolution: float = 0.05          #: [m/cell] (must equal the map's)
+    local_width: float = 4.0          #: [m] rolling window size along x
+    local_height: float = 4.0         #: [m] rolling window size along y
+    obstacle_range: float = 2.5       #: [m] returns farther than this do not mark
+    raytrace_range: float = 3.0       #: [m] beams clear at most this far
+    inf_is_valid: bool = False        #: inf returns clear to raytrace_range when True
+    footprint_clearing: bool = True   #: clear the robot's footprint from the obstacle layer
+    inflation_radius: float = 0.55    #: [m] inflation layer radius
+    cost_scaling_factor: float = 10.0  #: [1/m] exponential decay of the inflated cost
+    inscribed_radius: Optional[float] = None  #: [m] None: from the footprint (half width)
+    global_obstacle_layer: bool = True  #: the global costmap has the obstacle layer too
+
+    def validate(self):
+        for n in ("resolution", "local_width", "local_height", "obstacle_range", "raytrace_range"):
+            v = getattr(self, n)
+            if not (np.isfinite(v) and v > 0):
+                raise ValueError(f"CostmapSpec.{n} must be finite and > 0, got {v!r}")
+        if not (np.isfinite(self.inflation_radius) and self.inflation_radius >= 0):
+            raise ValueError("CostmapSpec.inflation_radius must be >= 0")
+        if not (np.isfinite(self.cost_scaling_factor) and self.cost_scaling_factor >= 0):
+            raise ValueError("CostmapSpec.cost_scaling_factor must be >= 0")
+
+    @classmethod
+    def from_dict(cls, d: dict) -> "CostmapSpec":
+        names = {f.name for f in dataclasses.fields(cls)}
+        bad = set(d or {}) - names
+        if bad:
+            raise ValueError(f"CostmapSpec: unknown field(s) {sorted(bad)}")
+        s = cls(**(d or {}))
+        s.validate()
+        return s
+
+
+class OrchardCostmaps:
+    """Static + obstacle layers on the map grid, the inflated global costmap and the rolling
+    local window.
+
+    Args:
+        static_costs: (H, W) uint8 static layer, row 0 at the map origin's y.
+        origin: (x, y) [m] of the lower-left corner of cell (0, 0).
+        spec: CostmapSpec.
+        footprint_half: (half length, half width) [m] of the robot rectangle.
+    """
+
+    def __init__(self, static_costs: np.ndarray, origin: Tuple[float, float], spec: CostmapSpec = None,
+                 footprint_half: Tuple[float, float] = (0.30, 0.25)):
+        self.spec = spec or CostmapSpec()
+        self.spec.validate()
+        self.static = np.ascontiguousarray(static_costs, dtype=np.uint8)
+        if self.static.ndim != 2:
+            raise ValueError("static_costs must be a 2-D uint8 array")
+        self.origin = (float(origin[0]), float(origin[1]))
+        self.res = float(self.spec.resolution)
+        self.obstacle = np.zeros_like(self.static)
+        self.footprint_half = (float(footprint_half[0]), float(footprint_half[1]))
+        self.inscribed_radius = (min(self.footprint_half) if self.spec.inscribed_radius is None
+                                 else float(self.spec.inscribed_radius))
+        self._n_local = (int(round(self.spec.local_width / self.res)), int(round(self.spec.local_height / self.res)))
+        step = 0.7 * self.res
+        self._ray_steps = np.arange(0.0, self.spec.raytrace_range + step, step)
+        self.static_costmap = make_costmap(self.static, self.res, self.origin)
+
+    @property
+    def shape(self) -> Tuple[int, int]:
+        return self.static.shape
+
+    # ---------------------------------------------------------------- obstacle layer
+    def _cells(self, x, y):
+        ix = np.floor((x - self.origin[0]) / self.res).astype(np.int64)
+        iy = np.floor((y - self.origin[1]) / self.res).astype(np.int64)
+        h, w = self.static.shape
+        ok = (ix >= 0) & (iy >= 0) & (ix < w) & (iy < h)
+        return ix, iy, ok
+
+    def update_scan(self, ranges: np.ndarray, angle_min: float, angle_increment: float,
+                    sensor_pose: Tuple[float, float, float], range_min: float = 0.0):
+        """Clears along every beam, then marks the end points (ObstacleLayer order).
+
+        ``sensor_pose`` is where the robot believes the laser is (estimated pose, as the TF at
+        the scan stamp would give it). Non-finite sensor poses are ignored (no update).
+        """
+        if not all(math.isfinite(v) for v in sensor_pose):
+            return
+        r = np.asarray(ranges, dtype=float).ravel()
+        ang = sensor_pose[2] + angle_min + np.arange(r.size) * angle_increment
+        c, s = np.cos(ang), np.sin(ang)
+        finite = np.isfinite(r) & (r >= range_min)
+        sp = self.spec
+        clear_to = np.where(finite, np.minimum(r, sp.raytrace_range),
+                            sp.raytrace_range if sp.inf_is_valid else 0.0)
+        # clearing: sample each ray and free the cells strictly before its end cell
+        st = self._ray_steps[None, :]
+        use = st < clear_to[:, None] - 0.5 * self.res
+        if use.any():
+            px = sensor_pose[0] + st * c[:, None]
+            py = sensor_pose[1] + st * s[:, None]
+            ix, iy, ok = self._cells(px[use], py[use])
+            ok_ix, ok_iy = ix[ok], iy[ok]
+            self.obstacle[ok_iy, ok_ix] = FREE
+        mark = finite & (r <= sp.obstacle_range)
+        if mark.any():
+            ix, iy, ok = self._cells(sensor_pose[0] + r[mark] * c[mark], sensor_pose[1] + r[mark] * s[mark])
+            self.obstacle[iy[ok], ix[ok]] = LETHAL
+
+    def clear_footprint(self, pose: Tuple[float, float, float]):
+        """Frees the cells under the robot rectangle in the obstacle layer."""
+        if not self.spec.footprint_clearing or not all(math.isfinite(v) for v in pose):
+            return
+        hl, hw = self.footprint_half
+        rr = math.hypot(hl, hw)
+        h, w = self.static.shape
+        i0 = max(int((pose[0] - rr - self.origin[0]) / self.res), 0)
+        i1 = min(int((pose[0] + rr - self.origin[0]) / self.res) + 1, w)
+        j0 = max(int((pose[1] - rr - self.origin[1]) / self.res), 0)
+        j1 = min(int((pose[1] + rr - self.origin[1]) / self.res) + 1, h)
+        if i0 >= i1 or j0 >= j1:
+            return
+        xs = self.origin[0] + (np.arange(i0, i1) + 0.5) * self.res - pose[0]
+        ys = self.origin[1] + (np.arange(j0, j1) + 0.5) * self.res - pose[1]
+        c, s = math.cos(pose[2]), math.sin(pose[2])
+        lx = xs[None, :] * c + ys[:, None] * s
+        ly = -xs[None, :] * s + ys[:, None] * c
+        inside = (np.abs(lx) <= hl) & (np.abs(ly) <= hw)
+        sub = self.obstacle[j0:j1, i0:i1]
+        sub[inside] = FREE
+
+    def reset_obstacles(self):
+        self.obstacle[:] = FREE
+
+    # ---------------------------------------------------------------- costmaps
+    def master(self) -> np.ndarray:
+        """(H, W) uint8 max of static and obstacle layers (no inflation)."""
+        if self.spec.global_obstacle_layer:
+            return np.maximum(self.static, self.obstacle)
+        return self.static.copy()
+
+    def _inflate(self, costs: np.ndarray) -> np.ndarray:
+        sp = self.spec
+        return inflate(costs, self.res, sp.inflation_radius, sp.cost_scaling_factor, self.inscribed_radius)
+
+    def global_costs(self) -> np.ndarray:
+        """(H, W) uint8 inflated global costmap."""
+        return self._inflate(self.master())
+
+    def global_costmap(self):
+        """The inflated global costmap as an ``orchard_plugins.Costmap``."""
+        return make_costmap(self.global_costs(), self.res, self.origin)
+
+    def local_window(self, pose: Tuple[float, float, float]) -> Tuple[np.ndarray, Tuple[float, float]]:
+        """(costs (ny, nx) uint8 inflated, origin (x, y)) of the rolling window centred on
+        ``pose``; origin snapped to the map's cell grid."""
+        nx, ny = self._n_local
+        cx = int(math.floor((pose[0] - self.origin[0]) / self.res)) - nx // 2
+        cy = int(math.floor((pose[1] - self.origin[1]) / self.res)) - ny // 2
+        h, w = self.static.shape
+        win = np.zeros((ny, nx), dtype=np.uint8)
+        x0, x1 = max(cx, 0), min(cx + nx, w)
+        y0, y1 = max(cy, 0), min(cy + ny, h)
+        if x0 < x1 and y0 < y1:
+            st = self.static[y0:y1, x0:x1]
+            ob = self.obstacle[y0:y1, x0:x1]
+            win[y0 - cy:y1 - cy, x0 - cx:x1 - cx] = np.maximum(st, ob)
+        origin = (self.origin[0] + cx * self.res, self.origin[1] + cy * self.res)
+        return self._inflate(win), origin
+
+    def local_costmap(self, pose: Tuple[float, float, float]):
+        """The rolling local window as an ``orchard_plugins.Costmap``."""
+        costs, origin = self.local_window(pose)
+        return make_costmap(costs, self.res, origin)
+
+    def lethal_along(self, xy: np.ndarray) -> np.ndarray:
+        """True for each point (K, 2) whose master cell is lethal (the blocked-path test);
+        points off the map are not lethal."""
+        xy = np.asarray(xy, dtype=float).reshape(-1, 2)
+        ix, iy, ok = self._cells(xy[:, 0], xy[:, 1])
+        out = np.zeros(xy.shape[0], dtype=bool)
+        if ok.any():
+            m = self.static[iy[ok], ix[ok]] >= LETHAL
+            if self.spec.global_obstacle_layer:
+                m |= self.obstacle[iy[ok], ix[ok]] >= LETHAL
+            out[ok] = m
+        return out

@@ -1,0 +1,175 @@
+"""RPLIDAR A1 model: a rotating single-beam range finder ray-cast against discs and boxes.
+
+Each beam of a revolution is taken at its own time and so from its own sensor pose (the scan is
+taken while the robot moves, as on the real sensor). Ranges follow ``sensor_msgs/LaserScan``
+conventions: beam ``i`` at ``angle_min + i * angle_increment`` in the laser frame, counter-
+clockwise, taken at ``stamp + i * time_increment``; a missing or out-of-limits return is ``inf``
+(REP 117).
+"""
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+from typing import Callable, Optional, Sequence
+
+import numpy as np
+
+from .geometry import ray_boxes, ray_discs
+
+__all__ = ["LidarSpec", "Scan", "Lidar"]
+
+
+@dataclass
+class LidarSpec:
+    """RPLIDAR A1 defaults (BENCH.md)."""
+
+    beams: int = 360              #: beams per revolution
+    rate_hz: float = 8.0          #: [Hz] revolutions per second
+    range_min: float = 0.15       #: [m] shorter returns are invalid (inf)
+    range_max: float = 12.0       #: [m] longer returns are invalid (inf)
+    noise_fraction: float = 0.01  #: 1-sigma range noise as a fraction of the range
+    noise_min: float = 0.005      #: [m] lower bound of the 1-sigma range noise
+    dropout: float = 0.02         #: probability that a beam returns nothing (inf)
+    mount_x: float = 0.0          #: [m] laser position in base_link
+    mount_y: float = 0.0          #: [m]
+    mount_yaw: float = 0.0        #: [rad]
+    angle_min: float = -np.pi     #: [rad] angle of beam 0 in the laser frame
+
+    def validate(self):
+        if int(self.beams) < 1:
+            raise ValueError("LidarSpec.beams must be >= 1")
+        for n in ("rate_hz", "range_max"):
+            if not (np.isfinite(getattr(self, n)) and getattr(self, n) > 0):
+                raise ValueError(f"LidarSpec.{n} must be finite and > 0")
+        if not (0 <= self.range_min < self.range_max):
+            raise ValueError("LidarSpec.range_min must be in [0, range_max)")
+        if not (0.0 <= self.dropout <= 1.0):
+            raise ValueError("LidarSpec.dropout must be in [0, 1]")
+        if self.noise_fraction < 0 or self.noise_min < 0:
+            raise ValueError("LidarSpec noise must be >= 0")
+
+    @classmethod
+    def from_dict(cls, d: dict) -> "LidarSpec":
+        names = {f.name for f in dataclasses.fields(cls)}
+        bad = set(d or {}) - names
+        if bad:
+            raise ValueError(f"LidarSpec: unknown field(s) {sorted(bad)}")
+        s = cls(**(d or {}))
+        s.validate()
+        return s
+
+    @property
+    def period(self) -> float:
+        return 1.0 / self.rate_hz
+
+    @property
+    def angle_increment(self) -> float:
+        return 2.0 * np.pi / int(self.beams)
+
+    @property
+    def time_increment(self) -> float:
+        return self.period / int(self.beams)
+
+
+@dataclass
+class Scan:
+    """One revolution, as a ``sensor_msgs/LaserScan`` carries it."""
+
+    stamp: float                  #: [s] time of beam 0
+    ranges: np.ndarray            #: (beams,) float32 [m], inf = no valid return
+    angle_min: float              #: [rad]
+    angle_increment: float        #: [rad]
+    time_increment: float         #: [s]
+    range_min: float              #: [m]
+    range_max: float              #: [m]
+    scan_time: float              #: [s] one revolution
+    sensor_pose: np.ndarray       #: (3,) TRUE laser pose (x, y, yaw) at beam 0 (for tests/plots)
+
+
+class Lidar:
+    """Ray-casts revolutions. ``scan(...)`` is pure apart from the noise drawn from ``rng``."""
+
+    def __init__(self, spec: Optional[LidarSpec] = None, rng: Optional[np.random.Generator] = None):
+        self.spec = spec or LidarSpec()
+        self.spec.validate()
+        self.rng = np.random.default_rng(0) if rng is None else rng
+        n = int(self.spec.beams)
+        self._angles = self.spec.angle_min + np.arange(n) * self.spec.angle_increment
+        self._dt = np.arange(n) * self.spec.time_increment
+
+    def true_ranges(self, poses: np.ndarray, discs: np.ndarray, boxes: np.ndarray = None,
+                    moving_discs: np.ndarray = None, moving_boxes: Sequence[np.ndarray] = ()):
+        """Noise-free range of every beam from base_link ``poses`` (B, 3), one per beam.
+
+        ``discs`` (N, 3) and ``boxes`` (M, 5) are static; ``moving_discs`` (B, K, 3) gives each
+        moving disc's geometry at each beam's time; ``moving_boxes`` a list of (B, 5) arrays.
+        """
+        s = self.spec
+        poses = np.asarray(poses, dtype=float).reshape(-1, 3)
+        c, si = np.cos(poses[:, 2]), np.sin(poses[:, 2])
+        ox = poses[:, 0] + c * s.mount_x - si * s.mount_y
+        oy = poses[:, 1] + si * s.mount_x + c * s.mount_y
+        ang = poses[:, 2] + s.mount_yaw + self._angles[: poses.shape[0]]
+        dx, dy = np.cos(ang), np.sin(ang)
+        r = np.full(poses.shape[0], np.inf)
+        discs = np.asarray(discs, dtype=float).reshape(-1, 3)
+        if discs.shape[0]:
+            # cull discs out of reach of every beam origin of this revolution
+            mx, my = ox.mean(), oy.mean()
+            spread = float(np.hypot(ox - mx, oy - my).max())
+            near = np.hypot(discs[:, 0] - mx, discs[:, 1] - my) <= s.range_max + discs[:, 2] + spread
+            d = discs[near]
+            if d.shape[0]:
+                r = np.minimum(r, ray_discs(ox[:, None], oy[:, None], dx[:, None], dy[:, None],
+                                            d[None, :, 0], d[None, :, 1], d[None, :, 2]))
+        if boxes is not None and len(boxes):
+            r = np.minimum(r, ray_boxes(ox, oy, dx, dy, boxes))
+        if moving_discs is not None and np.size(moving_discs):
+            md = np.asarray(moving_discs, dtype=float)
+            r = np.minimum(r, ray_discs(ox[:, None], oy[:, None], dx[:, None], dy[:, None],
+                                        md[:, :, 0], md[:, :, 1], md[:, :, 2]))
+        if len(moving_boxes):
+            mb = np.stack([np.asarray(b, dtype=float) for b in moving_boxes], axis=1)  # (B, K, 5)
+            r = np.minimum(r, ray_boxes(ox, oy, dx, dy, mb))
+        return r
+
+    def beam_times(self, stamp: float) -> np.ndarray:
+        """[s] time of each beam of the revolution starting at ``stamp``."""
+        return stamp + self._dt
+
+    def scan(self, stamp: float, pose_at: Callable[[np.ndarray], np.ndarray], discs: np.ndarray,
+             boxes: np.ndarray = None, obstacles: Sequence = ()) -> Scan:
+        """One revolution starting at ``stamp``: ``pose_at(times)`` gives the TRUE base_link pose
+        (B, 3) at the beam times; ``obstacles`` are MovingObstacle (their position at each beam's
+        time is used)."""
+        s = self.spec
+        times = self.beam_times(stamp)
+        poses = pose_at(times)
+        mdiscs = [o for o in obstacles if not o.is_box]
+        md = None
+        if mdiscs:
+            md = np.stack([np.concatenate([o.position(times), np.full((times.size, 1), o.radius)], axis=1)
+                           for o in mdiscs], axis=1)  # (B, K, 3)
+        mboxes = []
+        for o in obstacles:
+            if o.is_box:
+                p = o.position(times)
+                n = times.size
+                mboxes.append(np.concatenate([p, np.full((n, 1), o.half_length), np.full((n, 1), o.half_width),
+                                              np.full((n, 1), o.heading(stamp))], axis=1))
+        r = self.true_ranges(poses, discs, boxes, md, mboxes)
+        sigma = np.maximum(s.noise_fraction * np.where(np.isfinite(r), r, 0.0), s.noise_min)
+        noise = self.rng.normal(0.0, 1.0, size=r.size) * sigma
+        drop = self.rng.random(r.size) < s.dropout
+        with np.errstate(invalid="ignore"):
+            meas = r + noise
+        bad = drop | ~np.isfinite(meas) | (meas < s.range_min) | (meas > s.range_max)
+        meas = np.where(bad, np.inf, meas).astype(np.float32)
+        p0 = poses[0]
+        c, si = np.cos(p0[2]), np.sin(p0[2])
+        sensor = np.array([p0[0] + c * s.mount_x - si * s.mount_y, p0[1] + si * s.mount_x + c * s.mount_y,
+                           p0[2] + s.mount_yaw])
+        return Scan(stamp=float(stamp), ranges=meas, angle_min=float(s.angle_min),
+                    angle_increment=float(s.angle_increment), time_increment=float(s.time_increment),
+                    range_min=float(s.range_min), range_max=float(s.range_max), scan_time=float(s.period),
+                    sensor_pose=sensor)

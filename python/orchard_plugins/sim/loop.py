@@ -1,0 +1,333 @@
+"""The closed loop: world, obstacles, lidar, robot, costmaps and the planners, one episode.
+
+Per control cycle (``controller_hz``, 10 Hz): localisation estimate -> every scan completed since
+the last cycle goes into the obstacle layer and the obstacle tracker (sensor data only: the
+planners never see the true obstacle states) -> waypoint / goal check -> re-plan when the DWA asks
+for it (mode 'replan'), when it has no valid command, or when the remaining global path crosses a
+lethal cell of the global costmap -> local planner on the rolling local costmap -> cmd_vel with
+command latency. Physics and collision checks run at ``physics_hz`` (50 Hz) in between; the
+lidar's beams are cast at their own times along the way.
+
+Random streams: one ``SeedSequence(seed)`` spawns independent generators for the world, the
+obstacles, the lidar noise and the robot noise, so one seed gives every planner configuration
+the same world and obstacle draws, and the same seed gives an identical log.
+"""
+from __future__ import annotations
+
+import math
+import time
+from typing import List, Optional
+
+import numpy as np
+
+from ._deps import DefaultPlanners, PlanFailed
+from .costmaps import OrchardCostmaps
+from .episode import EpisodeConfig, EpisodeLog
+from .geometry import rect_box_clearance, rect_disc_clearance
+from .lidar import Lidar
+from .obstacles import MovingObstacle, draw_obstacles
+from .robot import Robot
+from .world import OrchardWorld, polyline_distance
+
+__all__ = ["run_episode", "build_world"]
+
+
+def _streams(seed: int):
+    ss = np.random.SeedSequence(int(seed))
+    world, obstacles, lidar, robot = ss.spawn(4)
+    return (np.random.default_rng(world), np.random.default_rng(obstacles),
+            np.random.default_rng(lidar), np.random.default_rng(robot))
+
+
+def build_world(config: EpisodeConfig, seed: int):
+    """The world and obstacles an episode with this seed runs in (same draws as run_episode)."""
+    rw, ro, _, _ = _streams(seed)
+    world = OrchardWorld(config.world, rw)
+    route = np.asarray(config.route, dtype=float)
+    obstacles = draw_obstacles(config.obstacles, world, ro, (float(route[:, 0].min()), float(route[:, 0].max())))
+    return world, obstacles
+
+
+def _nearest_index(path: np.ndarray, xy) -> int:
+    d = (path[:, 0] - xy[0]) ** 2 + (path[:, 1] - xy[1]) ** 2
+    return int(np.argmin(d))
+
+
+def _angle_diff(a: float, b: float) -> float:
+    return math.atan2(math.sin(a - b), math.cos(a - b))
+
+
+class _PoseHistory:
+    """True poses at the physics rate, interpolated at arbitrary (beam) times."""
+
+    def __init__(self, n_max: int):
+        self.t = np.empty(n_max)
+        self.p = np.empty((n_max, 3))
+        self.n = 0
+
+    def add(self, t: float, pose: np.ndarray):
+        if self.n == self.t.size:  # grow (never expected: sized to the time limit)
+            self.t = np.concatenate([self.t, np.empty(self.t.size)])
+            self.p = np.concatenate([self.p, np.empty_like(self.p)])
+        self.t[self.n] = t
+        self.p[self.n] = pose
+        self.n += 1
+
+    def at(self, times: np.ndarray) -> np.ndarray:
+        lo = max(0, int(np.searchsorted(self.t[:self.n], times[0])) - 2)
+        t, p = self.t[lo:self.n], self.p[lo:self.n]
+        yaw = np.unwrap(p[:, 2])
+        return np.stack([np.interp(times, t, p[:, 0]), np.interp(times, t, p[:, 1]),
+                         np.interp(times, t, yaw)], axis=1)
+
+
+def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict] = None,
+                record: bool = False, planners=None) -> EpisodeLog:
+    """Runs one closed-loop episode and returns its EpisodeLog.
+
+    Args:
+        config: the EpisodeConfig (validated here).
+        seed: the episode seed (world, obstacles, sensor and robot noise).
+        planner_params: {"global": {...}, "local": {...}, "tracker": {...}} for the planners.
+        record: also keep scans, odometry and tracks, enough for ``EpisodeLog.write_bag``.
+        planners: an object with the DefaultPlanners interface (plan, compute, track,
+            tracks_array, reset) to drive instead of the project's planners (tests).
+    """
+    wall0 = time.perf_counter()
+    config.validate()
+    rw, ro, rl, rr = _streams(seed)
+    world = OrchardWorld(config.world, rw)
+    route = np.asarray(config.route, dtype=float)
+    obstacles: List[MovingObstacle] = draw_obstacles(
+        config.obstacles, world, ro, (float(route[:, 0].min()), float(route[:, 0].max())))
+    lidar = Lidar(config.lidar, rl)
+    robot = Robot(config.robot, tuple(route[0]), rr)
+    rs = config.robot
+    hl, hw = rs.half_length, rs.half_width
+    cms = OrchardCostmaps(world.static_costs(), (0.0, 0.0), config.costmap, (hl, hw))
+    P = planners if planners is not None else DefaultPlanners(planner_params)
+    P.reset()
+
+    s_discs, s_disc_ids = world.discs()            # trunks + disc objects (known or not)
+    s_boxes, s_box_ids = world.boxes()
+    n_trunks = len(world.trunks)
+    obj_discs, obj_disc_ids = s_discs[n_trunks:], s_disc_ids[n_trunks:]
+
+    dt_c = 1.0 / config.controller_hz
+    n_sub = int(round(config.physics_hz / config.controller_hz))
+    dt_p = dt_c / n_sub
+    t_limit = config.time_limit()
+    n_max = int(math.ceil(t_limit / dt_c)) + 1
+    hist = _PoseHistory(n_max * n_sub + 2)
+    hist.add(0.0, robot.pose)
+
+    # logs (preallocated; trimmed at the end)
+    K = len(obstacles)
+    L = {k: np.full((n_max,) + shp, np.nan) for k, shp in (
+        ("t", ()), ("pose_true", (3,)), ("pose_est", (3,)), ("cmd", (2,)), ("odom_twist", (2,)),
+        ("true_twist", (2,)), ("decision_ms", ()), ("core_ms", ()), ("lateral_deviation", ()),
+        ("path_distance", ()), ("min_trunk_clearance", ()), ("min_obstacle_clearance", ()),
+        ("obstacle_xy", (K, 2)), ("waypoint_index", ()), ("lateral_error", ()))}
+    modes: List[str] = []
+    odom_log = np.full((n_max, 3), np.nan) if record else None
+    scans_log = [] if record else None
+    tracks_log = [] if record else None
+    global_plans: list = []
+    local_plans: list = []
+
+    wp_i = 1
+    path: Optional[np.ndarray] = None
+    replans = 0
+    last_plan_t = -math.inf
+    plan_fail_since: Optional[float] = None
+    outcome, cause, t_goal, t_coll = "timeout", "timeout", math.nan, math.nan
+    distance = 0.0
+    next_scan = 0.0          # stamp of the next revolution to cast
+    pending_scans = []
+    tracks = []
+
+    def est_at(stamp: float) -> np.ndarray:
+        # the TF at the scan stamp: true pose then, plus the current localisation error
+        p = hist.at(np.array([stamp]))[0]
+        return p + (robot.estimate() - robot.pose)
+
+    def try_plan(t: float, start) -> bool:
+        nonlocal path, last_plan_t, plan_fail_since, replans
+        last_plan_t = t
+        try:
+            new = P.plan(cms.global_costmap(), start, route[wp_i])
+        except PlanFailed:
+            if plan_fail_since is None:
+                plan_fail_since = t
+            return False
+        if path is not None:
+            replans += 1
+        path = new
+        plan_fail_since = None
+        global_plans.append((t, new.copy()))
+        return True
+
+    k = 0
+    t = 0.0
+    est = robot.estimate()
+    if not try_plan(0.0, est):
+        outcome = cause = "no_plan"
+    while outcome == "timeout" and k < n_max:
+        t = k * dt_c
+        if t > t_limit + 1e-9:
+            break
+        est = robot.localize(dt_c) if k > 0 else est
+        start_state = (robot.pose.copy(), (robot.enc_v, robot.enc_w), (robot.true_v, robot.true_w))
+        # ---- sensing: scans completed since the last cycle
+        for sc in pending_scans:
+            sp = est_at(sc.stamp)
+            c, s = math.cos(sp[2]), math.sin(sp[2])
+            lm = config.lidar
+            laser = (sp[0] + c * lm.mount_x - s * lm.mount_y, sp[1] + s * lm.mount_x + c * lm.mount_y,
+                     sp[2] + lm.mount_yaw)
+            cms.update_scan(sc.ranges, sc.angle_min, sc.angle_increment, laser, sc.range_min)
+            tracks = P.track(sc, laser, cms.static_costmap)
+            if record:
+                scans_log.append((sc.stamp, sc.ranges.copy()))
+        if pending_scans and record:
+            tracks_log.append((t, P.tracks_array(tracks)))
+        pending_scans = []
+        cms.clear_footprint(est)
+
+        # ---- waypoint and goal checks (on the estimated pose, as the robot knows it)
+        goal = route[wp_i]
+        final = wp_i == len(route) - 1
+        d_goal = math.hypot(est[0] - goal[0], est[1] - goal[1])
+        yaw_ok = (math.isnan(goal[2]) or (not final and not config.waypoint_yaw_check)
+                  or abs(_angle_diff(est[2], goal[2])) <= config.goal_yaw_tolerance)
+        if d_goal <= config.goal_xy_tolerance and yaw_ok:
+            if final:
+                outcome, cause, t_goal = "success", "success", t
+            else:
+                wp_i += 1
+                P.reset()
+                if not try_plan(t, est) and path is None:
+                    outcome = cause = "no_plan"
+        if outcome != "timeout":
+            _log_cycle(L, modes, k, t, start_state, est, (0.0, 0.0), math.nan, math.nan, "goal_reached",
+                       math.nan, path, config, obstacles, wp_i, math.nan, math.nan)
+            k += 1
+            break
+
+        # ---- blocked path: remaining path cells lethal in the global costmap
+        if path is not None and t - last_plan_t >= config.replan_min_interval_s:
+            i0 = _nearest_index(path, est)
+            rest = path[i0:]
+            if config.lookahead_check_m is not None:
+                seg = np.hypot(*np.diff(rest[:, :2], axis=0).T).cumsum() if len(rest) > 1 else np.zeros(0)
+                rest = rest[:1 + int(np.searchsorted(seg, config.lookahead_check_m))]
+            if cms.lethal_along(rest[:, :2]).any():
+                try_plan(t, est)
+
+        # ---- local planner
+        lc = cms.local_costmap(est)
+        w0 = time.perf_counter()
+        cmd = P.compute(lc, est, (robot.enc_v, robot.enc_w), path, tracks)
+        dec_ms = (time.perf_counter() - w0) * 1e3
+        if cmd.mode in ("replan", "no_valid_command") and t - last_plan_t >= config.replan_min_interval_s:
+            try_plan(t, est)
+        if plan_fail_since is not None and t - plan_fail_since >= config.planner_patience_s:
+            outcome = cause = "no_plan"
+        v_cmd, w_cmd = (cmd.v, cmd.w)
+        if not (math.isfinite(v_cmd) and math.isfinite(w_cmd)):
+            v_cmd, w_cmd = 0.0, 0.0
+        brake = cmd.mode in ("stop", "no_valid_command")
+        robot.command(t, v_cmd, w_cmd, brake)
+        if cmd.trajectory is not None:
+            local_plans.append((t, cmd.trajectory))
+        if record:
+            odom_log[k] = robot.odom
+
+        # ---- physics and collisions until the next cycle
+        near = np.hypot(world.trunks[:, 0] - robot.pose[0], world.trunks[:, 1] - robot.pose[1]) < 3.0
+        trunks_near = world.trunks[near]
+        min_trunk, min_obs = math.inf, math.inf
+        hit = None
+        for j in range(n_sub):
+            tp = t + j * dt_p
+            for o in obstacles:
+                o.maybe_trigger(tp, robot.pose[0], robot.pose[1], robot.pose[2], robot.true_v)
+            prev = robot.pose[:2].copy()
+            robot.step(tp, dt_p)
+            distance += math.hypot(robot.pose[0] - prev[0], robot.pose[1] - prev[1])
+            tn = tp + dt_p
+            hist.add(tn, robot.pose)
+            x, y, yaw = robot.pose
+            if trunks_near.shape[0]:
+                ct = rect_disc_clearance(x, y, yaw, hl, hw, trunks_near[:, 0], trunks_near[:, 1], trunks_near[:, 2])
+                m = float(ct.min())
+                min_trunk = min(min_trunk, m)
+                if m <= 0.0 and hit is None:
+                    hit = "collision:trunk"
+            clear = []
+            if obj_discs.shape[0]:
+                c = rect_disc_clearance(x, y, yaw, hl, hw, obj_discs[:, 0], obj_discs[:, 1], obj_discs[:, 2])
+                clear += list(zip(c, obj_disc_ids))
+            if s_boxes.shape[0]:
+                clear += list(zip(rect_box_clearance(x, y, yaw, hl, hw, s_boxes), s_box_ids))
+            for o in obstacles:
+                g = o.geometry(tn)
+                c = (rect_box_clearance(x, y, yaw, hl, hw, g[None, :])[0] if o.is_box else
+                     rect_disc_clearance(x, y, yaw, hl, hw, g[0:1], g[1:2], g[2:3])[0])
+                clear.append((c, o.name))
+            for c, name in clear:
+                min_obs = min(min_obs, float(c))
+                if c <= 0.0 and hit is None:
+                    hit = f"collision:obstacle:{name}"
+            while next_scan + lidar.spec.period <= tn + 1e-9:
+                pending_scans.append(lidar.scan(next_scan, hist.at, s_discs, s_boxes, obstacles))
+                next_scan += lidar.spec.period
+            if hit is not None:
+                outcome, cause, t_coll = "collision", hit, tn
+                break
+        _log_cycle(L, modes, k, t, start_state, est, (v_cmd, w_cmd), dec_ms, cmd.compute_ms, cmd.mode,
+                   cmd.lateral_error, path, config, obstacles, wp_i, min_trunk, min_obs)
+        k += 1
+
+    n = k
+    out = {key: arr[:n] for key, arr in L.items()}
+    ref = None if config.reference_line is None else np.asarray(config.reference_line, dtype=float)
+    log = EpisodeLog(
+        **out, mode=np.array(modes[:n], dtype=object), global_plans=global_plans, local_plans=local_plans,
+        outcome=outcome, cause=cause, time_to_goal=t_goal, distance=distance, replans=replans,
+        collision_time=t_coll, seed=int(seed), obstacle_names=[o.name for o in obstacles],
+        obstacle_radii=np.array([o.bounding_radius for o in obstacles]), trunks=world.trunks.copy(),
+        static_objects=list(world.objects), route=route.copy(), reference_line=ref,
+        world_size=(world.width, world.height), wall_time_s=time.perf_counter() - wall0,
+        scans=scans_log, odom_pose=None if odom_log is None else odom_log[:n], tracks=tracks_log,
+        scan_info=None if not record else dict(
+            angle_min=lidar.spec.angle_min, angle_increment=lidar.spec.angle_increment,
+            time_increment=lidar.spec.time_increment, scan_time=lidar.spec.period,
+            range_min=lidar.spec.range_min, range_max=lidar.spec.range_max),
+        laser_mount=(config.lidar.mount_x, config.lidar.mount_y, config.lidar.mount_yaw))
+    return log
+
+
+def _log_cycle(L, modes, k, t, start_state, est, cmd, dec_ms, core_ms, mode, lat_err, path, config,
+               obstacles, wp_i, min_trunk, min_obs):
+    p, odom_tw, true_tw = start_state
+    L["t"][k] = t
+    L["pose_true"][k] = p
+    L["pose_est"][k] = est
+    L["cmd"][k] = cmd
+    L["odom_twist"][k] = odom_tw
+    L["true_twist"][k] = true_tw
+    L["decision_ms"][k] = dec_ms
+    L["core_ms"][k] = core_ms
+    L["lateral_error"][k] = lat_err
+    L["waypoint_index"][k] = wp_i
+    L["min_trunk_clearance"][k] = min_trunk
+    L["min_obstacle_clearance"][k] = min_obs
+    modes.append(str(mode))
+    for i, o in enumerate(obstacles):
+        L["obstacle_xy"][k, i] = o.position(t)
+    if path is not None and np.isfinite(p).all():
+        L["path_distance"][k] = polyline_distance(p[None, :2], path)[0]
+    ref = config.reference_line if config.reference_line is not None else path
+    if ref is not None and np.isfinite(p).all():
+        L["lateral_deviation"][k] = polyline_distance(p[None, :2], np.asarray(ref, dtype=float))[0]

@@ -1,0 +1,281 @@
+"""Orchard worlds from parameters: trunk rows, alleys, headlands, objects the map does not know.
+
+Layout (REP 103, metres, map frame): tree rows run along +x. Row ``j`` (0 .. rows-1) lies on
+``y = headland_y + j * row_spacing``; tree ``i`` of a row stands at ``x = headland_x + i *
+plant_spacing``. Alley ``k`` (0 .. rows-2) is the lane between row ``k`` and row ``k + 1``; its
+centre line is ``y = headland_y + (k + 0.5) * row_spacing``. The map covers ``[0, width] x [0,
+height]`` with its origin at (0, 0).
+
+Every random draw comes from the ``numpy.random.Generator`` handed in, so one seed gives one world.
+"""
+from __future__ import annotations
+
+import dataclasses
+import os
+from dataclasses import dataclass, field
+from typing import List, Optional, Tuple
+
+import numpy as np
+
+from ._deps import rasterize_static
+
+__all__ = ["StaticObject", "OrchardSpec", "OrchardWorld", "draw_value", "polyline_distance"]
+
+
+def draw_value(rng: np.random.Generator, value):
+    """A scalar stays as it is; a pair ``[lo, hi]`` is drawn uniformly from that interval.
+
+    This is how every spec field that may be random is read (scenario files write ``0.3`` or
+    ``[0.2, 0.5]``). A draw is always taken for a pair, even when ``lo == hi``, so the number of
+    draws (and so every later draw) does not depend on the values.
+    """
+    if value is None:
+        return None
+    if isinstance(value, (list, tuple, np.ndarray)):
+        if len(value) != 2:
+            raise ValueError(f"a random range must be [lo, hi], got {value!r}")
+        lo, hi = float(value[0]), float(value[1])
+        if not (np.isfinite(lo) and np.isfinite(hi)) or hi < lo:
+            raise ValueError(f"a random range must be finite with lo <= hi, got {value!r}")
+        return float(rng.uniform(lo, hi))
+    v = float(value)
+    if not np.isfinite(v):
+        raise ValueError(f"value must be finite, got {value!r}")
+    return v
+
+
+@dataclass
+class StaticObject:
+    """A static object in the world: a disc (``radius``) or an oriented box (``length`` x ``width``).
+
+    ``known`` objects are drawn into the map (static layer); unknown ones exist only for the lidar
+    and the collision check (the paper's "unknown obstacles").
+    """
+
+    x: float = 0.0            #: [m] centre x
+    y: float = 0.0            #: [m] centre y
+    radius: Optional[float] = 0.25  #: [m] disc radius; None for a box
+    length: Optional[float] = None  #: [m] box size along its yaw
+    width: Optional[float] = None   #: [m] box size across its yaw
+    yaw: float = 0.0          #: [rad] box orientation
+    known: bool = False       #: drawn into the map when True
+    name: str = ""            #: id used in collision causes ("collision:obstacle:<name>")
+
+    @property
+    def is_box(self) -> bool:
+        return self.length is not None and self.width is not None
+
+    def validate(self):
+        vals = [self.x, self.y, self.yaw]
+        if not all(np.isfinite(v) for v in vals):
+            raise ValueError(f"StaticObject {self.name!r}: x, y, yaw must be finite")
+        if self.is_box:
+            if not (self.length > 0 and self.width > 0):
+                raise ValueError(f"StaticObject {self.name!r}: length and width must be > 0")
+        elif self.radius is None or not (self.radius > 0):
+            raise ValueError(f"StaticObject {self.name!r}: radius must be > 0 (or give length and width)")
+
+
+@dataclass
+class OrchardSpec:
+    """Parameters of an orchard. Units: metres, probabilities in [0, 1]."""
+
+    rows: int = 4                    #: number of tree rows (alleys = rows - 1)
+    trees_per_row: int = 14          #: trunks per row
+    row_spacing: float = 2.0         #: [m] distance between rows (alley width, centre to centre)
+    plant_spacing: float = 2.0       #: [m] distance between trunks in a row
+    trunk_diameter: float = 0.15     #: [m] mean trunk diameter
+    trunk_diameter_sigma: float = 0.0  #: [m] 1-sigma variation of the diameter (clipped at 0.05 m)
+    position_jitter: float = 0.0     #: [m] 1-sigma jitter of each trunk position (x and y)
+    missing_probability: float = 0.0  #: probability that a tree is missing
+    headland_x: float = 3.0          #: [m] free margin before the first and after the last tree
+    headland_y: float = 2.0          #: [m] free margin outside the outer rows
+    extra_objects: List[StaticObject] = field(default_factory=list)  #: fixed extra objects
+    resolution: float = 0.05         #: [m/cell] map and costmap resolution
+
+    def validate(self):
+        if int(self.rows) < 2:
+            raise ValueError("OrchardSpec.rows must be >= 2 (an alley needs two rows)")
+        if int(self.trees_per_row) < 1:
+            raise ValueError("OrchardSpec.trees_per_row must be >= 1")
+        for name in ("row_spacing", "plant_spacing", "trunk_diameter", "resolution"):
+            v = getattr(self, name)
+            if not (np.isfinite(v) and v > 0):
+                raise ValueError(f"OrchardSpec.{name} must be finite and > 0, got {v!r}")
+        for name in ("trunk_diameter_sigma", "position_jitter", "headland_x", "headland_y"):
+            v = getattr(self, name)
+            if not (np.isfinite(v) and v >= 0):
+                raise ValueError(f"OrchardSpec.{name} must be finite and >= 0, got {v!r}")
+        if not (0.0 <= self.missing_probability <= 1.0):
+            raise ValueError("OrchardSpec.missing_probability must be in [0, 1]")
+        if self.trunk_diameter >= min(self.row_spacing, self.plant_spacing):
+            raise ValueError("OrchardSpec.trunk_diameter must be smaller than the row and plant spacing")
+        for o in self.extra_objects:
+            o.validate()
+
+    @classmethod
+    def from_dict(cls, d: dict) -> "OrchardSpec":
+        """Builds a spec from a plain dict (scenario YAML); unknown keys raise a ValueError."""
+        d = dict(d or {})
+        names = {f.name for f in dataclasses.fields(cls)}
+        bad = set(d) - names
+        if bad:
+            raise ValueError(f"OrchardSpec: unknown field(s) {sorted(bad)}")
+        objs = d.pop("extra_objects", [])
+        spec = cls(**d, extra_objects=[o if isinstance(o, StaticObject) else StaticObject(**o) for o in objs])
+        spec.validate()
+        return spec
+
+
+class OrchardWorld:
+    """A drawn orchard: trunk discs, extra objects, bounds, map export.
+
+    Attributes:
+        spec: the OrchardSpec it was drawn from.
+        trunks: (N, 3) float array of trunk ``x, y, radius`` [m].
+        trunk_rc: (N, 2) int array of (row, index in row) for each trunk.
+        objects: list of StaticObject (extra objects, known and unknown).
+        width, height: [m] world (and map) size; origin is (0, 0).
+    """
+
+    def __init__(self, spec: OrchardSpec, rng: Optional[np.random.Generator] = None):
+        spec.validate()
+        self.spec = spec
+        rng = np.random.default_rng(0) if rng is None else rng
+        nr, nt = int(spec.rows), int(spec.trees_per_row)
+        rows, idx = np.meshgrid(np.arange(nr), np.arange(nt), indexing="ij")
+        rows, idx = rows.ravel(), idx.ravel()
+        x = spec.headland_x + idx * spec.plant_spacing
+        y = spec.headland_y + rows * spec.row_spacing
+        # Draw every random number for every tree (missing or not) so the count never varies.
+        jitter = rng.normal(0.0, 1.0, size=(rows.size, 2)) * spec.position_jitter
+        diam = spec.trunk_diameter + rng.normal(0.0, 1.0, size=rows.size) * spec.trunk_diameter_sigma
+        keep = rng.random(rows.size) >= spec.missing_probability
+        diam = np.clip(diam, 0.05, None)
+        self.trunks = np.stack([x + jitter[:, 0], y + jitter[:, 1], diam / 2.0], axis=1)[keep]
+        self.trunk_rc = np.stack([rows, idx], axis=1)[keep]
+        self.objects: List[StaticObject] = []
+        for i, o in enumerate(spec.extra_objects):
+            o = dataclasses.replace(o, name=o.name or f"object{i}")
+            self.objects.append(o)
+        self.width = 2.0 * spec.headland_x + (nt - 1) * spec.plant_spacing
+        self.height = 2.0 * spec.headland_y + (nr - 1) * spec.row_spacing
+
+    # ----------------------------------------------------------------- geometry helpers
+    @property
+    def resolution(self) -> float:
+        return float(self.spec.resolution)
+
+    @property
+    def n_alleys(self) -> int:
+        return int(self.spec.rows) - 1
+
+    def row_y(self, j: int) -> float:
+        """[m] y of tree row ``j``."""
+        return self.spec.headland_y + j * self.spec.row_spacing
+
+    def alley_y(self, k: int) -> float:
+        """[m] y of the centre line of alley ``k`` (between rows k and k+1)."""
+        if not 0 <= k < self.n_alleys:
+            raise ValueError(f"alley index {k} out of range 0..{self.n_alleys - 1}")
+        return self.spec.headland_y + (k + 0.5) * self.spec.row_spacing
+
+    def tree_x(self, i: float) -> float:
+        """[m] x of tree ``i`` of a row (fractional i gives points between trees)."""
+        return self.spec.headland_x + i * self.spec.plant_spacing
+
+    def gap_x(self, i: int) -> float:
+        """[m] x of the inter-tree gap between tree ``i`` and ``i + 1``."""
+        return self.tree_x(i + 0.5)
+
+    def alley_centerline(self, k: int, x0: Optional[float] = None, x1: Optional[float] = None,
+                         step: float = 0.05) -> np.ndarray:
+        """(N, 2) polyline of alley ``k``'s centre line from ``x0`` to ``x1`` (default: the
+        whole world width), sampled every ``step`` metres. The S1/S3 reference line."""
+        x0 = 0.0 if x0 is None else float(x0)
+        x1 = self.width if x1 is None else float(x1)
+        n = max(2, int(np.ceil(abs(x1 - x0) / step)) + 1)
+        xs = np.linspace(x0, x1, n)
+        return np.stack([xs, np.full(n, self.alley_y(k))], axis=1)
+
+    def bounds(self) -> Tuple[float, float, float, float]:
+        """(x_min, y_min, x_max, y_max) of the world [m]."""
+        return (0.0, 0.0, self.width, self.height)
+
+    def discs(self, known_only: bool = False) -> Tuple[np.ndarray, List[str]]:
+        """(N, 3) x, y, r of every static disc (trunks first, then disc objects) and their ids."""
+        objs = [o for o in self.objects if not o.is_box and (o.known or not known_only)]
+        arr = np.concatenate([self.trunks, np.array([[o.x, o.y, o.radius] for o in objs],
+                                                    dtype=float).reshape(-1, 3)])
+        ids = ["trunk"] * len(self.trunks) + [o.name for o in objs]
+        return arr, ids
+
+    def boxes(self, known_only: bool = False) -> Tuple[np.ndarray, List[str]]:
+        """(M, 5) cx, cy, half length, half width, yaw of every static box object and their ids."""
+        objs = [o for o in self.objects if o.is_box and (o.known or not known_only)]
+        arr = np.array([[o.x, o.y, o.length / 2, o.width / 2, o.yaw] for o in objs],
+                       dtype=float).reshape(-1, 5)
+        return arr, [o.name for o in objs]
+
+    # ----------------------------------------------------------------- map export
+    def grid_shape(self) -> Tuple[int, int]:
+        """(height, width) of the map in cells."""
+        res = self.resolution
+        return int(np.ceil(self.height / res - 1e-9)), int(np.ceil(self.width / res - 1e-9))
+
+    def occupancy(self) -> np.ndarray:
+        """(H, W) bool grid, row 0 at y = 0: True where a trunk or a *known* object covers the
+        cell (what the map server would serve)."""
+        discs, _ = self.discs(known_only=True)
+        boxes, _ = self.boxes(known_only=True)
+        return rasterize_static(discs, boxes, self.width, self.height, self.resolution, (0.0, 0.0))
+
+    def static_costs(self) -> np.ndarray:
+        """(H, W) uint8 static layer: 254 (lethal) on occupied cells, 0 elsewhere."""
+        return np.where(self.occupancy(), np.uint8(254), np.uint8(0)).astype(np.uint8)
+
+    def to_costmap(self):
+        """The static layer as the global planner's ``orchard_plugins.Costmap`` (not inflated)."""
+        from ._deps import make_costmap
+        return make_costmap(self.static_costs(), self.resolution, (0.0, 0.0))
+
+    def write_map(self, directory: str, name: str = "orchard", occupied_thresh: float = 0.65,
+                  free_thresh: float = 0.196) -> Tuple[str, str]:
+        """Writes a map_server map: ``name.pgm`` (P5, 0 = occupied, 254 = free, top row = highest
+        y) and ``name.yaml`` (image, resolution, origin, negate 0, occupied_thresh, free_thresh).
+        Returns (pgm path, yaml path)."""
+        os.makedirs(directory, exist_ok=True)
+        occ = self.occupancy()
+        img = np.where(occ, 0, 254).astype(np.uint8)[::-1]  # PGM rows run top (max y) to bottom
+        pgm = os.path.join(directory, name + ".pgm")
+        with open(pgm, "wb") as f:
+            f.write(b"P5\n# orchard_plugins.sim OrchardWorld\n%d %d\n255\n" % (img.shape[1], img.shape[0]))
+            f.write(np.ascontiguousarray(img).tobytes())
+        yml = os.path.join(directory, name + ".yaml")
+        with open(yml, "w") as f:
+            f.write(f"image: {name}.pgm\nresolution: {self.resolution:.6g}\norigin: [0.0, 0.0, 0.0]\n"
+                    f"negate: 0\noccupied_thresh: {occupied_thresh}\nfree_thresh: {free_thresh}\n"
+                    "mode: trinary\n")
+        return pgm, yml
+
+    def summary(self) -> dict:
+        return {"trunks": int(len(self.trunks)), "objects": len(self.objects),
+                "width_m": self.width, "height_m": self.height}
+
+
+def polyline_distance(points: np.ndarray, line: np.ndarray) -> np.ndarray:
+    """Distance [m] of each of ``points`` (K, 2) to the polyline ``line`` (N, 2), vectorised."""
+    p = np.asarray(points, dtype=float).reshape(-1, 2)
+    line = np.asarray(line, dtype=float)[:, :2]
+    if line.shape[0] == 0:
+        return np.full(p.shape[0], np.inf)
+    if line.shape[0] == 1:
+        return np.hypot(p[:, 0] - line[0, 0], p[:, 1] - line[0, 1])
+    a, b = line[:-1], line[1:]
+    ab = b - a
+    L2 = np.maximum((ab ** 2).sum(1), 1e-18)
+    ap = p[:, None, :] - a[None, :, :]
+    t = np.clip((ap * ab[None]).sum(2) / L2[None], 0.0, 1.0)
+    d = ap - t[..., None] * ab[None]
+    return np.sqrt((d ** 2).sum(2)).min(1)
+
