@@ -140,48 +140,45 @@ def rasterize_static(discs, boxes, width_m, height_m, res, origin):
 
 
 # --------------------------------------------------------------------------- costmaps
+_COSTMAP_CLASS = []
+
+
 def make_costmap(costs: np.ndarray, resolution: float, origin):
     """The planners' ``orchard_plugins.Costmap`` over a uint8 cost array."""
-    try:
-        from .. import Costmap
-    except ImportError:
-        Costmap = None
-    if Costmap is not None:
-        return Costmap(costs, resolution, origin)
-    return SimpleNamespace(costs=costs, resolution=resolution, origin=tuple(origin))  # TO BE REPLACED
+    if not _COSTMAP_CLASS:
+        try:
+            from .. import Costmap
+        except ImportError:
+            Costmap = None
+        _COSTMAP_CLASS.append(Costmap)
+    cls = _COSTMAP_CLASS[0]
+    if cls is not None:
+        return cls(costs, resolution, origin)
+    # TO BE REPLACED: before `global` lands, a plain record with the same fields
+    return SimpleNamespace(costs=costs, resolution=resolution, origin=tuple(origin))
 
 
-def _fallback_inflate(costs, resolution, inflation_radius, cost_scaling_factor, inscribed_radius):
-    """TO BE REPLACED by _core.inflate_costs (branch `global`): costmap_2d's inflation formula
-    over an exact Euclidean distance transform (scipy)."""
-    from scipy.ndimage import distance_transform_edt
-    lethal = costs == 254
-    out = costs.copy()
-    if not lethal.any():
-        return out
-    d = distance_transform_edt(~lethal) * resolution
-    infl = np.zeros(costs.shape, dtype=np.float64)
-    band = (d <= inflation_radius) & ~lethal
-    infl[band] = np.where(d[band] <= inscribed_radius, 253.0,
-                          252.0 * np.exp(-cost_scaling_factor * (d[band] - inscribed_radius)))
-    infl = np.floor(infl).astype(np.uint8)
-    keep = costs == 255
-    out = np.where(keep & (infl == 0), costs, np.maximum(out, infl))
-    out[lethal] = 254
-    return out.astype(np.uint8)
+def inflation_params(inflation_radius: float, cost_scaling_factor: float, inscribed_radius: float):
+    """``_core.InflationParams`` with costmap_2d's names; a ValueError names a bad value."""
+    p = _core.InflationParams()
+    p.inflation_radius = float(inflation_radius)
+    p.cost_scaling_factor = float(cost_scaling_factor)
+    p.inscribed_radius = float(inscribed_radius)
+    err = p.validate()
+    if err:
+        raise ValueError(f"inflation parameters: {err}")
+    return p
 
 
-def inflate(costs: np.ndarray, resolution: float, inflation_radius: float, cost_scaling_factor: float,
-            inscribed_radius: float) -> np.ndarray:
-    """Inflation layer (costmap_2d formula, exact EDT) over a uint8 grid, returns a new grid."""
-    if _has("inflate_costs"):
-        p = _core.InflationParams()
-        for k, v in (("inflation_radius", inflation_radius), ("cost_scaling_factor", cost_scaling_factor),
-                     ("inscribed_radius", inscribed_radius)):
-            if hasattr(p, k):
-                setattr(p, k, v)
-        return np.asarray(_core.inflate_costs(np.ascontiguousarray(costs), resolution, p))
-    return _fallback_inflate(costs, resolution, inflation_radius, cost_scaling_factor, inscribed_radius)
+def new_distance_field():
+    """A ``_core.DistanceField`` (content-cached exact EDT) to reuse across inflations."""
+    return _core.DistanceField()
+
+
+def inflate(costs: np.ndarray, resolution: float, origin, params, distance_field=None) -> np.ndarray:
+    """Inflation layer: ``_core.inflate_costs`` (costmap_2d formula over the exact EDT)."""
+    return _core.inflate_costs(np.ascontiguousarray(costs, dtype=np.uint8), float(resolution),
+                               (float(origin[0]), float(origin[1])), params, distance_field)
 
 
 # --------------------------------------------------------------------------- planners

@@ -24,7 +24,7 @@ from typing import Optional, Tuple
 
 import numpy as np
 
-from ._deps import inflate, make_costmap
+from ._deps import inflate, inflation_params, make_costmap, new_distance_field
 
 __all__ = ["CostmapSpec", "OrchardCostmaps", "LETHAL", "INSCRIBED", "FREE"]
 
@@ -96,6 +96,10 @@ class OrchardCostmaps:
         step = 0.7 * self.res
         self._ray_steps = np.arange(0.0, self.spec.raytrace_range + step, step)
         self.static_costmap = make_costmap(self.static, self.res, self.origin)
+        self._inflation = inflation_params(self.spec.inflation_radius, self.spec.cost_scaling_factor,
+                                           self.inscribed_radius)
+        self._df_global = new_distance_field()   # cached: recomputed only when the grid changed
+        self._df_local = new_distance_field()
 
     @property
     def shape(self) -> Tuple[int, int]:
@@ -171,13 +175,9 @@ class OrchardCostmaps:
             return np.maximum(self.static, self.obstacle)
         return self.static.copy()
 
-    def _inflate(self, costs: np.ndarray) -> np.ndarray:
-        sp = self.spec
-        return inflate(costs, self.res, sp.inflation_radius, sp.cost_scaling_factor, self.inscribed_radius)
-
     def global_costs(self) -> np.ndarray:
         """(H, W) uint8 inflated global costmap."""
-        return self._inflate(self.master())
+        return inflate(self.master(), self.res, self.origin, self._inflation, self._df_global)
 
     def global_costmap(self):
         """The inflated global costmap as an ``orchard_plugins.Costmap``."""
@@ -198,7 +198,7 @@ class OrchardCostmaps:
             ob = self.obstacle[y0:y1, x0:x1]
             win[y0 - cy:y1 - cy, x0 - cx:x1 - cx] = np.maximum(st, ob)
         origin = (self.origin[0] + cx * self.res, self.origin[1] + cy * self.res)
-        return self._inflate(win), origin
+        return inflate(win, self.res, origin, self._inflation, self._df_local), origin
 
     def local_costmap(self, pose: Tuple[float, float, float]):
         """The rolling local window as an ``orchard_plugins.Costmap``."""

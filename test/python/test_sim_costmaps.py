@@ -1,0 +1,93 @@
+"""costmap_2d-style layers against hand-made cases: marking, ray-trace clearing, footprint
+clearing, inflation values, the rolling window's origin and the blocked-path test."""
+import math
+
+import numpy as np
+import pytest
+
+from orchard_plugins.sim import CostmapSpec, OrchardCostmaps
+
+
+def _cms(**kw):
+    static = np.zeros((100, 100), dtype=np.uint8)   # 5 x 5 m at 0.05
+    static[50, 80] = 254                            # one lethal cell at (4.025, 2.525)
+    return OrchardCostmaps(static, (0.0, 0.0), CostmapSpec(**kw), (0.30, 0.25))
+
+
+def _one_beam(r):
+    return np.array([r], dtype=np.float32)
+
+
+def test_marking_then_clearing_along_the_ray():
+    cm = _cms()
+    # a beam from (1, 2.5) along +x hitting at 1.0 m -> cell (x=40, y=50) marked
+    cm.update_scan(_one_beam(1.0), 0.0, 0.01, (1.0, 2.5, 0.0))
+    assert cm.obstacle[50, 40] == 254 and cm.obstacle.sum() == 254
+    # the obstacle moved away: a longer return through the same cell clears it, marks 2.0 m
+    cm.update_scan(_one_beam(2.0), 0.0, 0.01, (1.0, 2.5, 0.0))
+    assert cm.obstacle[50, 40] == 0 and cm.obstacle[50, 60] == 254
+    # the static layer is never cleared by rays
+    cm.update_scan(_one_beam(4.0), 0.0, 0.01, (1.0, 2.5, 0.0))
+    assert cm.master()[50, 80] == 254
+
+
+def test_ranges_limits_and_inf():
+    cm = _cms(obstacle_range=1.5, raytrace_range=2.0)
+    cm.update_scan(_one_beam(1.8), 0.0, 0.01, (1.0, 2.5, 0.0))    # beyond obstacle_range: no mark
+    assert cm.obstacle.max() == 0
+    cm.update_scan(_one_beam(1.0), 0.0, 0.01, (1.0, 2.5, 0.0))
+    cm.update_scan(_one_beam(np.inf), 0.0, 0.01, (1.0, 2.5, 0.0))  # inf_is_valid False: no clearing
+    assert cm.obstacle[50, 40] == 254
+    cm2 = _cms(inf_is_valid=True, raytrace_range=2.0)
+    cm2.update_scan(_one_beam(1.0), 0.0, 0.01, (1.0, 2.5, 0.0))
+    cm2.update_scan(_one_beam(np.inf), 0.0, 0.01, (1.0, 2.5, 0.0))
+    assert cm2.obstacle[50, 40] == 0
+    # a non-finite sensor pose is ignored
+    cm2.update_scan(_one_beam(1.0), 0.0, 0.01, (np.nan, 2.5, 0.0))
+    assert cm2.obstacle.max() == 0
+
+
+def test_footprint_clearing():
+    cm = _cms()
+    cm.obstacle[50, 40] = 254
+    cm.obstacle[50, 50] = 254
+    cm.clear_footprint((2.0, 2.5, 0.0))       # rectangle x in [1.7, 2.3]: cell 40 (2.025) cleared
+    assert cm.obstacle[50, 40] == 0 and cm.obstacle[50, 50] == 254
+
+
+def test_inflation_values_follow_costmap_2d():
+    cm = _cms(inflation_radius=0.55, cost_scaling_factor=10.0)
+    g = cm.global_costs()
+    assert g[50, 80] == 254
+    assert g[50, 84] == 253                       # 0.20 m <= inscribed 0.25
+    d = 0.35                                      # 7 cells
+    assert g[50, 87] == int(252 * math.exp(-10.0 * (d - 0.25)))
+    assert g[50, 92] == 0                         # 0.60 m > inflation radius
+
+
+def test_rolling_window_origin_and_content():
+    cm = _cms()
+    costs, origin = cm.local_window((3.03, 2.51, 0.0))
+    assert costs.shape == (80, 80)
+    # centre cell of the window holds the robot; origin on the map's cell grid
+    assert origin[0] == pytest.approx((60 - 40) * 0.05) and origin[1] == pytest.approx((50 - 40) * 0.05)
+    ix, iy = int((4.025 - origin[0]) / 0.05), int((2.525 - origin[1]) / 0.05)
+    assert costs[iy, ix] == 254 and costs[iy, ix - 4] == 253
+    # near the map edge the outside is free
+    costs, origin = cm.local_window((0.1, 0.1, 0.0))
+    assert origin[0] < 0 and costs[0, 0] == 0
+
+
+def test_blocked_path_test():
+    cm = _cms()
+    path = np.column_stack([np.linspace(0.5, 4.5, 81), np.full(81, 2.52)])
+    assert cm.lethal_along(path).any()
+    assert not cm.lethal_along(path + [0.0, 1.0]).any()
+    assert not cm.lethal_along(np.array([[-5.0, -5.0]])).any()
+
+
+def test_bad_spec():
+    with pytest.raises(ValueError, match="raytrace_range"):
+        _cms(raytrace_range=-1.0)
+    with pytest.raises(ValueError, match="unknown"):
+        CostmapSpec.from_dict({"obstacle_rnge": 2})
