@@ -1,0 +1,164 @@
+"""The standalone navigation stack without ROS: costmaps from a map and laser scans, the
+improved A* and improved DWA from the core, the obstacle tracker, and the decisions move_base
+takes between them (goal validation, when to plan again). ``nav_node`` wraps it in move_base's
+ROS interface; tests drive it directly too.
+
+Every algorithm here is the core's (through ``orchard_plugins``' Python front ends) or the
+simulator's costmap layers (``orchard_plugins.sim.costmaps``, costmap_2d's layers on numpy
+arrays with the core's inflation): this module only wires them.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+from typing import List, Optional, Sequence, Tuple
+
+import numpy as np
+
+from .. import global_planner as gp
+from .. import local_planner as lp
+from ..sim.costmaps import INSCRIBED, CostmapSpec, OrchardCostmaps
+
+__all__ = ["NavParams", "GoalCheck", "NavCore", "footprint_half_sizes", "costmap_spec_from_params",
+           "split_planner_params"]
+
+#: ROS-only keys of ~ImprovedDWAPlanner/ (adapter settings, not DWAParams fields).
+DWA_ADAPTER_KEYS = ("odom_topic", "laser_topics", "map_topic", "scan_timeout",
+                    "plan_retransform_distance", "plan_retransform_angle", "publish_markers")
+#: ROS-only keys of ~ImprovedAStarPlanner/.
+ASTAR_ADAPTER_KEYS = ("publish_clearance",)
+
+
+@dataclass
+class NavParams:
+    """The standalone node's own parameters (move_base's names where it has them)."""
+
+    controller_frequency: float = 10.0  #: [Hz] control cycles
+    planner_patience: float = 5.0       #: [s] failing plans before the goal is aborted
+    controller_patience: float = 5.0    #: [s] without a valid command before the goal is aborted
+    sensor_timeout: float = 1.0         #: [s] a /scan or /odom older than this stops the robot
+    blocked_check_distance: float = 3.0  #: [m] of the remaining path checked for new obstacles
+    max_replans: int = 50               #: re-plans of one goal before it is aborted
+
+    def validate(self):
+        for n in ("controller_frequency", "planner_patience", "controller_patience",
+                  "sensor_timeout", "blocked_check_distance"):
+            v = getattr(self, n)
+            if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
+                raise ValueError(f"~{n} must be finite and > 0, got {v!r}")
+        if int(self.max_replans) < 0:
+            raise ValueError(f"~max_replans must be >= 0, got {self.max_replans!r}")
+
+
+def footprint_half_sizes(footprint) -> Tuple[float, float]:
+    """(half length, half width) [m] of a costmap_2d footprint polygon centred on base_link."""
+    pts = np.asarray(footprint, dtype=float)
+    if pts.ndim != 2 or pts.shape[1] != 2 or pts.shape[0] < 3 or not np.isfinite(pts).all():
+        raise ValueError(f"footprint must be >= 3 finite [x, y] points, got {footprint!r}")
+    return float(np.abs(pts[:, 0]).max()), float(np.abs(pts[:, 1]).max())
+
+
+def costmap_spec_from_params(common: dict, local: dict) -> CostmapSpec:
+    """CostmapSpec from costmap_2d-style parameters: ``common`` as config/costmap_common.yaml,
+    ``local`` as the local_costmap namespace (width, height)."""
+    obs = dict(common.get("obstacle_layer") or {})
+    infl = dict(common.get("inflation_layer") or {})
+    sources = str(obs.get("observation_sources", "")).split()
+    inf_is_valid = any(bool(dict(obs.get(s) or {}).get("inf_is_valid", False)) for s in sources)
+    d = CostmapSpec()
+    return CostmapSpec.from_dict(dict(
+        resolution=float(common.get("resolution", d.resolution)),
+        local_width=float(local.get("width", d.local_width)),
+        local_height=float(local.get("height", d.local_height)),
+        obstacle_range=float(obs.get("obstacle_range", d.obstacle_range)),
+        raytrace_range=float(obs.get("raytrace_range", d.raytrace_range)),
+        inf_is_valid=inf_is_valid,
+        inflation_radius=float(infl.get("inflation_radius", d.inflation_radius)),
+        cost_scaling_factor=float(infl.get("cost_scaling_factor", d.cost_scaling_factor)),
+    ))
+
+
+def split_planner_params(astar: dict, dwa: dict):
+    """(astar preset, astar kwargs, dwa preset, dwa kwargs, tracker kwargs) from the
+    ~ImprovedAStarPlanner/ and ~ImprovedDWAPlanner/ dictionaries (the plugins' YAML); adapter
+    keys are dropped, anything else unknown raises TypeError in the planners."""
+    a = {k: v for k, v in dict(astar or {}).items() if k not in ASTAR_ADAPTER_KEYS}
+    d = {k: v for k, v in dict(dwa or {}).items() if k not in DWA_ADAPTER_KEYS}
+    tracker = dict(d.pop("tracker", None) or {})
+    return a.pop("preset", None), a, d.pop("preset", None), d, tracker
+
+
+@dataclass
+class GoalCheck:
+    ok: bool
+    reason: str = ""
+
+
+class NavCore:
+    """Costmaps, planners and tracker for one robot on one map."""
+
+    def __init__(self, static_costs: np.ndarray, resolution: float, origin: Tuple[float, float],
+                 costmap: CostmapSpec, footprint_half: Tuple[float, float],
+                 astar_params: Optional[dict] = None, dwa_params: Optional[dict] = None):
+        if abs(float(resolution) - costmap.resolution) > 1e-9:
+            costmap = dataclasses.replace(costmap, resolution=float(resolution))
+        self.costmaps = OrchardCostmaps(static_costs, origin, costmap, footprint_half)
+        ap, a, dp, d, t = split_planner_params(astar_params, dwa_params)
+        self.astar = gp.ImprovedAStar(ap, **a)
+        self.dwa = lp.ImprovedDWA(dp, **d)
+        self.tracker = lp.ObstacleTracker(**t)
+        self.static_costmap = self.costmaps.static_costmap
+        self.tracks: List = []
+        self.path: Optional[np.ndarray] = None  # (N, 3) current global plan in the map frame
+
+    # ------------------------------------------------------------------ sensing
+    def add_scan(self, ranges, angle_min, angle_increment, sensor_pose, stamp, range_min=0.0):
+        """Obstacle layer and tracker update from one scan (sensor pose in the map frame)."""
+        self.costmaps.update_scan(ranges, angle_min, angle_increment, sensor_pose, range_min)
+        self.tracks = self.tracker.update(np.asarray(ranges, dtype=np.float32), angle_min,
+                                          angle_increment, sensor_pose, stamp, self.static_costmap)
+        return self.tracker.last_result
+
+    # ------------------------------------------------------------------ decisions
+    def check_goal(self, goal: Sequence[float]) -> GoalCheck:
+        """A goal the robot cannot stand on is refused: not finite, off the map, or inside an
+        obstacle or its inscribed radius on the global costmap."""
+        x, y, yaw = (float(v) for v in goal)
+        if not all(math.isfinite(v) for v in (x, y, yaw)):
+            return GoalCheck(False, f"goal ({x}, {y}, {yaw}) is not finite")
+        cm = self.costmaps
+        ix = math.floor((x - cm.origin[0]) / cm.res)
+        iy = math.floor((y - cm.origin[1]) / cm.res)
+        h, w = cm.static.shape
+        if not (0 <= ix < w and 0 <= iy < h):
+            return GoalCheck(False, f"goal ({x:.2f}, {y:.2f}) is outside the map "
+                                    f"({w * cm.res:.1f} x {h * cm.res:.1f} m)")
+        cost = int(cm.global_costs()[iy, ix])
+        if cost >= INSCRIBED:
+            what = "inside an obstacle" if cost > INSCRIBED else "within the inscribed radius of an obstacle"
+            return GoalCheck(False, f"goal ({x:.2f}, {y:.2f}) is {what} (cost {cost}): rejected")
+        return GoalCheck(True)
+
+    def plan(self, start, goal) -> gp.PlanResult:
+        """A* on the inflated global costmap; raises PlanningError with the core's status."""
+        res = self.astar.plan(self.costmaps.global_costmap(), tuple(start), tuple(goal))
+        self.path = np.asarray(res.poses, dtype=float).reshape(-1, 3)
+        return res
+
+    def path_blocked(self, pose, distance: float) -> bool:
+        """True when the next ``distance`` metres of the plan (from the pose nearest to the
+        robot) cross a lethal cell: an obstacle the map did not have."""
+        if self.path is None or len(self.path) == 0:
+            return False
+        p = self.path
+        i = int(np.argmin((p[:, 0] - pose[0]) ** 2 + (p[:, 1] - pose[1]) ** 2))
+        seg = np.hypot(np.diff(p[i:, 0]), np.diff(p[i:, 1]))
+        n = int(np.searchsorted(np.cumsum(seg), distance)) + 2
+        return bool(self.costmaps.lethal_along(p[i:i + n, :2]).any())
+
+    def control(self, pose, velocity):
+        """One DWA cycle on the rolling local costmap; returns the core's DWAResult."""
+        self.costmaps.clear_footprint(tuple(pose))
+        local = self.costmaps.local_costmap(tuple(pose))
+        return self.dwa.compute(local, tuple(pose), tuple(velocity), self.path, self.tracks)

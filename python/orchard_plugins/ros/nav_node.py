@@ -1,0 +1,337 @@
+"""Standalone navigation node (``orchard_nav_node``) with move_base's interface, for machines
+without the navigation stack and for end-to-end tests: the same core planners as the move_base
+plugins, hosted through the Python API (``nav_core.NavCore``).
+
+Interface (as move_base): the ``move_base`` action (move_base_msgs/MoveBaseAction),
+``/move_base_simple/goal`` (geometry_msgs/PoseStamped), ``cmd_vel`` (geometry_msgs/Twist),
+``~current_goal``, ``~plan`` and ``~ImprovedAStarPlanner/plan`` (nav_msgs/Path),
+``~ImprovedDWAPlanner/local_plan`` and ``~ImprovedDWAPlanner/global_plan``. Inputs: ``map``
+(latched nav_msgs/OccupancyGrid), ``scan`` (sensor_msgs/LaserScan), ``odom``
+(nav_msgs/Odometry), tf (global_frame -> robot_base_frame, and the laser's frame).
+
+Parameters: the planners' own under ``~ImprovedAStarPlanner/`` and ``~ImprovedDWAPlanner/``
+(config/improved_astar.yaml, improved_dwa.yaml, the move_base plugins' files), costmaps under
+``~global_costmap/`` and ``~local_costmap/`` (config/costmap_common.yaml, local_costmap.yaml),
+and the node's: ``NavParams`` fields plus ``~global_frame`` (map) and ``~robot_base_frame``
+(base_link). A goal is aborted with a status text saying why: it is off the map or in an
+obstacle, no plan within planner_patience, no valid command within controller_patience, too
+many re-plans, or a silent ``scan`` / ``odom`` (older than sensor_timeout: the robot is stopped
+first). Cancelling stops the robot. The node re-plans when the DWA reports ``replan`` (lateral
+error above replan_lateral_error), when it has no valid command, and when the next
+blocked_check_distance metres of the plan cross a new lethal cell.
+"""
+from __future__ import annotations
+
+import math
+import sys
+import threading
+from typing import Optional
+
+import numpy as np
+
+from ..global_planner import PlanningError
+from .nav_core import NavCore, NavParams, costmap_spec_from_params, footprint_half_sizes
+
+__all__ = ["NavNode", "main"]
+
+DEFAULT_FOOTPRINT = [[0.30, 0.25], [0.30, -0.25], [-0.30, -0.25], [-0.30, 0.25]]
+
+
+def _yaw(q) -> float:
+    return math.atan2(2.0 * (q.w * q.z + q.x * q.y), q.w * q.w + q.x * q.x - q.y * q.y - q.z * q.z)
+
+
+def _planar(transform):
+    t = transform.transform
+    return (t.translation.x, t.translation.y, _yaw(t.rotation))
+
+
+class NavNode:
+    def __init__(self):
+        import actionlib
+        import rospy
+        import tf2_ros
+        from geometry_msgs.msg import PoseStamped, Twist
+        from move_base_msgs.msg import MoveBaseAction
+        from nav_msgs.msg import OccupancyGrid, Odometry, Path
+        from sensor_msgs.msg import LaserScan
+
+        self.rospy = rospy
+        self.params = NavParams(**{k: rospy.get_param("~" + k, getattr(NavParams(), k))
+                                   for k in NavParams.__dataclass_fields__})
+        self.params.validate()
+        self.global_frame = rospy.get_param("~global_frame", "map")
+        self.base_frame = rospy.get_param("~robot_base_frame", "base_link")
+        self.common = dict(rospy.get_param("~global_costmap", {}) or {})
+        self.local = dict(rospy.get_param("~local_costmap", {}) or {})
+        self.costmap_spec = costmap_spec_from_params(self.common, self.local)
+        self.footprint_half = footprint_half_sizes(self.common.get("footprint", DEFAULT_FOOTPRINT))
+        self.astar_params = dict(rospy.get_param("~ImprovedAStarPlanner", {}) or {})
+        self.dwa_params = dict(rospy.get_param("~ImprovedDWAPlanner", {}) or {})
+
+        self.lock = threading.RLock()   # NavCore is used from the scan callback and the action
+        self.core: Optional[NavCore] = None
+        self.have_map = threading.Event()
+        self.last_scan = None           # rospy.Time of the last scan / odom received
+        self.last_odom = None
+        self.velocity = (0.0, 0.0)
+
+        self.tf = tf2_ros.Buffer(cache_time=rospy.Duration(10.0))
+        self.tf_listener = tf2_ros.TransformListener(self.tf)
+        self.cmd_pub = rospy.Publisher("cmd_vel", Twist, queue_size=1)
+        self.goal_pub = rospy.Publisher("~current_goal", PoseStamped, queue_size=1, latch=True)
+        self.plan_pubs = [rospy.Publisher("~plan", Path, queue_size=1, latch=True),
+                          rospy.Publisher("~ImprovedAStarPlanner/plan", Path, queue_size=1, latch=True)]
+        self.local_plan_pub = rospy.Publisher("~ImprovedDWAPlanner/local_plan", Path, queue_size=1)
+        self.dwa_global_pub = rospy.Publisher("~ImprovedDWAPlanner/global_plan", Path, queue_size=1)
+        rospy.Subscriber("map", OccupancyGrid, self._on_map, queue_size=1)
+        rospy.Subscriber("scan", LaserScan, self._on_scan, queue_size=2)
+        rospy.Subscriber("odom", Odometry, self._on_odom, queue_size=5)
+        self.server = actionlib.SimpleActionServer("move_base", MoveBaseAction,
+                                                   execute_cb=self._execute, auto_start=False)
+        self.client = actionlib.SimpleActionClient("move_base", MoveBaseAction)
+        rospy.Subscriber("move_base_simple/goal", PoseStamped, self._on_simple_goal, queue_size=1)
+        self.server.start()
+
+    # ------------------------------------------------------------------ inputs
+    def _on_map(self, msg):
+        info = msg.info
+        if abs(_yaw(info.origin.orientation)) > 1e-6:
+            self.rospy.logerr("orchard_nav: rotated maps are not supported; map ignored")
+            return
+        data = np.asarray(msg.data, dtype=np.int16).reshape(info.height, info.width)
+        # map_server's trinary thresholds: >= 65 occupied, -1 unknown (free for planning:
+        # track_unknown_space false), else free.
+        static = np.where(data >= 65, 254, 0).astype(np.uint8)
+        try:
+            core = NavCore(static, info.resolution, (info.origin.position.x, info.origin.position.y),
+                           self.costmap_spec, self.footprint_half, self.astar_params, self.dwa_params)
+        except (ValueError, TypeError) as e:
+            self.rospy.logerr("orchard_nav: cannot set up the planners: %s", e)
+            return
+        with self.lock:
+            self.core = core
+        self.have_map.set()
+        self.rospy.loginfo("orchard_nav: map %dx%d cells at %.3f m", info.width, info.height,
+                           info.resolution)
+
+    def _on_scan(self, msg):
+        import rospy
+        self.last_scan = rospy.get_rostime()
+        if self.core is None:
+            return
+        pose = self._lookup(msg.header.frame_id, msg.header.stamp)
+        if pose is None:
+            return
+        with self.lock:
+            res = self.core.add_scan(np.asarray(msg.ranges, dtype=np.float32), msg.angle_min,
+                                     msg.angle_increment, pose, msg.header.stamp.to_sec(),
+                                     msg.range_min)
+        if res is not None and str(res.status.name) != "ok":
+            rospy.logwarn_throttle(2.0, "orchard_nav: tracker: %s", res.reason)
+
+    def _on_odom(self, msg):
+        self.last_odom = self.rospy.get_rostime()
+        self.velocity = (msg.twist.twist.linear.x, msg.twist.twist.angular.z)
+
+    def _on_simple_goal(self, msg):
+        from move_base_msgs.msg import MoveBaseGoal
+        self.client.send_goal(MoveBaseGoal(target_pose=msg))
+
+    def _lookup(self, frame, stamp=None):
+        """Planar pose of `frame` in the global frame (at `stamp`, else the latest)."""
+        import rospy
+        import tf2_ros
+        frame = frame.lstrip("/")
+        errors = (tf2_ros.LookupException, tf2_ros.ConnectivityException, tf2_ros.ExtrapolationException)
+        try:
+            if stamp is not None:
+                try:
+                    return _planar(self.tf.lookup_transform(self.global_frame, frame, stamp,
+                                                            rospy.Duration(0.05)))
+                except errors:
+                    pass
+            return _planar(self.tf.lookup_transform(self.global_frame, frame, rospy.Time(0),
+                                                    rospy.Duration(0.1)))
+        except errors as e:
+            rospy.logwarn_throttle(2.0, "orchard_nav: no transform %s <- %s: %s", self.global_frame, frame, e)
+            return None
+
+    # ------------------------------------------------------------------ outputs
+    def _stop(self):
+        from geometry_msgs.msg import Twist
+        self.cmd_pub.publish(Twist())
+
+    def _path_msg(self, poses, frame=None):
+        from geometry_msgs.msg import PoseStamped
+        from nav_msgs.msg import Path
+        path = Path()
+        path.header.frame_id = frame or self.global_frame
+        path.header.stamp = self.rospy.get_rostime()
+        for x, y, yaw in np.asarray(poses, dtype=float).reshape(-1, 3):
+            ps = PoseStamped()
+            ps.header = path.header
+            ps.pose.position.x, ps.pose.position.y = float(x), float(y)
+            ps.pose.orientation.z, ps.pose.orientation.w = math.sin(0.5 * yaw), math.cos(0.5 * yaw)
+            path.poses.append(ps)
+        return path
+
+    # ------------------------------------------------------------------ the action
+    def _stale_sensor(self):
+        now = self.rospy.get_rostime()
+        for name, last in (("scan", self.last_scan), ("odom", self.last_odom)):
+            ref = last if last is not None else self._goal_start
+            age = (now - ref).to_sec()
+            if age > self.params.sensor_timeout:
+                never = " (none received)" if last is None else ""
+                return (f"no /{name} for {age:.1f} s{never} (sensor_timeout "
+                        f"{self.params.sensor_timeout:.1f} s): robot stopped")
+        return None
+
+    def _goal_in_global_frame(self, target):
+        frame = target.header.frame_id.lstrip("/") or self.global_frame
+        p = target.pose
+        goal = (p.position.x, p.position.y, _yaw(p.orientation))
+        if frame == self.global_frame:
+            return goal, None
+        t = self._lookup(frame)
+        if t is None:
+            return None, f"cannot transform the goal from {frame} to {self.global_frame}"
+        c, s = math.cos(t[2]), math.sin(t[2])
+        return (t[0] + c * goal[0] - s * goal[1], t[1] + s * goal[0] + c * goal[1], goal[2] + t[2]), None
+
+    def _execute(self, goal_msg):
+        from move_base_msgs.msg import MoveBaseFeedback, MoveBaseResult
+        rospy = self.rospy
+        result = MoveBaseResult()
+        self._goal_start = rospy.get_rostime()
+        if not self.have_map.wait(timeout=5.0):
+            self.server.set_aborted(result, "no map received on /map")
+            return
+        goal, err = self._goal_in_global_frame(goal_msg.target_pose)
+        if goal is None:
+            self.server.set_aborted(result, err)
+            return
+        with self.lock:
+            check = self.core.check_goal(goal)
+        if not check.ok:
+            rospy.logwarn("orchard_nav: %s", check.reason)
+            self.server.set_aborted(result, check.reason)
+            return
+        gmsg = goal_msg.target_pose
+        gmsg.header.frame_id = self.global_frame
+        self.goal_pub.publish(gmsg)
+        rospy.loginfo("orchard_nav: new goal (%.2f, %.2f, %.2f)", *goal)
+
+        rate = rospy.Rate(self.params.controller_frequency)
+        need_plan, cause = True, "new goal"
+        replans = {"lateral error": 0, "blocked": 0, "no valid command": 0}
+        plan_fail_since = None
+        last_valid = rospy.get_rostime()
+        while True:
+            if rospy.is_shutdown():
+                self._stop()
+                self.server.set_aborted(result, "node shutting down")
+                return
+            if self.server.is_preempt_requested():
+                self._stop()
+                text = "preempted by a new goal" if self.server.is_new_goal_available() else "cancelled: robot stopped"
+                self.server.set_preempted(result, text)
+                rospy.loginfo("orchard_nav: %s", text)
+                return
+            stale = self._stale_sensor()
+            if stale:
+                self._stop()
+                rospy.logerr("orchard_nav: %s", stale)
+                self.server.set_aborted(result, stale)
+                return
+            pose = self._lookup(self.base_frame)
+            now = rospy.get_rostime()
+            if pose is None:
+                self._stop()
+                if (now - last_valid).to_sec() > self.params.controller_patience:
+                    self.server.set_aborted(result, f"no robot pose ({self.global_frame} -> {self.base_frame})")
+                    return
+                rate.sleep()
+                continue
+            with self.lock:
+                core = self.core
+                if not need_plan and core.path_blocked(pose, self.params.blocked_check_distance):
+                    need_plan, cause = True, "blocked"
+                if need_plan:
+                    if cause in replans:
+                        replans[cause] += 1
+                        if sum(replans.values()) > self.params.max_replans:
+                            self._stop()
+                            self.server.set_aborted(result, f"too many re-plans ({replans})")
+                            return
+                        rospy.loginfo("orchard_nav: re-planning (%s)", cause)
+                    try:
+                        res = core.plan(pose, goal)
+                    except PlanningError as e:
+                        self._stop()
+                        plan_fail_since = plan_fail_since or now
+                        waited = (now - plan_fail_since).to_sec()
+                        rospy.logwarn_throttle(1.0, "orchard_nav: no plan: %s", e)
+                        if waited > self.params.planner_patience:
+                            self.server.set_aborted(result, f"no plan for {waited:.1f} s: {e.status}: {e.message}")
+                            return
+                        rate.sleep()
+                        continue
+                    plan_fail_since = None
+                    need_plan = False
+                    path = self._path_msg(res.poses)
+                    for pub in self.plan_pubs:
+                        pub.publish(path)
+                cmd = core.control(pose, self.velocity)
+            mode = str(cmd.mode.name) if hasattr(cmd.mode, "name") else str(cmd.mode)
+            if mode == "goal_reached":
+                self._stop()
+                n = sum(replans.values())
+                text = f"goal reached; {n} re-plan(s) " + ", ".join(f"{k}: {v}" for k, v in replans.items())
+                rospy.loginfo("orchard_nav: %s", text)
+                self.server.set_succeeded(result, text)
+                return
+            if mode == "replan":
+                need_plan, cause = True, "lateral error"
+                self._stop()
+            elif mode == "no_valid_command":
+                self._stop()
+                if (now - last_valid).to_sec() > self.params.controller_patience:
+                    self.server.set_aborted(result, f"no valid command for {self.params.controller_patience:.1f} s: {cmd.reason}")
+                    return
+                need_plan, cause = True, "no valid command"
+            else:
+                from geometry_msgs.msg import Twist
+                tw = Twist()
+                tw.linear.x, tw.angular.z = float(cmd.v), float(cmd.w)
+                self.cmd_pub.publish(tw)
+                last_valid = now
+            if self.local_plan_pub.get_num_connections() > 0 and len(cmd.trajectory):
+                self.local_plan_pub.publish(self._path_msg(np.asarray(cmd.trajectory)[:, :3]))
+            fb = MoveBaseFeedback()
+            fb.base_position.header.frame_id = self.global_frame
+            fb.base_position.header.stamp = now
+            fb.base_position.pose.position.x, fb.base_position.pose.position.y = pose[0], pose[1]
+            fb.base_position.pose.orientation.z = math.sin(0.5 * pose[2])
+            fb.base_position.pose.orientation.w = math.cos(0.5 * pose[2])
+            self.server.publish_feedback(fb)
+            rate.sleep()
+
+
+def main(argv=None):
+    import rospy
+    argv = sys.argv if argv is None else argv
+    rospy.init_node("move_base", argv=argv)
+    try:
+        NavNode()
+    except (ValueError, TypeError) as e:
+        rospy.logfatal("orchard_nav: bad parameters: %s", e)
+        return 2
+    rospy.loginfo("orchard_nav: ready (move_base action, /move_base_simple/goal)")
+    rospy.spin()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,380 @@
+"""The orchard simulator as a ROS node (``orchard_sim_node``): a stand-in for the robot, its
+drivers and its localisation.
+
+Publishes ``/clock`` (sim time: run the other nodes with ``/use_sim_time`` true), ``scan``
+(sensor_msgs/LaserScan, RPLIDAR A1 model), ``odom`` (nav_msgs/Odometry, wheel odometry),
+``/tf`` (odom -> base_link, and map -> odom as the localisation stand-in: true pose plus the
+simulated AMCL-like error), ``/tf_static`` (base_link -> laser), the latched ``map``
+(nav_msgs/OccupancyGrid of the trunks and known objects), ``~ground_truth`` (nav_msgs/Odometry,
+true pose in map) and ``~collisions`` (std_msgs/UInt32, latched, footprint contacts so far).
+Subscribes ``cmd_vel`` (geometry_msgs/Twist; a command older than ``~cmd_timeout`` stops the
+robot) and ``~mute`` (std_msgs/String: comma-separated sensors to silence, "scan", "odom";
+"" restores them) for failure tests.
+
+The physics, lidar, robot and world models are the simulator's (``orchard_plugins.sim``); this
+module only steps them in (scaled) real time and converts to and from messages. Parameters and
+their defaults: ``DEFAULTS`` (docs/ros.md).
+"""
+from __future__ import annotations
+
+import math
+import sys
+import threading
+import time
+from typing import Optional
+
+import numpy as np
+
+from ..sim.geometry import rect_box_clearance, rect_disc_clearance
+from ..sim.lidar import Lidar, LidarSpec
+from ..sim.obstacles import draw_obstacles
+from ..sim.robot import Robot, RobotSpec
+from ..sim.world import OrchardSpec, OrchardWorld
+
+__all__ = ["DEFAULTS", "SimCore", "SimNode", "main"]
+
+#: Private parameters of the node and their defaults (units in docs/ros.md).
+DEFAULTS = {
+    "world": {},             # OrchardSpec fields (orchard_plugins.sim.world)
+    "robot": {},             # RobotSpec fields
+    "lidar": {},             # LidarSpec fields
+    "obstacles": [],         # ObstacleSpec dicts (moving / parked obstacles)
+    "start": None,           # [x, y, yaw] [m, m, rad]; None: headland before alley 0
+    "seed": 0,               # random streams of world, obstacles, lidar and robot noise
+    "noise": True,           # false: no slip, no localisation error, no range noise or dropouts
+    "physics_rate": 50.0,    # [Hz] integration and collision checks
+    "odom_rate": 20.0,       # [Hz] odom and tf
+    "real_time_factor": 1.0,  # sim seconds per wall second
+    "cmd_timeout": 0.5,      # [s] sim time without cmd_vel before the robot is stopped
+    "map_frame": "map",
+    "odom_frame": "odom",
+    "base_frame": "base_link",
+    "laser_frame": "laser",
+    "publish_map_odom": True,  # map -> odom from the simulated localisation
+    "start_time": 1.0,       # [s] sim time of the first step (0 means "latest" to tf)
+}
+
+
+def _yaw_quaternion(yaw):
+    return 0.0, 0.0, math.sin(0.5 * yaw), math.cos(0.5 * yaw)
+
+
+def _compose(a, b):
+    """Planar a * b (apply b in a's frame)."""
+    c, s = math.cos(a[2]), math.sin(a[2])
+    return (a[0] + c * b[0] - s * b[1], a[1] + s * b[0] + c * b[1],
+            math.atan2(math.sin(a[2] + b[2]), math.cos(a[2] + b[2])))
+
+
+def _inverse(a):
+    c, s = math.cos(a[2]), math.sin(a[2])
+    return (-c * a[0] - s * a[1], s * a[0] - c * a[1], -a[2])
+
+
+class _History:
+    """True poses at the physics rate (a bounded window), interpolated at beam times."""
+
+    def __init__(self, keep: int):
+        self.t = np.zeros(0)
+        self.p = np.zeros((0, 3))
+        self.keep = keep
+
+    def add(self, t, pose):
+        self.t = np.append(self.t[-self.keep:], t)
+        self.p = np.vstack([self.p[-self.keep:], pose])
+
+    def at(self, times):
+        yaw = np.unwrap(self.p[:, 2])
+        return np.stack([np.interp(times, self.t, self.p[:, 0]), np.interp(times, self.t, self.p[:, 1]),
+                         np.interp(times, self.t, yaw)], axis=1)
+
+
+class SimCore:
+    """The simulation state without ROS: step() advances physics, obstacles and the lidar and
+    returns a completed scan (``orchard_plugins.sim.lidar.Scan``) or None."""
+
+    def __init__(self, params: dict):
+        p = dict(DEFAULTS)
+        p.update(params or {})
+        self.p = p
+        ss = np.random.SeedSequence(int(p["seed"]))
+        rw, ro, rl, rr = (np.random.default_rng(s) for s in ss.spawn(4))
+        self.world = OrchardWorld(OrchardSpec.from_dict(dict(p["world"] or {})), rw)
+        robot = dict(p["robot"] or {})
+        lidar = dict(p["lidar"] or {})
+        if not p["noise"]:
+            robot.update(slip_sigma=0.0, loc_sigma_xy=0.0, loc_sigma_yaw=0.0)
+            lidar.update(noise_fraction=0.0, noise_min=0.0, dropout=0.0)
+        self.robot_spec = RobotSpec.from_dict(robot)
+        self.lidar = Lidar(LidarSpec.from_dict(lidar), rl)
+        start = p["start"]
+        if start is None:
+            start = (0.5 * self.world.spec.headland_x, self.world.alley_y(0), 0.0)
+        start = tuple(float(v) for v in start)
+        if len(start) != 3 or not all(math.isfinite(v) for v in start):
+            raise ValueError(f"~start must be three finite numbers [x, y, yaw], got {p['start']!r}")
+        self.robot = Robot(self.robot_spec, start, rr)
+        self.obstacles = draw_obstacles(list(p["obstacles"] or []), self.world, ro)
+        self.discs, _ = self.world.discs()
+        self.boxes, _ = self.world.boxes()
+        for n in ("physics_rate", "odom_rate", "real_time_factor", "cmd_timeout"):
+            v = float(p[n])
+            if not (math.isfinite(v) and v > 0):
+                raise ValueError(f"~{n} must be finite and > 0, got {p[n]!r}")
+        self.dt = 1.0 / float(p["physics_rate"])
+        self.t = float(p["start_time"])
+        self.history = _History(keep=int(4.0 * float(p["physics_rate"])))
+        self.history.add(self.t, self.robot.pose.copy())
+        self.scan_start = self.t
+        self.collisions = 0
+        self.in_contact = False
+        self.min_clearance = math.inf
+        self.estimate = self.robot.estimate()
+
+    def command(self, v: float, w: float, brake: bool = False):
+        self.robot.command(self.t, v, w, brake)
+
+    def _check_collision(self):
+        x, y, yaw = self.robot.pose
+        hl, hw = self.robot_spec.half_length, self.robot_spec.half_width
+        c = [np.inf]
+        if len(self.discs):
+            c.append(float(np.min(rect_disc_clearance(x, y, yaw, hl, hw, self.discs[:, 0],
+                                                      self.discs[:, 1], self.discs[:, 2]))))
+        if len(self.boxes):
+            c.append(float(np.min(rect_box_clearance(x, y, yaw, hl, hw, self.boxes))))
+        for o in self.obstacles:
+            if o.is_box:
+                pos = o.position(self.t)
+                box = np.array([[pos[0], pos[1], o.half_length, o.half_width, o.heading(self.t)]])
+                c.append(float(np.min(rect_box_clearance(x, y, yaw, hl, hw, box))))
+            else:
+                pos = o.position(self.t)
+                c.append(float(rect_disc_clearance(x, y, yaw, hl, hw, [pos[0]], [pos[1]], [o.radius])[0]))
+        clearance = min(c)
+        self.min_clearance = min(self.min_clearance, clearance)
+        contact = clearance <= 0.0
+        if contact and not self.in_contact:
+            self.collisions += 1
+        self.in_contact = contact
+
+    def step(self):
+        """One physics step; returns a Scan when a revolution completed during it."""
+        r = self.robot
+        for o in self.obstacles:
+            o.maybe_trigger(self.t, r.pose[0], r.pose[1], r.pose[2], r.true_v)
+        r.step(self.t, self.dt)
+        self.t += self.dt
+        self.estimate = r.localize(self.dt)
+        self.history.add(self.t, r.pose.copy())
+        self._check_collision()
+        period = self.lidar.spec.period
+        if self.t >= self.scan_start + period - 1e-9:
+            scan = self.lidar.scan(self.scan_start, self.history.at, self.discs, self.boxes,
+                                   self.obstacles)
+            self.scan_start += period
+            return scan
+        return None
+
+    def map_to_odom(self):
+        """map -> odom such that map -> odom -> base_link is the estimated pose."""
+        return _compose(tuple(self.estimate), _inverse(tuple(self.robot.odom)))
+
+
+class SimNode:
+    """SimCore on ROS: publishers, the cmd_vel watchdog and the (scaled) real-time loop."""
+
+    def __init__(self, params: dict):
+        import rospy
+        import tf2_ros
+        from geometry_msgs.msg import Twist
+        from nav_msgs.msg import OccupancyGrid, Odometry
+        from rosgraph_msgs.msg import Clock
+        from sensor_msgs.msg import LaserScan
+        from std_msgs.msg import String, UInt32
+
+        self.rospy = rospy
+        self.core = SimCore(params)
+        self.p = self.core.p
+        self.clock_pub = rospy.Publisher("/clock", Clock, queue_size=10)
+        self.scan_pub = rospy.Publisher("scan", LaserScan, queue_size=5)
+        self.odom_pub = rospy.Publisher("odom", Odometry, queue_size=10)
+        self.truth_pub = rospy.Publisher("~ground_truth", Odometry, queue_size=10)
+        self.map_pub = rospy.Publisher("map", OccupancyGrid, queue_size=1, latch=True)
+        self.collision_pub = rospy.Publisher("~collisions", UInt32, queue_size=1, latch=True)
+        self.tf = tf2_ros.TransformBroadcaster()
+        self.tf_static = tf2_ros.StaticTransformBroadcaster()
+        self._lock = threading.Lock()
+        self._cmd: Optional[tuple] = None  # (v, w) received, not yet applied
+        self._last_cmd_t = -math.inf       # [s] sim time of the last cmd_vel
+        self._stopped = True
+        self.muted = set()
+        self._published_collisions = -1
+        rospy.Subscriber("cmd_vel", Twist, self._on_cmd, queue_size=5)
+        rospy.Subscriber("~mute", String, self._on_mute, queue_size=5)
+        self._publish_map()
+        self._publish_static_tf()
+
+    # ------------------------------------------------------------------ inputs
+    def _on_cmd(self, msg):
+        with self._lock:
+            self._cmd = (float(msg.linear.x), float(msg.angular.z))
+
+    def _on_mute(self, msg):
+        names = {s.strip() for s in msg.data.split(",") if s.strip()}
+        unknown = names - {"scan", "odom"}
+        if unknown:
+            self.rospy.logwarn("orchard_sim: ~mute: unknown sensor(s) %s (scan, odom)", sorted(unknown))
+        with self._lock:
+            self.muted = names & {"scan", "odom"}
+        self.rospy.loginfo("orchard_sim: muted sensors: %s", sorted(self.muted) or "none")
+
+    # ------------------------------------------------------------------ outputs
+    def _stamp(self, t):
+        return self.rospy.Time.from_sec(t)
+
+    def _publish_map(self):
+        from nav_msgs.msg import OccupancyGrid
+        occ = self.core.world.occupancy()
+        m = OccupancyGrid()
+        m.header.frame_id = self.p["map_frame"]
+        m.header.stamp = self._stamp(self.core.t)
+        m.info.map_load_time = m.header.stamp
+        m.info.resolution = float(self.core.world.resolution)
+        m.info.height, m.info.width = occ.shape
+        m.info.origin.orientation.w = 1.0
+        m.data = np.where(occ, 100, 0).astype(np.int8).ravel().tolist()
+        self.map_pub.publish(m)
+
+    def _transform(self, parent, child, t, pose):
+        from geometry_msgs.msg import TransformStamped
+        ts = TransformStamped()
+        ts.header.frame_id = parent
+        ts.header.stamp = self._stamp(t)
+        ts.child_frame_id = child
+        ts.transform.translation.x, ts.transform.translation.y = float(pose[0]), float(pose[1])
+        q = _yaw_quaternion(float(pose[2]))
+        (ts.transform.rotation.x, ts.transform.rotation.y, ts.transform.rotation.z,
+         ts.transform.rotation.w) = q
+        return ts
+
+    def _publish_static_tf(self):
+        s = self.core.lidar.spec
+        self.tf_static.sendTransform(self._transform(self.p["base_frame"], self.p["laser_frame"],
+                                                     self.core.t, (s.mount_x, s.mount_y, s.mount_yaw)))
+
+    def _odometry(self, frame, pose, v, w, t):
+        from nav_msgs.msg import Odometry
+        o = Odometry()
+        o.header.frame_id = frame
+        o.header.stamp = self._stamp(t)
+        o.child_frame_id = self.p["base_frame"]
+        o.pose.pose.position.x, o.pose.pose.position.y = float(pose[0]), float(pose[1])
+        q = _yaw_quaternion(float(pose[2]))
+        (o.pose.pose.orientation.x, o.pose.pose.orientation.y, o.pose.pose.orientation.z,
+         o.pose.pose.orientation.w) = q
+        o.twist.twist.linear.x = float(v)
+        o.twist.twist.angular.z = float(w)
+        return o
+
+    def _publish_state(self, muted):
+        c, t = self.core, self.core.t
+        r = c.robot
+        if "odom" not in muted:
+            self.odom_pub.publish(self._odometry(self.p["odom_frame"], r.odom, r.enc_v, r.enc_w, t))
+            tfs = [self._transform(self.p["odom_frame"], self.p["base_frame"], t, r.odom)]
+            if self.p["publish_map_odom"]:
+                tfs.append(self._transform(self.p["map_frame"], self.p["odom_frame"], t, c.map_to_odom()))
+            self.tf.sendTransform(tfs)
+        self.truth_pub.publish(self._odometry(self.p["map_frame"], r.pose, r.true_v, r.true_w, t))
+        if c.collisions != self._published_collisions:
+            from std_msgs.msg import UInt32
+            self.collision_pub.publish(UInt32(c.collisions))
+            if c.collisions > 0:
+                self.rospy.logwarn("orchard_sim: collision %d at (%.2f, %.2f)", c.collisions,
+                                   r.pose[0], r.pose[1])
+            self._published_collisions = c.collisions
+
+    def _publish_scan(self, scan):
+        from sensor_msgs.msg import LaserScan
+        m = LaserScan()
+        m.header.frame_id = self.p["laser_frame"]
+        m.header.stamp = self._stamp(scan.stamp)
+        m.angle_min = float(scan.angle_min)
+        m.angle_increment = float(scan.angle_increment)
+        m.angle_max = float(scan.angle_min + (len(scan.ranges) - 1) * scan.angle_increment)
+        m.time_increment = float(scan.time_increment)
+        m.scan_time = float(scan.scan_time)
+        m.range_min = float(scan.range_min)
+        m.range_max = float(scan.range_max)
+        m.ranges = np.asarray(scan.ranges, dtype=np.float32).tolist()
+        self.scan_pub.publish(m)
+
+    # ------------------------------------------------------------------ loop
+    def _apply_command(self):
+        c = self.core
+        with self._lock:
+            cmd, self._cmd = self._cmd, None
+        if cmd is not None:
+            c.command(cmd[0], cmd[1])
+            self._last_cmd_t = c.t
+            self._stopped = False
+        elif not self._stopped and c.t - self._last_cmd_t > float(self.p["cmd_timeout"]):
+            c.command(0.0, 0.0, brake=True)
+            self._stopped = True
+            self.rospy.logwarn("orchard_sim: no cmd_vel for %.2f s: stopping", float(self.p["cmd_timeout"]))
+
+    def spin(self, max_steps: Optional[int] = None):
+        from rosgraph_msgs.msg import Clock
+        c = self.core
+        rtf = float(self.p["real_time_factor"])
+        odom_every = max(1, int(round(float(self.p["physics_rate"]) / float(self.p["odom_rate"]))))
+        wall0, t0 = time.monotonic(), c.t
+        steps = 0
+        self.clock_pub.publish(Clock(clock=self._stamp(c.t)))
+        self._publish_state(set())
+        while not self.rospy.is_shutdown() and (max_steps is None or steps < max_steps):
+            self._apply_command()
+            scan = c.step()
+            steps += 1
+            self.clock_pub.publish(Clock(clock=self._stamp(c.t)))
+            with self._lock:
+                muted = set(self.muted)
+            if steps % odom_every == 0:
+                self._publish_state(muted)
+            if scan is not None and "scan" not in muted:
+                self._publish_scan(scan)
+            lag = wall0 + (c.t - t0) / rtf - time.monotonic()
+            if lag > 0:
+                time.sleep(lag)
+
+
+def _read_params():
+    import rospy
+    p = {}
+    for k, v in DEFAULTS.items():
+        p[k] = rospy.get_param("~" + k, v)
+    return p
+
+
+def main(argv=None):
+    import rospy
+    argv = sys.argv if argv is None else argv
+    rospy.init_node("orchard_sim", argv=argv)
+    try:
+        node = SimNode(_read_params())
+    except (ValueError, TypeError) as e:
+        rospy.logfatal("orchard_sim: bad parameters: %s", e)
+        return 2
+    rospy.loginfo("orchard_sim: %s, robot at (%.2f, %.2f), %.1fx real time",
+                  node.core.world.summary(), node.core.robot.pose[0], node.core.robot.pose[1],
+                  float(node.p["real_time_factor"]))
+    try:
+        node.spin()
+    except rospy.ROSInterruptException:
+        pass
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
