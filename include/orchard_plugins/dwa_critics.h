@@ -1,0 +1,177 @@
+// The DWA's score terms (paper eq. 8 and its improvements), one small class each.
+//
+// Every critic returns a normalised cost in [0, 1] for a trajectory (lower is better; the paper's
+// eq. 8 maximises G = sum of weighted "goodness" terms, which is the same ordering as minimising
+// the sum of weighted costs 1 - goodness), or a negative value to reject it. The planner calls
+// prepare() once per cycle, then score() for every sample, cheap critics first, and stops scoring a
+// sample as soon as its partial weighted sum exceeds the best total so far (costs are >= 0).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "orchard_plugins/distance_field.h"
+#include "orchard_plugins/fusion.h"
+#include "orchard_plugins/obstacle_tracker.h"
+#include "orchard_plugins/pose.h"
+
+namespace orchard_plugins {
+
+/// One predicted pose with its heading's cosine and sine (the rollout keeps them, so critics
+/// never call trigonometric functions per pose).
+struct TrajPose {
+  double x = 0.0, y = 0.0, yaw = 0.0;
+  double c = 1.0, s = 0.0;  ///< cos(yaw), sin(yaw)
+};
+
+/// A sampled trajectory: poses at t = dt, 2 dt, ... n dt under constant (v, w) (eq. 2).
+struct Trajectory {
+  double v = 0.0;                  ///< [m/s]
+  double w = 0.0;                  ///< [rad/s]
+  double dt = 0.1;                 ///< [s] time between poses
+  const TrajPose* poses = nullptr; ///< n poses owned by the planner's buffer
+  int n = 0;
+  bool escape = false;             ///< an escape candidate of the expanded window
+  const TrajPose& end() const { return poses[n - 1]; }
+  // Shared per-trajectory cache of the end pose's path projection (filled on first use).
+  mutable bool projected = false;
+  mutable PathProjection end_projection;
+};
+
+/// Rectangular footprint centred on base_link, covered by a grid of equal circles for the
+/// distance-field check (a point of the rectangle is always inside some circle, so "every
+/// circle clear" implies "footprint clear"; circles overhang the rectangle by at most
+/// radius - half cell diagonal).
+struct Footprint {
+  double length = 0.60;           ///< [m] along x
+  double width = 0.50;            ///< [m] along y
+  double padding = 0.0;           ///< [m] added on every side
+  double circle_spacing = 0.25;   ///< [m] upper bound of the covering grid pitch
+
+  std::vector<double> cx, cy;     ///< circle centres in the robot frame [m]
+  double circle_radius = 0.0;     ///< [m]
+  double circumradius = 0.0;      ///< [m] farthest footprint point from base_link
+  double reach = 0.0;             ///< [m] max over circles of |centre| + radius
+  double halfLength() const { return 0.5 * length + padding; }
+  double halfWidth() const { return 0.5 * width + padding; }
+  /// Computes the covering circles; call after changing a dimension.
+  void build();
+  /// [m] distance from a world point to the footprint at `pose` (0 inside).
+  double distanceTo(const TrajPose& pose, double px, double py) const;
+};
+
+/// What every critic may read in one cycle.
+struct CriticContext {
+  Pose2D robot;                          ///< current pose
+  double v = 0.0, w = 0.0;               ///< current velocity
+  const DistanceField* field = nullptr;  ///< local costmap distances
+  const Footprint* footprint = nullptr;
+  const std::vector<Obstacle>* obstacles = nullptr;  ///< tracked obstacles (map frame)
+  const GlobalPath* path = nullptr;
+  PathProjection robot_projection;       ///< robot on the path
+  PathPoint sub_goal;                    ///< rolling sub-goal (improved) or local goal (traditional)
+  double lookahead = 0.5;                ///< [m] for per-trajectory sub-goals
+  double max_vel_x = 0.5;                ///< [m/s]
+  double goal_tolerance = 0.2;           ///< [m] near the path end the heading term is 0
+  double horizon = 2.0;                  ///< [s] rollout length (sim_time)
+  /// End pose projected onto the path (cached in the trajectory).
+  const PathProjection& endProjection(const Trajectory& t) const;
+};
+
+/// Base class of the score terms.
+class TrajectoryCritic {
+ public:
+  virtual ~TrajectoryCritic() = default;
+  /// Short name used in the score dictionary ("heading", "clearance", ...).
+  virtual const char* name() const = 0;
+  /// Once per cycle, before any score().
+  virtual void prepare(const CriticContext& /*ctx*/) {}
+  /// Normalised cost in [0, 1], or < 0 to reject the trajectory.
+  virtual double score(const Trajectory& traj, const CriticContext& ctx) = 0;
+  double weight() const { return weight_; }
+  void setWeight(double w) { weight_ = w; }
+  /// Critics that can reject must run even with weight 0.
+  virtual bool canReject() const { return false; }
+
+ protected:
+  double weight_ = 1.0;
+};
+
+/// Heading (eq. 8): angle between the end pose's yaw and the direction from the end position to
+/// the target, / pi. Target: the context's sub-goal (a fixed point), or with `rolling` the path
+/// point `lookahead` ahead of the end pose's own projection (the rolling sub-goal seen from
+/// where the trajectory ends, so the target never falls behind a long rollout).
+class HeadingCritic : public TrajectoryCritic {
+ public:
+  bool rolling = false;
+  const char* name() const override { return "heading"; }
+  double score(const Trajectory& traj, const CriticContext& ctx) override;
+};
+
+/// Velocity (eq. 8): (max_vel_x - v) / max_vel_x, or with a target speed |v - target| / max_vel_x
+/// (operating speed of the improved planner).
+class VelocityCritic : public TrajectoryCritic {
+ public:
+  double target_vel = 0.0;  ///< [m/s]; <= 0 means "as fast as allowed"
+  const char* name() const override { return "velocity"; }
+  double score(const Trajectory& traj, const CriticContext& ctx) override;
+};
+
+/// Distance of the end pose to the global path, min(d, scale) / scale.
+class PathDistanceCritic : public TrajectoryCritic {
+ public:
+  double scale = 0.5;  ///< [m] distance at which the cost saturates
+  const char* name() const override { return "path_distance"; }
+  double score(const Trajectory& traj, const CriticContext& ctx) override;
+};
+
+/// Path-tangent alignment ("cost assimilation"): |yaw_end - tangent at the end's projection| /
+/// (pi/2), saturated at 1.
+class PathAlignmentCritic : public TrajectoryCritic {
+ public:
+  const char* name() const override { return "path_alignment"; }
+  double score(const Trajectory& traj, const CriticContext& ctx) override;
+};
+
+/// Clearance (eq. 8, eq. 9): rejects a trajectory whose footprint touches a lethal cell of the
+/// local costmap or a tracked obstacle at the same future time (constant-velocity prediction);
+/// otherwise the worst pose's cost 1 - clearance / range, where range is
+///  - `clearance_cap` for every obstacle (traditional), or with the conflict cone
+///  - forward conflict (|bearing| <= conflict_angle): forward_clearance + closing_gain * closing
+///    speed (the safety distance grows with the closing speed),
+///  - lateral obstacle (a trunk beside the alley): lateral_clearance (more tolerant).
+class ClearanceCritic : public TrajectoryCritic {
+ public:
+  bool use_conflict_cone = false;
+  double clearance_cap = 0.6;        ///< [m] traditional range
+  double conflict_angle = 0.5236;    ///< [rad] half-angle of the forward cone (30 deg)
+  double forward_clearance = 0.5;    ///< [m] forward range at zero closing speed
+  double closing_gain = 1.0;         ///< [s] extra range per m/s of closing speed
+  double lateral_clearance = 0.1;    ///< [m] lateral range
+  bool reject_only = false;          ///< escape scoring: only reject, cost 0
+
+  const char* name() const override { return "clearance"; }
+  bool canReject() const override { return true; }
+  void prepare(const CriticContext& ctx) override;
+  double score(const Trajectory& traj, const CriticContext& ctx) override;
+  /// Smallest footprint clearance [m] of the last scored trajectory (static and dynamic).
+  double lastMinClearance() const { return last_min_clearance_; }
+  /// [m] footprint clearance of one pose against the static field (negative = collision).
+  double staticClearance(const TrajPose& p, int* circle = nullptr) const;
+
+ private:
+  double rangeFor(double ux, double uy, const TrajPose& p, double closing) const;
+
+  const DistanceField* field_ = nullptr;
+  const Footprint* fp_ = nullptr;
+  const float* d_ = nullptr;
+  int width_ = 0, height_ = 0;
+  double inv_res_ = 20.0, ox_ = 0.0, oy_ = 0.0;
+  double cos_cone_ = 0.866;
+  double max_range_ = 0.6;
+  double robot_speed_ = 0.0;
+  std::vector<Obstacle> dyn_;  // obstacles that can reach the robot within the horizon
+  double last_min_clearance_ = 0.0;
+};
+
+}  // namespace orchard_plugins

@@ -1,0 +1,133 @@
+// Laser scan -> moving-obstacle tracks: points on mapped obstacles dropped (static distance
+// field), the rest clustered with an adaptive breakpoint distance, associated to tracks with a
+// Mahalanobis gate, and filtered by a constant-velocity Kalman filter. Tracks are confirmed after
+// `birth_hits` associations and deleted after `death_misses` scans without one.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+#include <tuple>
+#include <utility>
+#include <vector>
+
+#include "orchard_plugins/distance_field.h"
+#include "orchard_plugins/grid.h"
+#include "orchard_plugins/pose.h"
+
+namespace orchard_plugins {
+
+/// A (moving) obstacle as the DWA sees it: a disc with a constant velocity (map frame).
+struct Obstacle {
+  int id = -1;          ///< track id (-1 for an obstacle given by hand)
+  double x = 0.0;       ///< [m]
+  double y = 0.0;       ///< [m]
+  double vx = 0.0;      ///< [m/s]
+  double vy = 0.0;      ///< [m/s]
+  double radius = 0.2;  ///< [m]
+  double age = 0.0;     ///< [s] since the track was first seen
+  int hits = 0;         ///< associations so far
+  /// Covariance of the state (x, y, vx, vy) [m^2, m^2/s, m^2/s^2].
+  Eigen::Matrix4d covariance = Eigen::Matrix4d::Zero();
+
+  Obstacle() = default;
+  Obstacle(double px, double py, double pvx, double pvy, double r)
+      : x(px), y(py), vx(pvx), vy(pvy), radius(r) {}
+  bool finite() const {
+    return std::isfinite(x) && std::isfinite(y) && std::isfinite(vx) && std::isfinite(vy) &&
+           std::isfinite(radius) && radius >= 0.0;
+  }
+};
+
+/// Parameters of the tracker.
+struct ObstacleTrackerParams {
+  double range_min = 0.15;               ///< [m] shorter returns are ignored (RPLIDAR A1)
+  double range_max = 12.0;               ///< [m] longer returns are ignored
+  double static_margin = 0.15;           ///< [m] points this close to a mapped obstacle are dropped
+  double range_noise_ratio = 0.01;       ///< [-] 1-sigma range noise as a fraction of the range
+  double range_noise_min = 0.005;        ///< [m] lower bound of that sigma
+  double breakpoint_lambda = 0.1745;     ///< [rad] adaptive breakpoint angle (Borges-Aldon), 10 deg
+  int min_cluster_points = 2;            ///< clusters with fewer points are noise
+  double max_cluster_radius = 0.8;       ///< [m] wider clusters (walls, hedges) are not tracked
+  double min_radius = 0.05;              ///< [m] lower bound of the reported radius
+  double gate_chi2 = 13.8;               ///< Mahalanobis^2 gate (2 dof; 13.8 = 99.9%)
+  double gate_max_distance = 1.0;        ///< [m] Euclidean gate on top of the Mahalanobis one
+  double process_accel_noise = 0.5;      ///< [m/s^2] white-acceleration sigma of the CV model
+  double measurement_noise = 0.03;       ///< [m] 1-sigma of a cluster centre
+  double initial_velocity_sigma = 1.0;   ///< [m/s] velocity sigma of a new track
+  int birth_hits = 3;                    ///< associations before a track is reported
+  int death_misses = 5;                  ///< consecutive scans without association before deletion
+  double max_dt = 1.0;                   ///< [s] a longer gap between scans restarts all tracks
+
+  /// Empty string when consistent, otherwise what is wrong.
+  std::string validate() const;
+};
+
+/// Status of one tracker update.
+enum class TrackerStatus { kOk, kInvalidScan, kInvalidPose, kStaleStamp, kInvalidParams };
+const char* trackerStatusName(TrackerStatus s);
+
+/// Result of one tracker update.
+struct TrackerResult {
+  TrackerStatus status = TrackerStatus::kOk;
+  std::string reason;              ///< empty when ok
+  std::vector<Obstacle> tracks;    ///< confirmed tracks
+  int n_points = 0;                ///< valid returns in the scan
+  int n_dynamic_points = 0;        ///< after dropping the mapped obstacles
+  int n_clusters = 0;              ///< clusters that passed the size checks
+  int n_tentative = 0;             ///< tracks not yet confirmed
+  double compute_ms = 0.0;         ///< [ms]
+};
+
+/// The tracker. Keeps its tracks between updates; reset() forgets them.
+class ObstacleTracker {
+ public:
+  explicit ObstacleTracker(const ObstacleTrackerParams& params = ObstacleTrackerParams());
+
+  const ObstacleTrackerParams& params() const { return params_; }
+  /// Empty string when accepted, otherwise why not (the old parameters stay).
+  std::string setParams(const ObstacleTrackerParams& params);
+  void reset();
+
+  /// One scan: `ranges[i]` at angle angle_min + i * angle_increment in the sensor frame, the
+  /// sensor pose in the map frame, the stamp [s], and the static map (may be invalid: no
+  /// filtering). Non-finite or out-of-range ranges are no returns. A non-finite pose or a stamp
+  /// not after the previous one leaves the tracks untouched and reports the status.
+  TrackerResult update(const float* ranges, int n, double angle_min, double angle_increment,
+                       const Pose2D& sensor_pose, double stamp, const GridView& static_map);
+
+ private:
+  struct Track {
+    int id = 0;
+    Eigen::Vector4d x = Eigen::Vector4d::Zero();
+    Eigen::Matrix4d P = Eigen::Matrix4d::Identity();
+    double radius = 0.2;
+    double first_stamp = 0.0;
+    int hits = 0;
+    int misses = 0;
+    bool confirmed = false;
+  };
+  struct Cluster {
+    Eigen::Vector2d centre;
+    double radius;
+  };
+  void predict(double dt);
+  void extractClusters(const float* ranges, int n, double angle_min, double angle_increment,
+                       const Pose2D& sensor_pose, TrackerResult& out);
+  Obstacle toObstacle(const Track& t, double stamp) const;
+
+  ObstacleTrackerParams params_;
+  DistanceField static_field_;
+  std::vector<Track> tracks_;
+  std::vector<Cluster> clusters_;
+  std::vector<Eigen::Vector2d> points_;  // scratch: dynamic points of the scan, in scan order
+  std::vector<int> point_beam_;          // scratch: beam index of each point
+  std::vector<double> range_scratch_;    // scratch: range of each point
+  std::vector<std::pair<std::size_t, std::size_t>> seg_scratch_;
+  std::vector<std::tuple<double, std::size_t, std::size_t>> pair_scratch_;
+  double last_stamp_ = 0.0;
+  bool have_stamp_ = false;
+  int next_id_ = 1;
+};
+
+}  // namespace orchard_plugins

@@ -1,0 +1,221 @@
+#include "orchard_plugins/dwa_critics.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace orchard_plugins {
+
+namespace {
+constexpr double kPi = 3.141592653589793;
+}
+
+// ------------------------------------------------------------------------------------------
+void Footprint::build() {
+  const double L = length + 2.0 * padding, W = width + 2.0 * padding;
+  const double pitch = circle_spacing > 0.0 ? circle_spacing : 0.25;
+  const int nx = std::max(1, static_cast<int>(std::ceil(L / pitch - 1e-9)));
+  const int ny = std::max(1, static_cast<int>(std::ceil(W / pitch - 1e-9)));
+  const double ax = L / nx, ay = W / ny;
+  circle_radius = 0.5 * std::hypot(ax, ay);
+  cx.clear();
+  cy.clear();
+  reach = 0.0;
+  for (int i = 0; i < nx; ++i) {
+    for (int j = 0; j < ny; ++j) {
+      cx.push_back(-0.5 * L + (i + 0.5) * ax);
+      cy.push_back(-0.5 * W + (j + 0.5) * ay);
+      reach = std::max(reach, std::hypot(cx.back(), cy.back()) + circle_radius);
+    }
+  }
+  circumradius = 0.5 * std::hypot(L, W);
+}
+
+double Footprint::distanceTo(const TrajPose& p, double px, double py) const {
+  const double dx = px - p.x, dy = py - p.y;
+  const double lx = p.c * dx + p.s * dy, ly = -p.s * dx + p.c * dy;
+  const double ex = std::max(std::fabs(lx) - halfLength(), 0.0);
+  const double ey = std::max(std::fabs(ly) - halfWidth(), 0.0);
+  return std::hypot(ex, ey);
+}
+
+// ------------------------------------------------------------------------------------------
+const PathProjection& CriticContext::endProjection(const Trajectory& t) const {
+  if (!t.projected) {
+    const TrajPose& e = t.end();
+    // The end pose is at most max_vel_x * horizon from the robot: search that much around it.
+    const double reach = max_vel_x * horizon + 1.0;
+    t.end_projection = path->project(e.x, e.y, robot_projection.s, reach, reach);
+    t.projected = true;
+  }
+  return t.end_projection;
+}
+
+// ------------------------------------------------------------------------------------------
+double HeadingCritic::score(const Trajectory& traj, const CriticContext& ctx) {
+  const TrajPose& e = traj.end();
+  double gx = ctx.sub_goal.x, gy = ctx.sub_goal.y;
+  if (rolling) {
+    const PathProjection& pr = ctx.endProjection(traj);
+    const PathPoint g = ctx.path->at(pr.s + ctx.lookahead);
+    gx = g.x;
+    gy = g.y;
+  }
+  const double dx = gx - e.x, dy = gy - e.y;
+  if (dx * dx + dy * dy < ctx.goal_tolerance * ctx.goal_tolerance) return 0.0;
+  // Angle between (c, s) and (dx, dy) without an atan2 of the difference.
+  const double cross = e.c * dy - e.s * dx, dot = e.c * dx + e.s * dy;
+  return std::fabs(std::atan2(cross, dot)) / kPi;
+}
+
+double VelocityCritic::score(const Trajectory& traj, const CriticContext& ctx) {
+  const double vmax = ctx.max_vel_x > 0.0 ? ctx.max_vel_x : 1.0;
+  if (target_vel > 0.0) return std::min(1.0, std::fabs(traj.v - target_vel) / vmax);
+  return std::min(1.0, std::max(0.0, (vmax - traj.v) / vmax));
+}
+
+double PathDistanceCritic::score(const Trajectory& traj, const CriticContext& ctx) {
+  const PathProjection& pr = ctx.endProjection(traj);
+  if (!pr.valid) return 1.0;
+  return std::min(pr.distance, scale) / scale;
+}
+
+double PathAlignmentCritic::score(const Trajectory& traj, const CriticContext& ctx) {
+  const PathProjection& pr = ctx.endProjection(traj);
+  if (!pr.valid) return 1.0;
+  const double err = std::fabs(normalizeAngle(traj.end().yaw - pr.tangent_yaw));
+  return std::min(1.0, err / (0.5 * kPi));
+}
+
+// ------------------------------------------------------------------------------------------
+void ClearanceCritic::prepare(const CriticContext& ctx) {
+  field_ = ctx.field;
+  fp_ = ctx.footprint;
+  d_ = (field_ && field_->width() > 0) ? field_->data().data() : nullptr;
+  width_ = field_ ? field_->width() : 0;
+  height_ = field_ ? field_->height() : 0;
+  inv_res_ = (field_ && field_->resolution() > 0.0) ? 1.0 / field_->resolution() : 0.0;
+  ox_ = field_ ? field_->originX() : 0.0;
+  oy_ = field_ ? field_->originY() : 0.0;
+  cos_cone_ = std::cos(conflict_angle);
+  max_range_ = use_conflict_cone
+                   ? std::max(lateral_clearance, forward_clearance + closing_gain * 2.0 * ctx.max_vel_x)
+                   : clearance_cap;
+  // Keep the obstacles whose constant-velocity path comes within reach of the robot.
+  dyn_.clear();
+  if (ctx.obstacles) {
+    const double reach = ctx.max_vel_x * ctx.horizon + fp_->reach + max_range_;
+    for (const Obstacle& o : *ctx.obstacles) {
+      if (!o.finite()) continue;
+      // Closest approach of the segment o.p + t o.v, t in [0, horizon], to the robot.
+      const double rx = o.x - ctx.robot.x, ry = o.y - ctx.robot.y;
+      const double vv = o.vx * o.vx + o.vy * o.vy;
+      double t = vv > 1e-12 ? -(rx * o.vx + ry * o.vy) / vv : 0.0;
+      t = std::min(std::max(t, 0.0), ctx.horizon);
+      const double d = std::hypot(rx + t * o.vx, ry + t * o.vy);
+      if (d <= reach + o.radius) dyn_.push_back(o);
+    }
+  }
+}
+
+double ClearanceCritic::staticClearance(const TrajPose& p, int* circle) const {
+  if (!d_) return 1e9;
+  const Footprint& fp = *fp_;
+  double best = 1e9;
+  const int nc = static_cast<int>(fp.cx.size());
+  for (int j = 0; j < nc; ++j) {
+    const double wx = p.x + p.c * fp.cx[j] - p.s * fp.cy[j];
+    const double wy = p.y + p.s * fp.cx[j] + p.c * fp.cy[j];
+    const double fx = (wx - ox_) * inv_res_, fy = (wy - oy_) * inv_res_;
+    double d = 0.0;  // outside the local costmap = unknown = not admissible
+    if (fx >= 0.0 && fy >= 0.0 && fx < width_ && fy < height_) {
+      d = d_[static_cast<std::size_t>(fy) * static_cast<std::size_t>(width_) +
+             static_cast<std::size_t>(fx)];
+    }
+    const double c = d - fp.circle_radius;
+    if (c < best) {
+      best = c;
+      if (circle) *circle = j;
+    }
+  }
+  return best;
+}
+
+double ClearanceCritic::rangeFor(double ux, double uy, const TrajPose& p, double closing) const {
+  // (ux, uy): unit direction from the robot to the obstacle (world frame).
+  if (!use_conflict_cone) return clearance_cap;
+  const double cosb = p.c * ux + p.s * uy;  // cos of the bearing relative to the heading (eq. 9)
+  if (cosb >= cos_cone_) return forward_clearance + closing_gain * std::max(0.0, closing);
+  return lateral_clearance;
+}
+
+double ClearanceCritic::score(const Trajectory& traj, const CriticContext& /*ctx*/) {
+  double worst = 0.0;
+  double min_clear = 1e9;
+  const Footprint& fp = *fp_;
+  // Beyond this centre distance no circle can be near (one cell of discretisation margin).
+  const double quick = fp.reach + max_range_ + (inv_res_ > 0.0 ? 1.0 / inv_res_ : 0.0);
+  for (int k = 0; k < traj.n; ++k) {
+    const TrajPose& p = traj.poses[k];
+    // Static obstacles: one look-up at the centre first; the circles only when near.
+    const double fx = (p.x - ox_) * inv_res_, fy = (p.y - oy_) * inv_res_;
+    double dc = 0.0;
+    if (d_ && fx >= 0.0 && fy >= 0.0 && fx < width_ && fy < height_)
+      dc = d_[static_cast<std::size_t>(fy) * static_cast<std::size_t>(width_) + static_cast<std::size_t>(fx)];
+    else if (!d_)
+      dc = 1e9;
+    if (dc < quick) {
+      int j = 0;
+      const double c = staticClearance(p, &j);
+      if (c < 0.0) {
+        last_min_clearance_ = c;
+        return -1.0;
+      }
+      min_clear = std::min(min_clear, c);
+      if (!reject_only) {
+        // Direction to the nearest lethal cell: minus the distance field's gradient at circle j.
+        double ux = 0.0, uy = 0.0;
+        if (use_conflict_cone) {
+          const double wx = p.x + p.c * fp.cx[j] - p.s * fp.cy[j];
+          const double wy = p.y + p.s * fp.cx[j] + p.c * fp.cy[j];
+          const int ix = static_cast<int>((wx - ox_) * inv_res_), iy = static_cast<int>((wy - oy_) * inv_res_);
+          const double gx = field_->distance(ix + 1, iy) - field_->distance(ix - 1, iy);
+          const double gy = field_->distance(ix, iy + 1) - field_->distance(ix, iy - 1);
+          const double gn = std::hypot(gx, gy);
+          if (gn > 1e-9) {
+            ux = -gx / gn;
+            uy = -gy / gn;
+          }
+        }
+        const double closing = traj.v * (p.c * ux + p.s * uy);
+        const double range = rangeFor(ux, uy, p, closing);
+        if (range > 0.0 && c < range) worst = std::max(worst, 1.0 - c / range);
+      }
+    }
+    // Tracked obstacles at the same future time t_k (constant-velocity prediction).
+    const double t = (k + 1) * traj.dt;
+    for (const Obstacle& o : dyn_) {
+      const double ox = o.x + o.vx * t, oy = o.y + o.vy * t;
+      const double rx = ox - p.x, ry = oy - p.y;
+      const double lim = fp.circumradius + o.radius + max_range_;
+      if (rx * rx + ry * ry > lim * lim) continue;
+      const double c = fp.distanceTo(p, ox, oy) - o.radius;
+      if (c <= 0.0) {
+        last_min_clearance_ = c;
+        return -1.0;
+      }
+      min_clear = std::min(min_clear, c);
+      if (!reject_only) {
+        const double n = std::hypot(rx, ry);
+        const double ux = n > 1e-9 ? rx / n : p.c, uy = n > 1e-9 ? ry / n : p.s;
+        // Closing speed: relative velocity of the robot toward the obstacle along the line of sight.
+        const double closing = (traj.v * p.c - o.vx) * ux + (traj.v * p.s - o.vy) * uy;
+        const double range = rangeFor(ux, uy, p, closing);
+        if (range > 0.0 && c < range) worst = std::max(worst, 1.0 - c / range);
+      }
+    }
+  }
+  last_min_clearance_ = min_clear;
+  return worst;
+}
+
+}  // namespace orchard_plugins

@@ -1,0 +1,647 @@
+#include "orchard_plugins/improved_dwa.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <sstream>
+
+namespace orchard_plugins {
+
+namespace {
+constexpr double kPi = 3.141592653589793;
+
+inline double wrapFast(double a) {
+  if (a >= kPi) a -= 2.0 * kPi;
+  if (a < -kPi) a += 2.0 * kPi;
+  return a;
+}
+
+inline TrajPose makePose(const Pose2D& p) {
+  TrajPose t;
+  t.x = p.x;
+  t.y = p.y;
+  t.yaw = p.yaw;
+  t.c = std::cos(p.yaw);
+  t.s = std::sin(p.yaw);
+  return t;
+}
+
+inline double clampd(double x, double lo, double hi) { return std::min(std::max(x, lo), hi); }
+}  // namespace
+
+const char* dwaModeName(DWAMode m) {
+  switch (m) {
+    case DWAMode::kNormal: return "normal";
+    case DWAMode::kWarn: return "warn";
+    case DWAMode::kStop: return "stop";
+    case DWAMode::kEscape: return "escape";
+    case DWAMode::kReplan: return "replan";
+    case DWAMode::kRotate: return "rotate";
+    case DWAMode::kGoalReached: return "goal_reached";
+    case DWAMode::kNoValidCommand: return "no_valid_command";
+  }
+  return "unknown";
+}
+
+// ------------------------------------------------------------------------------------------
+KinematicLimits DWAParams::limits() const {
+  KinematicLimits l;
+  l.max_vel_x = max_vel_x;
+  l.min_vel_x = min_vel_x;
+  l.max_vel_theta = max_vel_theta;
+  l.acc_lim_x = acc_lim_x;
+  l.acc_lim_theta = acc_lim_theta;
+  return l;
+}
+
+FusionParams DWAParams::fusion() const {
+  FusionParams f;
+  f.lookahead = lookahead;
+  f.replan_lateral_error = replan_lateral_error;
+  f.xy_goal_tolerance = xy_goal_tolerance;
+  f.yaw_goal_tolerance = yaw_goal_tolerance;
+  f.projection_forward_window = std::max(3.0, 2.0 * max_vel_x * sim_time + 1.0);
+  return f;
+}
+
+bool DWAParams::preset(const std::string& name, DWAParams& out) {
+  out = DWAParams();
+  if (name.empty() || name == "improved") return true;
+  if (name == "traditional") {
+    out.use_rolling_subgoal = false;
+    out.use_path_alignment = false;
+    out.use_conflict_cone = false;
+    out.use_lateral_braking = false;
+    out.use_window_expansion = false;
+    out.use_rotate_in_place = false;
+    out.use_replan_trigger = false;
+    return true;
+  }
+  return false;
+}
+
+std::string DWAParams::validate() const {
+  std::ostringstream err;
+  const std::string lim = limits().validate();
+  if (!lim.empty()) err << lim;
+  const double finite_fields[] = {
+      target_vel_x, footprint_length, footprint_width, footprint_padding, footprint_circle_spacing,
+      sim_time, sim_granularity, controller_period, xy_goal_tolerance, yaw_goal_tolerance,
+      heading_weight, clearance_weight, velocity_weight, path_distance_weight,
+      path_alignment_weight, escape_heading_weight, clearance_cap, conflict_angle,
+      forward_clearance, closing_gain, lateral_clearance, path_distance_scale, lookahead,
+      replan_lateral_error, local_goal_margin, threat_alpha, threat_warn_on, threat_warn_off,
+      threat_stop_on, threat_stop_off, threat_hold_time, threat_range, threat_horizon,
+      threat_min_lateral, warn_speed_ratio, escape_no_progress_time, escape_progress_distance,
+      escape_braking_distance, escape_min_vel, escape_hold_time, rotate_heading_threshold,
+      rotate_exit_threshold};
+  for (double x : finite_fields) {
+    if (!std::isfinite(x)) {
+      err << "every parameter must be finite; ";
+      return err.str();
+    }
+  }
+  if (vx_samples < 1 || vth_samples < 1)
+    err << "vx_samples and vth_samples must be >= 1 (got " << vx_samples << " x " << vth_samples << "); ";
+  if (vx_samples > 1000 || vth_samples > 1000) err << "vx_samples and vth_samples must be <= 1000; ";
+  if (sim_time <= 0.0 || sim_granularity <= 0.0) err << "sim_time and sim_granularity must be > 0; ";
+  else if (sim_time / sim_granularity > 1000.0) err << "sim_time / sim_granularity must be <= 1000; ";
+  if (controller_period <= 0.0) err << "controller_period must be > 0; ";
+  if (target_vel_x <= 0.0 || target_vel_x > max_vel_x || target_vel_x < min_vel_x)
+    err << "target_vel_x must be in (0, max_vel_x] and >= min_vel_x; ";
+  if (footprint_length <= 0.0 || footprint_width <= 0.0) err << "footprint sides must be > 0; ";
+  if (footprint_padding < 0.0) err << "footprint_padding must be >= 0; ";
+  if (footprint_circle_spacing <= 0.0) err << "footprint_circle_spacing must be > 0; ";
+  if (xy_goal_tolerance <= 0.0 || yaw_goal_tolerance <= 0.0) err << "goal tolerances must be > 0; ";
+  if (heading_weight < 0.0 || clearance_weight < 0.0 || velocity_weight < 0.0 ||
+      path_distance_weight < 0.0 || path_alignment_weight < 0.0 || escape_heading_weight < 0.0)
+    err << "weights must be >= 0; ";
+  if (clearance_cap <= 0.0) err << "clearance_cap must be > 0; ";
+  if (conflict_angle <= 0.0 || conflict_angle > kPi) err << "conflict_angle must be in (0, pi]; ";
+  if (forward_clearance < 0.0 || closing_gain < 0.0 || lateral_clearance < 0.0)
+    err << "forward_clearance, closing_gain, lateral_clearance must be >= 0; ";
+  if (path_distance_scale <= 0.0) err << "path_distance_scale must be > 0; ";
+  if (lookahead <= 0.0) err << "lookahead must be > 0; ";
+  if (replan_lateral_error <= 0.0) err << "replan_lateral_error must be > 0; ";
+  if (local_goal_margin < 0.0) err << "local_goal_margin must be >= 0; ";
+  if (threat_alpha < 0.0) err << "threat_alpha must be >= 0; ";
+  if (!(threat_warn_off <= threat_warn_on && threat_warn_on <= threat_stop_on &&
+        threat_stop_off <= threat_stop_on && threat_warn_off <= threat_stop_off && threat_warn_off >= 0.0))
+    err << "threat thresholds must satisfy 0 <= warn_off <= warn_on <= stop_on, warn_off <= stop_off <= stop_on; ";
+  if (threat_hold_time < 0.0 || threat_range <= 0.0 || threat_horizon <= 0.0 || threat_min_lateral <= 0.0)
+    err << "threat_hold_time >= 0, threat_range, threat_horizon, threat_min_lateral > 0 required; ";
+  if (warn_speed_ratio < 0.0 || warn_speed_ratio > 1.0) err << "warn_speed_ratio must be in [0, 1]; ";
+  if (escape_no_progress_time <= 0.0 || escape_hold_time <= 0.0 || escape_progress_distance <= 0.0)
+    err << "escape times and progress distance must be > 0; ";
+  if (escape_braking_distance < 0.0 || escape_min_vel < 0.0 || escape_min_vel > max_vel_x)
+    err << "escape_braking_distance >= 0 and 0 <= escape_min_vel <= max_vel_x required; ";
+  if (rotate_heading_threshold <= 0.0 || rotate_exit_threshold <= 0.0 ||
+      rotate_exit_threshold > rotate_heading_threshold)
+    err << "0 < rotate_exit_threshold <= rotate_heading_threshold required; ";
+  return err.str();
+}
+
+// ------------------------------------------------------------------------------------------
+ImprovedDWA::ImprovedDWA(const DWAParams& params) { setParams(params); }
+
+std::string ImprovedDWA::setParams(const DWAParams& params) {
+  params_ = params;
+  param_error_ = params_.validate();
+  if (param_error_.empty()) {
+    limits_ = params_.limits();
+    fusion_ = params_.fusion();
+    footprint_.length = params_.footprint_length;
+    footprint_.width = params_.footprint_width;
+    footprint_.padding = params_.footprint_padding;
+    footprint_.circle_spacing = params_.footprint_circle_spacing;
+    footprint_.build();
+    steps_ = std::max(1, static_cast<int>(std::ceil(params_.sim_time / params_.sim_granularity - 1e-9)));
+    const std::size_t n_normal = static_cast<std::size_t>(params_.vx_samples) * params_.vth_samples;
+    const std::size_t n_total = n_normal + static_cast<std::size_t>(params_.vth_samples);
+    buffer_.assign(n_total * static_cast<std::size_t>(steps_), TrajPose());
+    costs_.assign(n_total, 0.0);
+    vs_.reserve(params_.vx_samples);
+    ws_.reserve(params_.vth_samples);
+    best_poses_.reserve(steps_ + 1);
+    configureCritics();
+  }
+  reset();
+  return param_error_;
+}
+
+void ImprovedDWA::configureCritics() {
+  const DWAParams& p = params_;
+  velocity_.setWeight(p.velocity_weight);
+  velocity_.target_vel = p.target_vel_x;
+  heading_.setWeight(p.heading_weight);
+  heading_.rolling = p.use_rolling_subgoal;
+  path_distance_.setWeight(p.use_path_alignment ? p.path_distance_weight : 0.0);
+  path_distance_.scale = p.path_distance_scale;
+  path_alignment_.setWeight(p.use_path_alignment ? p.path_alignment_weight : 0.0);
+  clearance_.setWeight(p.clearance_weight);
+  clearance_.use_conflict_cone = p.use_conflict_cone;
+  clearance_.clearance_cap = p.clearance_cap;
+  clearance_.conflict_angle = p.conflict_angle;
+  clearance_.forward_clearance = p.forward_clearance;
+  clearance_.closing_gain = p.closing_gain;
+  clearance_.lateral_clearance = p.lateral_clearance;
+  // Scoring order: the cheap terms first so that pruning skips the expensive collision check.
+  critics_ = {&velocity_, &heading_, &path_distance_, &path_alignment_, &clearance_};
+  terms_.resize(critics_.size());
+  best_terms_.resize(critics_.size());
+}
+
+void ImprovedDWA::reset() {
+  threat_level_ = ThreatLevel::kNone;
+  threat_timer_ = 0.0;
+  rotating_ = false;
+  progress_ref_s_ = -1.0;
+  progress_timer_ = 0.0;
+  escape_timer_ = 0.0;
+  have_projection_ = false;
+  last_s_ = 0.0;
+  sub_goal_.reset();
+}
+
+void ImprovedDWA::setPath(const double* path, std::size_t n) {
+  const std::size_t m = 3 * n;
+  const bool same = path_raw_.size() == m &&
+                    (m == 0 || std::memcmp(path_raw_.data(), path, m * sizeof(double)) == 0);
+  if (same) return;
+  path_raw_.assign(path, path + m);
+  path_.set(path_raw_.data(), n);
+  // A new plan: the sub-goal, projection and progress start over.
+  sub_goal_.reset();
+  have_projection_ = false;
+  progress_ref_s_ = -1.0;
+  progress_timer_ = 0.0;
+  escape_timer_ = 0.0;
+  rotating_ = false;
+}
+
+void ImprovedDWA::stopWith(DWAMode mode, const std::string& reason, DWAResult& out) const {
+  out.v = 0.0;
+  out.w = 0.0;
+  out.mode = mode;
+  out.reason = reason;
+}
+
+double ImprovedDWA::escapeVelocity(double remaining) const {
+  const double d = std::max(0.0, std::min(remaining, params_.escape_braking_distance));
+  const double v = std::sqrt(2.0 * params_.acc_lim_x * d);  // v^2 / 2a <= d
+  return std::min(params_.max_vel_x, std::max(params_.escape_min_vel, v));
+}
+
+double ImprovedDWA::lateralThreat(const Pose2D& pose, double v, const Obstacle& o) const {
+  if (!o.finite() || !pose.finite()) return 0.0;
+  const double c = std::cos(pose.yaw), s = std::sin(pose.yaw);
+  const double dx = o.x - pose.x, dy = o.y - pose.y;
+  const double lx = c * dx + s * dy, ly = -s * dx + c * dy;
+  const double vxr = c * o.vx + s * o.vy, vyr = -s * o.vx + c * o.vy;  // obstacle velocity, robot frame
+  const double hl = footprint_.halfLength(), hw = footprint_.halfWidth();
+  if (lx - o.radius > params_.threat_range || lx + o.radius < -hl) return 0.0;  // far ahead / behind
+  if (std::fabs(vyr) < 1e-6) return 0.0;                                       // no lateral motion
+  const double d_lat = std::fabs(ly) - hw - o.radius;
+  if (d_lat > 0.0 && ly * vyr >= 0.0) return 0.0;                              // moving away
+  // Collision course: the obstacle is inside the robot's corridor |ly| <= hw + r during
+  // [t_in, t_out]; the robot drives straight at v; do their x ranges overlap then?
+  const double band = hw + o.radius;
+  double t_in = (-band - ly) / vyr, t_out = (band - ly) / vyr;
+  if (t_in > t_out) std::swap(t_in, t_out);
+  t_in = std::max(t_in, 0.0);
+  t_out = std::min(t_out, params_.threat_horizon);
+  if (t_in > t_out) return 0.0;
+  const double rel = vxr - v;
+  const double x_a = lx + rel * t_in, x_b = lx + rel * t_out;
+  const double reach = hl + o.radius;
+  if (std::min(x_a, x_b) > reach || std::max(x_a, x_b) < -reach) return 0.0;
+  // Eq. 10: T = alpha_t |v_obs sin(theta_obs)| / |d_lat|.
+  return params_.threat_alpha * std::fabs(vyr) / std::max(d_lat, params_.threat_min_lateral);
+}
+
+void ImprovedDWA::updateThreat(double T, DWAResult& out) {
+  const DWAParams& p = params_;
+  threat_timer_ += p.controller_period;
+  const ThreatLevel cur = threat_level_;
+  ThreatLevel target = ThreatLevel::kNone;
+  if (T >= p.threat_stop_on || (cur == ThreatLevel::kStop && T > p.threat_stop_off))
+    target = ThreatLevel::kStop;
+  else if (T >= p.threat_warn_on || (cur != ThreatLevel::kNone && T > p.threat_warn_off))
+    target = ThreatLevel::kWarn;
+  if (static_cast<int>(target) > static_cast<int>(cur)) {
+    threat_level_ = target;  // raise at once
+    threat_timer_ = 0.0;
+  } else if (static_cast<int>(target) < static_cast<int>(cur) && threat_timer_ >= p.threat_hold_time) {
+    threat_level_ = static_cast<ThreatLevel>(static_cast<int>(cur) - 1);  // lower one step at a time
+    threat_timer_ = 0.0;
+  }
+  out.threat_level = threat_level_;
+}
+
+void ImprovedDWA::rollout(double v, double w, TrajPose* poses) const {
+  const double dt = params_.sim_granularity;
+  const double cw = std::cos(w * dt), sw = std::sin(w * dt);
+  double x = ctx_.robot.x, y = ctx_.robot.y, yaw = ctx_.robot.yaw;
+  double c = std::cos(yaw), s = std::sin(yaw);
+  const double step = v * dt, dyaw = w * dt;
+  for (int k = 0; k < steps_; ++k) {
+    // Eq. 2 with the heading's cosine and sine advanced by a rotation (no trigonometry per pose).
+    x += step * c;
+    y += step * s;
+    yaw = wrapFast(yaw + dyaw);
+    const double c2 = c * cw - s * sw;
+    s = s * cw + c * sw;
+    c = c2;
+    TrajPose& p = poses[k];
+    p.x = x;
+    p.y = y;
+    p.yaw = yaw;
+    p.c = c;
+    p.s = s;
+  }
+}
+
+int ImprovedDWA::sampleAndScore(double v0, double v1, int nv, double w0, double w1, int nw,
+                                bool escape, DWAResult& out) {
+  const DWAParams& p = params_;
+  vs_.clear();
+  ws_.clear();
+  for (int i = 0; i < nv; ++i) vs_.push_back(nv == 1 ? v1 : v0 + (v1 - v0) * i / (nv - 1));
+  for (int j = 0; j < nw; ++j) ws_.push_back(nw == 1 ? clampd(0.0, w0, w1) : w0 + (w1 - w0) * j / (nw - 1));
+  if (nw > 1 && w0 <= 0.0 && w1 >= 0.0) {
+    // Make the straight line representable: snap the sample nearest to w = 0 onto it.
+    std::size_t jz = 0;
+    for (std::size_t j = 1; j < ws_.size(); ++j)
+      if (std::fabs(ws_[j]) < std::fabs(ws_[jz])) jz = j;
+    ws_[jz] = 0.0;
+  }
+  // Weights of this pass; escape candidates use the global heading weight and clearance only rejects.
+  const std::size_t nc = critics_.size();
+  double wts[8];
+  for (std::size_t c = 0; c < nc; ++c) wts[c] = critics_[c]->weight();
+  clearance_.reject_only = escape;
+  if (escape) {
+    wts[0] = 0.0;                          // velocity: the escape velocity is fixed
+    wts[1] = p.escape_heading_weight;      // heading
+    wts[4] = 0.0;                          // clearance rejects only
+  }
+  const bool prune = !p.publish_samples;
+  const std::size_t base = escape ? static_cast<std::size_t>(p.vx_samples) * p.vth_samples : 0;
+  double best_cost = 1e300;
+  int best = -1;
+  int idx = 0;
+  Trajectory t;
+  t.dt = p.sim_granularity;
+  t.n = steps_;
+  t.escape = escape;
+  for (double v : vs_) {
+    for (double w : ws_) {
+      TrajPose* poses = buffer_.data() + (base + idx) * steps_;
+      rollout(v, w, poses);
+      t.v = v;
+      t.w = w;
+      t.poses = poses;
+      t.projected = false;
+      double total = 0.0;
+      bool rejected = false, pruned = false;
+      for (std::size_t c = 0; c < nc; ++c) {
+        if (wts[c] == 0.0 && !critics_[c]->canReject()) continue;
+        const double cost = critics_[c]->score(t, ctx_);
+        if (cost < 0.0) {
+          rejected = true;
+          break;
+        }
+        total += wts[c] * cost;
+        if (prune && total >= best_cost) {
+          pruned = true;
+          break;
+        }
+      }
+      ++out.n_samples;
+      if (rejected) {
+        ++out.n_rejected;
+        costs_[base + idx] = -1.0;
+      } else {
+        ++out.n_admissible;
+        if (pruned) {
+          ++out.n_pruned;
+          costs_[base + idx] = total;  // a lower bound
+        } else {
+          costs_[base + idx] = total;
+          if (total < best_cost) {
+            best_cost = total;
+            best = idx;
+          }
+        }
+      }
+      ++idx;
+    }
+  }
+  clearance_.reject_only = false;
+  if (best < 0) return -1;
+  // Full per-term scores of the winner.
+  t.poses = buffer_.data() + (base + best) * steps_;
+  t.v = vs_[best / nw];
+  t.w = ws_[best % nw];
+  t.projected = false;
+  clearance_.reject_only = escape;
+  for (std::size_t c = 0; c < nc; ++c) {
+    const double cost = critics_[c]->score(t, ctx_);
+    best_terms_[c].name = critics_[c]->name();
+    best_terms_[c].cost = cost;
+    best_terms_[c].weighted = wts[c] * cost;
+  }
+  out.min_clearance = clearance_.lastMinClearance();
+  clearance_.reject_only = false;
+  out.total_cost = best_cost;
+  out.v = t.v;
+  out.w = t.w;
+  best_poses_.clear();
+  best_poses_.push_back(makePose(ctx_.robot));
+  best_poses_.insert(best_poses_.end(), t.poses, t.poses + steps_);
+  return best;
+}
+
+void ImprovedDWA::compute(const GridView& grid, const Pose2D& pose, double v, double w,
+                          const double* path, std::size_t n_path,
+                          const std::vector<Obstacle>& obstacles, DWAResult& out) {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (grid.valid()) field_.update(grid);
+  compute(field_, grid, pose, v, w, path, n_path, obstacles, out);
+  out.compute_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+void ImprovedDWA::compute(const DistanceField& field, const GridView& grid, const Pose2D& pose,
+                          double v, double w, const double* path, std::size_t n_path,
+                          const std::vector<Obstacle>& obstacles, DWAResult& out) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const DWAParams& p = params_;
+  out.v = 0.0;
+  out.w = 0.0;
+  out.mode = DWAMode::kNoValidCommand;
+  out.reason.clear();
+  out.trajectory.clear();
+  out.scores.clear();
+  out.total_cost = 0.0;
+  out.lateral_error = 0.0;
+  out.sub_goal = PathPoint();
+  out.replan_needed = false;
+  out.threat = 0.0;
+  out.threat_obstacle = -1;
+  out.threat_level = threat_level_;
+  out.escape_active = false;
+  out.escape_velocity = 0.0;
+  out.min_clearance = 0.0;
+  out.window = DynamicWindow();
+  out.n_samples = out.n_admissible = out.n_rejected = out.n_pruned = 0;
+  out.samples.clear();
+  out.sample_costs.clear();
+  out.steps = steps_;
+  auto finish = [&]() {
+    if (out.trajectory.empty() && pose.finite()) out.trajectory.push_back(makePose(pose));
+    out.compute_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  };
+
+  if (!param_error_.empty()) {
+    stopWith(DWAMode::kNoValidCommand, "invalid parameters: " + param_error_, out);
+    return finish();
+  }
+  if (!pose.finite()) {
+    stopWith(DWAMode::kNoValidCommand, "pose is not finite", out);
+    return finish();
+  }
+  if (!std::isfinite(v) || !std::isfinite(w)) {
+    stopWith(DWAMode::kNoValidCommand, "velocity is not finite", out);
+    return finish();
+  }
+  if (!grid.valid() || field.width() != grid.width || field.height() != grid.height) {
+    stopWith(DWAMode::kNoValidCommand, "local costmap is empty or malformed", out);
+    return finish();
+  }
+  if (path == nullptr) n_path = 0;
+  setPath(path, n_path);
+  if (path_.empty()) {
+    stopWith(DWAMode::kNoValidCommand,
+             n_path == 0 ? "empty global path" : "global path has no finite pose", out);
+    return finish();
+  }
+
+  // --- fusion: projection, lateral error, sub-goal, re-plan trigger ---
+  ctx_.robot = pose;
+  ctx_.v = v;
+  ctx_.w = w;
+  ctx_.field = &field;
+  ctx_.footprint = &footprint_;
+  ctx_.obstacles = &obstacles;
+  ctx_.path = &path_;
+  ctx_.lookahead = p.lookahead;
+  ctx_.max_vel_x = p.max_vel_x;
+  ctx_.goal_tolerance = p.xy_goal_tolerance;
+  ctx_.horizon = steps_ * p.sim_granularity;
+  const PathProjection proj =
+      have_projection_ ? path_.project(pose.x, pose.y, last_s_, fusion_.projection_back_window,
+                                       fusion_.projection_forward_window)
+                       : path_.project(pose.x, pose.y);
+  have_projection_ = true;
+  last_s_ = proj.s;
+  ctx_.robot_projection = proj;
+  out.lateral_error = proj.lateral_error;
+  out.replan_needed = p.use_replan_trigger && replanNeeded(proj, fusion_);
+  ctx_.sub_goal = p.use_rolling_subgoal ? sub_goal_.update(path_, proj, p.lookahead)
+                                        : localGoalInWindow(path_, proj, grid, p.local_goal_margin);
+  out.sub_goal = ctx_.sub_goal;
+  for (TrajectoryCritic* c : critics_) c->prepare(ctx_);
+
+  // --- the robot already in collision: nothing is safe to command ---
+  const TrajPose cur = makePose(pose);
+  if (clearance_.staticClearance(cur) < 0.0) {
+    stopWith(DWAMode::kNoValidCommand, "robot footprint already in collision with the local costmap", out);
+    return finish();
+  }
+  for (const Obstacle& o : obstacles) {
+    if (o.finite() && footprint_.distanceTo(cur, o.x, o.y) <= o.radius) {
+      stopWith(DWAMode::kNoValidCommand, "robot footprint already overlaps a tracked obstacle", out);
+      return finish();
+    }
+  }
+
+  const DynamicWindow win = dynamicWindow(v, w, limits_, p.controller_period);
+  out.window = win;
+  const double v_stop = clampd(0.0, win.v_min, win.v_max);  // slowest reachable forward speed
+  auto rotateTowards = [&](double err) {
+    // Angular speed that can still brake to zero over the remaining angle, within the window.
+    const double w_des = std::copysign(
+        std::min(p.max_vel_theta, std::sqrt(2.0 * p.acc_lim_theta * std::fabs(err))), err);
+    out.v = v_stop;
+    out.w = clampd(w_des, win.w_min, win.w_max);
+    // The footprint must be clear over the swept angle.
+    const double sweep = std::min(std::fabs(err), p.max_vel_theta * ctx_.horizon);
+    TrajPose q = cur;
+    out.trajectory.clear();
+    out.trajectory.push_back(cur);
+    for (double a = 0.1; a < sweep + 0.1; a += 0.1) {
+      q.yaw = normalizeAngle(pose.yaw + std::copysign(std::min(a, sweep), err));
+      q.c = std::cos(q.yaw);
+      q.s = std::sin(q.yaw);
+      out.trajectory.push_back(q);
+      if (clearance_.staticClearance(q) < 0.0) return false;
+    }
+    return true;
+  };
+
+  // --- goal tolerances ---
+  const Pose2D goal = path_.goal();
+  if (xyGoalReached(pose, goal, p.xy_goal_tolerance)) {
+    const double err = normalizeAngle(goal.yaw - pose.yaw);
+    if (std::fabs(err) <= p.yaw_goal_tolerance) {
+      stopWith(DWAMode::kGoalReached, "goal reached", out);
+      return finish();
+    }
+    if (rotateTowards(err)) {
+      out.mode = DWAMode::kRotate;
+      out.reason = "at the goal position: rotating to the goal yaw";
+    } else {
+      stopWith(DWAMode::kNoValidCommand, "at the goal position but rotating to its yaw collides", out);
+    }
+    return finish();
+  }
+
+  // --- eq. 10: lateral threat with hysteresis ---
+  if (p.use_lateral_braking) {
+    const double v_ref = std::max(v, p.warn_speed_ratio * p.target_vel_x);
+    for (std::size_t i = 0; i < obstacles.size(); ++i) {
+      const double T = lateralThreat(pose, v_ref, obstacles[i]);
+      if (T > out.threat) {
+        out.threat = T;
+        out.threat_obstacle = static_cast<int>(i);
+      }
+    }
+    updateThreat(out.threat, out);
+    if (threat_level_ == ThreatLevel::kStop) {
+      std::ostringstream r;
+      r << "lateral threat T=" << out.threat << " (stop above " << p.threat_stop_on << "): emergency stop";
+      stopWith(DWAMode::kStop, r.str(), out);
+      return finish();
+    }
+  }
+
+  // --- rotate in place when the heading error to the path is large ---
+  if (p.use_rotate_in_place) {
+    const double gx = ctx_.sub_goal.x - pose.x, gy = ctx_.sub_goal.y - pose.y;
+    const double bearing = (gx * gx + gy * gy > 0.01) ? std::atan2(gy, gx) : proj.tangent_yaw;
+    const double err = normalizeAngle(bearing - pose.yaw);
+    if (!rotating_ && std::fabs(err) > p.rotate_heading_threshold) rotating_ = true;
+    if (rotating_ && std::fabs(err) < p.rotate_exit_threshold) rotating_ = false;
+    if (rotating_) {
+      if (rotateTowards(err)) {
+        out.mode = out.replan_needed ? DWAMode::kReplan : DWAMode::kRotate;
+        out.reason = out.replan_needed ? "lateral error above replan_lateral_error (rotating)"
+                                       : "heading error to the path above rotate_heading_threshold";
+        return finish();
+      }
+      rotating_ = false;  // blocked: let the sampler find a way
+      out.trajectory.clear();
+    }
+  }
+
+  // --- dynamic window sampling (eq. 8) ---
+  double vcap = p.target_vel_x;
+  if (threat_level_ == ThreatLevel::kWarn) vcap = std::min(vcap, p.warn_speed_ratio * p.target_vel_x);
+  const double v_hi = std::max(win.v_min, std::min(win.v_max, vcap));
+  int best = sampleAndScore(win.v_min, v_hi, p.vx_samples, win.w_min, win.w_max, p.vth_samples, false, out);
+  DWAMode mode = threat_level_ == ThreatLevel::kWarn ? DWAMode::kWarn : DWAMode::kNormal;
+  std::string reason = threat_level_ == ThreatLevel::kWarn ? "lateral threat: speed capped" : "";
+
+  // --- adaptive window expansion: escape velocity candidates ---
+  if (p.use_window_expansion) {
+    if (progress_ref_s_ < 0.0 || proj.s - progress_ref_s_ >= p.escape_progress_distance) {
+      progress_ref_s_ = proj.s;
+      progress_timer_ = 0.0;
+    } else if (threat_level_ == ThreatLevel::kNone) {
+      progress_timer_ += p.controller_period;  // waiting for a crosser is not a dead-lock
+    }
+    const bool stalled = progress_timer_ >= p.escape_no_progress_time;
+    if ((best < 0 || stalled) && escape_timer_ <= 0.0) {
+      escape_timer_ = p.escape_hold_time;
+      progress_timer_ = 0.0;
+    }
+    if (escape_timer_ > 0.0) {
+      escape_timer_ -= p.controller_period;
+      out.escape_active = true;
+      out.escape_velocity = escapeVelocity(remainingLength(path_, proj));
+      const bool had_best = best >= 0;
+      const int eb = sampleAndScore(out.escape_velocity, out.escape_velocity, 1, -p.max_vel_theta,
+                                    p.max_vel_theta, p.vth_samples, true, out);
+      if (eb >= 0) {
+        best = eb;
+        mode = DWAMode::kEscape;
+        reason = had_best ? "no progress: window expanded to the escape velocity"
+                          : "no admissible sample: window expanded to the escape velocity";
+      }
+    }
+  }
+
+  if (best < 0) {
+    std::ostringstream r;
+    r << "no admissible trajectory (" << out.n_rejected << " of " << out.n_samples << " samples collide)";
+    stopWith(DWAMode::kNoValidCommand, r.str(), out);
+    return finish();
+  }
+  if (out.replan_needed) {
+    mode = DWAMode::kReplan;
+    reason = "lateral error above replan_lateral_error";
+  }
+  out.mode = mode;
+  out.reason = reason;
+  out.trajectory = best_poses_;
+  out.scores.assign(best_terms_.begin(), best_terms_.end());
+  if (p.publish_samples) {
+    const std::size_t n = static_cast<std::size_t>(out.n_samples);
+    out.samples.assign(buffer_.begin(), buffer_.begin() + n * steps_);
+    out.sample_costs.assign(costs_.begin(), costs_.begin() + n);
+  }
+  return finish();
+}
+
+}  // namespace orchard_plugins

@@ -1,0 +1,282 @@
+#include "orchard_plugins/obstacle_tracker.h"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+#include <tuple>
+
+namespace orchard_plugins {
+
+namespace {
+constexpr double kPi = 3.141592653589793;
+}
+
+const char* trackerStatusName(TrackerStatus s) {
+  switch (s) {
+    case TrackerStatus::kOk: return "ok";
+    case TrackerStatus::kInvalidScan: return "invalid_scan";
+    case TrackerStatus::kInvalidPose: return "invalid_pose";
+    case TrackerStatus::kStaleStamp: return "stale_stamp";
+    case TrackerStatus::kInvalidParams: return "invalid_params";
+  }
+  return "unknown";
+}
+
+std::string ObstacleTrackerParams::validate() const {
+  std::ostringstream err;
+  const double f[] = {range_min, range_max, static_margin, range_noise_ratio, range_noise_min,
+                      breakpoint_lambda, max_cluster_radius, min_radius, gate_chi2,
+                      gate_max_distance, process_accel_noise, measurement_noise,
+                      initial_velocity_sigma, max_dt};
+  for (double x : f)
+    if (!std::isfinite(x)) return "every parameter must be finite; ";
+  if (range_min < 0.0 || range_max <= range_min) err << "0 <= range_min < range_max required; ";
+  if (static_margin < 0.0) err << "static_margin must be >= 0; ";
+  if (range_noise_ratio < 0.0 || range_noise_min < 0.0) err << "range noise must be >= 0; ";
+  if (breakpoint_lambda <= 0.0 || breakpoint_lambda >= 0.5 * kPi) err << "breakpoint_lambda must be in (0, pi/2); ";
+  if (min_cluster_points < 1) err << "min_cluster_points must be >= 1; ";
+  if (max_cluster_radius <= 0.0 || min_radius < 0.0 || min_radius > max_cluster_radius)
+    err << "0 <= min_radius <= max_cluster_radius, max_cluster_radius > 0 required; ";
+  if (gate_chi2 <= 0.0 || gate_max_distance <= 0.0) err << "gates must be > 0; ";
+  if (process_accel_noise <= 0.0 || measurement_noise <= 0.0 || initial_velocity_sigma <= 0.0)
+    err << "noise sigmas must be > 0; ";
+  if (birth_hits < 1 || death_misses < 1) err << "birth_hits and death_misses must be >= 1; ";
+  if (max_dt <= 0.0) err << "max_dt must be > 0; ";
+  return err.str();
+}
+
+ObstacleTracker::ObstacleTracker(const ObstacleTrackerParams& params) : params_(params) {}
+
+std::string ObstacleTracker::setParams(const ObstacleTrackerParams& params) {
+  const std::string err = params.validate();
+  if (err.empty()) params_ = params;
+  return err;
+}
+
+void ObstacleTracker::reset() {
+  tracks_.clear();
+  have_stamp_ = false;
+}
+
+void ObstacleTracker::predict(double dt) {
+  const double q = params_.process_accel_noise * params_.process_accel_noise;
+  Eigen::Matrix4d F = Eigen::Matrix4d::Identity();
+  F(0, 2) = dt;
+  F(1, 3) = dt;
+  Eigen::Matrix4d Q = Eigen::Matrix4d::Zero();
+  const double a = 0.25 * dt * dt * dt * dt * q, b = 0.5 * dt * dt * dt * q, c = dt * dt * q;
+  Q(0, 0) = Q(1, 1) = a;
+  Q(0, 2) = Q(2, 0) = Q(1, 3) = Q(3, 1) = b;
+  Q(2, 2) = Q(3, 3) = c;
+  for (Track& t : tracks_) {
+    t.x = F * t.x;
+    t.P = F * t.P * F.transpose() + Q;
+  }
+}
+
+void ObstacleTracker::extractClusters(const float* ranges, int n, double angle_min,
+                                      double angle_increment, const Pose2D& sp,
+                                      TrackerResult& out) {
+  points_.clear();
+  point_beam_.clear();
+  clusters_.clear();
+  std::vector<double>& rng = range_scratch_;
+  rng.clear();
+  const bool have_map = static_field_.width() > 0;
+  const double mx0 = static_field_.originX(), my0 = static_field_.originY();
+  const double mx1 = mx0 + static_field_.width() * static_field_.resolution();
+  const double my1 = my0 + static_field_.height() * static_field_.resolution();
+  for (int i = 0; i < n; ++i) {
+    const double r = ranges[i];
+    if (!std::isfinite(r) || r < params_.range_min || r > params_.range_max) continue;
+    ++out.n_points;
+    const double a = sp.yaw + angle_min + i * angle_increment;
+    const double px = sp.x + r * std::cos(a), py = sp.y + r * std::sin(a);
+    if (have_map && px >= mx0 && py >= my0 && px < mx1 && py < my1 &&
+        static_field_.distanceAt(px, py) < params_.static_margin)
+      continue;  // on (or next to) a mapped obstacle
+    points_.emplace_back(px, py);
+    point_beam_.push_back(i);
+    rng.push_back(r);
+  }
+  out.n_dynamic_points = static_cast<int>(points_.size());
+  if (points_.empty()) return;
+
+  // Adaptive breakpoint (Borges & Aldon): D = r sin(dphi) / sin(lambda - dphi) + 3 sigma_r.
+  auto breaks = [&](std::size_t i, std::size_t j, int dbeam) {
+    const double dphi = std::fabs(dbeam * angle_increment);
+    if (dphi >= params_.breakpoint_lambda) return true;
+    const double sigma = std::max(params_.range_noise_min, params_.range_noise_ratio * rng[i]);
+    const double D = rng[i] * std::sin(dphi) / std::sin(params_.breakpoint_lambda - dphi) + 3.0 * sigma;
+    return (points_[j] - points_[i]).norm() > D;
+  };
+  std::vector<std::pair<std::size_t, std::size_t>>& segs = seg_scratch_;  // [first, last] point index
+  segs.clear();
+  std::size_t start = 0;
+  for (std::size_t i = 1; i < points_.size(); ++i) {
+    if (breaks(i - 1, i, point_beam_[i] - point_beam_[i - 1])) {
+      segs.emplace_back(start, i - 1);
+      start = i;
+    }
+  }
+  segs.emplace_back(start, points_.size() - 1);
+  // A full turn: the last and the first segment may be one object across the seam.
+  bool wrap = false;
+  if (segs.size() > 1 && std::fabs(n * angle_increment) >= 2.0 * kPi - 1.5 * std::fabs(angle_increment)) {
+    const int dbeam = (n - point_beam_.back()) + point_beam_.front();
+    wrap = !breaks(points_.size() - 1, 0, dbeam);
+  }
+  auto addCluster = [&](const std::vector<std::size_t>& idx) {
+    if (static_cast<int>(idx.size()) < params_.min_cluster_points) return;
+    Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+    for (std::size_t k : idx) mean += points_[k];
+    mean /= static_cast<double>(idx.size());
+    double extent = 0.0;
+    for (std::size_t a = 0; a < idx.size(); ++a)
+      for (std::size_t b = a + 1; b < idx.size(); ++b)
+        extent = std::max(extent, (points_[idx[a]] - points_[idx[b]]).norm());
+    const double radius = std::max(params_.min_radius, 0.5 * extent);
+    if (radius > params_.max_cluster_radius) return;  // a wall or hedge, not an object
+    // The laser sees the near side only: for beams evenly spread across a disc far away, the
+    // mean depth of the visible points is pi/4 r in front of the centre.
+    Eigen::Vector2d away(mean.x() - sp.x, mean.y() - sp.y);
+    const double nrm = away.norm();
+    if (nrm > 1e-9) mean += (0.25 * kPi * radius / nrm) * away;
+    clusters_.push_back(Cluster{mean, radius});
+  };
+  std::vector<std::size_t> idx;
+  const std::size_t first = wrap ? 1 : 0, last = wrap ? segs.size() - 1 : segs.size();
+  for (std::size_t s = first; s < last; ++s) {
+    idx.clear();
+    for (std::size_t k = segs[s].first; k <= segs[s].second; ++k) idx.push_back(k);
+    addCluster(idx);
+  }
+  if (wrap) {
+    idx.clear();
+    for (std::size_t k = segs.back().first; k <= segs.back().second; ++k) idx.push_back(k);
+    for (std::size_t k = segs.front().first; k <= segs.front().second; ++k) idx.push_back(k);
+    addCluster(idx);
+  }
+  out.n_clusters = static_cast<int>(clusters_.size());
+}
+
+Obstacle ObstacleTracker::toObstacle(const Track& t, double stamp) const {
+  Obstacle o;
+  o.id = t.id;
+  o.x = t.x(0);
+  o.y = t.x(1);
+  o.vx = t.x(2);
+  o.vy = t.x(3);
+  o.radius = t.radius;
+  o.age = stamp - t.first_stamp;
+  o.hits = t.hits;
+  o.covariance = t.P;
+  return o;
+}
+
+TrackerResult ObstacleTracker::update(const float* ranges, int n, double angle_min,
+                                      double angle_increment, const Pose2D& sensor_pose,
+                                      double stamp, const GridView& static_map) {
+  const auto t0 = std::chrono::steady_clock::now();
+  TrackerResult out;
+  auto finish = [&](TrackerStatus st, const std::string& why) {
+    out.status = st;
+    out.reason = why;
+    for (const Track& t : tracks_) {
+      if (t.confirmed) out.tracks.push_back(toObstacle(t, have_stamp_ ? last_stamp_ : stamp));
+      else ++out.n_tentative;
+    }
+    out.compute_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    return out;
+  };
+  const std::string perr = params_.validate();
+  if (!perr.empty()) return finish(TrackerStatus::kInvalidParams, "invalid parameters: " + perr);
+  if (ranges == nullptr || n <= 0) return finish(TrackerStatus::kInvalidScan, "empty scan");
+  if (!std::isfinite(angle_min) || !std::isfinite(angle_increment) || angle_increment == 0.0)
+    return finish(TrackerStatus::kInvalidScan, "angle_min / angle_increment not finite or zero increment");
+  if (!sensor_pose.finite()) return finish(TrackerStatus::kInvalidPose, "sensor pose is not finite");
+  if (!std::isfinite(stamp)) return finish(TrackerStatus::kStaleStamp, "stamp is not finite");
+  if (have_stamp_ && stamp <= last_stamp_)
+    return finish(TrackerStatus::kStaleStamp, "stamp not after the previous scan");
+
+  if (static_map.valid()) static_field_.update(static_map);
+  else static_field_.update(GridView());  // no map: no filtering
+
+  if (have_stamp_) {
+    const double dt = stamp - last_stamp_;
+    if (dt > params_.max_dt) tracks_.clear();  // too old to predict
+    else predict(dt);
+  }
+  last_stamp_ = stamp;
+  have_stamp_ = true;
+
+  extractClusters(ranges, n, angle_min, angle_increment, sensor_pose, out);
+
+  // Gated global-nearest-neighbour association (greedy on the Mahalanobis distance).
+  const double R = params_.measurement_noise * params_.measurement_noise;
+  std::vector<std::tuple<double, std::size_t, std::size_t>>& pairs = pair_scratch_;
+  pairs.clear();
+  for (std::size_t ti = 0; ti < tracks_.size(); ++ti) {
+    const Track& t = tracks_[ti];
+    Eigen::Matrix2d S = t.P.topLeftCorner<2, 2>();
+    S(0, 0) += R;
+    S(1, 1) += R;
+    const Eigen::Matrix2d Si = S.inverse();
+    for (std::size_t ci = 0; ci < clusters_.size(); ++ci) {
+      const Eigen::Vector2d y = clusters_[ci].centre - t.x.head<2>();
+      if (y.norm() > params_.gate_max_distance) continue;
+      const double d2 = y.dot(Si * y);
+      if (d2 <= params_.gate_chi2) pairs.emplace_back(d2, ti, ci);
+    }
+  }
+  std::sort(pairs.begin(), pairs.end());
+  std::vector<char> t_used(tracks_.size(), 0), c_used(clusters_.size(), 0);
+  for (const auto& pr : pairs) {
+    const std::size_t ti = std::get<1>(pr), ci = std::get<2>(pr);
+    if (t_used[ti] || c_used[ci]) continue;
+    t_used[ti] = c_used[ci] = 1;
+    Track& t = tracks_[ti];
+    Eigen::Matrix2d S = t.P.topLeftCorner<2, 2>();
+    S(0, 0) += R;
+    S(1, 1) += R;
+    const Eigen::Matrix<double, 4, 2> K = t.P.leftCols<2>() * S.inverse();
+    const Eigen::Vector2d y = clusters_[ci].centre - t.x.head<2>();
+    t.x += K * y;
+    Eigen::Matrix<double, 2, 4> H = Eigen::Matrix<double, 2, 4>::Zero();
+    H(0, 0) = H(1, 1) = 1.0;
+    const Eigen::Matrix4d IKH = Eigen::Matrix4d::Identity() - K * H;
+    t.P = IKH * t.P * IKH.transpose() + K * (R * Eigen::Matrix2d::Identity()) * K.transpose();  // Joseph form
+    t.radius = 0.7 * t.radius + 0.3 * clusters_[ci].radius;
+    ++t.hits;
+    t.misses = 0;
+    if (t.hits >= params_.birth_hits) t.confirmed = true;
+  }
+  // Misses and deaths.
+  std::size_t keep = 0;
+  for (std::size_t ti = 0; ti < tracks_.size(); ++ti) {
+    Track& t = tracks_[ti];
+    if (!t_used[ti]) ++t.misses;
+    const int limit = t.confirmed ? params_.death_misses : std::min(2, params_.death_misses);
+    if (t.misses < limit) tracks_[keep++] = t;
+  }
+  tracks_.resize(keep);
+  // Births.
+  const double sv = params_.initial_velocity_sigma;
+  for (std::size_t ci = 0; ci < clusters_.size(); ++ci) {
+    if (c_used[ci]) continue;
+    Track t;
+    t.id = next_id_++;
+    t.x << clusters_[ci].centre.x(), clusters_[ci].centre.y(), 0.0, 0.0;
+    t.P = Eigen::Vector4d(R, R, sv * sv, sv * sv).asDiagonal();
+    t.radius = clusters_[ci].radius;
+    t.first_stamp = stamp;
+    t.hits = 1;
+    t.confirmed = params_.birth_hits <= 1;
+    tracks_.push_back(t);
+  }
+  return finish(TrackerStatus::kOk, "");
+}
+
+}  // namespace orchard_plugins
