@@ -41,6 +41,11 @@ def _yaw(q) -> float:
     return math.atan2(2.0 * (q.w * q.z + q.x * q.y), q.w * q.w + q.x * q.x - q.y * q.y - q.z * q.z)
 
 
+def _name(value) -> str:
+    """An enum's name or a string as it is (the bindings give either)."""
+    return str(getattr(value, "name", value))
+
+
 def _planar(transform):
     t = transform.transform
     return (t.translation.x, t.translation.y, _yaw(t.rotation))
@@ -127,7 +132,7 @@ class NavNode:
             res = self.core.add_scan(np.asarray(msg.ranges, dtype=np.float32), msg.angle_min,
                                      msg.angle_increment, pose, msg.header.stamp.to_sec(),
                                      msg.range_min)
-        if res is not None and str(res.status.name) != "ok":
+        if res is not None and _name(res.status) != "ok":
             rospy.logwarn_throttle(2.0, "orchard_nav: tracker: %s", res.reason)
 
     def _on_odom(self, msg):
@@ -284,7 +289,7 @@ class NavNode:
                     for pub in self.plan_pubs:
                         pub.publish(path)
                 cmd = core.control(pose, self.velocity)
-            mode = str(cmd.mode.name) if hasattr(cmd.mode, "name") else str(cmd.mode)
+            mode = _name(cmd.mode)
             if mode == "goal_reached":
                 self._stop()
                 n = sum(replans.values())
