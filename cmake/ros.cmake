@@ -18,6 +18,12 @@ find_package(catkin REQUIRED COMPONENTS ${ORCHARD_ROS_COMPONENTS})
 if(DEFINED PYTHON_EXECUTABLE AND NOT DEFINED Python_EXECUTABLE)
   set(Python_EXECUTABLE ${PYTHON_EXECUTABLE})
 endif()
+# Find that interpreter with its development files now: packages found below (ROS 2-era ament
+# configs that Debian ships, e.g. angles) may find Python3 with the interpreter only, and
+# pybind11 would then pick that incomplete Python3 (no Python3_add_library).
+if(ORCHARD_BUILD_PYTHON AND NOT CMAKE_VERSION VERSION_LESS 3.12)
+  find_package(Python COMPONENTS Interpreter Development REQUIRED)
+endif()
 
 # --- optional navigation stack --------------------------------------------------------------
 set(ORCHARD_WITH_NAV OFF)

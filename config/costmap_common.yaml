@@ -12,7 +12,6 @@ footprint: [[0.30, 0.25], [0.30, -0.25], [-0.30, -0.25], [-0.30, 0.25]]  # [m] i
 footprint_padding: 0.0          # [m]
 resolution: 0.05                # [m/cell]
 transform_tolerance: 0.3        # [s] tf age accepted
-map_type: costmap
 
 obstacle_layer:
   enabled: true
