@@ -93,7 +93,7 @@ def test_sim_launch_wires_the_nodes():
 
 def test_bad_argument_value_is_an_error():
     import roslaunch.core
-    with pytest.raises(roslaunch.core.RLException, match="with_drivers|maybe|boolean"):
+    with pytest.raises((roslaunch.core.RLException, ValueError), match="maybe"):
         load("robot.launch", ["with_drivers:=maybe"])
 
 
