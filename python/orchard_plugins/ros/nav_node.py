@@ -57,7 +57,7 @@ class NavNode:
         import rospy
         import tf2_ros
         from geometry_msgs.msg import PoseStamped, Twist
-        from move_base_msgs.msg import MoveBaseAction
+        from move_base_msgs.msg import MoveBaseAction, MoveBaseActionGoal
         from nav_msgs.msg import OccupancyGrid, Odometry, Path
         from sensor_msgs.msg import LaserScan
 
@@ -94,7 +94,8 @@ class NavNode:
         rospy.Subscriber("odom", Odometry, self._on_odom, queue_size=5)
         self.server = actionlib.SimpleActionServer("move_base", MoveBaseAction,
                                                    execute_cb=self._execute, auto_start=False)
-        self.client = actionlib.SimpleActionClient("move_base", MoveBaseAction)
+        self.action_goal_pub = rospy.Publisher("move_base/goal", MoveBaseActionGoal, queue_size=1)
+        self._simple_goals = 0
         rospy.Subscriber("move_base_simple/goal", PoseStamped, self._on_simple_goal, queue_size=1)
         self.server.start()
 
@@ -140,8 +141,16 @@ class NavNode:
         self.velocity = (msg.twist.twist.linear.x, msg.twist.twist.angular.z)
 
     def _on_simple_goal(self, msg):
-        from move_base_msgs.msg import MoveBaseGoal
-        self.client.send_goal(MoveBaseGoal(target_pose=msg))
+        # As move_base: wrap the pose into an action goal on the server's own goal topic.
+        from move_base_msgs.msg import MoveBaseActionGoal
+        self._simple_goals += 1
+        g = MoveBaseActionGoal()
+        g.header.stamp = self.rospy.get_rostime()
+        g.goal_id.stamp = g.header.stamp
+        g.goal_id.id = "move_base_simple/goal-%d-%.3f" % (self._simple_goals, g.header.stamp.to_sec())
+        g.goal.target_pose = msg
+        self.rospy.loginfo("orchard_nav: goal on move_base_simple/goal")
+        self.action_goal_pub.publish(g)
 
     def _lookup(self, frame, stamp=None):
         """Planar pose of `frame` in the global frame (at `stamp`, else the latest)."""

@@ -373,6 +373,9 @@ def main(argv=None):
         node.spin()
     except rospy.ROSInterruptException:
         pass
+    except rospy.ROSException:
+        if not rospy.is_shutdown():  # publishing to a topic closed by the shutdown is fine
+            raise
     return 0
 
 

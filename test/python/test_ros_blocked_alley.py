@@ -1,0 +1,43 @@
+"""A parked tractor (not in the map) blocks the alley of the first plan: the standalone
+navigation node re-plans around it through the inter-tree gaps and reaches the goal."""
+import math
+
+import pytest
+
+from test_ros_nav_sim import Launch, Robot
+
+pytestmark = [pytest.mark.ros, pytest.mark.slow]
+
+
+BLOCKED = """
+world:
+  rows: 10
+  trees_per_row: 19
+  headland_x: 2.0
+  headland_y: 1.0
+  extra_objects:   # a parked tractor across alley 0, not in the map
+    - {name: tractor, x: 9.0, y: 2.0, length: 1.5, width: 1.2, known: false}
+start: [1.0, 2.0, 0.0]
+"""
+
+
+def test_blocked_alley_makes_it_replan(roscore, rospy_node, tmp_path):
+    world = tmp_path / "blocked.yaml"
+    world.write_text(BLOCKED)
+    launch = Launch(tmp_path, f"world_file:={world}")
+    robot = None
+    try:
+        robot = Robot(rospy_node, launch)
+        robot.goal(14.0, 2.0)
+        state, text, GoalStatus = robot.wait(90.0)
+        assert state == GoalStatus.SUCCEEDED, text + "\n" + launch.tail()
+        blocked = int(text.split("blocked: ")[1].split(",")[0])
+        assert blocked >= 1, text
+        assert robot.plans >= 2
+        assert robot.collisions == 0
+        x, y = robot.pose()
+        assert math.hypot(x - 14.0, y - 2.0) < 0.25
+    finally:
+        if robot is not None:
+            robot.close()
+        launch.stop()

@@ -1,0 +1,242 @@
+"""End to end with a real roscore: the simulator node and the standalone navigation node
+(sim.launch), driven through the move_base action as any move_base client would."""
+import math
+import os
+import pathlib
+import signal
+import subprocess
+import sys
+import threading
+import time
+
+import pytest
+
+import orchard_plugins
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+pytestmark = [pytest.mark.ros, pytest.mark.slow]
+
+RTF = 3.0  # sim seconds per wall second
+
+
+def launch_env():
+    """The test process's environment (the roscore fixture set ROS_MASTER_URI, ROS_PACKAGE_PATH
+    and PATH) with this process's orchard_plugins importable by the nodes."""
+    env = dict(os.environ)
+    pkg_parent = str(pathlib.Path(orchard_plugins.__file__).resolve().parents[1])
+    env["PYTHONPATH"] = os.pathsep.join([pkg_parent] + [p for p in env.get("PYTHONPATH", "").split(os.pathsep) if p])
+    return env
+
+
+class Launch:
+    """`roslaunch orchard_plugins sim.launch ...` in its own process group."""
+
+    def __init__(self, tmp, *args):
+        self.log_path = pathlib.Path(tmp) / "roslaunch.log"
+        self.log = open(self.log_path, "wb")
+        self.proc = subprocess.Popen(
+            ["roslaunch", "--wait", "orchard_plugins", "sim.launch", "noise:=false",
+             f"real_time_factor:={RTF}", *args],
+            env=launch_env(), stdout=self.log, stderr=subprocess.STDOUT,
+            stdin=subprocess.DEVNULL, start_new_session=True)
+
+    def tail(self):
+        self.log.flush()
+        return self.log_path.read_text(errors="replace")[-4000:]
+
+    def stop(self):
+        if self.proc.poll() is None:
+            os.killpg(self.proc.pid, signal.SIGINT)
+            try:
+                self.proc.wait(timeout=20)
+            except subprocess.TimeoutExpired:
+                os.killpg(self.proc.pid, signal.SIGKILL)
+                self.proc.wait()
+        self.log.close()
+
+
+class Robot:
+    """Client side: action client, ground truth, last cmd_vel, mute switch."""
+
+    def __init__(self, rospy, launch):
+        import actionlib
+        from geometry_msgs.msg import Twist
+        from move_base_msgs.msg import MoveBaseAction
+        from nav_msgs.msg import Odometry, Path
+        from std_msgs.msg import String, UInt32
+
+        self.rospy = rospy
+        self.lock = threading.Lock()
+        self.truth = None
+        self.cmds = []        # (wall time, v, w)
+        self.plans = 0
+        self.collisions = 0
+        self.subs = [
+            rospy.Subscriber("/orchard_sim/ground_truth", Odometry, self._on_truth),
+            rospy.Subscriber("/cmd_vel", Twist, self._on_cmd),
+            rospy.Subscriber("/move_base/ImprovedAStarPlanner/plan", Path, self._on_plan),
+            rospy.Subscriber("/orchard_sim/collisions", UInt32, self._on_coll),
+        ]
+        self.mute_pub = rospy.Publisher("/orchard_sim/mute", String, queue_size=1, latch=True)
+        self.client = actionlib.SimpleActionClient("move_base", MoveBaseAction)
+        deadline = time.monotonic() + 60
+        while not self.client.wait_for_server(rospy.Duration(1.0)):
+            if launch.proc.poll() is not None or time.monotonic() > deadline:
+                pytest.fail("move_base action server did not come up:\n" + launch.tail())
+        while self.truth is None:  # the simulator is running
+            if time.monotonic() > deadline:
+                pytest.fail("no ground truth from the simulator:\n" + launch.tail())
+            time.sleep(0.1)
+        time.sleep(2.0)  # the navigation node's scan and odom subscriptions connect
+
+    def close(self):
+        for s in self.subs:
+            s.unregister()
+        self.mute_pub.unregister()
+
+    def _on_truth(self, m):
+        with self.lock:
+            self.truth = m
+
+    def _on_cmd(self, m):
+        with self.lock:
+            self.cmds.append((time.monotonic(), m.linear.x, m.angular.z))
+
+    def _on_plan(self, m):
+        with self.lock:
+            self.plans += 1
+
+    def _on_coll(self, m):
+        self.collisions = m.data
+
+    def pose(self):
+        p = self.truth.pose.pose
+        return p.position.x, p.position.y
+
+    def speed(self):
+        return abs(self.truth.twist.twist.linear.x)
+
+    def goal(self, x, y, yaw=0.0):
+        from move_base_msgs.msg import MoveBaseGoal
+        g = MoveBaseGoal()
+        g.target_pose.header.frame_id = "map"
+        g.target_pose.pose.position.x = x
+        g.target_pose.pose.position.y = y
+        g.target_pose.pose.orientation.z = math.sin(0.5 * yaw)
+        g.target_pose.pose.orientation.w = math.cos(0.5 * yaw)
+        self.client.send_goal(g)
+
+    def wait(self, wall_timeout):
+        from actionlib_msgs.msg import GoalStatus
+        # the test client joined the master before /use_sim_time was set: wall-clock durations
+        self.client.wait_for_result(self.rospy.Duration(wall_timeout))
+        return self.client.get_state(), self.client.get_goal_status_text(), GoalStatus
+
+    def wait_moving(self, timeout=20.0):
+        deadline = time.monotonic() + timeout
+        while self.speed() < 0.1:
+            assert time.monotonic() < deadline, "the robot never started moving"
+            time.sleep(0.05)
+
+    def wait_zero_cmd(self, timeout=3.0):
+        """The last cmd_vel is (0, 0) (it may arrive just after the action result)."""
+        deadline = time.monotonic() + timeout
+        while not self.cmds or self.cmds[-1][1:] != (0.0, 0.0):
+            assert time.monotonic() < deadline, f"last cmd_vel is {self.cmds[-1:]} , not zero"
+            time.sleep(0.05)
+
+    def wait_stopped(self, timeout=10.0):
+        deadline = time.monotonic() + timeout
+        while self.speed() > 0.01:
+            assert time.monotonic() < deadline, f"the robot did not stop (speed {self.speed():.2f} m/s)"
+            time.sleep(0.05)
+
+
+@pytest.fixture(scope="module")
+def sim(roscore, rospy_node, tmp_path_factory):
+    launch = Launch(tmp_path_factory.mktemp("sim"), "sensor_timeout:=1.0")
+    try:
+        robot = Robot(rospy_node, launch)
+        yield robot
+        robot.close()
+    finally:
+        launch.stop()
+
+
+def test_simple_goal_topic_drives_the_robot(sim):
+    # First in this module: the node stamps this goal with sim time, the test's action client
+    # (a node on wall time) stamps its goals with wall time, and a simple action server drops a
+    # goal older than the last one it got.
+    from geometry_msgs.msg import PoseStamped
+    sim.wait_stopped()
+    pub = sim.rospy.Publisher("/move_base_simple/goal", PoseStamped, queue_size=1, latch=True)
+    deadline = time.monotonic() + 10
+    while pub.get_num_connections() == 0:
+        assert time.monotonic() < deadline, "nobody subscribes to /move_base_simple/goal"
+        time.sleep(0.05)
+    start = sim.pose()
+    g = PoseStamped()
+    g.header.frame_id = "map"
+    g.pose.position.x, g.pose.position.y = start[0] + 3.0, 2.0
+    g.pose.orientation.w = 1.0
+    pub.publish(g)
+    sim.wait_moving()
+    sim.client.cancel_all_goals()
+    pub.unregister()
+    sim.wait_stopped()
+
+
+def test_goal_inside_a_trunk_is_rejected(sim):
+    sim.goal(4.0, 3.0)  # the trunk of row 1, tree 1
+    state, text, GoalStatus = sim.wait(10.0)
+    assert state == GoalStatus.ABORTED
+    assert "inside an obstacle" in text and "(4.00, 3.00)" in text
+    assert sim.speed() < 0.01
+
+
+def test_goal_off_the_map_is_rejected(sim):
+    sim.goal(55.0, 2.0)
+    state, text, GoalStatus = sim.wait(10.0)
+    assert state == GoalStatus.ABORTED and "outside the map" in text
+
+
+def test_move_base_action_goal_is_reached(sim):
+    plans = sim.plans
+    sim.goal(7.0, 2.0)
+    state, text, GoalStatus = sim.wait(40.0)
+    assert state == GoalStatus.SUCCEEDED, text
+    x, y = sim.pose()
+    assert math.hypot(x - 7.0, y - 2.0) < 0.25
+    assert sim.collisions == 0
+    assert sim.plans > plans  # the plan was published
+    sim.wait_zero_cmd()  # stopped at the goal
+
+
+def test_cancel_stops_the_robot(sim):
+    sim.wait_stopped()
+    sim.goal(20.0, 2.0)
+    sim.wait_moving()
+    sim.client.cancel_goal()
+    state, text, GoalStatus = sim.wait(10.0)
+    assert state == GoalStatus.PREEMPTED
+    assert "cancelled" in text
+    sim.wait_zero_cmd()
+    sim.wait_stopped()
+
+
+@pytest.mark.parametrize("sensor", ["scan", "odom"])
+def test_silent_sensor_stops_and_reports(sim, sensor):
+    from std_msgs.msg import String
+    sim.wait_stopped()
+    sim.goal(sim.pose()[0] + 6.0, 2.0)
+    sim.wait_moving()
+    sim.mute_pub.publish(String(sensor))
+    try:
+        state, text, GoalStatus = sim.wait(15.0)
+        assert state == GoalStatus.ABORTED
+        assert f"no /{sensor}" in text and "robot stopped" in text
+        sim.wait_zero_cmd()
+        sim.wait_stopped()
+    finally:
+        sim.mute_pub.publish(String(""))
+        time.sleep(1.0)
