@@ -13,17 +13,55 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using Vec2 = PathSmoother::Vec2;
 
-// Samples of a segment: spacing <= a quarter cell.
-int sampleCount(const Vec2& a, const Vec2& b, double res) {
-  return std::max(1, static_cast<int>(std::ceil((b - a).norm() / (0.25 * res))));
+// Visits every cell the segment a-b passes through (Amanatides & Woo grid traversal; at an
+// exact corner crossing both side cells too), calling visit(distance) until it returns false.
+// A cell outside the field counts as distance 0. Returns false when a visit returned false.
+template <typename Visit>
+bool traverse(const Vec2& a, const Vec2& b, const DistanceField& df, Visit visit) {
+  const double res = df.resolution();
+  const double ax = (a.x() - df.originX()) / res, ay = (a.y() - df.originY()) / res;
+  const double bx = (b.x() - df.originX()) / res, by = (b.y() - df.originY()) / res;
+  if (!std::isfinite(ax) || !std::isfinite(ay) || !std::isfinite(bx) || !std::isfinite(by))
+    return visit(0.0f);
+  int ix = static_cast<int>(std::floor(ax)), iy = static_cast<int>(std::floor(ay));
+  const int ex = static_cast<int>(std::floor(bx)), ey = static_cast<int>(std::floor(by));
+  const double dx = bx - ax, dy = by - ay;
+  const int sx = dx > 0 ? 1 : (dx < 0 ? -1 : 0);
+  const int sy = dy > 0 ? 1 : (dy < 0 ? -1 : 0);
+  constexpr double kBig = std::numeric_limits<double>::infinity();
+  const double tdx = sx != 0 ? std::abs(1.0 / dx) : kBig;
+  const double tdy = sy != 0 ? std::abs(1.0 / dy) : kBig;
+  double tmx = sx > 0 ? (ix + 1 - ax) * tdx : (sx < 0 ? (ax - ix) * tdx : kBig);
+  double tmy = sy > 0 ? (iy + 1 - ay) * tdy : (sy < 0 ? (ay - iy) * tdy : kBig);
+  if (!visit(df.distance(ix, iy))) return false;
+  const int max_steps = std::abs(ex - ix) + std::abs(ey - iy) + 2;
+  for (int n = 0; n < max_steps && (ix != ex || iy != ey); ++n) {
+    if (std::abs(tmx - tmy) < 1e-12) {
+      // Through a cell corner: both side cells touch the segment's end point region.
+      if (!visit(df.distance(ix + sx, iy)) || !visit(df.distance(ix, iy + sy))) return false;
+      ix += sx;
+      iy += sy;
+      tmx += tdx;
+      tmy += tdy;
+    } else if (tmx < tmy) {
+      if (tmx > 1.0) break;
+      ix += sx;
+      tmx += tdx;
+    } else {
+      if (tmy > 1.0) break;
+      iy += sy;
+      tmy += tdy;
+    }
+    if (!visit(df.distance(ix, iy))) return false;
+  }
+  return true;
 }
 float segmentMin(const Vec2& a, const Vec2& b, const DistanceField& df) {
-  const int n = sampleCount(a, b, df.resolution());
   float m = std::numeric_limits<float>::infinity();
-  for (int i = 0; i <= n; ++i) {
-    const Vec2 p = a + (b - a) * (static_cast<double>(i) / n);
-    m = std::min(m, df.distanceAt(p.x(), p.y()));
-  }
+  traverse(a, b, df, [&m](float d) {
+    m = std::min(m, d);
+    return true;
+  });
   return m;
 }
 // Eq. 7: cubic Bezier with control points p1, p2.
@@ -55,13 +93,8 @@ double PathSmoother::required(double raw_min) const {
 }
 
 bool PathSmoother::segmentClear(const Vec2& a, const Vec2& b, double req, const DistanceField& df) {
-  const int n = sampleCount(a, b, df.resolution());
   const float r = static_cast<float>(req);
-  for (int i = 0; i <= n; ++i) {
-    const Vec2 p = a + (b - a) * (static_cast<double>(i) / n);
-    if (df.distanceAt(p.x(), p.y()) < r) return false;
-  }
-  return true;
+  return traverse(a, b, df, [r](float d) { return d >= r; });
 }
 
 std::vector<Vec2> PathSmoother::simplify(const std::vector<Vec2>& raw, const DistanceField& df) const {
@@ -194,7 +227,7 @@ std::vector<Pose2D> PathSmoother::smooth(const std::vector<Vec2>& raw, double go
       const Vec2 a = v[i] - s * uin, b = v[i] + s * uout;
       const Vec2 c1 = a + (2.0 / 3.0) * s * uin, c2 = b - (2.0 / 3.0) * s * uout;
       const double req = required(std::min(segmentMin(a, v[i], df), segmentMin(v[i], b, df)));
-      const int m = std::max(4, static_cast<int>(std::ceil(2.0 * s / (0.25 * res))));
+      const int m = std::max(4, static_cast<int>(std::ceil(2.0 * s / (0.5 * res))));
       curve.clear();
       for (int k = 0; k <= m; ++k) curve.push_back(bezier(a, c1, c2, b, static_cast<double>(k) / m));
       bool clear = true;

@@ -62,7 +62,8 @@ class PathSmoother {
   /// Resample a polyline uniformly by arc length (first and last point kept), yaw from the
   /// tangent, goal_yaw on the last pose. Step <= 0 keeps the polyline's points.
   static std::vector<Pose2D> resample(const std::vector<Vec2>& pts, double step, double goal_yaw);
-  /// True when every sample (spacing <= a quarter cell) of segment a-b has distance >= req.
+  /// True when every cell segment a-b passes through (exact grid traversal) has distance >= req
+  /// (a cell outside the field has distance 0).
   static bool segmentClear(const Vec2& a, const Vec2& b, double req, const DistanceField& df);
 
  private:
