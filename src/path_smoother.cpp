@@ -36,8 +36,9 @@ bool traverse(const Vec2& a, const Vec2& b, const DistanceField& df, Visit visit
   if (!visit(df.distance(ix, iy))) return false;
   const int max_steps = std::abs(ex - ix) + std::abs(ey - iy) + 2;
   for (int n = 0; n < max_steps && (ix != ex || iy != ey); ++n) {
-    if (std::abs(tmx - tmy) < 1e-12) {
-      // Through a cell corner: both side cells touch the segment's end point region.
+    if (std::abs(tmx - tmy) < 1e-9) {
+      // Through (or within rounding of) a cell corner: the side cells count too, so that a point
+      // of the segment rounded into either of them is covered.
       if (!visit(df.distance(ix + sx, iy)) || !visit(df.distance(ix, iy + sy))) return false;
       ix += sx;
       iy += sy;
@@ -55,14 +56,6 @@ bool traverse(const Vec2& a, const Vec2& b, const DistanceField& df, Visit visit
     if (!visit(df.distance(ix, iy))) return false;
   }
   return true;
-}
-float segmentMin(const Vec2& a, const Vec2& b, const DistanceField& df) {
-  float m = std::numeric_limits<float>::infinity();
-  traverse(a, b, df, [&m](float d) {
-    m = std::min(m, d);
-    return true;
-  });
-  return m;
 }
 // Eq. 7: cubic Bezier with control points p1, p2.
 Vec2 bezier(const Vec2& p0, const Vec2& p1, const Vec2& p2, const Vec2& p3, double t) {
@@ -98,14 +91,29 @@ bool PathSmoother::segmentClear(const Vec2& a, const Vec2& b, double req, const 
 }
 
 std::vector<Vec2> PathSmoother::simplify(const std::vector<Vec2>& raw, const DistanceField& df) const {
+  std::vector<double> req;
+  return simplifyImpl(raw, df, req);
+}
+
+std::vector<Vec2> PathSmoother::simplifyImpl(const std::vector<Vec2>& raw, const DistanceField& df,
+                                             std::vector<double>& seg_req) const {
   const int n = static_cast<int>(raw.size());
-  if (n <= 2 || !params_.simplify || df.width() == 0) return raw;
+  seg_req.clear();
+  if (n < 2 || df.width() == 0) {
+    if (n >= 2) seg_req.assign(static_cast<std::size_t>(n - 1), params_.inscribed_radius);
+    return raw;
+  }
   std::vector<float> dv(raw.size());
   for (int i = 0; i < n; ++i) dv[i] = df.distanceAt(raw[i].x(), raw[i].y());
+  if (!params_.simplify) {
+    for (int i = 0; i + 1 < n; ++i) seg_req.push_back(required(std::min(dv[i], dv[i + 1])));
+    return raw;
+  }
   auto ok = [&](int i, int j, float raw_min) {
     return segmentClear(raw[i], raw[j], required(raw_min), df);
   };
   std::vector<Vec2> out{raw[0]};
+  std::vector<double> req;
   int i = 0;
   while (i < n - 1) {
     // lo: farthest accepted end (the next raw point always is); gallop, then bisect.
@@ -138,9 +146,25 @@ std::vector<Vec2> PathSmoother::simplify(const std::vector<Vec2>& raw, const Dis
       }
     }
     out.push_back(raw[lo]);
+    req.push_back(required(lo_min));
     i = lo;
   }
-  return out;
+  // Drop vertices collinear with their neighbours (each piece was checked, so is the union), so
+  // that corners are real corners and their cuts can use the whole segments.
+  std::vector<Vec2> merged{out[0]};
+  seg_req.push_back(req[0]);
+  for (std::size_t k = 1; k + 1 < out.size(); ++k) {
+    const Vec2 d1 = out[k] - merged.back(), d2 = out[k + 1] - out[k];
+    const double cross = d1.x() * d2.y() - d1.y() * d2.x();
+    if (std::abs(cross) <= 1e-9 * d1.norm() * d2.norm() && d1.dot(d2) > 0.0) {
+      seg_req.back() = std::min(seg_req.back(), req[k]);
+      continue;
+    }
+    merged.push_back(out[k]);
+    seg_req.push_back(req[k]);
+  }
+  merged.push_back(out.back());
+  return merged;
 }
 
 std::vector<Pose2D> PathSmoother::resample(const std::vector<Vec2>& in, double step, double goal_yaw) {
@@ -207,7 +231,8 @@ std::vector<Pose2D> PathSmoother::smooth(const std::vector<Vec2>& raw, double go
     if (stats) *stats = st;
     return out;
   }
-  const std::vector<Vec2> v = simplify(raw, df);
+  std::vector<double> seg_req;
+  const std::vector<Vec2> v = simplifyImpl(raw, df, seg_req);
   st.vertices = static_cast<int>(v.size());
   std::vector<Vec2> dense{v[0]};
   std::vector<Vec2> curve;
@@ -226,7 +251,9 @@ std::vector<Pose2D> PathSmoother::smooth(const std::vector<Vec2>& raw, double go
     for (int attempt = 0; attempt <= params_.shrink_steps && s > 1e-6; ++attempt, s *= 0.5) {
       const Vec2 a = v[i] - s * uin, b = v[i] + s * uout;
       const Vec2 c1 = a + (2.0 / 3.0) * s * uin, c2 = b - (2.0 / 3.0) * s * uout;
-      const double req = required(std::min(segmentMin(a, v[i], df), segmentMin(v[i], b, df)));
+      // The curve replaces parts of segments i-1 and i: it must meet their requirement, which
+      // derives from the raw points they replaced (min(r_safe, raw clearance), inscribed floor).
+      const double req = std::min(seg_req[i - 1], seg_req[i]);
       const int m = std::max(4, static_cast<int>(std::ceil(2.0 * s / (0.5 * res))));
       curve.clear();
       for (int k = 0; k <= m; ++k) curve.push_back(bezier(a, c1, c2, b, static_cast<double>(k) / m));

@@ -37,14 +37,16 @@ struct SmoothStats {
 
 /// Turns a raw polyline (e.g. the cell centres of an A* path) into evenly spaced poses:
 /// 1. simplify: greedy line of sight over the raw points (galloping + bisection), a shortcut
-///    being allowed only when it keeps min(r_safe, the raw points' smallest clearance) and the
-///    inscribed floor at every sample;
+///    being allowed only when every cell it crosses (exact grid traversal) keeps min(r_safe, the
+///    smallest clearance of the raw points it replaces), never less than inscribed_radius;
+///    collinear vertices are merged afterwards;
 /// 2. corners: at each interior vertex V between unit directions u_in and u_out, a cut s =
 ///    min(corner_fraction * segment lengths, max_corner_cut) gives A = V - s u_in, B = V + s u_out
 ///    and the cubic Bezier (eq. 7) B(t) = (1-t)^3 A + 3t(1-t)^2 C1 + 3t^2(1-t) C2 + t^3 B with
 ///    control points on the adjacent segments, C1 = A + (2/3) s u_in, C2 = B - (2/3) s u_out;
-///    when a sample of the curve comes closer to an obstacle than min(r_safe, the raw corner's
-///    clearance), s is halved (shrink_steps times), then the raw corner is kept;
+///    when a cell the curve passes comes closer to an obstacle than the requirement of the two
+///    segments it replaces (min(r_safe, the smallest clearance of the raw points each replaced),
+///    never below inscribed_radius), s is halved (shrink_steps times), then the raw corner stays;
 /// 3. uniform resampling by arc length at resample_step, yaw from the tangent, `goal_yaw` on the
 ///    last pose.
 class PathSmoother {
@@ -68,6 +70,8 @@ class PathSmoother {
 
  private:
   double required(double raw_min) const;
+  std::vector<Vec2> simplifyImpl(const std::vector<Vec2>& raw, const DistanceField& df,
+                                 std::vector<double>& seg_req) const;
   SmootherParams params_;
 };
 
