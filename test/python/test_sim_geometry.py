@@ -15,13 +15,13 @@ def test_ray_disc_hits_front_surface_and_misses():
     # oblique: disc (3, 4) r 1 along 53.13 deg -> 5 - 1 = 4
     a = math.atan2(4, 3)
     r = ray_discs(0.0, 0.0, math.cos(a), math.sin(a), np.array([3.0]), np.array([4.0]), np.array([1.0]))
-    assert float(r) == pytest.approx(4.0)
+    assert r.shape == (1,) and r[0] == pytest.approx(4.0)
     # tangent-ish miss: perpendicular distance 1.01 > r
     r = ray_discs(0.0, 0.0, 1.0, 0.0, np.array([5.0]), np.array([1.01]), np.array([1.0]))
     assert np.isinf(r)
     # inside a disc -> 0
     r = ray_discs(0.0, 0.0, 1.0, 0.0, np.array([0.2]), np.array([0.0]), np.array([1.0]))
-    assert float(r) == 0.0
+    assert r[0] == 0.0
 
 
 def test_ray_box_slab_method():

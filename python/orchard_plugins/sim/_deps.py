@@ -77,31 +77,11 @@ def integrate_arc(x: float, y: float, yaw: float, v: float, w: float, dt: float)
 
 # --------------------------------------------------------------------------- rasterisation
 def _cell_centres(width_m, height_m, res, origin):
-    w = int(math.ceil(width_m / res - 1e-9))
-    h = int(math.ceil(height_m / res - 1e-9))
+    from ..maps import grid_shape
+    h, w = grid_shape(width_m, height_m, res)
     xs = origin[0] + (np.arange(w) + 0.5) * res
     ys = origin[1] + (np.arange(h) + 0.5) * res
     return xs, ys, w, h
-
-
-def _fallback_rasterize_discs(centers, radii, width_m, height_m, res, origin):
-    """TO BE REPLACED by orchard_plugins.maps.rasterize_discs (branch `global`): a cell is
-    occupied when the disc covers any part of it (centre distance <= r + half a cell diagonal
-    is not used: the test is the exact closest point of the cell square)."""
-    xs, ys, w, h = _cell_centres(width_m, height_m, res, origin)
-    occ = np.zeros((h, w), dtype=bool)
-    half = res / 2.0
-    for (cx, cy), r in zip(np.asarray(centers).reshape(-1, 2), np.asarray(radii).ravel()):
-        i0 = max(int((cx - r - origin[0]) / res) - 1, 0)
-        i1 = min(int((cx + r - origin[0]) / res) + 2, w)
-        j0 = max(int((cy - r - origin[1]) / res) - 1, 0)
-        j1 = min(int((cy + r - origin[1]) / res) + 2, h)
-        if i0 >= i1 or j0 >= j1:
-            continue
-        dx = np.maximum(np.abs(xs[i0:i1] - cx) - half, 0.0)
-        dy = np.maximum(np.abs(ys[j0:j1] - cy) - half, 0.0)
-        occ[j0:j1, i0:i1] |= (dx[None, :] ** 2 + dy[:, None] ** 2) < r * r
-    return occ
 
 
 def rasterize_boxes(boxes, width_m, height_m, res, origin):
@@ -123,39 +103,21 @@ def rasterize_boxes(boxes, width_m, height_m, res, origin):
 
 
 def rasterize_static(discs, boxes, width_m, height_m, res, origin):
-    """(H, W) bool occupancy of discs (N, 3) and boxes (M, 5) on a grid with the given origin."""
+    """(H, W) bool occupancy of discs (N, 3) (``maps.rasterize_discs``, every cell a disc
+    touches) and boxes (M, 5) on a grid with the given origin."""
+    from ..maps import rasterize_discs
     discs = np.asarray(discs, dtype=float).reshape(-1, 3)
-    try:
-        from ..maps import rasterize_discs
-    except ImportError:
-        rasterize_discs = None
-    if rasterize_discs is not None:
-        occ = np.asarray(rasterize_discs(discs[:, :2], discs[:, 2], width_m, height_m, res, origin))
-        occ = occ.astype(bool) if occ.dtype == bool else occ >= 254
-    else:
-        occ = _fallback_rasterize_discs(discs[:, :2], discs[:, 2], width_m, height_m, res, origin)
+    occ = rasterize_discs(discs[:, :2], discs[:, 2], width_m, height_m, res, origin) >= 254
     if len(boxes):
         occ = occ | rasterize_boxes(boxes, width_m, height_m, res, origin)
     return occ
 
 
 # --------------------------------------------------------------------------- costmaps
-_COSTMAP_CLASS = []
-
-
 def make_costmap(costs: np.ndarray, resolution: float, origin):
-    """The planners' ``orchard_plugins.Costmap`` over a uint8 cost array."""
-    if not _COSTMAP_CLASS:
-        try:
-            from .. import Costmap
-        except ImportError:
-            Costmap = None
-        _COSTMAP_CLASS.append(Costmap)
-    cls = _COSTMAP_CLASS[0]
-    if cls is not None:
-        return cls(costs, resolution, origin)
-    # TO BE REPLACED: before `global` lands, a plain record with the same fields
-    return SimpleNamespace(costs=costs, resolution=resolution, origin=tuple(origin))
+    """The planners' ``orchard_plugins.Costmap`` over a uint8 cost array (no copy)."""
+    from ..global_planner import Costmap
+    return Costmap(costs, resolution, origin)
 
 
 def inflation_params(inflation_radius: float, cost_scaling_factor: float, inscribed_radius: float):

@@ -93,8 +93,7 @@ class OrchardCostmaps:
         self.inscribed_radius = (min(self.footprint_half) if self.spec.inscribed_radius is None
                                  else float(self.spec.inscribed_radius))
         self._n_local = (int(round(self.spec.local_width / self.res)), int(round(self.spec.local_height / self.res)))
-        step = 0.7 * self.res
-        self._ray_steps = np.arange(0.0, self.spec.raytrace_range + step, step)
+        self._ray_step = 0.7 * self.res   # [m] ray sampling step of the clearing pass
         self.static_costmap = make_costmap(self.static, self.res, self.origin)
         self._inflation = inflation_params(self.spec.inflation_radius, self.spec.cost_scaling_factor,
                                            self.inscribed_radius)
@@ -129,15 +128,16 @@ class OrchardCostmaps:
         sp = self.spec
         clear_to = np.where(finite, np.minimum(r, sp.raytrace_range),
                             sp.raytrace_range if sp.inf_is_valid else 0.0)
-        # clearing: sample each ray and free the cells strictly before its end cell
-        st = self._ray_steps[None, :]
-        use = st < clear_to[:, None] - 0.5 * self.res
-        if use.any():
-            px = sensor_pose[0] + st * c[:, None]
-            py = sensor_pose[1] + st * s[:, None]
-            ix, iy, ok = self._cells(px[use], py[use])
-            ok_ix, ok_iy = ix[ok], iy[ok]
-            self.obstacle[ok_iy, ok_ix] = FREE
+        # clearing: sample each ray every 0.7 cells and free the cells strictly before its end
+        step = self._ray_step
+        cnt = np.maximum(np.ceil((clear_to - 0.5 * self.res) / step).astype(np.int64), 0)
+        tot = int(cnt.sum())
+        if tot:
+            beam = np.repeat(np.arange(r.size), cnt)
+            k = np.arange(tot) - np.repeat(np.cumsum(cnt) - cnt, cnt)
+            dist = k * step
+            ix, iy, ok = self._cells(sensor_pose[0] + dist * c[beam], sensor_pose[1] + dist * s[beam])
+            self.obstacle[iy[ok], ix[ok]] = FREE
         mark = finite & (r <= sp.obstacle_range)
         if mark.any():
             ix, iy, ok = self._cells(sensor_pose[0] + r[mark] * c[mark], sensor_pose[1] + r[mark] * s[mark])

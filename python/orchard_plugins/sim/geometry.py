@@ -16,8 +16,9 @@ def ray_discs(ox, oy, dx, dy, cx, cy, r):
 
     ``ox, oy, dx, dy`` broadcast to the ray shape (dx, dy a unit direction); ``cx, cy, r`` are
     disc arrays broadcast against it along a trailing axis, e.g. rays (B, 1) and discs (1, N) or
-    per-ray moving discs (B, M). Returns the minimum over the last axis, shape (B,). A ray whose
-    origin lies inside a disc sees it at range 0.
+    per-ray moving discs (B, M). Returns the minimum over the last axis, shape (B,); 1-D inputs
+    are ray-disc pairs and give one range per pair. A ray whose origin lies inside a disc sees
+    it at range 0.
     """
     ex = cx - ox
     ey = cy - oy
@@ -31,7 +32,7 @@ def ray_discs(ox, oy, dx, dy, cx, cy, r):
     valid = (perp2 <= r2) & (t + half >= 0.0)
     hit_t = np.where(inside, 0.0, hit_t)
     hit_t = np.where(valid | inside, hit_t, np.inf)
-    if hit_t.ndim == 0:
+    if hit_t.ndim <= 1:
         return hit_t
     return hit_t.min(axis=-1)
 

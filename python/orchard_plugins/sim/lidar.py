@@ -86,6 +86,56 @@ class Scan:
     sensor_pose: np.ndarray       #: (3,) TRUE laser pose (x, y, yaw) at beam 0 (for tests/plots)
 
 
+def _sparse_disc_ranges(ox, oy, ang, dx, dy, discs, range_max):
+    """Ranges of beams against static discs, testing each disc only against the beams whose
+    angle falls inside the angular span it subtends from the (moving) beam origins.
+
+    The beam angles ``ang`` must increase monotonically over the revolution (true while the
+    robot turns slower than one beam spacing per beam time, i.e. < 50 rad/s on an A1).
+    """
+    n = ang.size
+    r = np.full(n, np.inf)
+    mx, my = ox.mean(), oy.mean()
+    spread = float(np.hypot(ox - mx, oy - my).max()) if n > 1 else 0.0
+    ex, ey = discs[:, 0] - mx, discs[:, 1] - my
+    d = np.hypot(ex, ey)
+    reach = d <= range_max + discs[:, 2] + spread
+    if not reach.any():
+        return r
+    discs, ex, ey, d = discs[reach], ex[reach], ey[reach], d[reach]
+    rel = ang - ang[0]                                          # 0 .. ~2 pi, increasing
+    if n > 1 and not np.all(np.diff(rel) > 0):
+        # not monotonic (extreme turn rate): dense test of every disc against every beam
+        return ray_discs(ox[:, None], oy[:, None], dx[:, None], dy[:, None],
+                         discs[None, :, 0], discs[None, :, 1], discs[None, :, 2])
+    inc = (rel[-1] / (n - 1)) if n > 1 else 2 * np.pi
+    margin = discs[:, 2] + spread + 1e-9
+    with np.errstate(invalid="ignore", divide="ignore"):
+        half = np.where(d > margin, np.arcsin(np.clip(margin / np.maximum(d, 1e-12), 0, 1)), np.pi)
+    half = half + inc                                           # one beam of slack each side
+    lo = np.mod(np.arctan2(ey, ex) - half - ang[0], 2 * np.pi)
+    idx_list, disc_list = [], []
+    for shift in (-2 * np.pi, 0.0, 2 * np.pi):
+        a = np.searchsorted(rel, lo + shift, "left")
+        b = np.searchsorted(rel, lo + shift + 2 * half, "right")
+        cnt = np.maximum(b - a, 0)
+        tot = int(cnt.sum())
+        if tot == 0:
+            continue
+        owner = np.repeat(np.arange(cnt.size), cnt)
+        start = np.repeat(a - np.concatenate([[0], np.cumsum(cnt)[:-1]]), cnt)
+        idx_list.append(start + np.arange(tot))
+        disc_list.append(owner)
+    if not idx_list:
+        return r
+    bi = np.concatenate(idx_list)
+    di = np.concatenate(disc_list)
+    hit = ray_discs(ox[bi], oy[bi], dx[bi], dy[bi], discs[di, 0], discs[di, 1], discs[di, 2])
+    # ray_discs reduces over its last axis; pairs are 1-D here, so take the raw values
+    np.minimum.at(r, bi, hit)
+    return r
+
+
 class Lidar:
     """Ray-casts revolutions. ``scan(...)`` is pure apart from the noise drawn from ``rng``."""
 
@@ -114,14 +164,7 @@ class Lidar:
         r = np.full(poses.shape[0], np.inf)
         discs = np.asarray(discs, dtype=float).reshape(-1, 3)
         if discs.shape[0]:
-            # cull discs out of reach of every beam origin of this revolution
-            mx, my = ox.mean(), oy.mean()
-            spread = float(np.hypot(ox - mx, oy - my).max())
-            near = np.hypot(discs[:, 0] - mx, discs[:, 1] - my) <= s.range_max + discs[:, 2] + spread
-            d = discs[near]
-            if d.shape[0]:
-                r = np.minimum(r, ray_discs(ox[:, None], oy[:, None], dx[:, None], dy[:, None],
-                                            d[None, :, 0], d[None, :, 1], d[None, :, 2]))
+            r = np.minimum(r, _sparse_disc_ranges(ox, oy, ang, dx, dy, discs, s.range_max))
         if boxes is not None and len(boxes):
             r = np.minimum(r, ray_boxes(ox, oy, dx, dy, boxes))
         if moving_discs is not None and np.size(moving_discs):

@@ -58,7 +58,7 @@ def _angle_diff(a: float, b: float) -> float:
 
 
 class _PoseHistory:
-    """True poses at the physics rate, interpolated at arbitrary (beam) times."""
+    """True poses at the physics rate (yaw kept unwrapped), interpolated at beam times."""
 
     def __init__(self, n_max: int):
         self.t = np.empty(n_max)
@@ -69,16 +69,19 @@ class _PoseHistory:
         if self.n == self.t.size:  # grow (never expected: sized to the time limit)
             self.t = np.concatenate([self.t, np.empty(self.t.size)])
             self.p = np.concatenate([self.p, np.empty_like(self.p)])
+        yaw = pose[2]
+        if self.n:
+            prev = self.p[self.n - 1, 2]
+            yaw = prev + math.atan2(math.sin(yaw - prev), math.cos(yaw - prev))
         self.t[self.n] = t
-        self.p[self.n] = pose
+        self.p[self.n] = (pose[0], pose[1], yaw)
         self.n += 1
 
     def at(self, times: np.ndarray) -> np.ndarray:
         lo = max(0, int(np.searchsorted(self.t[:self.n], times[0])) - 2)
         t, p = self.t[lo:self.n], self.p[lo:self.n]
-        yaw = np.unwrap(p[:, 2])
         return np.stack([np.interp(times, t, p[:, 0]), np.interp(times, t, p[:, 1]),
-                         np.interp(times, t, yaw)], axis=1)
+                         np.interp(times, t, p[:, 2])], axis=1)
 
 
 def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict] = None,
@@ -129,6 +132,7 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
         ("path_distance", ()), ("min_trunk_clearance", ()), ("min_obstacle_clearance", ()),
         ("obstacle_xy", (K, 2)), ("waypoint_index", ()), ("lateral_error", ()))}
     modes: List[str] = []
+    plan_index = np.full(n_max, -1, dtype=np.int64)   # global plan in use at each cycle
     odom_log = np.full((n_max, 3), np.nan) if record else None
     scans_log = [] if record else None
     tracks_log = [] if record else None
@@ -211,6 +215,7 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
         if outcome != "timeout":
             _log_cycle(L, modes, k, t, start_state, est, (0.0, 0.0), math.nan, math.nan, "goal_reached",
                        math.nan, path, config, obstacles, wp_i, math.nan, math.nan)
+            plan_index[k] = len(global_plans) - 1
             k += 1
             break
 
@@ -287,9 +292,11 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
                 break
         _log_cycle(L, modes, k, t, start_state, est, (v_cmd, w_cmd), dec_ms, cmd.compute_ms, cmd.mode,
                    cmd.lateral_error, path, config, obstacles, wp_i, min_trunk, min_obs)
+        plan_index[k] = len(global_plans) - 1
         k += 1
 
     n = k
+    _path_metrics(L, n, plan_index, global_plans, config.reference_line)
     out = {key: arr[:n] for key, arr in L.items()}
     ref = None if config.reference_line is None else np.asarray(config.reference_line, dtype=float)
     log = EpisodeLog(
@@ -326,8 +333,19 @@ def _log_cycle(L, modes, k, t, start_state, est, cmd, dec_ms, core_ms, mode, lat
     modes.append(str(mode))
     for i, o in enumerate(obstacles):
         L["obstacle_xy"][k, i] = o.position(t)
-    if path is not None and np.isfinite(p).all():
-        L["path_distance"][k] = polyline_distance(p[None, :2], path)[0]
-    ref = config.reference_line if config.reference_line is not None else path
-    if ref is not None and np.isfinite(p).all():
-        L["lateral_deviation"][k] = polyline_distance(p[None, :2], np.asarray(ref, dtype=float))[0]
+
+
+def _path_metrics(L, n, plan_index, global_plans, reference_line):
+    """Distance of the true pose to the global path in use at each cycle, and to the reference
+    line (None: that same path), computed in one batch per plan."""
+    p = L["pose_true"][:n, :2]
+    pd = np.full(n, np.nan)
+    for j, (_, plan) in enumerate(global_plans):
+        sel = np.where(plan_index[:n] == j)[0]
+        if sel.size:
+            pd[sel] = polyline_distance(p[sel], plan)
+    L["path_distance"][:n] = pd
+    if reference_line is None:
+        L["lateral_deviation"][:n] = pd
+    else:
+        L["lateral_deviation"][:n] = polyline_distance(p, np.asarray(reference_line, dtype=float))

@@ -220,8 +220,8 @@ class OrchardWorld:
     # ----------------------------------------------------------------- map export
     def grid_shape(self) -> Tuple[int, int]:
         """(height, width) of the map in cells."""
-        res = self.resolution
-        return int(np.ceil(self.height / res - 1e-9)), int(np.ceil(self.width / res - 1e-9))
+        from ..maps import grid_shape
+        return grid_shape(self.width, self.height, self.resolution)
 
     def occupancy(self) -> np.ndarray:
         """(H, W) bool grid, row 0 at y = 0: True where a trunk or a *known* object covers the
