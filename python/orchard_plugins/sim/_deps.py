@@ -153,7 +153,8 @@ class PlanFailed(RuntimeError):
 
 
 class LocalCommand(SimpleNamespace):
-    """v [m/s], w [rad/s], mode (str), trajectory (M, 3) or None, compute_ms, lateral_error."""
+    """v [m/s], w [rad/s], mode (str), trajectory (M, 3) or None, compute_ms, lateral_error,
+    replan (the planner asks for a new global plan: mode 'replan' or its replan flag)."""
 
 
 def _as_path(result) -> np.ndarray:
@@ -227,6 +228,8 @@ class DefaultPlanners:
                                          path, obstacles=obs)
         traj = getattr(cmd, "trajectory", None)
         traj = None if traj is None else np.asarray(traj, dtype=float)
-        return LocalCommand(v=float(cmd.v), w=float(cmd.w), mode=str(getattr(cmd, "mode", "normal")),
-                            trajectory=traj, compute_ms=float(getattr(cmd, "compute_ms", float("nan"))),
-                            lateral_error=float(getattr(cmd, "lateral_error", float("nan"))))
+        mode = str(getattr(cmd, "mode", "normal"))
+        return LocalCommand(v=float(cmd.v), w=float(cmd.w), mode=mode, trajectory=traj,
+                            compute_ms=float(getattr(cmd, "compute_ms", float("nan"))),
+                            lateral_error=float(getattr(cmd, "lateral_error", float("nan"))),
+                            replan=mode == "replan" or bool(getattr(cmd, "replan_needed", False)))

@@ -131,7 +131,8 @@ class EpisodeLog:
     Scalars: outcome ("success" | "collision" | "timeout" | "no_plan"), cause ("success",
     "collision:trunk", "collision:obstacle:<id>", "timeout", "no_plan"), time_to_goal [s]
     (NaN unless success), distance [m] travelled (true), replans, collision_time [s] or NaN,
-    seed.
+    collision_speed [m/s] (the robot's true speed at contact: ~0 when an obstacle walked into a
+    stopped robot), seed.
     """
 
     t: np.ndarray
@@ -158,6 +159,7 @@ class EpisodeLog:
     distance: float
     replans: int
     collision_time: float
+    collision_speed: float                  #: [m/s] robot's true speed at contact (NaN if none)
     seed: int
     obstacle_names: List[str] = field(default_factory=list)
     obstacle_radii: np.ndarray = None       #: (K,) bounding radius of each obstacle [m]

@@ -144,7 +144,7 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
     replans = 0
     last_plan_t = -math.inf
     plan_fail_since: Optional[float] = None
-    outcome, cause, t_goal, t_coll = "timeout", "timeout", math.nan, math.nan
+    outcome, cause, t_goal, t_coll, v_coll = "timeout", "timeout", math.nan, math.nan, math.nan
     distance = 0.0
     next_scan = 0.0          # stamp of the next revolution to cast
     pending_scans = []
@@ -153,7 +153,9 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
     def est_at(stamp: float) -> np.ndarray:
         # the TF at the scan stamp: true pose then, plus the current localisation error
         p = hist.at(np.array([stamp]))[0]
-        return p + (robot.estimate() - robot.pose)
+        e = p + (robot.estimate() - robot.pose)
+        e[2] = math.atan2(math.sin(e[2]), math.cos(e[2]))
+        return e
 
     def try_plan(t: float, start) -> bool:
         nonlocal path, last_plan_t, plan_fail_since, replans
@@ -234,7 +236,8 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
         w0 = time.perf_counter()
         cmd = P.compute(lc, est, (robot.enc_v, robot.enc_w), path, tracks)
         dec_ms = (time.perf_counter() - w0) * 1e3
-        if cmd.mode in ("replan", "no_valid_command") and t - last_plan_t >= config.replan_min_interval_s:
+        wants = getattr(cmd, "replan", False) or cmd.mode in ("replan", "no_valid_command")
+        if wants and t - last_plan_t >= config.replan_min_interval_s:
             try_plan(t, est)
         if plan_fail_since is not None and t - plan_fail_since >= config.planner_patience_s:
             outcome = cause = "no_plan"
@@ -289,6 +292,7 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
                 next_scan += lidar.spec.period
             if hit is not None:
                 outcome, cause, t_coll = "collision", hit, tn
+                v_coll = robot.true_v
                 break
         _log_cycle(L, modes, k, t, start_state, est, (v_cmd, w_cmd), dec_ms, cmd.compute_ms, cmd.mode,
                    cmd.lateral_error, path, config, obstacles, wp_i, min_trunk, min_obs)
@@ -302,7 +306,7 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
     log = EpisodeLog(
         **out, mode=np.array(modes[:n], dtype=object), global_plans=global_plans, local_plans=local_plans,
         outcome=outcome, cause=cause, time_to_goal=t_goal, distance=distance, replans=replans,
-        collision_time=t_coll, seed=int(seed), obstacle_names=[o.name for o in obstacles],
+        collision_time=t_coll, collision_speed=v_coll, seed=int(seed), obstacle_names=[o.name for o in obstacles],
         obstacle_radii=np.array([o.bounding_radius for o in obstacles]), trunks=world.trunks.copy(),
         static_objects=list(world.objects), route=route.copy(), reference_line=ref,
         world_size=(world.width, world.height), wall_time_s=time.perf_counter() - wall0,
