@@ -54,8 +54,8 @@ _fb_wheels, _fb_twist, _fb_arc = _fallback_diff_drive()
 def wheel_speeds_from_twist(v: float, w: float, track: float, vmax: float) -> Tuple[float, float]:
     """(v_left, v_right) [m/s] for a body twist, eq. 1, scaled to the wheel-speed limit."""
     if _has("wheel_speeds_from_twist"):
-        r = _core.wheel_speeds_from_twist(v, w, track, vmax)
-        return float(r[0]), float(r[1])
+        r = _core.wheel_speeds_from_twist(v, w, track, vmax)   # a WheelSpeeds (.left, .right)
+        return float(r.left), float(r.right)
     return _fb_wheels(v, w, track, vmax)
 
 

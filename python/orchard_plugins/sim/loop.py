@@ -251,49 +251,34 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
         if record:
             odom_log[k] = robot.odom
 
-        # ---- physics and collisions until the next cycle
-        near = np.hypot(world.trunks[:, 0] - robot.pose[0], world.trunks[:, 1] - robot.pose[1]) < 3.0
-        trunks_near = world.trunks[near]
-        min_trunk, min_obs = math.inf, math.inf
-        hit = None
+        # ---- physics until the next cycle, then the collision checks of its steps (batched)
+        steps = np.empty((n_sub, 3))
+        step_v = np.empty(n_sub)
+        step_d = np.empty(n_sub)
         for j in range(n_sub):
             tp = t + j * dt_p
             for o in obstacles:
                 o.maybe_trigger(tp, robot.pose[0], robot.pose[1], robot.pose[2], robot.true_v)
-            prev = robot.pose[:2].copy()
+            x0, y0 = robot.pose[0], robot.pose[1]
             robot.step(tp, dt_p)
-            distance += math.hypot(robot.pose[0] - prev[0], robot.pose[1] - prev[1])
-            tn = tp + dt_p
-            hist.add(tn, robot.pose)
-            x, y, yaw = robot.pose
-            if trunks_near.shape[0]:
-                ct = rect_disc_clearance(x, y, yaw, hl, hw, trunks_near[:, 0], trunks_near[:, 1], trunks_near[:, 2])
-                m = float(ct.min())
-                min_trunk = min(min_trunk, m)
-                if m <= 0.0 and hit is None:
-                    hit = "collision:trunk"
-            clear = []
-            if obj_discs.shape[0]:
-                c = rect_disc_clearance(x, y, yaw, hl, hw, obj_discs[:, 0], obj_discs[:, 1], obj_discs[:, 2])
-                clear += list(zip(c, obj_disc_ids))
-            if s_boxes.shape[0]:
-                clear += list(zip(rect_box_clearance(x, y, yaw, hl, hw, s_boxes), s_box_ids))
-            for o in obstacles:
-                g = o.geometry(tn)
-                c = (rect_box_clearance(x, y, yaw, hl, hw, g[None, :])[0] if o.is_box else
-                     rect_disc_clearance(x, y, yaw, hl, hw, g[0:1], g[1:2], g[2:3])[0])
-                clear.append((c, o.name))
-            for c, name in clear:
-                min_obs = min(min_obs, float(c))
-                if c <= 0.0 and hit is None:
-                    hit = f"collision:obstacle:{name}"
-            while next_scan + lidar.spec.period <= tn + 1e-9:
+            step_d[j] = math.hypot(robot.pose[0] - x0, robot.pose[1] - y0)
+            step_v[j] = robot.true_v
+            steps[j] = robot.pose
+            hist.add(tp + dt_p, robot.pose)
+            while next_scan + lidar.spec.period <= tp + dt_p + 1e-9:
                 pending_scans.append(lidar.scan(next_scan, hist.at, s_discs, s_boxes, obstacles))
                 next_scan += lidar.spec.period
-            if hit is not None:
-                outcome, cause, t_coll = "collision", hit, tn
-                v_coll = robot.true_v
-                break
+        times = t + dt_p * np.arange(1, n_sub + 1)
+        ct, co, names = _step_clearances(steps, times, world.trunks, obj_discs, obj_disc_ids, s_boxes,
+                                         s_box_ids, obstacles, hl, hw)
+        contact = np.nonzero((ct <= 0.0) | (co <= 0.0))[0]
+        last = int(contact[0]) if contact.size else n_sub - 1
+        distance += float(step_d[:last + 1].sum())
+        min_trunk = float(ct[:last + 1].min())
+        min_obs = float(co[:last + 1].min())
+        if contact.size:
+            cause = "collision:trunk" if ct[last] <= 0.0 else f"collision:obstacle:{names[last]}"
+            outcome, t_coll, v_coll = "collision", float(times[last]), float(step_v[last])
         _log_cycle(L, modes, k, t, start_state, est, (v_cmd, w_cmd), dec_ms, cmd.compute_ms, cmd.mode,
                    cmd.lateral_error, path, config, obstacles, wp_i, min_trunk, min_obs)
         plan_index[k] = len(global_plans) - 1
@@ -317,6 +302,42 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
             range_min=lidar.spec.range_min, range_max=lidar.spec.range_max),
         laser_mount=(config.lidar.mount_x, config.lidar.mount_y, config.lidar.mount_yaw))
     return log
+
+
+def _step_clearances(poses, times, trunks, obj_discs, obj_ids, boxes, box_ids, obstacles, hl, hw):
+    """Footprint clearances [m] at each physics step: to the nearest trunk (S,), to the nearest
+    other object (S,) and that object's id per step. Exact rectangle-disc / rectangle-box."""
+    S = poses.shape[0]
+    x, y, yaw = poses[:, 0:1], poses[:, 1:2], poses[:, 2:3]
+    ct = np.full(S, np.inf)
+    if trunks.shape[0]:
+        cx, cy = poses[:, 0].mean(), poses[:, 1].mean()
+        near = trunks[np.hypot(trunks[:, 0] - cx, trunks[:, 1] - cy) < 2.0 + trunks[:, 2]]
+        if near.shape[0]:
+            ct = rect_disc_clearance(x, y, yaw, hl, hw, near[None, :, 0], near[None, :, 1],
+                                     near[None, :, 2]).min(axis=1)
+    cols, ids = [], []
+    if obj_discs.shape[0]:
+        cols.append(rect_disc_clearance(x, y, yaw, hl, hw, obj_discs[None, :, 0], obj_discs[None, :, 1],
+                                        obj_discs[None, :, 2]))
+        ids += list(obj_ids)
+    if boxes.shape[0]:
+        cols.append(np.array([rect_box_clearance(p[0], p[1], p[2], hl, hw, boxes) for p in poses]))
+        ids += list(box_ids)
+    for o in obstacles:
+        if o.is_box:
+            c = np.array([rect_box_clearance(p[0], p[1], p[2], hl, hw, o.geometry(ti)[None, :])[0]
+                          for p, ti in zip(poses, times)])
+        else:
+            q = o.position(times)
+            c = rect_disc_clearance(poses[:, 0], poses[:, 1], poses[:, 2], hl, hw, q[:, 0], q[:, 1], o.radius)
+        cols.append(c.reshape(S, 1))
+        ids.append(o.name)
+    if not cols:
+        return ct, np.full(S, np.inf), [""] * S
+    allc = np.concatenate(cols, axis=1)
+    j = allc.argmin(axis=1)
+    return ct, allc[np.arange(S), j], [ids[i] for i in j]
 
 
 def _log_cycle(L, modes, k, t, start_state, est, cmd, dec_ms, core_ms, mode, lat_err, path, config,
