@@ -93,7 +93,8 @@ class BagWriter:
             bag.odom(t, x, y, yaw, v, w)
             bag.cmd_vel(t, v, w)
 
-    Every method takes the time ``t`` [s] first; it is the record time and ``header.stamp``.
+    Every method takes the time ``t`` [s] first; it is the record time and ``header.stamp``
+    (stamped messages take ``stamp=`` [s] for a header stamp other than the record time).
     One connection is made per topic on first use; writing another type to a topic is an error.
     Messages may be written in any time order (a bag is indexed by time).
 
@@ -102,10 +103,14 @@ class BagWriter:
         overwrite: replace an existing file (otherwise an existing file is an error).
         compression: None, ``"bz2"`` or ``"lz4"``.
         callerid: the node name recorded as publisher of every connection.
+        sort_buffer_mb: messages are held in memory up to this size [MB] and written in time
+            order, so that chunks mix topics like ``rosbag record``'s and a time-ordered reader
+            (rosbag play, rviz, Foxglove) does not jump between chunks; None holds everything.
     """
 
     def __init__(self, path, *, overwrite: bool = False, compression: Optional[str] = None,
-                 callerid: Optional[str] = "/orchard_plugins"):
+                 callerid: Optional[str] = "/orchard_plugins",
+                 sort_buffer_mb: Optional[float] = 64.0):
         self.filename = FsPath(path)
         if self.filename.exists():
             if not overwrite:
@@ -124,6 +129,9 @@ class BagWriter:
         self._conns: Dict[str, Tuple[str, object]] = {}
         self._seq: Counter = Counter()
         self._open = False
+        self._buffer: List[Tuple[int, int, object, bytes]] = []
+        self._buffered = 0
+        self._limit = None if sort_buffer_mb is None else int(sort_buffer_mb * (1 << 20))
         #: messages written per topic
         self.counts: Counter = Counter()
 
@@ -136,9 +144,18 @@ class BagWriter:
         self._open = True
         return self
 
+    def flush(self) -> None:
+        """Writes the held messages in time order (stable for equal times)."""
+        self._buffer.sort(key=lambda m: (m[0], m[1]))
+        for ns, _, conn, data in self._buffer:
+            self._writer.write(conn, ns, data)
+        self._buffer.clear()
+        self._buffered = 0
+
     def close(self) -> None:
         if self._open:
             self._open = False
+            self.flush()
             self._writer.close()
 
     def __enter__(self) -> "BagWriter":
@@ -169,11 +186,14 @@ class BagWriter:
         """Writes a rosbags message object ``msg`` of ``msgtype`` (e.g. 'nav_msgs/msg/Path')."""
         conn = self._connection(topic, msgtype, latching)
         data = self._store.serialize_ros1(msg, msgtype)
-        self._writer.write(conn, _to_ns(t), data)
+        self._buffer.append((_to_ns(t), len(self._buffer), conn, data))
+        self._buffered += len(data) + 64
         self.counts[topic] += 1
+        if self._limit is not None and self._buffered > self._limit:
+            self.flush()
 
-    def _header(self, topic: str, t: float, frame: str):
-        ns = _to_ns(t)
+    def _header(self, topic: str, t: float, frame: str, stamp: Optional[float] = None):
+        ns = _to_ns(t if stamp is None else stamp)
         seq = self._seq[topic]
         self._seq[topic] += 1
         T = self._types
@@ -211,13 +231,13 @@ class BagWriter:
     # -- the project's topics --------------------------------------------------------------
     def odom(self, t: float, x: float, y: float, yaw: float, v: float, w: float, *,
              frame: str = "odom", child: str = "base_link", topic: str = "/odom",
-             pose_cov=None, twist_cov=None) -> None:
+             pose_cov=None, twist_cov=None, stamp: Optional[float] = None) -> None:
         """nav_msgs/Odometry: pose (x, y [m], yaw [rad]) in ``frame``, twist (v [m/s] forward,
         w [rad/s]) in ``child``."""
         _finite("odom", x, y, yaw, v, w)
         T = self._types
         msg = T[ODOMETRY](
-            header=self._header(topic, t, frame), child_frame_id=child,
+            header=self._header(topic, t, frame, stamp), child_frame_id=child,
             pose=T["geometry_msgs/msg/PoseWithCovariance"](pose=self._pose(x, y, yaw),
                                                            covariance=self._cov(pose_cov, "odom")),
             twist=T["geometry_msgs/msg/TwistWithCovariance"](twist=self._twist(v, w),
@@ -232,7 +252,8 @@ class BagWriter:
 
     def scan(self, t: float, angle_min: float, angle_increment: float, ranges,
              range_min: float, range_max: float, *, frame: str = "laser", scan_time: float = 0.0,
-             time_increment: float = 0.0, intensities=None, topic: str = "/scan") -> None:
+             time_increment: float = 0.0, intensities=None, topic: str = "/scan",
+             stamp: Optional[float] = None) -> None:
         """sensor_msgs/LaserScan. ``ranges`` [m] (inf / NaN allowed: no return, as drivers
         publish them); angle_max is derived as angle_min + (n - 1) * angle_increment."""
         _finite("scan", angle_min, angle_increment, range_min, range_max, scan_time, time_increment)
@@ -243,14 +264,15 @@ class BagWriter:
             raise ValueError("scan: intensities must be empty or as long as ranges")
         n = r.size
         msg = self._types[LASER_SCAN](
-            header=self._header(topic, t, frame), angle_min=float(angle_min),
+            header=self._header(topic, t, frame, stamp), angle_min=float(angle_min),
             angle_max=float(angle_min + max(n - 1, 0) * angle_increment),
             angle_increment=float(angle_increment), time_increment=float(time_increment),
             scan_time=float(scan_time), range_min=float(range_min), range_max=float(range_max),
             ranges=r, intensities=inten)
         self.write(topic, LASER_SCAN, t, msg)
 
-    def tf(self, t: float, transforms: Iterable[Sequence], *, topic: str = "/tf") -> None:
+    def tf(self, t: float, transforms: Iterable[Sequence], *, topic: str = "/tf",
+           stamp: Optional[float] = None) -> None:
         """tf2_msgs/TFMessage of 2-D transforms ``(parent, child, x, y, yaw)``, all stamped ``t``.
         Use ``tf_static`` for fixed transforms (base_link -> laser)."""
         T = self._types
@@ -260,7 +282,7 @@ class BagWriter:
             _finite(f"tf {parent}->{child}", x, y, yaw)
             qx, qy, qz, qw = quaternion_from_yaw(yaw)
             items.append(T["geometry_msgs/msg/TransformStamped"](
-                header=self._header(topic, t, parent), child_frame_id=child,
+                header=self._header(topic, t, parent, stamp), child_frame_id=child,
                 transform=T["geometry_msgs/msg/Transform"](
                     translation=T["geometry_msgs/msg/Vector3"](x=float(x), y=float(y), z=0.0),
                     rotation=T["geometry_msgs/msg/Quaternion"](x=qx, y=qy, z=qz, w=qw))))
@@ -274,7 +296,7 @@ class BagWriter:
         self.tf(t, transforms, topic="/tf_static")
 
     def path(self, t: float, topic: str, poses_nx3, *, frame: str = "map",
-             latching: bool = False) -> None:
+             latching: bool = False, stamp: Optional[float] = None) -> None:
         """nav_msgs/Path of poses (x [m], y [m], yaw [rad]) as an (N, 3) array (N >= 0), e.g.
         ``/move_base/ImprovedAStarPlanner/plan`` or ``/move_base/ImprovedDWAPlanner/local_plan``."""
         poses = np.asarray(poses_nx3, dtype=np.float64)
@@ -290,7 +312,7 @@ class BagWriter:
             yaw = np.append(yaw, yaw[-1] if len(yaw) else 0.0)
             poses = np.column_stack([poses, yaw])
         T = self._types
-        header = self._header(topic, t, frame)
+        header = self._header(topic, t, frame, stamp)
         stamped = [T[POSE_STAMPED](header=header, pose=self._pose(px, py, pyaw))
                    for px, py, pyaw in poses]
         self.write(topic, PATH, t, T[PATH](header=header, poses=stamped), latching=latching)
@@ -331,12 +353,13 @@ class BagWriter:
         self.write(topic, MARKER_ARRAY, t, T[MARKER_ARRAY](markers=items))
 
     def pose_with_cov(self, t: float, topic: str, x: float, y: float, yaw: float, *,
-                      frame: str = "map", covariance=None) -> None:
+                      frame: str = "map", covariance=None,
+                      stamp: Optional[float] = None) -> None:
         """geometry_msgs/PoseWithCovarianceStamped, as amcl publishes on ``/amcl_pose``.
         ``covariance``: None, 3 variances (x, y, yaw) or the full 36."""
         _finite("pose_with_cov", x, y, yaw)
         T = self._types
-        msg = T[POSE_WITH_COV](header=self._header(topic, t, frame),
+        msg = T[POSE_WITH_COV](header=self._header(topic, t, frame, stamp),
                                pose=T["geometry_msgs/msg/PoseWithCovariance"](
                                    pose=self._pose(x, y, yaw),
                                    covariance=self._cov(covariance, "pose_with_cov")))
@@ -360,7 +383,8 @@ class TopicData:
     """One topic of a bag as arrays.
 
     ``t`` is the record time [s] of each message, ``stamp`` its ``header.stamp`` [s] (NaN for
-    messages without a header), ``frame`` the most common ``header.frame_id``; ``fields`` holds
+    messages without a header), ``frame`` the most common ``header.frame_id`` (``frame_ids``: each
+    stamped message's, without a leading '/'); ``fields`` holds
     one array per quantity (see :meth:`BagReader.read`), ``items`` per-message variable-size data
     (paths as (N, 3) arrays, marker obstacles as (N, 3) arrays, tf transform lists).
     """
@@ -374,6 +398,7 @@ class TopicData:
     fields: Dict[str, np.ndarray] = field(default_factory=dict)
     items: List = field(default_factory=list)
     frames: Counter = field(default_factory=Counter)
+    frame_ids: List[str] = field(default_factory=list)
 
     def __len__(self) -> int:
         return int(self.t.size)
@@ -386,16 +411,36 @@ def _stamp(header) -> float:
     return header.stamp.sec + 1e-9 * header.stamp.nanosec
 
 
-class _Collector:
-    """Accumulates one topic's messages into lists; :meth:`finish` makes arrays."""
+#: ROS 1 wire layouts after the header strings (little-endian, packed): Odometry is
+#: header (seq, sec, nsec, frame_id), child_frame_id, pose (position, orientation, 36 covariance),
+#: twist (linear, angular, 36 covariance); Twist is linear, angular.
+_ODOM_TAIL = np.dtype([("p", "<f8", 3), ("q", "<f8", 4), ("pc", "<f8", 36), ("lin", "<f8", 3),
+                       ("ang", "<f8", 3), ("tc", "<f8", 36)])
+_TWIST = np.dtype([("lin", "<f8", 3), ("ang", "<f8", 3)])
 
-    def __init__(self, topic: str, msgtype: str):
+
+def _u32(raw: np.ndarray, col: int) -> np.ndarray:
+    return raw[:, col:col + 4].copy().view("<u4").reshape(-1)
+
+
+class _Collector:
+    """Accumulates one topic's messages into lists; :meth:`finish` makes arrays.
+
+    ROS 1 Odometry and Twist are kept as raw bytes and decoded in bulk with numpy when every
+    message has the same size and frame names (the usual case); otherwise, message by message
+    with rosbags."""
+
+    def __init__(self, topic: str, msgtype: str, deserialize=None, fast: bool = False):
         self.topic, self.msgtype = topic, msgtype
+        self.deserialize = deserialize
+        self.fast = fast and msgtype in (ODOMETRY, TWIST)
+        self.raw: List[bytes] = []
         self.t: List[float] = []
         self.stamp: List[float] = []
         self.cols: Dict[str, List] = {}
         self.items: List = []
         self.frames: Counter = Counter()
+        self.frame_ids: List[str] = []
         self.children: Counter = Counter()
 
     def col(self, name: str, value) -> None:
@@ -407,6 +452,7 @@ class _Collector:
         if header is not None:
             self.stamp.append(_stamp(header))
             self.frames[header.frame_id] += 1
+            self.frame_ids.append(header.frame_id.lstrip("/"))
         else:
             self.stamp.append(math.nan)
         kind = self.msgtype
@@ -457,7 +503,54 @@ class _Collector:
                    for m in msg.markers if m.action == 0]
             self.items.append(np.asarray(obs, dtype=np.float64).reshape(-1, 3))
 
+    def add_raw(self, t: float, raw: bytes) -> None:
+        self.t.append(t)
+        self.raw.append(raw)
+
+    def _bulk(self) -> bool:
+        """Decodes self.raw with numpy; False when the layout is not uniform."""
+        n = len(self.raw)
+        size = len(self.raw[0])
+        if any(len(r) != size for r in self.raw):
+            return False
+        raw = np.frombuffer(b"".join(self.raw), dtype=np.uint8).reshape(n, size)
+        if self.msgtype == TWIST:
+            if size != _TWIST.itemsize:
+                return False
+            rec = raw.view(_TWIST).reshape(n)
+            self.stamp = [math.nan] * n
+        else:
+            lf = _u32(raw, 12)
+            if np.any(lf != lf[0]) or 16 + int(lf[0]) + 4 > size:
+                return False
+            off = 16 + int(lf[0])
+            lc = _u32(raw, off)
+            if np.any(lc != lc[0]) or off + 4 + int(lc[0]) + _ODOM_TAIL.itemsize != size:
+                return False
+            frame = bytes(raw[0, 16:off]).decode("utf-8", "replace")
+            child = bytes(raw[0, off + 4:off + 4 + int(lc[0])]).decode("utf-8", "replace")
+            if not (np.all(raw[:, 16:off] == raw[0, 16:off]) and
+                    np.all(raw[:, off + 4:off + 4 + int(lc[0])] == raw[0, off + 4:off + 4 + int(lc[0])])):
+                return False
+            rec = np.ascontiguousarray(raw[:, off + 4 + int(lc[0]):]).view(_ODOM_TAIL).reshape(n)
+            sec, nsec = _u32(raw, 4).astype(np.float64), _u32(raw, 8).astype(np.float64)
+            self.stamp = sec + 1e-9 * nsec
+            self.frames[frame] = n
+            self.frame_ids = [frame.lstrip("/")] * n
+            self.children[child] = n
+            self.cols.update(x=rec["p"][:, 0], y=rec["p"][:, 1], qx=rec["q"][:, 0],
+                             qy=rec["q"][:, 1], qz=rec["q"][:, 2], qw=rec["q"][:, 3])
+        self.cols.update(v=rec["lin"][:, 0], vy=rec["lin"][:, 1], w=rec["ang"][:, 2])
+        return True
+
     def finish(self) -> TopicData:
+        if self.raw:
+            if not self._bulk():
+                raws, times = self.raw, self.t
+                self.raw, self.t = [], []
+                for t, r in zip(times, raws):
+                    self.add(t, self.deserialize(r))
+            self.raw = []
         fields = {k: np.asarray(v, dtype=np.float64) for k, v in self.cols.items()}
         if {"qx", "qy", "qz", "qw"} <= fields.keys():
             fields["yaw"] = yaw_from_quaternion(fields.pop("qx"), fields.pop("qy"),
@@ -470,7 +563,7 @@ class _Collector:
         child = self.children.most_common(1)[0][0] if self.children else ""
         return TopicData(self.topic, self.msgtype, np.asarray(self.t, dtype=np.float64),
                          np.asarray(self.stamp, dtype=np.float64), frame.lstrip("/"),
-                         child.lstrip("/"), fields, self.items, self.frames)
+                         child.lstrip("/"), fields, self.items, self.frames, self.frame_ids)
 
 
 #: message types :class:`BagReader` turns into arrays (others give times only).
@@ -570,9 +663,11 @@ class BagReader:
         collectors: Dict[str, _Collector] = {}
         for c in conns:
             have = collectors.get(c.topic)
-            if have is not None and have.msgtype != c.msgtype:
-                raise BagError(f"{self.path}: topic {c.topic} carries two types "
-                               f"({have.msgtype}, {c.msgtype})")
+            if have is not None:
+                if have.msgtype != c.msgtype:
+                    raise BagError(f"{self.path}: topic {c.topic} carries two types "
+                                   f"({have.msgtype}, {c.msgtype})")
+                continue
             collectors[c.topic] = _Collector(c.topic, c.msgtype)
         if not conns:
             return {}
@@ -581,24 +676,44 @@ class BagReader:
         if progress and total >= progress_min:
             from tqdm import tqdm
             bar = tqdm(total=total, unit="msg", desc=f"reading {self.path.name}", leave=False)
-        deser = self._reader.deserialize
+        reader = self._reader
         supported = set(SUPPORTED_TYPES)
+
+        def decoder(conn):
+            def decode(raw, _typ=conn.msgtype):
+                try:
+                    return reader.deserialize(raw, _typ)
+                except Exception as err:
+                    raise BagError(f"{self.path}: cannot decode {conn.topic} ({_typ}): "
+                                   f"{err}") from None
+            return decode
+
+        for c in conns:
+            collectors[c.topic].deserialize = decoder(c)
+            collectors[c.topic].fast = not self._is2 and c.msgtype in (ODOMETRY, TWIST)
         try:
-            for i, (conn, ns, raw) in enumerate(self._reader.messages(connections=conns)):
-                col = collectors[conn.topic]
-                t = ns * 1e-9
-                if col.msgtype in supported:
-                    try:
-                        msg = deser(raw, conn.msgtype)
-                    except Exception as err:
-                        raise BagError(f"{self.path}: cannot decode {conn.topic} "
-                                       f"({conn.msgtype}) at t={t:.3f} s: {err}") from None
-                    col.add(t, msg)
-                else:
-                    col.t.append(t)
-                    col.stamp.append(math.nan)
-                if bar is not None and (i & 1023) == 1023:
-                    bar.update(1024)
+            # one connection at a time: each is in time order in the index, and the reader
+            # then loads every chunk once per connection instead of jumping between chunks
+            for c in conns:
+                col = collectors[c.topic]
+                decode = col.deserialize
+                count = 0
+                for _, ns, raw in reader.messages(connections=[c]):
+                    t = ns * 1e-9
+                    if col.fast:
+                        col.add_raw(t, raw)
+                    elif col.msgtype in supported:
+                        col.add(t, decode(raw))
+                    else:
+                        col.t.append(t)
+                        col.stamp.append(math.nan)
+                    count += 1
+                    if bar is not None and count == 4096:
+                        bar.update(count)
+                        count = 0
+                if bar is not None:
+                    bar.update(count)
+            result = {k: v.finish() for k, v in collectors.items()}
         except BagError:
             raise
         except Exception as err:   # truncated chunk, bad compression
@@ -606,7 +721,23 @@ class BagReader:
         finally:
             if bar is not None:
                 bar.close()
-        return {k: v.finish() for k, v in collectors.items()}
+        for d in result.values():   # several connections of one topic: time order
+            if d.t.size > 1 and np.any(np.diff(d.t) < 0):
+                _sort_topic(d)
+        return result
+
+
+
+
+def _sort_topic(d: TopicData) -> None:
+    """Record-time order for a topic read from several connections (publishers)."""
+    order = np.argsort(d.t, kind="stable")
+    d.t, d.stamp = d.t[order], d.stamp[order]
+    d.fields = {k: (v[order] if v.shape[:1] == order.shape else v) for k, v in d.fields.items()}
+    if len(d.items) == order.size:
+        d.items = [d.items[i] for i in order]
+    if len(d.frame_ids) == order.size:
+        d.frame_ids = [d.frame_ids[i] for i in order]
 
 
 def read_bag(path, topics: Optional[Iterable[str]] = None, *, progress: bool = False):

@@ -1,5 +1,131 @@
-"""Placeholder until this sub-command lands; replaced wholesale by its owner."""
+"""`orchard-nav analyze RUN.bag`: the paper's tracking figures from a recorded run.
+
+Exit status: 0 when the report was written (even with missing figures, listed in summary.md),
+1 when not a single figure could be computed, 2 when the bag, map or options are unusable.
+"""
+import argparse
+import sys
+from pathlib import Path
+
+import numpy as np
+
+
+def _waypoints(text):
+    """'x1,y1;x2,y2;...' or a file of 'x y' / 'x,y' lines (# comments)."""
+    p = Path(text)
+    if p.is_file():
+        rows = []
+        for line in p.read_text().splitlines():
+            line = line.split("#", 1)[0].strip()
+            if line:
+                rows.append(line.replace(",", " ").split()[:2])
+    else:
+        rows = [item.split(",") for item in text.split(";") if item.strip()]
+    try:
+        arr = np.array([[float(a), float(b)] for a, b in rows])
+    except (ValueError, TypeError):
+        raise argparse.ArgumentTypeError(
+            f"waypoints must be 'x1,y1;x2,y2;...' or a file of 'x y' lines, got {text!r}") from None
+    if len(arr) == 0 or not np.all(np.isfinite(arr)):
+        raise argparse.ArgumentTypeError("waypoints must be finite and at least one")
+    return arr
+
+
+def _switch(parser, name, text):
+    """--NAME / --no-NAME (argparse.BooleanOptionalAction is Python >= 3.9; Noetic has 3.8)."""
+    group = parser.add_mutually_exclusive_group()
+    group.add_argument(f"--{name}", dest=name, action="store_true", help=text)
+    group.add_argument(f"--no-{name}", dest=name, action="store_false")
+    parser.set_defaults(**{name: True})
 
 
 def register(subparsers):
-    """Adds nothing yet."""
+    """Adds the ``analyze`` sub-command."""
+    from .analyze import AnalysisOptions
+    d = AnalysisOptions()
+    p = subparsers.add_parser(
+        "analyze", help="tracking figures (paper Figs. 8, 9/11, 12) from a recorded bag",
+        description="Reads a ROS 1 bag (or a ROS 2 bag directory) with rosbags and writes "
+                    "summary.md, figures.json and plots into --out.")
+    p.add_argument("bag", help="RUN.bag (ROS 1) or a ROS 2 bag directory")
+    p.add_argument("--plan-topic", default=None,
+                   help="global plan, nav_msgs/Path (default: the first of "
+                        "/move_base/ImprovedAStarPlanner/plan, /move_base/NavfnROS/plan, ... "
+                        "in the bag, or its only */plan topic)")
+    p.add_argument("--odom-topic", default=d.odom_topic, help="nav_msgs/Odometry (default %(default)s)")
+    p.add_argument("--cmd-topic", default=d.cmd_topic,
+                   help="geometry_msgs/Twist commands (default %(default)s)")
+    p.add_argument("--pose-topic", default=None,
+                   help="take the trajectory from this pose topic (e.g. amcl_pose) instead of "
+                        "odometry transformed by /tf")
+    p.add_argument("--map", dest="map_path", default=None,
+                   help="map_server YAML (+ PGM) for the clearance figures")
+    p.add_argument("--waypoints", type=_waypoints, default=None,
+                   help="key points in the plan frame: 'x1,y1;x2,y2;...' or a file of 'x y' "
+                        "lines (default: --n-waypoints evenly spaced along the first plan)")
+    p.add_argument("--n-waypoints", type=int, default=d.n_waypoints,
+                   help="number of evenly spaced key points (default %(default)s)")
+    p.add_argument("--footprint", type=float, nargs=2, metavar=("LENGTH", "WIDTH"),
+                   default=d.footprint, help="robot rectangle [m] for the clearance "
+                                             "(default %(default)s)")
+    p.add_argument("--time-source", choices=("auto", "header", "record"), default=d.time_source,
+                   help="header stamps or record times (default %(default)s: header stamps "
+                        "unless they are on another clock)")
+    p.add_argument("--sample-rate", type=float, default=d.sample_rate,
+                   help="trajectory sampling [Hz] (default %(default)s)")
+    p.add_argument("--max-latency", type=float, default=d.max_latency,
+                   help="largest command latency searched [s] (default %(default)s)")
+    p.add_argument("--cmd-timeout", type=float, default=d.cmd_timeout,
+                   help="a command holds this long [s] (default %(default)s)")
+    p.add_argument("--stop-speed", type=float, default=d.stop_speed,
+                   help="below this speed [m/s] the robot is stopped (default %(default)s)")
+    p.add_argument("--stop-min-duration", type=float, default=d.stop_min_duration,
+                   help="shortest stop counted [s] (default %(default)s)")
+    p.add_argument("--oscillation-threshold", type=float, default=d.oscillation_threshold,
+                   help="dead band of |w_cmd| [rad/s] (default %(default)s)")
+    p.add_argument("--out", default=None,
+                   help="report folder (default: RUN_analysis next to the bag)")
+    _switch(p, "plots", "write the PNG plots (default: yes)")
+    _switch(p, "progress", "progress bars on long bags (default: yes)")
+    p.set_defaults(func=run)
+    return p
+
+
+def run(args):
+    from ..bagio import BagError
+    from .analyze import AnalysisOptions, analyze_bag
+    from .mapio import MapError
+    from .report import write_report
+
+    opt = AnalysisOptions(
+        plan_topic=args.plan_topic, odom_topic=args.odom_topic, cmd_topic=args.cmd_topic,
+        pose_topic=args.pose_topic, map_path=args.map_path, waypoints=args.waypoints,
+        n_waypoints=args.n_waypoints,
+        footprint=tuple(args.footprint) if args.footprint else None,
+        time_source=args.time_source, sample_rate=args.sample_rate,
+        max_latency=args.max_latency, cmd_timeout=args.cmd_timeout,
+        stop_speed=args.stop_speed, stop_min_duration=args.stop_min_duration,
+        oscillation_threshold=args.oscillation_threshold, progress=args.progress)
+    try:
+        opt.validate()
+        result = analyze_bag(args.bag, opt)
+    except (BagError, MapError, ValueError) as err:
+        print(f"orchard-nav analyze: {err}", file=sys.stderr)
+        return 2
+    bag = Path(args.bag)
+    out = Path(args.out) if args.out else bag.with_name(bag.stem + "_analysis")
+    write_report(result, out, plots=args.plots)
+    for p in result.problems:
+        print(f"warning: {p}", file=sys.stderr)
+    f = result.figures
+    shown = [k for k in ("mean_tracking_error_m", "max_tracking_error_m",
+                         "angular_velocity_tracking_error_radps", "command_latency_s",
+                         "oscillations_per_10m", "replans", "distance_m") if f.get(k) is not None]
+    print(f"report: {out}/summary.md")
+    for k in shown:
+        v = f[k]
+        print(f"  {k} = {v:.4g}" if isinstance(v, float) else f"  {k} = {v}")
+    if result.missing:
+        print(f"  missing: {', '.join(result.missing)} (reasons in summary.md)")
+    computed = [k for k, v in f.items() if v is not None]
+    return 0 if computed else 1
