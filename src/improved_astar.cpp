@@ -120,6 +120,12 @@ inline bool ImprovedAStar::traversable(std::size_t idx) const {
   return df_.data()[idx] >= static_cast<float>(params_.inscribed_radius);
 }
 
+inline bool ImprovedAStar::hardBlocked(std::size_t idx) const {
+  const std::uint8_t c = grid_.data[idx];
+  if (c == cost::kUnknown) return !params_.allow_unknown;
+  return c >= params_.lethal_cost || df_.data()[idx] <= 0.0f;
+}
+
 inline double ImprovedAStar::heuristic(int x, int y) const {
   const int dx = std::abs(x - gx_);
   const int dy = std::abs(y - gy_);
@@ -215,11 +221,17 @@ void ImprovedAStar::search(PlanResult& r, std::int32_t s_idx, std::int32_t g_idx
     const int cx = ci % w;
     const int cy = ci / w;
     const double gc = g[ci];
+    // A cell that is not traversable can only be the start or on its escape chain: from there
+    // moves go to traversable cells or, through cells that are not hard-blocked, outward
+    // (clearance not decreasing); the corner rule then only needs non-hard-blocked cells.
+    const bool escaping = !traversable(static_cast<std::size_t>(ci));
     // Blocked state of the 4 orthogonal neighbours (for the no-corner-cutting rule).
     bool open4[4];
     for (int k = 0; k < 4; ++k) {
       const int nx = cx + kDx[2 * k], ny = cy + kDy[2 * k];
-      open4[k] = nx >= 0 && ny >= 0 && nx < w && ny < h && traversable(static_cast<std::size_t>(ci + off[2 * k]));
+      const auto ni = static_cast<std::size_t>(ci + off[2 * k]);
+      open4[k] = nx >= 0 && ny >= 0 && nx < w && ny < h &&
+                 (escaping ? !hardBlocked(ni) : traversable(ni));
     }
     for (int k = 0; k < 8; ++k) {
       if (k & 1) {
@@ -227,11 +239,14 @@ void ImprovedAStar::search(PlanResult& r, std::int32_t s_idx, std::int32_t g_idx
         if (!open4[k >> 1] || !open4[((k + 1) & 7) >> 1]) continue;
         const int nx = cx + kDx[k], ny = cy + kDy[k];
         if (nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
-        if (!traversable(static_cast<std::size_t>(ci + off[k]))) continue;
+        if (!escaping && !traversable(static_cast<std::size_t>(ci + off[k]))) continue;
       } else if (!open4[k >> 1]) {
         continue;
       }
       const std::int32_t ni = static_cast<std::int32_t>(ci + off[k]);
+      if (escaping && !traversable(static_cast<std::size_t>(ni)) &&
+          (hardBlocked(static_cast<std::size_t>(ni)) || d[ni] < d[ci]))
+        continue;
       const std::uint8_t ns = st[ni];
       if (ns & kClosed) continue;
       double c = l1;
@@ -320,7 +335,8 @@ PlanResult ImprovedAStar::plan(const GridView& grid, const Pose2D& start, const 
   }
   const auto s_idx = static_cast<std::int32_t>(grid.index(sc.x, sc.y));
   auto g_idx = static_cast<std::int32_t>(grid.index(gc.x, gc.y));
-  if (!traversable(static_cast<std::size_t>(s_idx))) {
+  const bool escape = !traversable(static_cast<std::size_t>(s_idx));
+  if (escape && (!params_.escape_start || hardBlocked(static_cast<std::size_t>(s_idx)))) {
     std::ostringstream s;
     s << "start cell (" << sc.x << ", " << sc.y << ") is not traversable (cost "
       << int(grid.at(sc.x, sc.y)) << ", clearance " << df_.distance(sc.x, sc.y) << " m)";
@@ -411,6 +427,10 @@ PlanResult ImprovedAStar::plan(const GridView& grid, const Pose2D& start, const 
     r.message = s.str();
   } else {
     r.message = "ok";
+  }
+  if (escape) {
+    r.start_escaped = true;
+    r.message += "; start within the inscribed radius / inflation: left along increasing clearance";
   }
   r.compute_ms = msSince(t0);
   return r;

@@ -82,7 +82,8 @@ std::string SmootherParams::validate() const {
 }
 
 double PathSmoother::required(double raw_min) const {
-  return std::max(params_.inscribed_radius, std::min(params_.r_safe, raw_min));
+  // min(r_safe, raw clearance), floored at the inscribed radius where the raw path kept it.
+  return std::min(std::max(params_.r_safe, params_.inscribed_radius), raw_min);
 }
 
 bool PathSmoother::segmentClear(const Vec2& a, const Vec2& b, double req, const DistanceField& df) {

@@ -38,6 +38,8 @@ struct AStarParams {
   double inscribed_radius = 0.25; ///< [m] hard constraint: cells with d < this are never on a path
   bool allow_unknown = true;      ///< unknown (255) cells are traversable (as move_base's global_planner)
   double default_tolerance = 0.0; ///< [m] move_base's: plan to the nearest reachable free cell within it
+  bool escape_start = true;       ///< a start cell that is not traversable but not lethal (inscribed,
+                                  ///< d < inscribed_radius) is left along non-decreasing clearance
   Heuristic heuristic = Heuristic::kOctile;  ///< h of eq. 5
   int lethal_cost = cost::kLethal;           ///< [cost] cells with cost >= this are obstacles (1..254)
   std::int64_t max_expansions = 0;           ///< [-] safety cap on expansions; 0 = none (each cell once)
@@ -65,7 +67,7 @@ enum class PlanStatus : std::uint8_t {
   kNonFiniteGoal,      ///< NaN or infinite goal pose
   kStartOffMap,
   kGoalOffMap,
-  kStartOccupied,      ///< start cell not traversable (obstacle, unknown, within inscribed radius)
+  kStartOccupied,      ///< start cell lethal or unknown-not-allowed (or not traversable and !escape_start)
   kGoalOccupied,       ///< goal cell not traversable and no free cell within default_tolerance
   kNoPath,             ///< the goal (and every cell within tolerance) is unreachable
   kExpansionLimit,     ///< max_expansions reached
@@ -84,6 +86,7 @@ struct PlanResult {
   std::int64_t expansions = 0;    ///< cells expanded (closed) by the search
   std::size_t raw_cells = 0;      ///< cells on the searched path
   bool goal_adjusted = false;     ///< the goal cell was replaced within default_tolerance
+  bool start_escaped = false;     ///< the start was not traversable and the path leaves it outward
   bool distance_field_cached = false;  ///< the distance field was reused unchanged
   double compute_ms = 0.0;        ///< [ms] whole plan() call
   double distance_field_ms = 0.0; ///< [ms] distance field update (hash, and EDT when not cached)
@@ -126,6 +129,7 @@ class ImprovedAStar {
     std::int32_t idx;
   };
   bool traversable(std::size_t idx) const;
+  bool hardBlocked(std::size_t idx) const;
   double heuristic(int x, int y) const;
   void search(PlanResult& r, std::int32_t s_idx, std::int32_t g_idx, bool& found);
   bool pickToleranceGoal(const Pose2D& goal, bool require_closed, std::int32_t& out) const;

@@ -90,6 +90,8 @@ void defineGlobalPlanner(py::module& m) {
       .def_readwrite("inscribed_radius", &AStarParams::inscribed_radius, "[m] hard clearance floor")
       .def_readwrite("allow_unknown", &AStarParams::allow_unknown, "unknown cells are traversable")
       .def_readwrite("default_tolerance", &AStarParams::default_tolerance, "[m] goal tolerance")
+      .def_readwrite("escape_start", &AStarParams::escape_start,
+                     "leave a non-lethal blocked start cell along non-decreasing clearance")
       .def_readwrite("heuristic", &AStarParams::heuristic, "octile, euclidean or zero")
       .def_readwrite("lethal_cost", &AStarParams::lethal_cost, "[cost] obstacle threshold")
       .def_readwrite("max_expansions", &AStarParams::max_expansions, "[-] 0 = no cap")
@@ -140,6 +142,7 @@ void defineGlobalPlanner(py::module& m) {
       .def_readonly("expansions", &PlanResult::expansions)
       .def_readonly("raw_cells", &PlanResult::raw_cells)
       .def_readonly("goal_adjusted", &PlanResult::goal_adjusted)
+      .def_readonly("start_escaped", &PlanResult::start_escaped)
       .def_readonly("distance_field_cached", &PlanResult::distance_field_cached)
       .def_readonly("compute_ms", &PlanResult::compute_ms)
       .def_readonly("distance_field_ms", &PlanResult::distance_field_ms)

@@ -129,7 +129,15 @@ TEST(ImprovedAStar, EveryBadInputHasItsStatus) {
   p.inscribed_radius = 1.5;  // cells at d = 1 and sqrt2 around (5, 5) are forbidden
   ImprovedAStar big(p);
   EXPECT_EQ(big.plan(g, s, Pose2D(6.5, 6.5, 0)).status, PlanStatus::kGoalOccupied);
-  EXPECT_EQ(big.plan(g, Pose2D(4.5, 5.5, 0), e).status, PlanStatus::kStartOccupied);
+  // A start within the inscribed radius (not lethal) is left outward by default ...
+  const auto esc = big.plan(g, Pose2D(4.5, 5.5, 0), e);
+  ASSERT_TRUE(esc.ok()) << esc.message;
+  EXPECT_TRUE(esc.start_escaped);
+  EXPECT_FLOAT_EQ(static_cast<float>(esc.min_clearance), 1.0f);
+  // ... and refused without escape_start.
+  p.escape_start = false;
+  EXPECT_EQ(ImprovedAStar(p).plan(g, Pose2D(4.5, 5.5, 0), e).status, PlanStatus::kStartOccupied);
+  p.escape_start = true;
   // Invalid parameters.
   p.l1 = 0.0;
   EXPECT_FALSE(p.validate().empty());
@@ -189,6 +197,36 @@ TEST(ImprovedAStar, ToleranceNoPathAndLimits) {
   // Around the unknown pair without cutting its corners:
   // (0,0) (1,1) (2,2) (3,2) (4,2) (5,1) (5,0) = 3 sqrt2 + 3.
   EXPECT_NEAR(ru.length, 3.0 + 3.0 * kSqrt2, 1e-9);
+}
+
+TEST(ImprovedAStar, EscapeFromAnInflatedStartGoesOutward) {
+  // 0.1 m cells, a trunk cell at (10, 10) and the inflated band (253) around it to 0.39 m, as a
+  // costmap_2d global costmap. The robot starts at 0.2 m from the trunk, inside the band.
+  const int w = 30, h = 21;
+  std::vector<std::uint8_t> c(w * h, 0);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      if (std::hypot(x - 10, y - 10) * 0.1 <= 0.39) c[y * w + x] = cost::kInscribed;
+  c[10 * w + 10] = cost::kLethal;
+  ImprovedAStar a(AStarParams::preset("traditional"));
+  const GridView g(c.data(), w, h, 0.1, 0, 0);
+  const auto r = a.plan(g, Pose2D(1.25, 1.05, 0), Pose2D(2.55, 1.05, 0));
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_TRUE(r.start_escaped);
+  // Clearance never decreases while the path is inside the band.
+  DistanceField df;
+  df.update(g);
+  float prev = 0.0f;
+  for (const auto& p : r.poses) {
+    Cell cell;
+    ASSERT_TRUE(g.worldToCell(p.x, p.y, cell));
+    if (g.at(cell.x, cell.y) != cost::kInscribed) break;
+    const float d = df.distance(cell.x, cell.y);
+    EXPECT_GE(d, prev);
+    prev = d;
+  }
+  // A lethal start is still refused.
+  EXPECT_EQ(a.plan(g, Pose2D(1.05, 1.05, 0), Pose2D(2.55, 1.05, 0)).status, PlanStatus::kStartOccupied);
 }
 
 TEST(ImprovedAStar, SameCellAndMemory) {

@@ -400,3 +400,18 @@ def test_costmap_helpers_and_inflation():
         cm.inflated(radius_x=1.0)
     with pytest.raises(ValueError, match="inflation_radius"):
         cm.inflated(inflation_radius=-1.0)
+
+
+def test_start_inside_inflation_escapes_outward():
+    """Replanning from a pose inside an inflated band (as the fusion loop does after a dodge)."""
+    costs = np.zeros((40, 60), np.uint8)
+    costs[20, 20] = 254
+    cm = Costmap(costs, resolution=0.05).inflated(inscribed_radius=0.39, inflation_radius=0.55)
+    start = (1.05 + 0.2, 1.025, 0.0)  # 0.2 m from the trunk cell, cost 253 there
+    assert cm.costs[cm.world_to_cell(*start[:2])[::-1]] == 253
+    r = ImprovedAStar().plan(cm, start, (2.9, 1.9, 0.0))
+    assert r.goal_adjusted is False and r.raw.start_escaped
+    assert "start" in r.message
+    with pytest.raises(PlanningError) as err:
+        ImprovedAStar(escape_start=False).plan(cm, start, (2.9, 1.9, 0.0))
+    assert err.value.status == "start_occupied"
