@@ -53,12 +53,16 @@ def bench_map(name, spec, reps):
         t0 = time.perf_counter()
         first = planner.plan(cm, spec["start"], spec["goal"])
         first_wall = (time.perf_counter() - t0) * 1e3
-        cached, cold = [], []
+        cached, cold, cached_cpu, cold_cpu = [], [], [], []
         for _ in range(reps):
+            c0 = time.thread_time()
             cached.append(planner.plan(cm, spec["start"], spec["goal"]))
+            cached_cpu.append((time.thread_time() - c0) * 1e3)
         for _ in range(reps):
             costs[0, 0] ^= 1  # a changed map: cost 0 <-> 1 (free either way)
+            c0 = time.thread_time()
             cold.append(planner.plan(cm, spec["start"], spec["goal"]))
+            cold_cpu.append((time.thread_time() - c0) * 1e3)
         assert all(r.distance_field_cached for r in cached)
         assert not any(r.distance_field_cached for r in cold)
         cells = costs.size
@@ -70,6 +74,7 @@ def bench_map(name, spec, reps):
             cached_search_ms=median([r.search_ms for r in cached]),
             cached_smooth_ms=median([r.smooth_ms for r in cached]),
             cold_ms=median([r.compute_ms for r in cold]),
+            cached_cpu_ms=median(cached_cpu), cold_cpu_ms=median(cold_cpu),
             cold_df_ms=median([r.distance_field_ms for r in cold]),
             cold_search_ms=median([r.search_ms for r in cold]),
             expansions=first.expansions, length=first.length, min_clearance=first.min_clearance,
@@ -91,6 +96,7 @@ def print_table(rows, reps):
            f"{'B/cell':>8}")
     print(hdr)
     print("-" * len(hdr))
+    cpu_lines = []
     for r in rows:
         w, h = MAPS[r["map"]]["size"]
         print(f"{f'{w:.0f}x{h:.0f} m':<14}{r['mode']:<12}{r['cached_ms']:>10.3f}"
@@ -99,8 +105,14 @@ def print_table(rows, reps):
               f"{r['cold_ms']:>9.2f}{r['cold_df_ms']:>8.2f}/{r['cold_search_ms']:.2f}".ljust(23) +
               f"{r['first_ms']:>9.2f}{r['expansions']:>9d}{r['length']:>10.3f}"
               f"{r['min_clearance']:>9.3f}{r['bytes_per_cell']:>8.2f}")
+        cpu_lines.append(f"  {f'{w:.0f}x{h:.0f} m':<12}{r['mode']:<12} cached {r['cached_cpu_ms']:8.3f} ms"
+                         f"   cold {r['cold_cpu_ms']:8.3f} ms")
     print()
-    print("targets (improved and traditional alike):")
+    print("same runs, thread CPU time (excludes time the OS gave other processes; includes the "
+          "Python call):")
+    print("\n".join(cpu_lines))
+    print()
+    print("targets (wall-clock medians above; improved and traditional alike):")
     ok_all = True
     for r in rows:
         t = r["targets"]
