@@ -100,42 +100,83 @@ void DistanceField::compute(const GridView& grid) {
   const std::uint8_t thr = threshold_;
   constexpr float kInf = std::numeric_limits<float>::infinity();
 
-  // Pass 1: distance (in cells) along each column to the nearest obstacle of that column, as a
-  // forward and a backward sweep over whole rows with one integer counter per column (branch-
-  // free, so the compiler vectorises it). kFar marks "no obstacle in this column so far".
-  constexpr std::int32_t kFar = 1 << 28;
-  cnt_.assign(static_cast<std::size_t>(w), kFar);
-  std::int32_t* __restrict__ cnt = cnt_.data();
-  for (int y = 0; y < hgt; ++y) {
-    const std::uint8_t* __restrict__ cr = c + static_cast<std::size_t>(y) * w;
-    float* __restrict__ o = out + static_cast<std::size_t>(y) * w;
-    for (int x = 0; x < w; ++x) {
-      const std::int32_t cv = cr[x];
-      const std::int32_t keep = (cv < thr) | (cv == cost::kUnknown);  // 1: not an obstacle
-      const std::int32_t nc = (cnt[x] + 1) * keep;
-      cnt[x] = nc;
-      o[x] = static_cast<float>(nc);
+  // Which columns hold an obstacle at all (one vectorised OR over the bytes): every other
+  // column is infinitely far in every row and takes no part in pass 2.
+  colmask_.assign(static_cast<std::size_t>(w), 0);
+  {
+    std::uint8_t* __restrict__ m = colmask_.data();
+    for (int y = 0; y < hgt; ++y) {
+      const std::uint8_t* __restrict__ cr = c + static_cast<std::size_t>(y) * w;
+      for (int x = 0; x < w; ++x) m[x] |= static_cast<std::uint8_t>((cr[x] >= thr) & (cr[x] != cost::kUnknown));
     }
   }
-  // After the forward sweep a column holds an obstacle iff its counter is below kFar.
   cols_.clear();
   for (int x = 0; x < w; ++x)
-    if (cnt[x] < kFar) cols_.push_back(x);
+    if (colmask_[x]) cols_.push_back(x);
   has_obstacles_ = !cols_.empty();
   if (!has_obstacles_) {
     std::fill(out, out + n, kInf);
     return;
   }
-  std::fill(cnt_.begin(), cnt_.end(), kFar);
-  for (int y = hgt - 1; y >= 0; --y) {
-    const std::uint8_t* __restrict__ cr = c + static_cast<std::size_t>(y) * w;
-    float* __restrict__ o = out + static_cast<std::size_t>(y) * w;
-    for (int x = 0; x < w; ++x) {
-      const std::int32_t cv = cr[x];
-      const std::int32_t keep = (cv < thr) | (cv == cost::kUnknown);
-      const std::int32_t nc = (cnt[x] + 1) * keep;
-      cnt[x] = nc;
-      o[x] = std::min(o[x], static_cast<float>(nc));
+
+  // Pass 1: distance (in cells) along each obstacle column to the nearest obstacle of that
+  // column, a forward and a backward sweep with one integer counter per column, written into
+  // the output rows (pass 2 reads them back row by row). Branch-free; when most columns hold an
+  // obstacle the sweeps run over whole rows (vectorised), else over the obstacle columns only.
+  constexpr std::int32_t kFar = 1 << 28;
+  const bool dense = cols_.size() * 2 > static_cast<std::size_t>(w);
+  const int nc = dense ? w : static_cast<int>(cols_.size());
+  cnt_.assign(static_cast<std::size_t>(nc), kFar);
+  std::int32_t* __restrict__ cnt = cnt_.data();
+  const int* __restrict__ cols = cols_.data();
+  if (dense) {
+    for (int y = 0; y < hgt; ++y) {
+      const std::uint8_t* __restrict__ cr = c + static_cast<std::size_t>(y) * w;
+      float* __restrict__ o = out + static_cast<std::size_t>(y) * w;
+      for (int x = 0; x < w; ++x) {
+        const std::int32_t cv = cr[x];
+        const std::int32_t keep = (cv < thr) | (cv == cost::kUnknown);  // 1: not an obstacle
+        const std::int32_t v = (cnt[x] + 1) * keep;
+        cnt[x] = v;
+        o[x] = static_cast<float>(v);
+      }
+    }
+    std::fill(cnt_.begin(), cnt_.end(), kFar);
+    for (int y = hgt - 1; y >= 0; --y) {
+      const std::uint8_t* __restrict__ cr = c + static_cast<std::size_t>(y) * w;
+      float* __restrict__ o = out + static_cast<std::size_t>(y) * w;
+      for (int x = 0; x < w; ++x) {
+        const std::int32_t cv = cr[x];
+        const std::int32_t keep = (cv < thr) | (cv == cost::kUnknown);
+        const std::int32_t v = (cnt[x] + 1) * keep;
+        cnt[x] = v;
+        o[x] = std::min(o[x], static_cast<float>(v));
+      }
+    }
+  } else {
+    for (int y = 0; y < hgt; ++y) {
+      const std::uint8_t* __restrict__ cr = c + static_cast<std::size_t>(y) * w;
+      float* __restrict__ o = out + static_cast<std::size_t>(y) * w;
+      for (int j = 0; j < nc; ++j) {
+        const std::int32_t cv = cr[cols[j]];
+        const std::int32_t keep = (cv < thr) | (cv == cost::kUnknown);
+        const std::int32_t v = (cnt[j] + 1) * keep;
+        cnt[j] = v;
+        o[cols[j]] = static_cast<float>(v);
+      }
+    }
+    std::fill(cnt_.begin(), cnt_.end(), kFar);
+    for (int y = hgt - 1; y >= 0; --y) {
+      const std::uint8_t* __restrict__ cr = c + static_cast<std::size_t>(y) * w;
+      float* __restrict__ o = out + static_cast<std::size_t>(y) * w;
+      for (int j = 0; j < nc; ++j) {
+        const std::int32_t cv = cr[cols[j]];
+        const std::int32_t keep = (cv < thr) | (cv == cost::kUnknown);
+        const std::int32_t v = (cnt[j] + 1) * keep;
+        cnt[j] = v;
+        float& oq = o[cols[j]];
+        oq = std::min(oq, static_cast<float>(v));
+      }
     }
   }
 

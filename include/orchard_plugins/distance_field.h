@@ -77,6 +77,7 @@ class DistanceField {
   std::vector<float> row_; // row scratch: squared column distances
   std::vector<std::int32_t> cnt_;  // column counters of pass 1
   std::vector<int> cols_;          // columns holding an obstacle
+  std::vector<std::uint8_t> colmask_;  // per column: holds an obstacle
   int width_ = 0;
   int height_ = 0;
   double resolution_ = 0.0;
