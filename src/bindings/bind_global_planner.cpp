@@ -153,7 +153,14 @@ void defineGlobalPlanner(py::module& m) {
 
   py::class_<ImprovedAStar>(m, "ImprovedAStar", "8-connected improved A* (eq. 5-6) + eq. 7 smoothing")
       .def(py::init<const AStarParams&>(), py::arg("params") = AStarParams())
-      .def_property("params", &ImprovedAStar::params, &ImprovedAStar::setParams)
+      .def_property(
+          "params", [](const ImprovedAStar& self) { return AStarParams(self.params()); },
+          [](ImprovedAStar& self, const AStarParams& p) {
+            const std::string err = p.validate();
+            if (!err.empty()) throw py::value_error("invalid AStarParams: " + err);
+            self.setParams(p);
+          },
+          "A copy of the parameters; assign a whole AStarParams to change them (validated).")
       .def(
           "plan",
           [](ImprovedAStar& self, const py::array& costs, double resolution, Origin origin,

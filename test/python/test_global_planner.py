@@ -415,3 +415,16 @@ def test_start_inside_inflation_escapes_outward():
     with pytest.raises(PlanningError) as err:
         ImprovedAStar(escape_start=False).plan(cm, start, (2.9, 1.9, 0.0))
     assert err.value.status == "start_occupied"
+
+
+def test_core_params_are_copies_and_assignment_is_validated():
+    core = ImprovedAStar().core
+    core.params.r_safe = 9.0  # a copy: no effect
+    assert core.params.r_safe == 0.4
+    p = core.params
+    p.l3 = 0.0
+    core.params = p
+    assert core.params.l3 == 0.0
+    p.alpha = -1.0
+    with pytest.raises(ValueError, match="alpha"):
+        core.params = p
