@@ -43,6 +43,12 @@ std::uint64_t DistanceField::hashBytes(const std::uint8_t* data, std::size_t n) 
   return acc;
 }
 
+std::size_t DistanceField::memoryBytes() const {
+  return data_->capacity() * sizeof(float) + colbuf_.capacity() * sizeof(std::uint16_t) +
+         row_.capacity() * sizeof(float) + v_.capacity() * sizeof(int) + z_.capacity() * sizeof(double) +
+         cnt_.capacity() * sizeof(std::int32_t) + cols_.capacity() * sizeof(int) + colmask_.capacity();
+}
+
 float DistanceField::distanceAt(double wx, double wy) const {
   if (width_ <= 0 || !std::isfinite(wx) || !std::isfinite(wy)) return 0.0f;
   const double fx = std::floor((wx - origin_x_) / resolution_);
@@ -124,7 +130,8 @@ void DistanceField::compute(const GridView& grid) {
   // the output rows (pass 2 reads them back row by row). Branch-free; when most columns hold an
   // obstacle the sweeps run over whole rows (vectorised), else over the obstacle columns only.
   constexpr std::int32_t kFar = 1 << 28;
-  const bool dense = cols_.size() * 2 > static_cast<std::size_t>(w);
+  // Dense when most columns hold an obstacle, or the map is too tall for 16-bit counters.
+  const bool dense = cols_.size() * 2 > static_cast<std::size_t>(w) || hgt >= 65535;
   const int nc = dense ? w : static_cast<int>(cols_.size());
   cnt_.assign(static_cast<std::size_t>(nc), kFar);
   std::int32_t* __restrict__ cnt = cnt_.data();
@@ -154,28 +161,33 @@ void DistanceField::compute(const GridView& grid) {
       }
     }
   } else {
+    // Compact column distances: (rows, obstacle columns) uint16, saturating at kFar16; small
+    // (a fraction of a byte per cell) and cache resident, so the output is written only once.
+    constexpr std::int32_t kFar16 = 65535;
+    colbuf_.resize(static_cast<std::size_t>(hgt) * static_cast<std::size_t>(nc));
+    std::uint16_t* __restrict__ cb = colbuf_.data();
+    std::fill(cnt_.begin(), cnt_.end(), kFar16);
     for (int y = 0; y < hgt; ++y) {
       const std::uint8_t* __restrict__ cr = c + static_cast<std::size_t>(y) * w;
-      float* __restrict__ o = out + static_cast<std::size_t>(y) * w;
+      std::uint16_t* __restrict__ row = cb + static_cast<std::size_t>(y) * nc;
       for (int j = 0; j < nc; ++j) {
         const std::int32_t cv = cr[cols[j]];
         const std::int32_t keep = (cv < thr) | (cv == cost::kUnknown);
-        const std::int32_t v = (cnt[j] + 1) * keep;
+        const std::int32_t v = std::min(cnt[j] + 1, kFar16) * keep;
         cnt[j] = v;
-        o[cols[j]] = static_cast<float>(v);
+        row[j] = static_cast<std::uint16_t>(v);
       }
     }
-    std::fill(cnt_.begin(), cnt_.end(), kFar);
+    std::fill(cnt_.begin(), cnt_.end(), kFar16);
     for (int y = hgt - 1; y >= 0; --y) {
       const std::uint8_t* __restrict__ cr = c + static_cast<std::size_t>(y) * w;
-      float* __restrict__ o = out + static_cast<std::size_t>(y) * w;
+      std::uint16_t* __restrict__ row = cb + static_cast<std::size_t>(y) * nc;
       for (int j = 0; j < nc; ++j) {
         const std::int32_t cv = cr[cols[j]];
         const std::int32_t keep = (cv < thr) | (cv == cost::kUnknown);
-        const std::int32_t v = (cnt[j] + 1) * keep;
+        const std::int32_t v = std::min(cnt[j] + 1, kFar16) * keep;
         cnt[j] = v;
-        float& oq = o[cols[j]];
-        oq = std::min(oq, static_cast<float>(v));
+        row[j] = static_cast<std::uint16_t>(std::min<std::int32_t>(row[j], v));
       }
     }
   }
@@ -187,14 +199,18 @@ void DistanceField::compute(const GridView& grid) {
   v_.resize(static_cast<std::size_t>(w));
   z_.resize(static_cast<std::size_t>(w) + 1);
   const float resf = static_cast<float>(grid.resolution);
+  const int nc_cols = static_cast<int>(cols_.size());
+  if (dense) colbuf_.clear();
   for (int y = 0; y < hgt; ++y) {
     float* o = out + static_cast<std::size_t>(y) * w;
     float* f = row_.data();
     int* v = v_.data();
     double* z = z_.data();
+    const std::uint16_t* cbr = dense ? nullptr : colbuf_.data() + static_cast<std::size_t>(y) * nc;
     int k = -1;
-    for (const int q : cols_) {
-      const float g = o[q];
+    for (int jc = 0; jc < nc_cols; ++jc) {
+      const int q = cols[jc];
+      const float g = dense ? o[q] : static_cast<float>(cbr[jc]);
       f[q] = g * g;  // exact: g <= 2^12 for any sane map, g^2 well below 2^24
       if (k < 0) {
         k = 0;

@@ -106,7 +106,7 @@ void ImprovedAStar::setParams(const AStarParams& params) {
 void ImprovedAStar::FreeDeleter::operator()(void* p) const { std::free(p); }
 
 std::size_t ImprovedAStar::memoryBytes() const {
-  return df_.data().capacity() * sizeof(float) + cells_ * (sizeof(double) + sizeof(std::uint8_t)) +
+  return df_.memoryBytes() + cells_ * (sizeof(double) + sizeof(std::uint8_t)) +
          heap_.capacity() * sizeof(Node) + touched_.capacity() * sizeof(std::int32_t);
 }
 

@@ -62,8 +62,11 @@ class DistanceField {
   double lastUpdateMs() const { return last_update_ms_; }
   /// Number of recomputations so far.
   std::uint64_t computeCount() const { return compute_count_; }
-  /// Bytes held per cell: the float distance (4). Row scratch is O(width + height).
+  /// Bytes held per cell: the float distance (4). Scratch: O(width) per row, plus, when few
+  /// columns hold an obstacle, 2 bytes per (row, obstacle column) (< 1 byte per cell).
   static constexpr int kBytesPerCell = 4;
+  /// Bytes held now (distances and scratch).
+  std::size_t memoryBytes() const;
 
   /// 64-bit hash of a byte buffer (used for the cache key; exposed for tests).
   static std::uint64_t hashBytes(const std::uint8_t* data, std::size_t n);
@@ -78,6 +81,7 @@ class DistanceField {
   std::vector<std::int32_t> cnt_;  // column counters of pass 1
   std::vector<int> cols_;          // columns holding an obstacle
   std::vector<std::uint8_t> colmask_;  // per column: holds an obstacle
+  std::vector<std::uint16_t> colbuf_;  // sparse case: column distances (rows x obstacle columns)
   int width_ = 0;
   int height_ = 0;
   double resolution_ = 0.0;
