@@ -176,3 +176,35 @@ TEST(Inflation, CostmapLikeValues) {
   DistanceField other;
   EXPECT_FALSE(orchard_plugins::inflateCosts(g, other, InflationParams(), out.data()));
 }
+
+TEST(DistanceField, TallMapUsesWideCounters) {
+  // 70000 rows (beyond the 16-bit column counters of the sparse path), 4 columns, one obstacle.
+  const int w = 4, h = 70000;
+  std::vector<std::uint8_t> c(static_cast<std::size_t>(w) * h, 0);
+  c[static_cast<std::size_t>(100) * w + 1] = cost::kLethal;
+  DistanceField df;
+  df.update(GridView(c.data(), w, h, 1.0, 0, 0));
+  EXPECT_FLOAT_EQ(df.distance(1, 100), 0.0f);
+  EXPECT_FLOAT_EQ(df.distance(3, 100), 2.0f);
+  EXPECT_FLOAT_EQ(df.distance(1, 69999), 69899.0f);
+  EXPECT_FLOAT_EQ(df.distance(0, 0), static_cast<float>(std::hypot(1.0, 100.0)));
+}
+
+TEST(DistanceField, SparseAndDenseColumnsAgree) {
+  // Few obstacle columns (sparse path) vs the same obstacles plus a full row (dense path): the
+  // cells far from the extra row keep their distances.
+  const int w = 50, h = 40;
+  std::vector<std::uint8_t> a(w * h, 0);
+  a[10 * w + 7] = a[30 * w + 40] = cost::kLethal;
+  std::vector<std::uint8_t> b = a;
+  for (int x = 0; x < w; ++x) b[39 * w + x] = cost::kLethal;
+  DistanceField da, db;
+  da.update(GridView(a.data(), w, h, 0.1, 0, 0));
+  db.update(GridView(b.data(), w, h, 0.1, 0, 0));
+  const auto ra = bruteForce(a, w, h, 0.1), rb = bruteForce(b, w, h, 0.1);
+  for (int i = 0; i < w * h; ++i) {
+    EXPECT_NEAR(da.data()[i], ra[i], 1e-6);
+    EXPECT_NEAR(db.data()[i], rb[i], 1e-6);
+  }
+  EXPECT_GT(da.memoryBytes(), static_cast<std::size_t>(w * h * 4));
+}
