@@ -18,6 +18,7 @@ __all__ = [
     "DistanceField",
     "AStarParams",
     "PARAM_NAMES",
+    "ASTAR_PARAM_NAMES",
 ]
 
 InflationParams = _core.InflationParams
@@ -27,6 +28,7 @@ AStarParams = _core.AStarParams
 #: Every ImprovedAStar parameter name (the C++ AStarParams fields, also the ROS parameters).
 PARAM_NAMES = tuple(n for n in dir(_core.AStarParams()) if not n.startswith("_")
                     and not callable(getattr(_core.AStarParams(), n)))
+ASTAR_PARAM_NAMES = PARAM_NAMES  # beside DWA_PARAM_NAMES in the package namespace
 
 
 class PlanningError(RuntimeError):
