@@ -64,6 +64,9 @@ std::string AStarParams::validate() const {
   finite_ge("max_corner_cut", max_corner_cut, 0.0);
   if (!(corner_fraction > 0.0 && corner_fraction <= 0.5))
     e << "corner_fraction must be in (0, 0.5] (got " << corner_fraction << "); ";
+  if (resample_step > 0.0 && resample_step < 1e-3)
+    e << "resample_step must be 0 (one resolution) or >= 0.001 m (got " << resample_step << "); ";
+  if (l1 > 1e6 || l2 > 1e6 || l3 > 1e6) e << "l1, l2 and l3 must be <= 1e6; ";
   if (lethal_cost < 1 || lethal_cost > 254) e << "lethal_cost must be in 1..254 (got " << lethal_cost << "); ";
   if (max_expansions < 0) e << "max_expansions must be >= 0 (got " << max_expansions << "); ";
   if (static_cast<int>(heuristic) > 2) e << "heuristic must be octile, euclidean or zero; ";

@@ -76,6 +76,8 @@ std::string SmootherParams::validate() const {
   if (!(corner_fraction > 0.0 && corner_fraction <= 0.5))
     e << "corner_fraction must be in (0, 0.5] (got " << corner_fraction << "); ";
   if (shrink_steps < 0 || shrink_steps > 30) e << "shrink_steps must be in 0..30; ";
+  if (resample_step > 0.0 && resample_step < 1e-3)
+    e << "resample_step must be 0 (one resolution) or >= 0.001 m (got " << resample_step << "); ";
   std::string s = e.str();
   if (s.size() >= 2) s.resize(s.size() - 2);
   return s;

@@ -44,7 +44,7 @@ struct AStarParams {
   int lethal_cost = cost::kLethal;           ///< [cost] cells with cost >= this are obstacles (1..254)
   std::int64_t max_expansions = 0;           ///< [-] safety cap on expansions; 0 = none (each cell once)
   bool smooth = true;             ///< eq. 7 smoothing of the cell path; false = cell centres
-  double resample_step = 0.0;     ///< [m] smoothed pose spacing; 0 = one grid resolution
+  double resample_step = 0.0;     ///< [m] smoothed pose spacing; 0 = one grid resolution, else >= 0.001
   double corner_fraction = 0.5;   ///< [-] smoother: share (0, 0.5] of a segment a corner may use
   double max_corner_cut = 1.0;    ///< [m] smoother: farthest a curve may start before its corner
 

@@ -356,6 +356,10 @@ def test_parameters_by_name_and_unknown_names():
         ImprovedAStar(r_saf=0.4)
     with pytest.raises(ValueError, match="l1"):
         ImprovedAStar(l1=0.0)
+    with pytest.raises(ValueError, match="resample_step"):
+        ImprovedAStar(resample_step=1e-9)
+    with pytest.raises(ValueError, match="alpha"):
+        ImprovedAStar(alpha=1e4)
     with pytest.raises(ValueError, match="heuristic"):
         ImprovedAStar(heuristic="manhattan")
     with pytest.raises(ValueError, match="preset"):
