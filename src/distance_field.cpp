@@ -1,6 +1,7 @@
 // Exact Euclidean distance transform (Felzenszwalb & Huttenlocher 2012), see distance_field.h.
 #include "orchard_plugins/distance_field.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstring>
