@@ -11,7 +11,7 @@ constexpr double kPi = 3.141592653589793;
 
 // ------------------------------------------------------------------------------------------
 void Footprint::build() {
-  const double L = length + 2.0 * padding, W = width + 2.0 * padding;
+  const double L = length, W = width;  // padding is a margin on the clearance, not a bigger shape
   const double pitch = circle_spacing > 0.0 ? circle_spacing : 0.25;
   const int nx = std::max(1, static_cast<int>(std::ceil(L / pitch - 1e-9)));
   const int ny = std::max(1, static_cast<int>(std::ceil(W / pitch - 1e-9)));
@@ -33,8 +33,8 @@ void Footprint::build() {
 double Footprint::distanceTo(const TrajPose& p, double px, double py) const {
   const double dx = px - p.x, dy = py - p.y;
   const double lx = p.c * dx + p.s * dy, ly = -p.s * dx + p.c * dy;
-  const double ex = std::max(std::fabs(lx) - halfLength(), 0.0);
-  const double ey = std::max(std::fabs(ly) - halfWidth(), 0.0);
+  const double ex = std::max(std::fabs(lx) - 0.5 * length, 0.0);
+  const double ey = std::max(std::fabs(ly) - 0.5 * width, 0.0);
   return std::hypot(ex, ey);
 }
 
@@ -117,6 +117,27 @@ void ClearanceCritic::prepare(const CriticContext& ctx) {
   }
 }
 
+double ClearanceCritic::interpolate(double wx, double wy) const {
+  // Bilinear between the four nearest cell centres, so that the clearance is continuous in the
+  // pose (a rollout checked at 0.01 m clearance is still clear one cycle later). Outside the
+  // local costmap the distance is 0: unknown space is not admissible.
+  const double fx = (wx - ox_) * inv_res_ - 0.5, fy = (wy - oy_) * inv_res_ - 0.5;
+  if (!(fx >= -0.5 && fy >= -0.5 && fx < width_ - 0.5 && fy < height_ - 0.5)) return 0.0;
+  int ix = static_cast<int>(std::floor(fx)), iy = static_cast<int>(std::floor(fy));
+  double tx = fx - ix, ty = fy - iy;
+  if (ix < 0) { ix = 0; tx = 0.0; }
+  if (iy < 0) { iy = 0; ty = 0.0; }
+  if (ix >= width_ - 1) { ix = width_ - 2 < 0 ? 0 : width_ - 2; tx = width_ > 1 ? 1.0 : 0.0; }
+  if (iy >= height_ - 1) { iy = height_ - 2 < 0 ? 0 : height_ - 2; ty = height_ > 1 ? 1.0 : 0.0; }
+  const std::size_t w = static_cast<std::size_t>(width_);
+  const float* r0 = d_ + static_cast<std::size_t>(iy) * w + ix;
+  const float* r1 = height_ > 1 ? r0 + w : r0;
+  const double d00 = r0[0], d10 = width_ > 1 ? r0[1] : r0[0];
+  const double d01 = r1[0], d11 = width_ > 1 ? r1[1] : r1[0];
+  if (!std::isfinite(d00 + d10 + d01 + d11)) return std::min(std::min(d00, d10), std::min(d01, d11));
+  return (1.0 - ty) * ((1.0 - tx) * d00 + tx * d10) + ty * ((1.0 - tx) * d01 + tx * d11);
+}
+
 double ClearanceCritic::staticClearance(const TrajPose& p, int* circle) const {
   if (!d_) return 1e9;
   const Footprint& fp = *fp_;
@@ -125,12 +146,7 @@ double ClearanceCritic::staticClearance(const TrajPose& p, int* circle) const {
   for (int j = 0; j < nc; ++j) {
     const double wx = p.x + p.c * fp.cx[j] - p.s * fp.cy[j];
     const double wy = p.y + p.s * fp.cx[j] + p.c * fp.cy[j];
-    const double fx = (wx - ox_) * inv_res_, fy = (wy - oy_) * inv_res_;
-    double d = 0.0;  // outside the local costmap = unknown = not admissible
-    if (fx >= 0.0 && fy >= 0.0 && fx < width_ && fy < height_) {
-      d = d_[static_cast<std::size_t>(fy) * static_cast<std::size_t>(width_) +
-             static_cast<std::size_t>(fx)];
-    }
+    const double d = interpolate(wx, wy);
     const double c = d - fp.circle_radius;
     if (c < best) {
       best = c;
@@ -166,7 +182,7 @@ double ClearanceCritic::score(const Trajectory& traj, const CriticContext& /*ctx
     if (dc < quick) {
       int j = 0;
       const double c = staticClearance(p, &j);
-      if (c < 0.0) {
+      if (c < fp.padding) {
         last_min_clearance_ = c;
         return -1.0;
       }
@@ -199,7 +215,7 @@ double ClearanceCritic::score(const Trajectory& traj, const CriticContext& /*ctx
       const double lim = fp.circumradius + o.radius + max_range_;
       if (rx * rx + ry * ry > lim * lim) continue;
       const double c = fp.distanceTo(p, ox, oy) - o.radius;
-      if (c <= 0.0) {
+      if (c <= fp.padding) {
         last_min_clearance_ = c;
         return -1.0;
       }

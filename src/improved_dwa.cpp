@@ -199,6 +199,7 @@ void ImprovedDWA::reset() {
   progress_ref_s_ = -1.0;
   progress_timer_ = 0.0;
   escape_timer_ = 0.0;
+  escapes_since_progress_ = 0;
   have_projection_ = false;
   last_s_ = 0.0;
   sub_goal_.reset();
@@ -217,6 +218,7 @@ void ImprovedDWA::setPath(const double* path, std::size_t n) {
   progress_ref_s_ = -1.0;
   progress_timer_ = 0.0;
   escape_timer_ = 0.0;
+  escapes_since_progress_ = 0;
   rotating_ = false;
 }
 
@@ -335,6 +337,12 @@ int ImprovedDWA::sampleAndScore(double v0, double v1, int nv, double w0, double 
   t.dt = p.sim_granularity;
   t.n = steps_;
   t.escape = escape;
+  if (escape) {
+    // An escape candidate is re-planned next cycle: it must be clear for one period plus the
+    // stop from the escape velocity (its maximum braking distance), not for the full horizon.
+    const double need = p.controller_period + v1 / p.acc_lim_x;
+    t.n = std::min(steps_, std::max(1, static_cast<int>(std::ceil(need / p.sim_granularity - 1e-9))));
+  }
   for (double v : vs_) {
     for (double w : ws_) {
       TrajPose* poses = buffer_.data() + (base + idx) * steps_;
@@ -399,7 +407,7 @@ int ImprovedDWA::sampleAndScore(double v0, double v1, int nv, double w0, double 
   out.w = t.w;
   best_poses_.clear();
   best_poses_.push_back(makePose(ctx_.robot));
-  best_poses_.insert(best_poses_.end(), t.poses, t.poses + steps_);
+  best_poses_.insert(best_poses_.end(), t.poses, t.poses + t.n);
   return best;
 }
 
@@ -525,7 +533,7 @@ void ImprovedDWA::compute(const DistanceField& field, const GridView& grid, cons
       q.c = std::cos(q.yaw);
       q.s = std::sin(q.yaw);
       out.trajectory.push_back(q);
-      if (clearance_.staticClearance(q) < 0.0) return false;
+      if (clearance_.staticClearance(q) < footprint_.padding) return false;
     }
     return true;
   };
@@ -549,7 +557,9 @@ void ImprovedDWA::compute(const DistanceField& field, const GridView& grid, cons
 
   // --- eq. 10: lateral threat with hysteresis ---
   if (p.use_lateral_braking) {
-    const double v_ref = std::max(v, p.warn_speed_ratio * p.target_vel_x);
+    // The nominal motion (operating speed) decides the collision course, so braking itself
+    // does not clear the threat and make the mode chatter.
+    const double v_ref = std::max(v, p.target_vel_x);
     for (std::size_t i = 0; i < obstacles.size(); ++i) {
       const double T = lateralThreat(pose, v_ref, obstacles[i]);
       if (T > out.threat) {
@@ -594,10 +604,12 @@ void ImprovedDWA::compute(const DistanceField& field, const GridView& grid, cons
   std::string reason = threat_level_ == ThreatLevel::kWarn ? "lateral threat: speed capped" : "";
 
   // --- adaptive window expansion: escape velocity candidates ---
+  bool blocked = false;
   if (p.use_window_expansion) {
     if (progress_ref_s_ < 0.0 || proj.s - progress_ref_s_ >= p.escape_progress_distance) {
       progress_ref_s_ = proj.s;
       progress_timer_ = 0.0;
+      escapes_since_progress_ = 0;
     } else if (threat_level_ == ThreatLevel::kNone) {
       progress_timer_ += p.controller_period;  // waiting for a crosser is not a dead-lock
     }
@@ -605,6 +617,12 @@ void ImprovedDWA::compute(const DistanceField& field, const GridView& grid, cons
     if ((best < 0 || stalled) && escape_timer_ <= 0.0) {
       escape_timer_ = p.escape_hold_time;
       progress_timer_ = 0.0;
+      ++escapes_since_progress_;
+    }
+    // A second escape without progress in between: the path is blocked, ask A* for a new one.
+    if (escapes_since_progress_ >= 2 && p.use_replan_trigger) {
+      out.replan_needed = true;
+      blocked = true;
     }
     if (escape_timer_ > 0.0) {
       escape_timer_ -= p.controller_period;
@@ -626,11 +644,13 @@ void ImprovedDWA::compute(const DistanceField& field, const GridView& grid, cons
     std::ostringstream r;
     r << "no admissible trajectory (" << out.n_rejected << " of " << out.n_samples << " samples collide)";
     stopWith(DWAMode::kNoValidCommand, r.str(), out);
+    if (p.use_replan_trigger) out.replan_needed = true;
     return finish();
   }
   if (out.replan_needed) {
     mode = DWAMode::kReplan;
-    reason = "lateral error above replan_lateral_error";
+    reason = blocked ? "blocked: no progress after an escape, new global path needed"
+                     : "lateral error above replan_lateral_error";
   }
   out.mode = mode;
   out.reason = reason;

@@ -39,21 +39,22 @@ struct Trajectory {
 };
 
 /// Rectangular footprint centred on base_link, covered by a grid of equal circles for the
-/// distance-field check (a point of the rectangle is always inside some circle, so "every
-/// circle clear" implies "footprint clear"; circles overhang the rectangle by at most
-/// radius - half cell diagonal).
+/// distance-field check (every point of the rectangle is inside some circle, so "every circle
+/// clear" implies "footprint clear"; a circle overhangs the rectangle by at most its radius minus
+/// half its grid pitch). A rollout must keep `padding` of clearance at every pose; the start pose
+/// is in collision only below 0, so one cycle's execution error does not stall the robot.
 struct Footprint {
   double length = 0.60;           ///< [m] along x
   double width = 0.50;            ///< [m] along y
-  double padding = 0.0;           ///< [m] added on every side
+  double padding = 0.02;          ///< [m] clearance a rollout must keep (the start pose needs 0)
   double circle_spacing = 0.25;   ///< [m] upper bound of the covering grid pitch
 
   std::vector<double> cx, cy;     ///< circle centres in the robot frame [m]
   double circle_radius = 0.0;     ///< [m]
   double circumradius = 0.0;      ///< [m] farthest footprint point from base_link
   double reach = 0.0;             ///< [m] max over circles of |centre| + radius
-  double halfLength() const { return 0.5 * length + padding; }
-  double halfWidth() const { return 0.5 * width + padding; }
+  double halfLength() const { return 0.5 * length; }
+  double halfWidth() const { return 0.5 * width; }
   /// Computes the covering circles; call after changing a dimension.
   void build();
   /// [m] distance from a world point to the footprint at `pose` (0 inside).
@@ -160,6 +161,7 @@ class ClearanceCritic : public TrajectoryCritic {
   double staticClearance(const TrajPose& p, int* circle = nullptr) const;
 
  private:
+  double interpolate(double wx, double wy) const;
   double rangeFor(double ux, double uy, const TrajPose& p, double closing) const;
 
   const DistanceField* field_ = nullptr;

@@ -32,7 +32,7 @@ struct DWAParams {
   double target_vel_x = 0.3;     ///< [m/s] operating speed: normal samples are capped to it
   double footprint_length = 0.60;   ///< [m] rectangle along x, centred on base_link
   double footprint_width = 0.50;    ///< [m] rectangle along y
-  double footprint_padding = 0.0;   ///< [m] added on every side
+  double footprint_padding = 0.02;  ///< [m] clearance every rollout pose must keep
   double footprint_circle_spacing = 0.25;  ///< [m] pitch of the covering circles
 
   // --- trajectory sampling ---
@@ -229,6 +229,7 @@ class ImprovedDWA {
   double progress_ref_s_ = -1.0;
   double progress_timer_ = 0.0;        // [s] since the last progress
   double escape_timer_ = 0.0;          // [s] escape remaining
+  int escapes_since_progress_ = 0;     // escapes started since the last path progress
   bool have_projection_ = false;
   double last_s_ = 0.0;
 };
