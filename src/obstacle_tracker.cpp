@@ -27,7 +27,7 @@ const char* trackerStatusName(TrackerStatus s) {
 std::string ObstacleTrackerParams::validate() const {
   std::ostringstream err;
   const double f[] = {range_min, range_max, static_margin, range_noise_ratio, range_noise_min,
-                      breakpoint_lambda, max_cluster_radius, min_radius, gate_chi2,
+                      breakpoint_lambda, breakpoint_max_distance, max_cluster_radius, min_radius, gate_chi2,
                       gate_max_distance, process_accel_noise, measurement_noise,
                       initial_velocity_sigma, max_dt};
   for (double x : f)
@@ -36,6 +36,7 @@ std::string ObstacleTrackerParams::validate() const {
   if (static_margin < 0.0) err << "static_margin must be >= 0; ";
   if (range_noise_ratio < 0.0 || range_noise_min < 0.0) err << "range noise must be >= 0; ";
   if (breakpoint_lambda <= 0.0 || breakpoint_lambda >= 0.5 * kPi) err << "breakpoint_lambda must be in (0, pi/2); ";
+  if (breakpoint_max_distance <= 0.0) err << "breakpoint_max_distance must be > 0; ";
   if (min_cluster_points < 1) err << "min_cluster_points must be >= 1; ";
   if (max_cluster_radius <= 0.0 || min_radius < 0.0 || min_radius > max_cluster_radius)
     err << "0 <= min_radius <= max_cluster_radius, max_cluster_radius > 0 required; ";
@@ -108,8 +109,10 @@ void ObstacleTracker::extractClusters(const float* ranges, int n, double angle_m
   auto breaks = [&](std::size_t i, std::size_t j, int dbeam) {
     const double dphi = std::fabs(dbeam * angle_increment);
     if (dphi >= params_.breakpoint_lambda) return true;
-    const double sigma = std::max(params_.range_noise_min, params_.range_noise_ratio * rng[i]);
-    const double D = rng[i] * std::sin(dphi) / std::sin(params_.breakpoint_lambda - dphi) + 3.0 * sigma;
+    const double r = std::min(rng[i], rng[j]);
+    const double sigma = std::max(params_.range_noise_min, params_.range_noise_ratio * r);
+    const double D = std::min(params_.breakpoint_max_distance,
+                              r * std::sin(dphi) / std::sin(params_.breakpoint_lambda - dphi) + 3.0 * sigma);
     return (points_[j] - points_[i]).norm() > D;
   };
   std::vector<std::pair<std::size_t, std::size_t>>& segs = seg_scratch_;  // [first, last] point index
@@ -137,14 +140,17 @@ void ObstacleTracker::extractClusters(const float* ranges, int n, double angle_m
     for (std::size_t a = 0; a < idx.size(); ++a)
       for (std::size_t b = a + 1; b < idx.size(); ++b)
         extent = std::max(extent, (points_[idx[a]] - points_[idx[b]]).norm());
-    const double radius = std::max(params_.min_radius, 0.5 * extent);
+    // The outermost returns lie up to one beam spacing inside the silhouette: add it.
+    double mean_range = 0.0;
+    for (std::size_t k : idx) mean_range += rng[k];
+    mean_range /= static_cast<double>(idx.size());
+    const double radius =
+        std::max(params_.min_radius, 0.5 * (extent + mean_range * std::fabs(angle_increment)));
     if (radius > params_.max_cluster_radius) return;  // a wall or hedge, not an object
-    // The laser sees the near side only: for beams evenly spread across a disc far away, the
-    // mean depth of the visible points is pi/4 r in front of the centre.
     Eigen::Vector2d away(mean.x() - sp.x, mean.y() - sp.y);
     const double nrm = away.norm();
-    if (nrm > 1e-9) mean += (0.25 * kPi * radius / nrm) * away;
-    clusters_.push_back(Cluster{mean, radius});
+    away = nrm > 1e-9 ? Eigen::Vector2d(away / nrm) : Eigen::Vector2d(1.0, 0.0);
+    clusters_.push_back(Cluster{mean, away, radius});
   };
   std::vector<std::size_t> idx;
   const std::size_t first = wrap ? 1 : 0, last = wrap ? segs.size() - 1 : segs.size();
@@ -225,7 +231,7 @@ TrackerResult ObstacleTracker::update(const float* ranges, int n, double angle_m
     S(1, 1) += R;
     const Eigen::Matrix2d Si = S.inverse();
     for (std::size_t ci = 0; ci < clusters_.size(); ++ci) {
-      const Eigen::Vector2d y = clusters_[ci].centre - t.x.head<2>();
+      const Eigen::Vector2d y = clusters_[ci].centre(t.radius) - t.x.head<2>();
       if (y.norm() > params_.gate_max_distance) continue;
       const double d2 = y.dot(Si * y);
       if (d2 <= params_.gate_chi2) pairs.emplace_back(d2, ti, ci);
@@ -242,13 +248,14 @@ TrackerResult ObstacleTracker::update(const float* ranges, int n, double angle_m
     S(0, 0) += R;
     S(1, 1) += R;
     const Eigen::Matrix<double, 4, 2> K = t.P.leftCols<2>() * S.inverse();
-    const Eigen::Vector2d y = clusters_[ci].centre - t.x.head<2>();
+    // Radius: running mean over the hits, so that the centre correction settles quickly.
+    t.radius += (clusters_[ci].radius - t.radius) / static_cast<double>(t.hits + 1);
+    const Eigen::Vector2d y = clusters_[ci].centre(t.radius) - t.x.head<2>();
     t.x += K * y;
     Eigen::Matrix<double, 2, 4> H = Eigen::Matrix<double, 2, 4>::Zero();
     H(0, 0) = H(1, 1) = 1.0;
     const Eigen::Matrix4d IKH = Eigen::Matrix4d::Identity() - K * H;
     t.P = IKH * t.P * IKH.transpose() + K * (R * Eigen::Matrix2d::Identity()) * K.transpose();  // Joseph form
-    t.radius = 0.7 * t.radius + 0.3 * clusters_[ci].radius;
     ++t.hits;
     t.misses = 0;
     if (t.hits >= params_.birth_hits) t.confirmed = true;
@@ -268,7 +275,8 @@ TrackerResult ObstacleTracker::update(const float* ranges, int n, double angle_m
     if (c_used[ci]) continue;
     Track t;
     t.id = next_id_++;
-    t.x << clusters_[ci].centre.x(), clusters_[ci].centre.y(), 0.0, 0.0;
+    const Eigen::Vector2d c = clusters_[ci].centre(clusters_[ci].radius);
+    t.x << c.x(), c.y(), 0.0, 0.0;
     t.P = Eigen::Vector4d(R, R, sv * sv, sv * sv).asDiagonal();
     t.radius = clusters_[ci].radius;
     t.first_stamp = stamp;

@@ -47,6 +47,7 @@ struct ObstacleTrackerParams {
   double range_noise_ratio = 0.01;       ///< [-] 1-sigma range noise as a fraction of the range
   double range_noise_min = 0.005;        ///< [m] lower bound of that sigma
   double breakpoint_lambda = 0.1745;     ///< [rad] adaptive breakpoint angle (Borges-Aldon), 10 deg
+  double breakpoint_max_distance = 0.6;  ///< [m] points farther apart are never one object
   int min_cluster_points = 2;            ///< clusters with fewer points are noise
   double max_cluster_radius = 0.8;       ///< [m] wider clusters (walls, hedges) are not tracked
   double min_radius = 0.05;              ///< [m] lower bound of the reported radius
@@ -108,8 +109,12 @@ class ObstacleTracker {
     bool confirmed = false;
   };
   struct Cluster {
-    Eigen::Vector2d centre;
+    Eigen::Vector2d mean;  // centroid of the returns
+    Eigen::Vector2d away;  // unit vector from the sensor to the centroid
     double radius;
+    /// The laser sees the near side only: for beams spread evenly across a disc of radius r,
+    /// the mean depth of the returns is pi/4 r in front of its centre.
+    Eigen::Vector2d centre(double r) const { return mean + (0.7853981633974483 * r) * away; }
   };
   void predict(double dt);
   void extractClusters(const float* ranges, int n, double angle_min, double angle_increment,

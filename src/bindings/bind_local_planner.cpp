@@ -218,6 +218,7 @@ void defineLocalPlanner(py::module& m) {
       .def_readwrite("range_noise_ratio", &ObstacleTrackerParams::range_noise_ratio, "[-] 1-sigma range noise as a fraction of the range")
       .def_readwrite("range_noise_min", &ObstacleTrackerParams::range_noise_min, "[m] lower bound of that sigma")
       .def_readwrite("breakpoint_lambda", &ObstacleTrackerParams::breakpoint_lambda, "[rad] adaptive breakpoint angle (Borges-Aldon), 10 deg")
+      .def_readwrite("breakpoint_max_distance", &ObstacleTrackerParams::breakpoint_max_distance, "[m] points farther apart are never one object")
       .def_readwrite("min_cluster_points", &ObstacleTrackerParams::min_cluster_points, "clusters with fewer points are noise")
       .def_readwrite("max_cluster_radius", &ObstacleTrackerParams::max_cluster_radius, "[m] wider clusters (walls, hedges) are not tracked")
       .def_readwrite("min_radius", &ObstacleTrackerParams::min_radius, "[m] lower bound of the reported radius")

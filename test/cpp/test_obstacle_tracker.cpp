@@ -1,0 +1,210 @@
+// Obstacle tracker on synthetic scans ray-cast in the test: static filtering, clustering, birth
+// and death, and the accuracy target (0.4 m crosser at 0.2 m/s, 1% range noise: speed within
+// 0.05 m/s and heading within 15 deg after 1 s).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include "orchard_plugins/obstacle_tracker.h"
+
+using namespace orchard_plugins;
+
+namespace {
+constexpr double kPi = 3.141592653589793;
+
+struct Disc {
+  double x, y, r;
+};
+
+/// Range of the first disc hit by the ray from (sx, sy) at angle a; inf when none.
+double castRay(double sx, double sy, double a, const std::vector<Disc>& discs) {
+  const double dx = std::cos(a), dy = std::sin(a);
+  double best = std::numeric_limits<double>::infinity();
+  for (const Disc& d : discs) {
+    const double fx = sx - d.x, fy = sy - d.y;
+    const double b = fx * dx + fy * dy, c = fx * fx + fy * fy - d.r * d.r;
+    const double disc = b * b - c;
+    if (disc < 0.0) continue;
+    const double t = -b - std::sqrt(disc);
+    if (t > 0.0 && t < best) best = t;
+  }
+  return best;
+}
+
+/// RPLIDAR-like scan: 360 beams from -pi, noise 1% of range (>= 5 mm), returns beyond 12 m lost.
+std::vector<float> scan(const Pose2D& s, const std::vector<Disc>& discs, std::mt19937& rng,
+                        double noise_ratio = 0.01) {
+  std::vector<float> r(360);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  for (int i = 0; i < 360; ++i) {
+    const double a = s.yaw - kPi + i * (2.0 * kPi / 360.0);
+    double d = castRay(s.x, s.y, a, discs);
+    if (std::isfinite(d)) d += n01(rng) * std::max(0.005, noise_ratio * d);
+    r[i] = (std::isfinite(d) && d < 12.0) ? static_cast<float>(d) : std::numeric_limits<float>::infinity();
+  }
+  return r;
+}
+
+/// Orchard trunks (0.15 m) on y = +-1 every 2 m, and a map of them at 0.05 m.
+struct Orchard {
+  std::vector<Disc> trunks;
+  std::vector<std::uint8_t> cells;
+  GridView grid;
+  Orchard() {
+    for (double x = -4.0; x <= 12.0; x += 2.0) {
+      trunks.push_back({x, -1.0, 0.075});
+      trunks.push_back({x, 1.0, 0.075});
+    }
+    const int w = 400, h = 120;  // x -5..15, y -3..3
+    cells.assign(static_cast<std::size_t>(w) * h, 0);
+    grid = GridView(cells.data(), w, h, 0.05, -5.0, -3.0);
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        double wx, wy;
+        grid.cellToWorld(x, y, wx, wy);
+        for (const Disc& d : trunks)
+          if (std::hypot(wx - d.x, wy - d.y) <= d.r + 0.025) cells[grid.index(x, y)] = cost::kLethal;
+      }
+  }
+};
+}  // namespace
+
+TEST(ObstacleTracker, CrosserSpeedAndHeadingAfterOneSecond) {
+  Orchard o;
+  int passed = 0;
+  const int seeds = 10;
+  for (int seed = 0; seed < seeds; ++seed) {
+    std::mt19937 rng(seed);
+    ObstacleTracker tracker;
+    const Pose2D sensor(0.0, 0.0, 0.0);
+    // 0.4 m obstacle crossing the alley 3 m ahead at 0.2 m/s (heading -90 deg), in full view
+    // (emerging from behind a trunk, the occluded part biases the centre: see docs).
+    const double vx = 0.0, vy = -0.2, x0 = 3.0, y0 = 0.9;
+    TrackerResult res;
+    const double rate = 8.0;  // Hz (RPLIDAR A1)
+    for (int k = 0; k <= 8; ++k) {  // k = 8: 1 s after the first scan
+      const double t = k / rate;
+      std::vector<Disc> scene = o.trunks;
+      scene.push_back({x0 + vx * t, y0 + vy * t, 0.2});
+      const auto r = scan(sensor, scene, rng);
+      res = tracker.update(r.data(), 360, -kPi, 2.0 * kPi / 360.0, sensor, 100.0 + t, o.grid);
+      ASSERT_EQ(res.status, TrackerStatus::kOk) << res.reason;
+    }
+    ASSERT_EQ(res.tracks.size(), 1u) << "trunks must be filtered by the static map (seed " << seed << ")";
+    const Obstacle& tr = res.tracks[0];
+    const double speed = std::hypot(tr.vx, tr.vy);
+    const double heading_err = std::fabs(std::atan2(std::sin(std::atan2(tr.vy, tr.vx) - std::atan2(vy, vx)),
+                                                    std::cos(std::atan2(tr.vy, tr.vx) - std::atan2(vy, vx))));
+    EXPECT_NEAR(speed, 0.2, 0.05) << "seed " << seed;
+    EXPECT_LT(heading_err, 15.0 * kPi / 180.0) << "seed " << seed;
+    EXPECT_NEAR(tr.radius, 0.2, 0.08);
+    EXPECT_NEAR(tr.x, x0 + vx, 0.1);
+    EXPECT_NEAR(tr.y, y0 + vy, 0.1);
+    EXPECT_NEAR(tr.age, 1.0, 1e-9);
+    EXPECT_GT(tr.covariance(2, 2), 0.0);
+    if (std::fabs(speed - 0.2) <= 0.05 && heading_err < 15.0 * kPi / 180.0) ++passed;
+  }
+  EXPECT_EQ(passed, seeds);
+}
+
+TEST(ObstacleTracker, MappedTrunksAreDroppedUnmappedOnesAreTracked) {
+  Orchard o;
+  std::mt19937 rng(1);
+  ObstacleTracker with_map, without_map;
+  const Pose2D sensor(1.0, 0.0, 0.3);
+  TrackerResult a, b;
+  for (int k = 0; k < 16; ++k) {
+    const auto r = scan(sensor, o.trunks, rng);
+    a = with_map.update(r.data(), 360, -kPi, 2.0 * kPi / 360.0, sensor, k * 0.125, o.grid);
+    b = without_map.update(r.data(), 360, -kPi, 2.0 * kPi / 360.0, sensor, k * 0.125, GridView());
+  }
+  EXPECT_EQ(a.tracks.size(), 0u);
+  EXPECT_EQ(a.n_dynamic_points, 0);
+  EXPECT_GT(b.tracks.size(), 4u);  // every visible trunk becomes a (still) track
+  for (const Obstacle& t : b.tracks) {
+    // Still trunks within 5 m: velocity noise well below a walking obstacle's speed.
+    if (std::hypot(t.x - sensor.x, t.y - sensor.y) < 5.0) EXPECT_LT(std::hypot(t.vx, t.vy), 0.1);
+  }
+}
+
+TEST(ObstacleTracker, BirthAfterNHitsDeathAfterMMisses) {
+  ObstacleTrackerParams p;
+  p.birth_hits = 3;
+  p.death_misses = 4;
+  ObstacleTracker tracker(p);
+  std::mt19937 rng(2);
+  const Pose2D sensor(0.0, 0.0, 0.0);
+  const std::vector<Disc> scene{{2.0, 0.5, 0.2}};
+  int k = 0;
+  for (; k < 3; ++k) {
+    const auto r = scan(sensor, scene, rng);
+    const auto res = tracker.update(r.data(), 360, -kPi, 2.0 * kPi / 360.0, sensor, k * 0.1, GridView());
+    EXPECT_EQ(res.tracks.size(), k + 1 >= 3 ? 1u : 0u) << k;
+  }
+  const std::vector<float> empty(360, std::numeric_limits<float>::infinity());
+  for (int miss = 1; miss <= 4; ++miss, ++k) {
+    const auto res = tracker.update(empty.data(), 360, -kPi, 2.0 * kPi / 360.0, sensor, k * 0.1, GridView());
+    EXPECT_EQ(res.tracks.size(), miss < 4 ? 1u : 0u) << miss;
+  }
+}
+
+TEST(ObstacleTracker, BadInputHasAStatusAndKeepsTheTracks) {
+  ObstacleTracker tracker;
+  std::mt19937 rng(3);
+  const Pose2D sensor(0.0, 0.0, 0.0);
+  const std::vector<Disc> scene{{2.0, 0.0, 0.2}};
+  for (int k = 0; k < 3; ++k) {
+    const auto r = scan(sensor, scene, rng);
+    tracker.update(r.data(), 360, -kPi, 2.0 * kPi / 360.0, sensor, k * 0.1, GridView());
+  }
+  std::vector<float> garbage(360, std::numeric_limits<float>::quiet_NaN());
+  garbage[5] = -1.0f;
+  garbage[6] = std::numeric_limits<float>::infinity();
+  auto res = tracker.update(garbage.data(), 360, -kPi, 2.0 * kPi / 360.0, sensor, 0.3, GridView());
+  EXPECT_EQ(res.status, TrackerStatus::kOk);  // no returns: a miss, not an error
+  EXPECT_EQ(res.n_points, 0);
+  EXPECT_EQ(res.tracks.size(), 1u);
+  res = tracker.update(garbage.data(), 360, -kPi, 2.0 * kPi / 360.0,
+                       Pose2D(std::nan(""), 0.0, 0.0), 0.4, GridView());
+  EXPECT_EQ(res.status, TrackerStatus::kInvalidPose);
+  EXPECT_EQ(res.tracks.size(), 1u);
+  res = tracker.update(garbage.data(), 360, -kPi, 2.0 * kPi / 360.0, sensor, 0.2, GridView());
+  EXPECT_EQ(res.status, TrackerStatus::kStaleStamp);
+  res = tracker.update(garbage.data(), 360, -kPi, 2.0 * kPi / 360.0, sensor, std::nan(""), GridView());
+  EXPECT_EQ(res.status, TrackerStatus::kStaleStamp);
+  res = tracker.update(nullptr, 0, -kPi, 0.01, sensor, 0.5, GridView());
+  EXPECT_EQ(res.status, TrackerStatus::kInvalidScan);
+  res = tracker.update(garbage.data(), 360, std::nan(""), 0.01, sensor, 0.5, GridView());
+  EXPECT_EQ(res.status, TrackerStatus::kInvalidScan);
+  ObstacleTrackerParams bad;
+  bad.range_max = -1.0;
+  EXPECT_NE(tracker.setParams(bad), "");
+  EXPECT_EQ(tracker.params().range_max, ObstacleTrackerParams().range_max);
+}
+
+TEST(ObstacleTracker, TwoObstaclesKeepTheirIdentities) {
+  ObstacleTracker tracker;
+  std::mt19937 rng(4);
+  const Pose2D sensor(0.0, 0.0, 0.0);
+  int id_a = -1, id_b = -1;
+  for (int k = 0; k < 16; ++k) {
+    const double t = k * 0.125;
+    const std::vector<Disc> scene{{2.0 + 0.2 * t, 1.0, 0.2}, {2.0, -1.0 + 0.3 * t, 0.2}};
+    const auto r = scan(sensor, scene, rng);
+    const auto res = tracker.update(r.data(), 360, -kPi, 2.0 * kPi / 360.0, sensor, t, GridView());
+    if (res.tracks.size() == 2) {
+      const auto& a = res.tracks[0].y > 0.0 ? res.tracks[0] : res.tracks[1];
+      const auto& b = res.tracks[0].y > 0.0 ? res.tracks[1] : res.tracks[0];
+      if (id_a < 0) {
+        id_a = a.id;
+        id_b = b.id;
+      }
+      EXPECT_EQ(a.id, id_a);
+      EXPECT_EQ(b.id, id_b);
+    }
+  }
+  EXPECT_GE(id_a, 0);
+}
