@@ -1,0 +1,211 @@
+// One test per score term, with the arithmetic in comments.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "orchard_plugins/dwa_critics.h"
+
+using namespace orchard_plugins;
+
+namespace {
+TrajPose tp(double x, double y, double yaw) {
+  TrajPose p;
+  p.x = x;
+  p.y = y;
+  p.yaw = yaw;
+  p.c = std::cos(yaw);
+  p.s = std::sin(yaw);
+  return p;
+}
+
+GlobalPath straightPath() {
+  std::vector<Pose2D> p;
+  for (int i = 0; i <= 100; ++i) p.emplace_back(0.1 * i, 0.0, 0.0);
+  GlobalPath g;
+  g.set(p);
+  return g;
+}
+
+/// A free 4 m x 4 m grid around (0, 0) and its distance field, with optional lethal cells.
+struct Scene {
+  std::vector<std::uint8_t> cells = std::vector<std::uint8_t>(80 * 80, 0);
+  GridView grid{nullptr, 80, 80, 0.05, -2.0, -2.0};
+  DistanceField field;
+  Footprint fp;
+  GlobalPath path = straightPath();
+  std::vector<Obstacle> obstacles;
+  CriticContext ctx;
+  void lethalAt(double x, double y) {
+    Cell c;
+    grid.data = cells.data();
+    ASSERT_TRUE(grid.worldToCell(x, y, c));
+    cells[grid.index(c.x, c.y)] = cost::kLethal;
+  }
+  void prepare() {
+    grid.data = cells.data();
+    field.update(grid);
+    fp.build();
+    ctx.field = &field;
+    ctx.footprint = &fp;
+    ctx.obstacles = &obstacles;
+    ctx.path = &path;
+    ctx.robot_projection = path.project(0.0, 0.0);
+  }
+};
+
+Trajectory single(const std::vector<TrajPose>& poses, double v = 0.3, double w = 0.0) {
+  Trajectory t;
+  t.poses = poses.data();
+  t.n = static_cast<int>(poses.size());
+  t.v = v;
+  t.w = w;
+  t.dt = 0.1;
+  return t;
+}
+}  // namespace
+
+TEST(Footprint, CirclesCoverTheRectangle) {
+  Footprint fp;  // 0.60 x 0.50, pitch <= 0.25: 3 x 2 circles of radius 0.5*hypot(0.2, 0.25)
+  fp.build();
+  ASSERT_EQ(fp.cx.size(), 6u);
+  EXPECT_NEAR(fp.circle_radius, 0.5 * std::hypot(0.2, 0.25), 1e-12);
+  EXPECT_NEAR(fp.circumradius, std::hypot(0.3, 0.25), 1e-12);
+  std::mt19937 rng(0);
+  std::uniform_real_distribution<double> ux(-0.3, 0.3), uy(-0.25, 0.25);
+  for (int i = 0; i < 2000; ++i) {
+    const double x = ux(rng), y = uy(rng);
+    double best = 1e9;
+    for (std::size_t j = 0; j < fp.cx.size(); ++j) best = std::min(best, std::hypot(x - fp.cx[j], y - fp.cy[j]));
+    EXPECT_LE(best, fp.circle_radius + 1e-12);
+  }
+  // Exact point-to-rectangle distance: (1, 1) from a robot at the origin heading +x.
+  EXPECT_NEAR(fp.distanceTo(tp(0, 0, 0), 1.0, 1.0), std::hypot(0.7, 0.75), 1e-12);
+  EXPECT_NEAR(fp.distanceTo(tp(0, 0, M_PI / 2), 1.0, 0.0), 0.75, 1e-12);  // rotated: half width 0.25
+  EXPECT_DOUBLE_EQ(fp.distanceTo(tp(0, 0, 0), 0.1, 0.1), 0.0);
+}
+
+TEST(HeadingCritic, AngleToTheSubGoalOverPi) {
+  Scene s;
+  s.prepare();
+  s.ctx.sub_goal.x = 2.0;
+  s.ctx.sub_goal.y = 1.0;
+  HeadingCritic h;
+  // End pose (1, 0) heading 0; the sub-goal is at 45 deg: 0.25.
+  const std::vector<TrajPose> poses{tp(0.5, 0, 0), tp(1.0, 0, 0)};
+  EXPECT_NEAR(h.score(single(poses), s.ctx), 0.25, 1e-12);
+  // Rolling: the target is 0.5 m ahead of the end's own projection, (1.5, 0): 0 for yaw 0,
+  // 0.5 for yaw pi/2.
+  h.rolling = true;
+  s.ctx.lookahead = 0.5;
+  EXPECT_NEAR(h.score(single(poses), s.ctx), 0.0, 1e-12);
+  const std::vector<TrajPose> up{tp(1.0, 0, M_PI / 2)};
+  EXPECT_NEAR(h.score(single(up), s.ctx), 0.5, 1e-12);
+}
+
+TEST(VelocityCritic, FastestOrTargetSpeed) {
+  Scene s;
+  s.prepare();
+  s.ctx.max_vel_x = 0.5;
+  VelocityCritic c;
+  const std::vector<TrajPose> poses{tp(0, 0, 0)};
+  EXPECT_NEAR(c.score(single(poses, 0.2), s.ctx), 0.6, 1e-12);  // (0.5 - 0.2) / 0.5
+  c.target_vel = 0.3;
+  EXPECT_NEAR(c.score(single(poses, 0.2), s.ctx), 0.2, 1e-12);  // |0.2 - 0.3| / 0.5
+  EXPECT_NEAR(c.score(single(poses, 0.4), s.ctx), 0.2, 1e-12);
+}
+
+TEST(PathCritics, DistanceAndTangentAlignment) {
+  Scene s;
+  s.prepare();
+  PathDistanceCritic d;
+  d.scale = 0.5;
+  PathAlignmentCritic a;
+  const std::vector<TrajPose> poses{tp(1.0, 0.25, 0.3)};
+  EXPECT_NEAR(d.score(single(poses), s.ctx), 0.5, 1e-12);              // 0.25 / 0.5
+  EXPECT_NEAR(a.score(single(poses), s.ctx), 0.3 / (M_PI / 2), 1e-12);  // |0.3 - 0| / (pi/2)
+  const std::vector<TrajPose> far{tp(1.0, 2.0, 2.0)};
+  EXPECT_DOUBLE_EQ(d.score(single(far), s.ctx), 1.0);  // saturated
+  EXPECT_DOUBLE_EQ(a.score(single(far), s.ctx), 1.0);
+}
+
+TEST(ClearanceCritic, RejectsACollisionAndScoresTheWorstPose) {
+  Scene s;
+  s.lethalAt(1.0, 0.0);
+  s.prepare();
+  ClearanceCritic c;
+  c.clearance_cap = 0.6;
+  c.prepare(s.ctx);
+  // Driving through the lethal cell: rejected.
+  std::vector<TrajPose> through;
+  for (int k = 1; k <= 10; ++k) through.push_back(tp(0.1 * k, 0.0, 0.0));
+  EXPECT_LT(c.score(single(through), s.ctx), 0.0);
+  // Stopping 0.3 m short: front at 0.7 - 0.3 = 0.4; the lethal cell centre is 0.025 m beyond
+  // x = 1.0 - 0.025 => clearance ~0.275 m (circle approximation: a little less).
+  std::vector<TrajPose> stop{tp(0.2, 0.0, 0.0), tp(0.4, 0.0, 0.0)};
+  const double cost = c.score(single(stop), s.ctx);
+  EXPECT_GT(cost, 0.0);
+  EXPECT_LT(cost, 1.0);
+  EXPECT_NEAR(c.lastMinClearance(), 0.275, 0.05);
+  EXPECT_NEAR(cost, 1.0 - c.lastMinClearance() / 0.6, 1e-9);
+  // The start pose itself: clearance = 1.0 - 0.025 - 0.3 - (circle overhang).
+  EXPECT_GT(c.staticClearance(tp(0, 0, 0)), 0.6);
+}
+
+TEST(ClearanceCritic, ConflictConeIsTolerantToLateralTrunks) {
+  Scene s;
+  s.lethalAt(0.5, 0.6);  // a trunk beside the robot's path: 0.35 m from its side
+  s.prepare();
+  std::vector<TrajPose> straight;
+  for (int k = 1; k <= 10; ++k) straight.push_back(tp(0.1 * k, 0.0, 0.0));
+  ClearanceCritic trad, cone;
+  cone.use_conflict_cone = true;
+  cone.lateral_clearance = 0.1;
+  trad.prepare(s.ctx);
+  cone.prepare(s.ctx);
+  EXPECT_GT(trad.score(single(straight), s.ctx), 0.2);  // 1 - ~0.3/0.6
+  EXPECT_DOUBLE_EQ(cone.score(single(straight), s.ctx), 0.0);  // lateral and > 0.1 m away
+}
+
+TEST(ClearanceCritic, ForwardSafetyDistanceGrowsWithClosingSpeed) {
+  Scene s;
+  s.lethalAt(1.5, 0.0);  // straight ahead
+  s.prepare();
+  ClearanceCritic cone;
+  cone.use_conflict_cone = true;
+  cone.forward_clearance = 0.5;
+  cone.closing_gain = 1.0;
+  cone.prepare(s.ctx);
+  const std::vector<TrajPose> poses{tp(0.5, 0.0, 0.0)};
+  const double slow = cone.score(single(poses, 0.1), s.ctx);
+  const double fast = cone.score(single(poses, 0.5), s.ctx);
+  // Clearance ~0.675 m: at 0.1 m/s the range is 0.6 (no cost), at 0.5 m/s it is 1.0 (cost ~0.33).
+  EXPECT_DOUBLE_EQ(slow, 0.0);
+  EXPECT_NEAR(fast, 1.0 - cone.lastMinClearance() / 1.0, 0.01);  // closing = v cos(bearing)
+  EXPECT_GT(fast, 0.25);
+}
+
+TEST(ClearanceCritic, MovingObstaclesAreCheckedAtTheSameFutureTime) {
+  Scene s;
+  s.prepare();
+  // The robot drives along y = 0 at 0.5 m/s: at t = k * 0.1 it is at x = 0.05 k.
+  std::vector<TrajPose> poses;
+  for (int k = 1; k <= 20; ++k) poses.push_back(tp(0.05 * k, 0.0, 0.0));
+  // An obstacle crossing x = 0.5 downward at 0.5 m/s, reaching y = 0 at t = 1.0 s: collision.
+  s.obstacles = {Obstacle(0.5, 0.5, 0.0, -0.5, 0.1)};
+  ClearanceCritic c;
+  c.prepare(s.ctx);
+  EXPECT_LT(c.score(single(poses, 0.5), s.ctx), 0.0);
+  // The same path crossed 2 s later (starting 1 m further up): the robot is long gone, and a
+  // frozen snapshot would not have seen it either; it passes x = 0.5 at t = 1 s when the
+  // obstacle is still at y = 1.0.
+  s.obstacles = {Obstacle(0.5, 1.5, 0.0, -0.5, 0.1)};
+  c.prepare(s.ctx);
+  EXPECT_GE(c.score(single(poses, 0.5), s.ctx), 0.0);
+  // A snapshot check would reject this one (obstacle now on the path), the time-indexed one
+  // does not: it moves away at 1 m/s along +y before the robot gets there.
+  s.obstacles = {Obstacle(0.8, 0.0, 0.0, 1.0, 0.1)};
+  c.prepare(s.ctx);
+  EXPECT_GE(c.score(single(poses, 0.5), s.ctx), 0.0);
+}
