@@ -42,8 +42,9 @@ double Footprint::distanceTo(const TrajPose& p, double px, double py) const {
 const PathProjection& CriticContext::endProjection(const Trajectory& t) const {
   if (!t.projected) {
     const TrajPose& e = t.end();
-    // The end pose is at most max_vel_x * horizon from the robot: search that much around it.
-    const double reach = max_vel_x * horizon + 1.0;
+    // The end pose is at most max_vel_x * horizon from the robot: search that much around it
+    // (plus a margin for the robot's own lateral offset).
+    const double reach = rollout_reach + 0.5;
     t.end_projection = path->project(e.x, e.y, robot_projection.s, reach, reach);
     t.projected = true;
   }
@@ -141,13 +142,20 @@ double ClearanceCritic::interpolate(double wx, double wy) const {
 double ClearanceCritic::staticClearance(const TrajPose& p, int* circle) const {
   if (!d_) return 1e9;
   const Footprint& fp = *fp_;
+  const double res = 1.0 / inv_res_;
   double best = 1e9;
   const int nc = static_cast<int>(fp.cx.size());
   for (int j = 0; j < nc; ++j) {
     const double wx = p.x + p.c * fp.cx[j] - p.s * fp.cy[j];
     const double wy = p.y + p.s * fp.cx[j] + p.c * fp.cy[j];
-    const double d = interpolate(wx, wy);
-    const double c = d - fp.circle_radius;
+    // Nearest cell first (one read); near contact the bilinear value decides, so that the
+    // admissibility threshold is continuous in the pose.
+    const double fx = (wx - ox_) * inv_res_, fy = (wy - oy_) * inv_res_;
+    double d = 0.0;  // outside the local costmap = unknown = not admissible
+    if (fx >= 0.0 && fy >= 0.0 && fx < width_ && fy < height_)
+      d = d_[static_cast<std::size_t>(fy) * static_cast<std::size_t>(width_) + static_cast<std::size_t>(fx)];
+    double c = d - fp.circle_radius;
+    if (c < fp.padding + res) c = interpolate(wx, wy) - fp.circle_radius;
     if (c < best) {
       best = c;
       if (circle) *circle = j;
@@ -168,8 +176,12 @@ double ClearanceCritic::score(const Trajectory& traj, const CriticContext& /*ctx
   double worst = 0.0;
   double min_clear = 1e9;
   const Footprint& fp = *fp_;
-  // Beyond this centre distance no circle can be near (one cell of discretisation margin).
-  const double quick = fp.reach + max_range_ + (inv_res_ > 0.0 ? 1.0 / inv_res_ : 0.0);
+  // Beyond this centre distance no circle can be near (one cell of discretisation margin); the
+  // static closing speed is at most this trajectory's speed.
+  const double static_range =
+      use_conflict_cone ? std::max(lateral_clearance, forward_clearance + closing_gain * std::fabs(traj.v))
+                        : clearance_cap;
+  const double quick = fp.reach + static_range + (inv_res_ > 0.0 ? 1.0 / inv_res_ : 0.0);
   for (int k = 0; k < traj.n; ++k) {
     const TrajPose& p = traj.poses[k];
     // Static obstacles: one look-up at the centre first; the circles only when near.

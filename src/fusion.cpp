@@ -18,6 +18,8 @@ std::string FusionParams::validate() const {
 }
 
 void GlobalPath::clear() {
+  ux_.clear();
+  uy_.clear();
   xs_.clear();
   ys_.clear();
   s_.clear();
@@ -29,6 +31,8 @@ void GlobalPath::set(const double* p, std::size_t n) {
   clear();
   xs_.reserve(n);
   ys_.reserve(n);
+  ux_.reserve(n);
+  uy_.reserve(n);
   s_.reserve(n);
   for (std::size_t i = 0; i < n; ++i) {
     const double x = p[3 * i], y = p[3 * i + 1], yaw = p[3 * i + 2];
@@ -46,6 +50,13 @@ void GlobalPath::set(const double* p, std::size_t n) {
     }
     xs_.push_back(x);
     ys_.push_back(y);
+  }
+  ux_.clear();
+  uy_.clear();
+  for (std::size_t i = 0; i + 1 < xs_.size(); ++i) {
+    const double len = s_[i + 1] - s_[i];
+    ux_.push_back((xs_[i + 1] - xs_[i]) / len);
+    uy_.push_back((ys_[i + 1] - ys_[i]) / len);
   }
   // A goal yaw that was never given (all NaN) falls back to the last segment's direction.
   if (xs_.size() >= 2 && !std::isfinite(p[3 * (n - 1) + 2])) goal_yaw_ = segmentYaw(xs_.size() - 2);
@@ -93,27 +104,37 @@ PathProjection GlobalPath::project(double x, double y, double s_hint, double bac
     hi = s_hint + forward;
   }
   double best_d2 = 1e300;
-  for (std::size_t i = 0; i + 1 < xs_.size(); ++i) {
+  // First segment whose end reaches the window (binary search: the window is short, the path long).
+  std::size_t i0 = 0;
+  if (lo > 0.0) {
+    i0 = static_cast<std::size_t>(std::lower_bound(s_.begin(), s_.end(), lo) - s_.begin());
+    i0 = i0 > 0 ? i0 - 1 : 0;
+  }
+  std::size_t best_i = 0;
+  double best_t = 0.0;
+  for (std::size_t i = i0; i + 1 < xs_.size(); ++i) {
     if (s_[i + 1] < lo) continue;
     if (s_[i] > hi) break;
-    const double ax = xs_[i], ay = ys_[i];
-    const double dx = xs_[i + 1] - ax, dy = ys_[i + 1] - ay;
-    const double len2 = dx * dx + dy * dy;
-    double t = ((x - ax) * dx + (y - ay) * dy) / len2;
-    t = std::min(1.0, std::max(0.0, t));
-    const double px = ax + t * dx, py = ay + t * dy;
-    const double d2 = (x - px) * (x - px) + (y - py) * (y - py);
+    const double rx = x - xs_[i], ry = y - ys_[i];
+    const double len = s_[i + 1] - s_[i];
+    const double t = std::min(len, std::max(0.0, rx * ux_[i] + ry * uy_[i]));  // along the segment [m]
+    const double ex = rx - t * ux_[i], ey = ry - t * uy_[i];
+    const double d2 = ex * ex + ey * ey;
     if (d2 < best_d2) {
       best_d2 = d2;
+      best_i = i;
+      best_t = t;
       best.valid = true;
-      best.segment = i;
-      best.s = s_[i] + t * (s_[i + 1] - s_[i]);
-      best.x = px;
-      best.y = py;
-      best.tangent_yaw = std::atan2(dy, dx);
-      const double len = std::sqrt(len2);
-      best.lateral_error = (dx * (y - ay) - dy * (x - ax)) / len;
     }
+  }
+  if (best.valid) {
+    const std::size_t i = best_i;
+    best.segment = i;
+    best.s = s_[i] + best_t;
+    best.x = xs_[i] + best_t * ux_[i];
+    best.y = ys_[i] + best_t * uy_[i];
+    best.tangent_yaw = std::atan2(uy_[i], ux_[i]);
+    best.lateral_error = ux_[i] * (y - ys_[i]) - uy_[i] * (x - xs_[i]);
   }
   if (!best.valid && s_hint >= 0.0) return project(x, y);  // window empty: search everything
   best.distance = std::sqrt(best_d2);

@@ -329,6 +329,7 @@ int ImprovedDWA::sampleAndScore(double v0, double v1, int nv, double w0, double 
     wts[4] = 0.0;                          // clearance rejects only
   }
   const bool prune = !p.publish_samples;
+  ctx_.rollout_reach = std::max(std::fabs(v0), std::fabs(v1)) * ctx_.horizon;
   const std::size_t base = escape ? static_cast<std::size_t>(p.vx_samples) * p.vth_samples : 0;
   double best_cost = 1e300;
   int best = -1;

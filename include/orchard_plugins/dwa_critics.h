@@ -75,6 +75,7 @@ struct CriticContext {
   double max_vel_x = 0.5;                ///< [m/s]
   double goal_tolerance = 0.2;           ///< [m] near the path end the heading term is 0
   double horizon = 2.0;                  ///< [s] rollout length (sim_time)
+  double rollout_reach = 1.0;            ///< [m] farthest end pose of this sampling pass
   /// End pose projected onto the path (cached in the trajectory).
   const PathProjection& endProjection(const Trajectory& t) const;
 };

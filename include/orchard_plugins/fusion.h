@@ -80,6 +80,7 @@ class GlobalPath {
 
  private:
   std::vector<double> xs_, ys_, s_;
+  std::vector<double> ux_, uy_;  // unit direction of every segment
   double goal_yaw_ = 0.0;
   std::size_t dropped_ = 0;
 };

@@ -90,11 +90,13 @@ def test_alley_traditional_oscillates_more_and_improved_keeps_nearer_the_centre(
     path = straight(0.0, 20.0)
     osc = {"traditional": 0, "improved": 0}
     dev = {"traditional": [], "improved": []}
-    for seed in range(3):
+    for seed in range(4):
         w = alley(jitter=0.05, seed=seed)  # 5 cm planting error of the trunks
         for preset in osc:
             log = closed_loop(ImprovedDWA(preset=preset), w, path, (0.0, 0.2, 0.15), 700)
-            assert log[-1]["mode"] == "goal_reached", preset
+            # (The traditional planner may also dead-lock between two trunks: not asserted.)
+            if preset == "improved":
+                assert log[-1]["mode"] == "goal_reached", seed
             osc[preset] += oscillations([r["w"] for r in log])
             dev[preset] += [abs(r["y"]) for r in log[30:]]  # after the first 3 s of convergence
     assert osc["traditional"] > osc["improved"], osc
