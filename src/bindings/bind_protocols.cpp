@@ -338,14 +338,9 @@ void defineRplidar(py::module& parent) {
       .def_readonly("angle_max", &LaserScanData::angle_max, "[rad]")
       .def_readonly("angle_increment", &LaserScanData::angle_increment, "[rad]")
       .def_property_readonly("ranges",
-                             [](const LaserScanData& s) {
-                               return py::array_t<float>(static_cast<py::ssize_t>(s.ranges.size()), s.ranges.data());
-                             })
+                             [](const LaserScanData& s) { return toArray(std::vector<float>(s.ranges)); })
       .def_property_readonly("intensities",
-                             [](const LaserScanData& s) {
-                               return py::array_t<float>(static_cast<py::ssize_t>(s.intensities.size()),
-                                                         s.intensities.data());
-                             })
+                             [](const LaserScanData& s) { return toArray(std::vector<float>(s.intensities)); })
       .def_readonly("samples_in", &LaserScanData::samples_in)
       .def_readonly("samples_valid", &LaserScanData::samples_valid);
   m.def(
