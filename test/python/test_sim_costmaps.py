@@ -91,3 +91,17 @@ def test_bad_spec():
         _cms(raytrace_range=-1.0)
     with pytest.raises(ValueError, match="unknown"):
         CostmapSpec.from_dict({"obstacle_rnge": 2})
+
+
+def test_per_beam_sensor_poses():
+    cm = _cms()
+    # two beams at angle 0 of the laser frame, taken from two poses: (1, 2.5, 0) and (1, 2.5, pi/2)
+    poses = np.array([[1.0, 2.5, 0.0], [1.0, 2.5, math.pi / 2 - 0.01]])
+    cm.update_scan(np.array([1.0, 1.0]), 0.0, 0.01, poses)
+    assert cm.obstacle[50, 40] == 254 and cm.obstacle[70, 20] == 254
+    with pytest.raises(ValueError, match="sensor_pose"):
+        cm.update_scan(np.array([1.0, 1.0]), 0.0, 0.01, np.zeros((3, 3)))
+    # a beam whose pose is not finite is skipped, the others are used
+    cm2 = _cms()
+    cm2.update_scan(np.array([1.0, 1.0]), 0.0, 0.01, np.array([[np.nan, 2.5, 0.0], [1.0, 2.5, 0.0]]))
+    assert cm2.obstacle.sum() == 254

@@ -113,21 +113,31 @@ class OrchardCostmaps:
         return ix, iy, ok
 
     def update_scan(self, ranges: np.ndarray, angle_min: float, angle_increment: float,
-                    sensor_pose: Tuple[float, float, float], range_min: float = 0.0):
+                    sensor_pose, range_min: float = 0.0):
         """Clears along every beam, then marks the end points (ObstacleLayer order).
 
-        ``sensor_pose`` is where the robot believes the laser is (estimated pose, as the TF at
-        the scan stamp would give it). Non-finite sensor poses are ignored (no update).
+        ``sensor_pose`` is where the robot believes the laser is: one (x, y, yaw), or one pose
+        per beam (B, 3) when the scan is projected beam by beam at the beams' times (as
+        laser_geometry's high-fidelity projection does for costmap_2d). Beams with a non-finite
+        sensor pose are ignored.
         """
-        if not all(math.isfinite(v) for v in sensor_pose):
-            return
         r = np.asarray(ranges, dtype=float).ravel()
-        ang = sensor_pose[2] + angle_min + np.arange(r.size) * angle_increment
+        sp = np.asarray(sensor_pose, dtype=float)
+        if sp.ndim == 1:
+            sp = np.broadcast_to(sp, (r.size, 3))
+        if sp.shape != (r.size, 3):
+            raise ValueError(f"sensor_pose must be (3,) or ({r.size}, 3), got {sp.shape}")
+        good = np.isfinite(sp).all(axis=1)
+        if not good.any():
+            return
+        ox, oy = sp[:, 0], sp[:, 1]
+        ang = sp[:, 2] + angle_min + np.arange(r.size) * angle_increment
         c, s = np.cos(ang), np.sin(ang)
-        finite = np.isfinite(r) & (r >= range_min)
-        sp = self.spec
-        clear_to = np.where(finite, np.minimum(r, sp.raytrace_range),
-                            sp.raytrace_range if sp.inf_is_valid else 0.0)
+        finite = np.isfinite(r) & (r >= range_min) & good
+        spec = self.spec
+        clear_to = np.where(finite, np.minimum(r, spec.raytrace_range),
+                            spec.raytrace_range if spec.inf_is_valid else 0.0)
+        clear_to = np.where(good, clear_to, 0.0)
         # clearing: sample each ray every 0.7 cells and free the cells strictly before its end
         step = self._ray_step
         cnt = np.maximum(np.ceil((clear_to - 0.5 * self.res) / step).astype(np.int64), 0)
@@ -136,11 +146,11 @@ class OrchardCostmaps:
             beam = np.repeat(np.arange(r.size), cnt)
             k = np.arange(tot) - np.repeat(np.cumsum(cnt) - cnt, cnt)
             dist = k * step
-            ix, iy, ok = self._cells(sensor_pose[0] + dist * c[beam], sensor_pose[1] + dist * s[beam])
+            ix, iy, ok = self._cells(ox[beam] + dist * c[beam], oy[beam] + dist * s[beam])
             self.obstacle[iy[ok], ix[ok]] = FREE
-        mark = finite & (r <= sp.obstacle_range)
+        mark = finite & (r <= spec.obstacle_range)
         if mark.any():
-            ix, iy, ok = self._cells(sensor_pose[0] + r[mark] * c[mark], sensor_pose[1] + r[mark] * s[mark])
+            ix, iy, ok = self._cells(ox[mark] + r[mark] * c[mark], oy[mark] + r[mark] * s[mark])
             self.obstacle[iy[ok], ix[ok]] = LETHAL
 
     def clear_footprint(self, pose: Tuple[float, float, float]):

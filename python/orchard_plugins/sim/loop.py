@@ -123,6 +123,8 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
     n_max = int(math.ceil(t_limit / dt_c)) + 1
     hist = _PoseHistory(n_max * n_sub + 2)
     hist.add(0.0, robot.pose)
+    odom_hist = _PoseHistory(n_max * n_sub + 2)   # wheel odometry, for the per-beam TF
+    odom_hist.add(0.0, robot.odom)
 
     # logs (preallocated; trimmed at the end)
     K = len(obstacles)
@@ -187,11 +189,16 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
         # ---- sensing: scans completed since the last cycle
         for sc in pending_scans:
             sp = est_at(sc.stamp)
-            c, s = math.cos(sp[2]), math.sin(sp[2])
             lm = config.lidar
-            laser = (sp[0] + c * lm.mount_x - s * lm.mount_y, sp[1] + s * lm.mount_x + c * lm.mount_y,
-                     sp[2] + lm.mount_yaw)
-            cms.update_scan(sc.ranges, sc.angle_min, sc.angle_increment, laser, sc.range_min)
+            mount = np.array([lm.mount_x, lm.mount_y, lm.mount_yaw])
+            laser = tuple(_compose(sp[None, :], mount[None, :])[0])
+            # Per-beam laser poses as the TF tree gives them (laser_geometry's high-fidelity
+            # projection that costmap_2d uses): the map pose at the stamp moved by the odometry
+            # between the stamp and each beam's time.
+            bt = sc.stamp + np.arange(sc.ranges.size) * sc.time_increment
+            od = odom_hist.at(bt)
+            beams = _compose(_compose(sp[None, :], _relative(od[0], od)), mount[None, :])
+            cms.update_scan(sc.ranges, sc.angle_min, sc.angle_increment, beams, sc.range_min)
             tracks = P.track(sc, laser, cms.static_costmap)
             if record:
                 scans_log.append((sc.stamp, sc.ranges.copy()))
@@ -265,6 +272,7 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
             step_v[j] = robot.true_v
             steps[j] = robot.pose
             hist.add(tp + dt_p, robot.pose)
+            odom_hist.add(tp + dt_p, robot.odom)
             while next_scan + lidar.spec.period <= tp + dt_p + 1e-9:
                 pending_scans.append(lidar.scan(next_scan, hist.at, s_discs, s_boxes, obstacles))
                 next_scan += lidar.spec.period
@@ -302,6 +310,20 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
             range_min=lidar.spec.range_min, range_max=lidar.spec.range_max),
         laser_mount=(config.lidar.mount_x, config.lidar.mount_y, config.lidar.mount_yaw))
     return log
+
+
+def _compose(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Pose composition a (+) b of (N, 3) arrays (b expressed in a's frame)."""
+    c, s = np.cos(a[:, 2]), np.sin(a[:, 2])
+    return np.stack([a[:, 0] + c * b[:, 0] - s * b[:, 1], a[:, 1] + s * b[:, 0] + c * b[:, 1],
+                     a[:, 2] + b[:, 2]], axis=1)
+
+
+def _relative(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """b expressed in the frame of pose a (a (-) b): a (3,), b (N, 3)."""
+    c, s = math.cos(a[2]), math.sin(a[2])
+    dx, dy = b[:, 0] - a[0], b[:, 1] - a[1]
+    return np.stack([c * dx + s * dy, -s * dx + c * dy, b[:, 2] - a[2]], axis=1)
 
 
 def _step_clearances(poses, times, trunks, obj_discs, obj_ids, boxes, box_ids, obstacles, hl, hw):
