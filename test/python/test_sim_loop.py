@@ -14,8 +14,9 @@ from orchard_plugins.sim._deps import PlanFailed
 class StraightLinePlanners:
     """Test double with the DefaultPlanners interface; knows nothing of obstacles."""
 
-    def __init__(self, speed=0.3, fail=False):
+    def __init__(self, speed=0.3, fail=False, fail_goal_x=None, fail_times=0):
         self.speed, self.fail, self.plans, self.scans = speed, fail, 0, 0
+        self.fail_goal_x, self.fail_times = fail_goal_x, fail_times
 
     def reset(self):
         pass
@@ -23,6 +24,9 @@ class StraightLinePlanners:
     def plan(self, costmap, start, goal):
         if self.fail:
             raise PlanFailed("no_path", "test double")
+        if self.fail_goal_x is not None and abs(goal[0] - self.fail_goal_x) < 1e-9 and self.fail_times > 0:
+            self.fail_times -= 1
+            raise PlanFailed("no_path", "test double: waypoint not reachable yet")
         self.plans += 1
         n = max(2, int(math.hypot(goal[0] - start[0], goal[1] - start[1]) / 0.05))
         yaw = math.atan2(goal[1] - start[1], goal[0] - start[0])
@@ -162,3 +166,20 @@ def test_record_and_bag(tmp_path):
     assert len(data["/scan"]) == len(log.scans)
     with pytest.raises(ValueError, match="record"):
         run_episode(_cfg(time_limit_s=1.0), 1, planners=StraightLinePlanners()).write_bag(str(tmp_path / "x.bag"))
+
+
+def test_failed_plan_to_next_waypoint_stops_then_retries_or_gives_up():
+    w = OrchardWorld(OrchardSpec(rows=3, trees_per_row=6))
+    y0 = w.alley_y(0)
+    route = [(3.0, y0, 0.0), (5.0, y0, float("nan")), (8.0, y0, 0.0)]
+    # two failures (retried once per replan_min_interval_s = 1 s), then it plans and arrives
+    log = run_episode(_cfg(route=route), 1, planners=StraightLinePlanners(fail_goal_x=8.0, fail_times=2))
+    assert log.outcome == "success"
+    waiting = log.mode == "no_plan"
+    assert 15 <= waiting.sum() <= 30                      # ~2 s of standing still
+    assert np.all(log.cmd[waiting] == 0.0) and log.replans == 0
+    # never plannable: "no_plan" after planner_patience_s
+    log = run_episode(_cfg(route=route), 1, planners=StraightLinePlanners(fail_goal_x=8.0, fail_times=10 ** 6))
+    assert log.outcome == "no_plan"
+    t_wait = log.t[log.mode == "no_plan"]
+    assert t_wait[-1] - t_wait[0] == pytest.approx(5.0, abs=0.25)

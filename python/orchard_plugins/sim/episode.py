@@ -121,7 +121,8 @@ class EpisodeLog:
         cmd (n, 2) commanded (v, w); odom_twist (n, 2) (v, w) from wheel odometry at the cycle
         start; true_twist (n, 2); decision_ms (n,) wall time of the local planner call;
         core_ms (n,) the planner's own compute_ms (NaN if it gives none); mode (n,) DWA mode
-        strings; lateral_deviation (n,) [m] true centre to the reference line;
+        strings, or "no_plan" while there is no plan to the current waypoint yet (the robot
+        is stopped, as move_base does) and "goal_reached" on the final row of a success; lateral_deviation (n,) [m] true centre to the reference line;
         path_distance (n,) [m] true centre to the current global path; min_trunk_clearance
         (n,) [m] smallest footprint-to-trunk distance over the cycle's physics steps;
         min_obstacle_clearance (n,) [m] same for every other object (inf if none);

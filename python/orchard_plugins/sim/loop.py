@@ -20,7 +20,7 @@ from typing import List, Optional
 
 import numpy as np
 
-from ._deps import DefaultPlanners, PlanFailed
+from ._deps import DefaultPlanners, LocalCommand, PlanFailed
 from .costmaps import OrchardCostmaps
 from .episode import EpisodeConfig, EpisodeLog
 from .geometry import rect_box_clearance, rect_disc_clearance
@@ -143,6 +143,7 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
 
     wp_i = 1
     path: Optional[np.ndarray] = None
+    path_wp = 0              # waypoint the current path leads to
     replans = 0
     last_plan_t = -math.inf
     plan_fail_since: Optional[float] = None
@@ -160,7 +161,9 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
         return e
 
     def try_plan(t: float, start) -> bool:
-        nonlocal path, last_plan_t, plan_fail_since, replans
+        """Plans to the current waypoint; a failure keeps the old path and starts the
+        patience clock. A new plan to the same waypoint counts as a re-plan."""
+        nonlocal path, path_wp, last_plan_t, plan_fail_since, replans
         last_plan_t = t
         try:
             new = P.plan(cms.global_costmap(), start, route[wp_i])
@@ -168,9 +171,9 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
             if plan_fail_since is None:
                 plan_fail_since = t
             return False
-        if path is not None:
+        if path is not None and path_wp == wp_i:
             replans += 1
-        path = new
+        path, path_wp = new, wp_i
         plan_fail_since = None
         global_plans.append((t, new.copy()))
         return True
@@ -219,8 +222,7 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
             else:
                 wp_i += 1
                 P.reset()
-                if not try_plan(t, est) and path is None:
-                    outcome = cause = "no_plan"
+                try_plan(t, est)
         if outcome != "timeout":
             _log_cycle(L, modes, k, t, start_state, est, (0.0, 0.0), math.nan, math.nan, "goal_reached",
                        math.nan, path, config, obstacles, wp_i, math.nan, math.nan)
@@ -228,6 +230,9 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
             k += 1
             break
 
+        # ---- a failed plan is retried (move_base's planner_frequency), then patience runs out
+        if plan_fail_since is not None and t - last_plan_t >= config.replan_min_interval_s:
+            try_plan(t, est)
         # ---- blocked path: remaining path cells lethal in the global costmap
         if path is not None and t - last_plan_t >= config.replan_min_interval_s:
             i0 = _nearest_index(path, est)
@@ -238,11 +243,16 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
             if cms.lethal_along(rest[:, :2]).any():
                 try_plan(t, est)
 
-        # ---- local planner
-        lc = cms.local_costmap(est)
-        w0 = time.perf_counter()
-        cmd = P.compute(lc, est, (robot.enc_v, robot.enc_w), path, tracks)
-        dec_ms = (time.perf_counter() - w0) * 1e3
+        # ---- local planner (no plan to the current waypoint yet: stand still, as move_base)
+        if path_wp == wp_i:
+            lc = cms.local_costmap(est)
+            w0 = time.perf_counter()
+            cmd = P.compute(lc, est, (robot.enc_v, robot.enc_w), path, tracks)
+            dec_ms = (time.perf_counter() - w0) * 1e3
+        else:
+            cmd = LocalCommand(v=0.0, w=0.0, mode="no_plan", trajectory=None, compute_ms=math.nan,
+                               lateral_error=math.nan, replan=False)
+            dec_ms = math.nan
         wants = getattr(cmd, "replan", False) or cmd.mode in ("replan", "no_valid_command")
         if wants and t - last_plan_t >= config.replan_min_interval_s:
             try_plan(t, est)
@@ -251,7 +261,7 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
         v_cmd, w_cmd = (cmd.v, cmd.w)
         if not (math.isfinite(v_cmd) and math.isfinite(w_cmd)):
             v_cmd, w_cmd = 0.0, 0.0
-        brake = cmd.mode in ("stop", "no_valid_command")
+        brake = cmd.mode in ("stop", "no_valid_command", "no_plan")
         robot.command(t, v_cmd, w_cmd, brake)
         if cmd.trajectory is not None:
             local_plans.append((t, cmd.trajectory))
