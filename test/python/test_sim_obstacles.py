@@ -79,3 +79,21 @@ def test_bad_specs():
         ObstacleSpec(kind="flying").validate()
     with pytest.raises(ValueError, match="unknown"):
         ObstacleSpec.from_dict({"kind": "crosser", "sped": 1})
+
+
+def test_stop_distance_makes_a_walker_wait_for_the_robot():
+    w = _world()
+    spec = ObstacleSpec(kind="walker", x=10.0, speed=0.5, meet_time=None, start_time=0.0, stop_distance=0.5)
+    (o,) = draw_obstacles([spec], w, np.random.default_rng(0))
+    robot = (8.0, w.alley_y(0), 0.0)       # front at 8.3: the walker (r 0.2) waits at 8.3 + 0.2 + 0.5
+    t = 0.0
+    for _ in range(500):
+        o.yield_to(t, 0.02, robot, 0.3, 0.25)
+        t += 0.02
+    assert o.position(t)[0] == pytest.approx(9.0, abs=0.011)
+    assert o.paused > 5.0
+    # the robot goes away: the walker walks on
+    for _ in range(50):
+        o.yield_to(t, 0.02, (0.0, 0.0, 0.0), 0.3, 0.25)
+        t += 0.02
+    assert o.position(t)[0] < 8.6

@@ -53,6 +53,19 @@ def _nearest_index(path: np.ndarray, xy) -> int:
     return int(np.argmin(d))
 
 
+def _plan_goal(route: np.ndarray, i: int, start) -> np.ndarray:
+    """The goal pose handed to the global planner for waypoint ``i``: a position-only waypoint
+    (NaN yaw) gets the heading toward the next waypoint (or, for the last, from the start)."""
+    g = route[i].copy()
+    if math.isnan(g[2]):
+        nxt = route[i + 1] if i + 1 < len(route) else None
+        if nxt is not None and math.hypot(nxt[0] - g[0], nxt[1] - g[1]) > 1e-9:
+            g[2] = math.atan2(nxt[1] - g[1], nxt[0] - g[0])
+        else:
+            g[2] = math.atan2(g[1] - start[1], g[0] - start[0])
+    return g
+
+
 def _angle_diff(a: float, b: float) -> float:
     return math.atan2(math.sin(a - b), math.cos(a - b))
 
@@ -166,7 +179,7 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
         nonlocal path, path_wp, last_plan_t, plan_fail_since, replans
         last_plan_t = t
         try:
-            new = P.plan(cms.global_costmap(), start, route[wp_i])
+            new = P.plan(cms.global_costmap(), start, _plan_goal(route, wp_i, start))
         except PlanFailed:
             if plan_fail_since is None:
                 plan_fail_since = t
@@ -181,8 +194,7 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
     k = 0
     t = 0.0
     est = robot.estimate()
-    if not try_plan(0.0, est):
-        outcome = cause = "no_plan"
+    try_plan(0.0, est)      # a failure is retried in the loop until planner_patience_s
     while outcome == "timeout" and k < n_max:
         t = k * dt_c
         if t > t_limit + 1e-9:
@@ -276,6 +288,7 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
             tp = t + j * dt_p
             for o in obstacles:
                 o.maybe_trigger(tp, robot.pose[0], robot.pose[1], robot.pose[2], robot.true_v)
+                o.yield_to(tp, dt_p, robot.pose, hl, hw)
             x0, y0 = robot.pose[0], robot.pose[1]
             robot.step(tp, dt_p)
             step_d[j] = math.hypot(robot.pose[0] - x0, robot.pose[1] - y0)

@@ -20,6 +20,7 @@ from typing import List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
+from .geometry import rect_box_clearance, rect_disc_clearance
 from .world import OrchardWorld, draw_value
 
 __all__ = ["ObstacleSpec", "MovingObstacle", "draw_obstacles", "KINDS"]
@@ -57,6 +58,8 @@ class ObstacleSpec:
     travel: Range = None         #: [m] distance walked before standing still (None: 2 alleys)
     go_time: Range = 2.0         #: [s] stop_and_go: moving phase
     stop_time: Range = 2.0       #: [s] stop_and_go: standing phase
+    stop_distance: Range = None  #: [m] a moving obstacle pauses while its distance to the
+                                 #: robot footprint is below this (None: never yields)
 
     def validate(self):
         if self.kind not in KINDS:
@@ -82,7 +85,7 @@ class MovingObstacle:
                  half_length: Optional[float] = None, half_width: Optional[float] = None,
                  yaw: Optional[float] = None, start_time: Optional[float] = None,
                  meet_time: Optional[float] = None, meet_point: Optional[Tuple[float, float]] = None,
-                 kind: str = "crosser"):
+                 kind: str = "crosser", stop_distance: Optional[float] = None):
         self.name = name
         self.kind = kind
         self.waypoints = np.asarray(waypoints, dtype=float).reshape(-1, 3)
@@ -93,6 +96,8 @@ class MovingObstacle:
         self.meet_time = meet_time
         self.meet_point = None if meet_point is None else np.asarray(meet_point, dtype=float)
         self.release_time = start_time if meet_time is None else None
+        self.stop_distance = stop_distance
+        self.paused = 0.0          # [s] time spent yielding to the robot since release
 
     @property
     def is_box(self) -> bool:
@@ -128,10 +133,27 @@ class MovingObstacle:
         if self.release_time is None:
             rel = np.zeros_like(t)
         else:
-            rel = t - self.release_time
+            rel = t - self.release_time - self.paused
         x = np.interp(rel, wp[:, 0], wp[:, 1])
         y = np.interp(rel, wp[:, 0], wp[:, 2])
         return np.stack([x, y], axis=-1)
+
+    def yield_to(self, t: float, dt: float, pose, half_length: float, half_width: float) -> bool:
+        """With ``stop_distance``: pauses the motion for ``dt`` while the robot's TRUE footprint
+        is closer than stop_distance (a pedestrian who waits for the robot). Returns True while
+        yielding."""
+        if self.stop_distance is None or self.release_time is None or t < self.release_time:
+            return False
+        g = self.geometry(t)
+        if self.is_box:
+            c = float(rect_box_clearance(pose[0], pose[1], pose[2], half_length, half_width, g[None, :])[0])
+        else:
+            c = float(rect_disc_clearance(pose[0], pose[1], pose[2], half_length, half_width,
+                                          g[0:1], g[1:2], g[2:3])[0])
+        if c < self.stop_distance:
+            self.paused += dt
+            return True
+        return False
 
     def velocity(self, t: float) -> np.ndarray:
         """[m/s] velocity at time ``t`` (finite difference of the motion)."""
@@ -158,6 +180,7 @@ class MovingObstacle:
         """Back to the un-released state (the same draw can be run again)."""
         if self.meet_time is not None:
             self.release_time = None
+        self.paused = 0.0
 
 
 def _line(t0: float, p0, p1, speed: float) -> List[Tuple[float, float, float]]:
@@ -201,6 +224,7 @@ def _draw_one(spec: ObstacleSpec, name: str, world: OrchardWorld, rng: np.random
     travel = draw_value(rng, spec.travel)
     go = draw_value(rng, spec.go_time)
     stop = draw_value(rng, spec.stop_time)
+    stop_d = draw_value(rng, spec.stop_distance)
     box = length is not None and width is not None
     hl, hw = (length / 2, width / 2) if box else (None, None)
     r = None if box else radius
@@ -209,7 +233,8 @@ def _draw_one(spec: ObstacleSpec, name: str, world: OrchardWorld, rng: np.random
     yc = world.alley_y(spec.alley)
     rs = world.spec.row_spacing
     travel = 2.0 * rs if travel is None else travel
-    kw = dict(radius=r, half_length=hl, half_width=hw, kind=spec.kind)
+    kw = dict(radius=r, half_length=hl, half_width=hw, kind=spec.kind,
+              stop_distance=None if spec.kind == "parked" else stop_d)
     if spec.kind == "crosser":
         # Enters from the nearest inter-tree gap of the row on `side`, walks across the alley.
         i = int(np.clip(np.round((x - world.tree_x(0)) / world.spec.plant_spacing - 0.5), 0,
