@@ -183,3 +183,27 @@ def test_failed_plan_to_next_waypoint_stops_then_retries_or_gives_up():
     assert log.outcome == "no_plan"
     t_wait = log.t[log.mode == "no_plan"]
     assert t_wait[-1] - t_wait[0] == pytest.approx(5.0, abs=0.25)
+
+
+class NaNPlanners(StraightLinePlanners):
+    def compute(self, *a, **kw):
+        c = super().compute(*a, **kw)
+        c.v, c.w = float("nan"), float("inf")
+        return c
+
+
+def test_bad_values_give_a_safe_outcome():
+    # a local planner returning NaN / inf commands: the robot stays stopped, the episode times out
+    log = run_episode(_cfg(time_limit_s=3.0), 1, planners=NaNPlanners())
+    assert log.outcome == "timeout" and log.distance == 0.0
+    # a silent lidar (every beam a dropout): nothing sensed, no crash
+    from orchard_plugins.sim import LidarSpec
+    log = run_episode(_cfg(lidar=LidarSpec(dropout=1.0)), 1, planners=StraightLinePlanners())
+    assert log.outcome == "success"
+    # a start off the map: the real planner cannot plan
+    log = run_episode(_cfg(route=[(-5.0, -5.0, 0.0), (5.0, 3.0, 0.0)], time_limit_s=20.0), 1,
+                      {"global": {"preset": "improved"}, "local": {"preset": "improved"}})
+    assert log.outcome == "no_plan"
+    with pytest.raises(ValueError, match="radius"):
+        run_episode(_cfg(obstacles=[ObstacleSpec(kind="crosser", radius=0.0)]), 1,
+                    planners=StraightLinePlanners())
