@@ -51,27 +51,31 @@ def _fallback_diff_drive():
 _fb_wheels, _fb_twist, _fb_arc = _fallback_diff_drive()
 
 
+# Resolved once at import: the core's functions when the build has them (branch `drivers`).
+_CORE_WHEELS = getattr(_core, "wheel_speeds_from_twist", None)
+_CORE_TWIST = getattr(_core, "twist_from_wheel_speeds", None)
+_CORE_ARC = getattr(_core, "integrate_arc", None)
+
+
 def wheel_speeds_from_twist(v: float, w: float, track: float, vmax: float) -> Tuple[float, float]:
     """(v_left, v_right) [m/s] for a body twist, eq. 1, scaled to the wheel-speed limit."""
-    if _has("wheel_speeds_from_twist"):
-        r = _core.wheel_speeds_from_twist(v, w, track, vmax)   # a WheelSpeeds (.left, .right)
-        return float(r.left), float(r.right)
+    if _CORE_WHEELS is not None:
+        r = _CORE_WHEELS(v, w, track, vmax)   # a WheelSpeeds (.left, .right)
+        return r.left, r.right
     return _fb_wheels(v, w, track, vmax)
 
 
 def twist_from_wheel_speeds(vl: float, vr: float, track: float) -> Tuple[float, float]:
     """(v, w) [m/s, rad/s] from wheel speeds, eq. 1."""
-    if _has("twist_from_wheel_speeds"):
-        r = _core.twist_from_wheel_speeds(vl, vr, track)
-        return float(r[0]), float(r[1])
+    if _CORE_TWIST is not None:
+        return _CORE_TWIST(vl, vr, track)
     return _fb_twist(vl, vr, track)
 
 
 def integrate_arc(x: float, y: float, yaw: float, v: float, w: float, dt: float):
     """Pose after driving (v, w) for dt, eq. 2."""
-    if _has("integrate_arc"):
-        r = _core.integrate_arc(x, y, yaw, v, w, dt)
-        return float(r[0]), float(r[1]), float(r[2])
+    if _CORE_ARC is not None:
+        return _CORE_ARC(x, y, yaw, v, w, dt)
     return _fb_arc(x, y, yaw, v, w, dt)
 
 

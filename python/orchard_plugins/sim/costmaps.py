@@ -93,7 +93,6 @@ class OrchardCostmaps:
         self.inscribed_radius = (min(self.footprint_half) if self.spec.inscribed_radius is None
                                  else float(self.spec.inscribed_radius))
         self._n_local = (int(round(self.spec.local_width / self.res)), int(round(self.spec.local_height / self.res)))
-        self._ray_step = 0.7 * self.res   # [m] ray sampling step of the clearing pass
         self.static_costmap = make_costmap(self.static, self.res, self.origin)
         self._inflation = inflation_params(self.spec.inflation_radius, self.spec.cost_scaling_factor,
                                            self.inscribed_radius)
@@ -138,14 +137,15 @@ class OrchardCostmaps:
         clear_to = np.where(finite, np.minimum(r, spec.raytrace_range),
                             spec.raytrace_range if spec.inf_is_valid else 0.0)
         clear_to = np.where(good, clear_to, 0.0)
-        # clearing: sample each ray every 0.7 cells and free the cells strictly before its end
-        step = self._ray_step
+        # clearing: like Bresenham, one sample per cell along the ray's major axis, freeing the
+        # cells strictly before its end cell
+        step = self.res / np.maximum(np.abs(c), np.abs(s))
         cnt = np.maximum(np.ceil((clear_to - 0.5 * self.res) / step).astype(np.int64), 0)
         tot = int(cnt.sum())
         if tot:
             beam = np.repeat(np.arange(r.size), cnt)
             k = np.arange(tot) - np.repeat(np.cumsum(cnt) - cnt, cnt)
-            dist = k * step
+            dist = k * step[beam]
             ix, iy, ok = self._cells(ox[beam] + dist * c[beam], oy[beam] + dist * s[beam])
             self.obstacle[iy[ok], ix[ok]] = FREE
         mark = finite & (r <= spec.obstacle_range)

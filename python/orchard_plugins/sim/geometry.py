@@ -25,8 +25,7 @@ def ray_discs(ox, oy, dx, dy, cx, cy, r):
     t = ex * dx + ey * dy                      # along-ray distance of the closest approach
     perp2 = ex * ex + ey * ey - t * t          # squared distance of the centre from the ray line
     r2 = r * r
-    with np.errstate(invalid="ignore"):
-        half = np.sqrt(np.maximum(r2 - perp2, 0.0))
+    half = np.sqrt(np.maximum(r2 - perp2, 0.0))
     hit_t = t - half
     inside = ex * ex + ey * ey <= r2
     valid = (perp2 <= r2) & (t + half >= 0.0)

@@ -110,8 +110,7 @@ def _sparse_disc_ranges(ox, oy, ang, dx, dy, discs, range_max):
                          discs[None, :, 0], discs[None, :, 1], discs[None, :, 2])
     inc = (rel[-1] / (n - 1)) if n > 1 else 2 * np.pi
     margin = discs[:, 2] + spread + 1e-9
-    with np.errstate(invalid="ignore", divide="ignore"):
-        half = np.where(d > margin, np.arcsin(np.clip(margin / np.maximum(d, 1e-12), 0, 1)), np.pi)
+    half = np.where(d > margin, np.arcsin(np.minimum(margin / np.maximum(d, 1e-12), 1.0)), np.pi)
     half = half + inc                                           # one beam of slack each side
     lo = np.mod(np.arctan2(ey, ex) - half - ang[0], 2 * np.pi)
     idx_list, disc_list = [], []
@@ -204,8 +203,7 @@ class Lidar:
         sigma = np.maximum(s.noise_fraction * np.where(np.isfinite(r), r, 0.0), s.noise_min)
         noise = self.rng.normal(0.0, 1.0, size=r.size) * sigma
         drop = self.rng.random(r.size) < s.dropout
-        with np.errstate(invalid="ignore"):
-            meas = r + noise
+        meas = r + noise                       # inf stays inf
         bad = drop | ~np.isfinite(meas) | (meas < s.range_min) | (meas > s.range_max)
         meas = np.where(bad, np.inf, meas).astype(np.float32)
         p0 = poses[0]

@@ -93,8 +93,10 @@ class _PoseHistory:
     def at(self, times: np.ndarray) -> np.ndarray:
         lo = max(0, int(np.searchsorted(self.t[:self.n], times[0])) - 2)
         t, p = self.t[lo:self.n], self.p[lo:self.n]
-        return np.stack([np.interp(times, t, p[:, 0]), np.interp(times, t, p[:, 1]),
-                         np.interp(times, t, p[:, 2])], axis=1)
+        out = np.empty((np.size(times), 3))
+        for i in range(3):
+            out[:, i] = np.interp(times, t, p[:, i])
+        return out
 
 
 def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict] = None,
@@ -338,8 +340,11 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
 def _compose(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """Pose composition a (+) b of (N, 3) arrays (b expressed in a's frame)."""
     c, s = np.cos(a[:, 2]), np.sin(a[:, 2])
-    return np.stack([a[:, 0] + c * b[:, 0] - s * b[:, 1], a[:, 1] + s * b[:, 0] + c * b[:, 1],
-                     a[:, 2] + b[:, 2]], axis=1)
+    out = np.empty((max(a.shape[0], b.shape[0]), 3))
+    out[:, 0] = a[:, 0] + c * b[:, 0] - s * b[:, 1]
+    out[:, 1] = a[:, 1] + s * b[:, 0] + c * b[:, 1]
+    out[:, 2] = a[:, 2] + b[:, 2]
+    return out
 
 
 def _relative(a: np.ndarray, b: np.ndarray) -> np.ndarray:
