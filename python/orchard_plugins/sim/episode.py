@@ -131,7 +131,8 @@ class EpisodeLog:
     Lists: global_plans [(t, (N, 3))], local_plans [(t, (M, 3))] (the chosen trajectory).
     Scalars: outcome ("success" | "collision" | "timeout" | "no_plan"), cause ("success",
     "collision:trunk", "collision:obstacle:<id>", "timeout", "no_plan"), time_to_goal [s]
-    (NaN unless success), distance [m] travelled (true), replans, collision_time [s] or NaN,
+    (NaN unless success), distance [m] travelled (true), replans (new plans to the same
+    waypoint), collision_time [s] or NaN,
     collision_speed [m/s] (the robot's true speed at contact: ~0 when an obstacle walked into a
     stopped robot), seed.
     """
