@@ -1,9 +1,8 @@
 """The simulator's single doorway to the rest of the project (core and teammates' front ends).
 
-Every call into ``orchard_plugins._core``, the planners, the tracker and the bag writer goes
-through here, so an API change is fixed in one place. Where a dependency has not landed yet a
-clearly marked private stand-in is used (``_fallback_*``); each is TO BE REPLACED by the real
-implementation and is not part of the simulator's API.
+Every call into ``orchard_plugins._core`` (kinematics, inflation, distance fields), the
+planners and the tracker goes through here, so an API change is fixed in one place. No
+algorithm of the core is written again here.
 """
 from __future__ import annotations
 
@@ -13,70 +12,30 @@ from typing import Tuple
 
 import numpy as np
 
-try:  # the compiled core
-    from .. import _core
-except ImportError:  # pragma: no cover - the package is unusable without it
-    _core = None
-
-
-def _has(name: str) -> bool:
-    return _core is not None and hasattr(_core, name)
+from .. import _core
 
 
 # --------------------------------------------------------------------------- kinematics (eq. 1, 2)
-def _fallback_diff_drive():
-    """TO BE REPLACED by _core.wheel_speeds_from_twist / twist_from_wheel_speeds / integrate_arc
-    (branch `drivers`). The one place the simulator writes eq. 1 and eq. 2 itself."""
-
-    def wheels(v, w, track, vmax):
-        vl, vr = v - w * track / 2.0, v + w * track / 2.0          # eq. 1
-        m = max(abs(vl), abs(vr))
-        if vmax > 0 and m > vmax:                                   # keep the curvature
-            vl, vr = vl * vmax / m, vr * vmax / m
-        return vl, vr
-
-    def twist(vl, vr, track):
-        return (vl + vr) / 2.0, (vr - vl) / track                   # eq. 1 inverted
-
-    def arc(x, y, yaw, v, w, dt):                                   # eq. 2, exact on an arc
-        if abs(w) < 1e-9:
-            return x + v * dt * math.cos(yaw), y + v * dt * math.sin(yaw), yaw
-        r = v / w
-        yaw2 = yaw + w * dt
-        return x + r * (math.sin(yaw2) - math.sin(yaw)), y - r * (math.cos(yaw2) - math.cos(yaw)), yaw2
-
-    return wheels, twist, arc
-
-
-_fb_wheels, _fb_twist, _fb_arc = _fallback_diff_drive()
-
-
-# Resolved once at import: the core's functions when the build has them (branch `drivers`).
-_CORE_WHEELS = getattr(_core, "wheel_speeds_from_twist", None)
-_CORE_TWIST = getattr(_core, "twist_from_wheel_speeds", None)
-_CORE_ARC = getattr(_core, "integrate_arc", None)
+_core_wheels = _core.wheel_speeds_from_twist
+_core_twist = _core.twist_from_wheel_speeds
+_core_arc = _core.integrate_arc
 
 
 def wheel_speeds_from_twist(v: float, w: float, track: float, vmax: float) -> Tuple[float, float]:
-    """(v_left, v_right) [m/s] for a body twist, eq. 1, scaled to the wheel-speed limit."""
-    if _CORE_WHEELS is not None:
-        r = _CORE_WHEELS(v, w, track, vmax)   # a WheelSpeeds (.left, .right)
-        return r.left, r.right
-    return _fb_wheels(v, w, track, vmax)
+    """(v_left, v_right) [m/s] for a body twist: eq. 1 in the core, both wheels scaled to the
+    wheel-speed limit keeping the curvature (a non-finite twist gives zero speeds)."""
+    r = _core_wheels(v, w, track, vmax)
+    return r.left, r.right
 
 
 def twist_from_wheel_speeds(vl: float, vr: float, track: float) -> Tuple[float, float]:
-    """(v, w) [m/s, rad/s] from wheel speeds, eq. 1."""
-    if _CORE_TWIST is not None:
-        return _CORE_TWIST(vl, vr, track)
-    return _fb_twist(vl, vr, track)
+    """(v, w) [m/s, rad/s] from wheel speeds: eq. 1 in the core."""
+    return _core_twist(vl, vr, track)
 
 
 def integrate_arc(x: float, y: float, yaw: float, v: float, w: float, dt: float):
-    """Pose after driving (v, w) for dt, eq. 2."""
-    if _CORE_ARC is not None:
-        return _CORE_ARC(x, y, yaw, v, w, dt)
-    return _fb_arc(x, y, yaw, v, w, dt)
+    """Pose after driving (v, w) for dt: the exact arc of eq. 2, in the core."""
+    return _core_arc(x, y, yaw, v, w, dt)
 
 
 # --------------------------------------------------------------------------- rasterisation
