@@ -6,8 +6,9 @@ Prints the median (and 90th percentile) CPU time of each simulator step (lidar r
 obstacle-layer update, rolling local costmap, collision checks of one cycle, robot physics
 step) on the reference orchard, then S1-like (20 m alley) and S3-like (plus a lateral
 crosser) episodes for the improved and traditional planner presets: wall and CPU seconds per
-episode, the share of CPU time spent inside the local planner call, and the CPU time per
-control cycle of everything else (simulator, tracker, costmaps, global planner).
+episode, the shares of CPU time spent inside the local planner and inside the tracker and
+global planner calls, and the CPU time per control cycle of the simulator itself (world,
+lidar, robot, costmaps, collisions, logging).
 CPU time (``time.process_time``) is reported beside wall time because the machine is shared.
 """
 from __future__ import annotations
@@ -69,18 +70,27 @@ def _components(n: int) -> List[tuple]:
 
 
 class _TimedPlanners(DefaultPlanners):
-    """The project's planners, with the CPU time of the local planner calls summed."""
+    """The project's planners, with the CPU time of their calls summed per kind."""
 
     def __init__(self, params):
         super().__init__(params)
-        self.local_cpu = 0.0
+        self.cpu = {"compute": 0.0, "track": 0.0, "plan": 0.0}
 
-    def compute(self, *args, **kw):
+    def _timed(self, name, fn, *args, **kw):
         t0 = time.process_time()
         try:
-            return super().compute(*args, **kw)
+            return fn(*args, **kw)
         finally:
-            self.local_cpu += time.process_time() - t0
+            self.cpu[name] += time.process_time() - t0
+
+    def compute(self, *args, **kw):
+        return self._timed("compute", super().compute, *args, **kw)
+
+    def track(self, *args, **kw):
+        return self._timed("track", super().track, *args, **kw)
+
+    def plan(self, *args, **kw):
+        return self._timed("plan", super().plan, *args, **kw)
 
 
 def _episodes(n_ep: int, presets) -> List[tuple]:
@@ -95,20 +105,22 @@ def _episodes(n_ep: int, presets) -> List[tuple]:
     for name, cfg in scen.items():
         for preset in presets:
             pp = {"global": {"preset": preset}, "local": {"preset": preset}}
-            wall, cpu, dwa, cyc, ok = [], [], [], [], 0
+            wall, cpu, dwa, other, cyc, ok = [], [], [], [], [], 0
             for seed in range(1, n_ep + 1):
                 w0, c0 = time.perf_counter(), time.process_time()
                 P = _TimedPlanners(pp)
                 log = run_episode(cfg, seed, pp, planners=P)
                 wall.append(time.perf_counter() - w0)
                 cpu.append(time.process_time() - c0)
-                dwa.append(P.local_cpu)
+                dwa.append(P.cpu["compute"])
+                other.append(P.cpu["track"] + P.cpu["plan"])
                 cyc.append(len(log.t))
                 ok += log.outcome == "success"
-            wall, cpu, dwa, cyc = map(np.asarray, (wall, cpu, dwa, cyc))
-            sim_ms = (cpu - dwa) / cyc * 1e3
+            wall, cpu, dwa, other, cyc = map(np.asarray, (wall, cpu, dwa, other, cyc))
+            sim_ms = (cpu - dwa - other) / cyc * 1e3
             rows.append((name, preset, n_ep, ok, float(np.median(cyc)), float(np.median(wall)),
-                         float(np.median(cpu)), float(np.median(dwa / cpu)), float(np.median(sim_ms))))
+                         float(np.median(cpu)), float(np.median(dwa / cpu)), float(np.median(other / cpu)),
+                         float(np.median(sim_ms))))
     return rows
 
 
@@ -125,12 +137,12 @@ def main(argv: Optional[List[str]] = None) -> int:
     if args.quick:
         return 0
     print()
-    print("| episode | preset | episodes | successes | cycles | wall s | CPU s | local planner share | "
-          "simulator ms/cycle |")
-    print("|---|---|---|---|---|---|---|---|---|")
+    print("| episode | preset | episodes | successes | cycles | wall s | CPU s | local planner | "
+          "tracker + global planner | simulator ms/cycle |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
     for r in _episodes(args.episodes, ("improved", "traditional")):
         print(f"| {r[0]} | {r[1]} | {r[2]} | {r[3]} | {r[4]:.0f} | {r[5]:.2f} | {r[6]:.2f} | {r[7]:.0%} | "
-              f"{r[8]:.2f} |")
+              f"{r[8]:.0%} | {r[9]:.2f} |")
     return 0
 
 

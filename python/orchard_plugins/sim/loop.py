@@ -219,7 +219,8 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
             tracks = P.track(sc, laser, cms.static_costmap)
             if record:
                 scans_log.append((sc.stamp, sc.ranges.copy()))
-        if pending_scans and record:
+        sensed = bool(pending_scans)
+        if sensed and record:
             tracks_log.append((t, P.tracks_array(tracks)))
         pending_scans = []
         cms.clear_footprint(est)
@@ -247,8 +248,9 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
         # ---- a failed plan is retried (move_base's planner_frequency), then patience runs out
         if plan_fail_since is not None and t - last_plan_t >= config.replan_min_interval_s:
             try_plan(t, est)
-        # ---- blocked path: remaining path cells lethal in the global costmap
-        if path is not None and t - last_plan_t >= config.replan_min_interval_s:
+        # ---- blocked path: remaining path cells lethal in the global costmap (which changes
+        # only when a scan came in)
+        if sensed and path is not None and t - last_plan_t >= config.replan_min_interval_s:
             i0 = _nearest_index(path, est)
             rest = path[i0:]
             if config.lookahead_check_m is not None:
