@@ -207,3 +207,19 @@ def test_bad_values_give_a_safe_outcome():
     with pytest.raises(ValueError, match="radius"):
         run_episode(_cfg(obstacles=[ObstacleSpec(kind="crosser", radius=0.0)]), 1,
                     planners=StraightLinePlanners())
+
+
+def test_collision_with_a_parked_box_and_a_static_box_object():
+    from orchard_plugins.sim import StaticObject
+    cfg = _cfg(obstacles=[ObstacleSpec(kind="parked", name="tractor", x=6.5, length=1.5, width=1.2)])
+    log = run_episode(cfg, 1, planners=StraightLinePlanners())
+    assert log.cause == "collision:obstacle:tractor"
+    # front of the robot (0.3 m) at the box's near face 6.5 - 0.75
+    assert log.pose_true[-1][0] == pytest.approx(6.5 - 0.75 - 0.3, abs=0.05)
+    assert log.collision_speed > 0.2          # the robot drove into it
+    w = OrchardWorld(OrchardSpec(rows=3, trees_per_row=6))
+    spec = OrchardSpec(rows=3, trees_per_row=6,
+                       extra_objects=[StaticObject(x=6.0, y=w.alley_y(0), radius=None, length=0.4, width=0.4,
+                                                   yaw=0.7, name="crate")])
+    log = run_episode(_cfg(world=spec), 1, planners=StraightLinePlanners())
+    assert log.cause == "collision:obstacle:crate"
