@@ -20,7 +20,7 @@ from typing import List, Optional
 
 import numpy as np
 
-from ._deps import DefaultPlanners, PlanFailed
+from ._deps import DefaultPlanners, LocalCommand, PlanFailed
 from .costmaps import OrchardCostmaps
 from .episode import EpisodeConfig, EpisodeLog
 from .geometry import rect_box_clearance, rect_disc_clearance
@@ -53,6 +53,19 @@ def _nearest_index(path: np.ndarray, xy) -> int:
     return int(np.argmin(d))
 
 
+def _plan_goal(route: np.ndarray, i: int, start) -> np.ndarray:
+    """The goal pose handed to the global planner for waypoint ``i``: a position-only waypoint
+    (NaN yaw) gets the heading toward the next waypoint (or, for the last, from the start)."""
+    g = route[i].copy()
+    if math.isnan(g[2]):
+        nxt = route[i + 1] if i + 1 < len(route) else None
+        if nxt is not None and math.hypot(nxt[0] - g[0], nxt[1] - g[1]) > 1e-9:
+            g[2] = math.atan2(nxt[1] - g[1], nxt[0] - g[0])
+        else:
+            g[2] = math.atan2(g[1] - start[1], g[0] - start[0])
+    return g
+
+
 def _angle_diff(a: float, b: float) -> float:
     return math.atan2(math.sin(a - b), math.cos(a - b))
 
@@ -80,8 +93,10 @@ class _PoseHistory:
     def at(self, times: np.ndarray) -> np.ndarray:
         lo = max(0, int(np.searchsorted(self.t[:self.n], times[0])) - 2)
         t, p = self.t[lo:self.n], self.p[lo:self.n]
-        return np.stack([np.interp(times, t, p[:, 0]), np.interp(times, t, p[:, 1]),
-                         np.interp(times, t, p[:, 2])], axis=1)
+        out = np.empty((np.size(times), 3))
+        for i in range(3):
+            out[:, i] = np.interp(times, t, p[:, i])
+        return out
 
 
 def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict] = None,
@@ -123,6 +138,8 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
     n_max = int(math.ceil(t_limit / dt_c)) + 1
     hist = _PoseHistory(n_max * n_sub + 2)
     hist.add(0.0, robot.pose)
+    odom_hist = _PoseHistory(n_max * n_sub + 2)   # wheel odometry, for the per-beam TF
+    odom_hist.add(0.0, robot.odom)
 
     # logs (preallocated; trimmed at the end)
     K = len(obstacles)
@@ -141,6 +158,7 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
 
     wp_i = 1
     path: Optional[np.ndarray] = None
+    path_wp = 0              # waypoint the current path leads to
     replans = 0
     last_plan_t = -math.inf
     plan_fail_since: Optional[float] = None
@@ -158,17 +176,19 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
         return e
 
     def try_plan(t: float, start) -> bool:
-        nonlocal path, last_plan_t, plan_fail_since, replans
+        """Plans to the current waypoint; a failure keeps the old path and starts the
+        patience clock. A new plan to the same waypoint counts as a re-plan."""
+        nonlocal path, path_wp, last_plan_t, plan_fail_since, replans
         last_plan_t = t
         try:
-            new = P.plan(cms.global_costmap(), start, route[wp_i])
+            new = P.plan(cms.global_costmap(), start, _plan_goal(route, wp_i, start))
         except PlanFailed:
             if plan_fail_since is None:
                 plan_fail_since = t
             return False
-        if path is not None:
+        if path is not None and path_wp == wp_i:
             replans += 1
-        path = new
+        path, path_wp = new, wp_i
         plan_fail_since = None
         global_plans.append((t, new.copy()))
         return True
@@ -176,8 +196,7 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
     k = 0
     t = 0.0
     est = robot.estimate()
-    if not try_plan(0.0, est):
-        outcome = cause = "no_plan"
+    try_plan(0.0, est)      # a failure is retried in the loop until planner_patience_s
     while outcome == "timeout" and k < n_max:
         t = k * dt_c
         if t > t_limit + 1e-9:
@@ -187,15 +206,21 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
         # ---- sensing: scans completed since the last cycle
         for sc in pending_scans:
             sp = est_at(sc.stamp)
-            c, s = math.cos(sp[2]), math.sin(sp[2])
             lm = config.lidar
-            laser = (sp[0] + c * lm.mount_x - s * lm.mount_y, sp[1] + s * lm.mount_x + c * lm.mount_y,
-                     sp[2] + lm.mount_yaw)
-            cms.update_scan(sc.ranges, sc.angle_min, sc.angle_increment, laser, sc.range_min)
+            mount = np.array([lm.mount_x, lm.mount_y, lm.mount_yaw])
+            laser = tuple(_compose(sp[None, :], mount[None, :])[0])
+            # Per-beam laser poses as the TF tree gives them (laser_geometry's high-fidelity
+            # projection that costmap_2d uses): the map pose at the stamp moved by the odometry
+            # between the stamp and each beam's time.
+            bt = sc.stamp + np.arange(sc.ranges.size) * sc.time_increment
+            od = odom_hist.at(bt)
+            beams = _compose(_compose(sp[None, :], _relative(od[0], od)), mount[None, :])
+            cms.update_scan(sc.ranges, sc.angle_min, sc.angle_increment, beams, sc.range_min)
             tracks = P.track(sc, laser, cms.static_costmap)
             if record:
                 scans_log.append((sc.stamp, sc.ranges.copy()))
-        if pending_scans and record:
+        sensed = bool(pending_scans)
+        if sensed and record:
             tracks_log.append((t, P.tracks_array(tracks)))
         pending_scans = []
         cms.clear_footprint(est)
@@ -212,8 +237,7 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
             else:
                 wp_i += 1
                 P.reset()
-                if not try_plan(t, est) and path is None:
-                    outcome = cause = "no_plan"
+                try_plan(t, est)
         if outcome != "timeout":
             _log_cycle(L, modes, k, t, start_state, est, (0.0, 0.0), math.nan, math.nan, "goal_reached",
                        math.nan, path, config, obstacles, wp_i, math.nan, math.nan)
@@ -221,8 +245,12 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
             k += 1
             break
 
-        # ---- blocked path: remaining path cells lethal in the global costmap
-        if path is not None and t - last_plan_t >= config.replan_min_interval_s:
+        # ---- a failed plan is retried (move_base's planner_frequency), then patience runs out
+        if plan_fail_since is not None and t - last_plan_t >= config.replan_min_interval_s:
+            try_plan(t, est)
+        # ---- blocked path: remaining path cells lethal in the global costmap (which changes
+        # only when a scan came in)
+        if sensed and path is not None and t - last_plan_t >= config.replan_min_interval_s:
             i0 = _nearest_index(path, est)
             rest = path[i0:]
             if config.lookahead_check_m is not None:
@@ -231,11 +259,16 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
             if cms.lethal_along(rest[:, :2]).any():
                 try_plan(t, est)
 
-        # ---- local planner
-        lc = cms.local_costmap(est)
-        w0 = time.perf_counter()
-        cmd = P.compute(lc, est, (robot.enc_v, robot.enc_w), path, tracks)
-        dec_ms = (time.perf_counter() - w0) * 1e3
+        # ---- local planner (no plan to the current waypoint yet: stand still, as move_base)
+        if path_wp == wp_i:
+            lc = cms.local_costmap(est)
+            w0 = time.perf_counter()
+            cmd = P.compute(lc, est, (robot.enc_v, robot.enc_w), path, tracks)
+            dec_ms = (time.perf_counter() - w0) * 1e3
+        else:
+            cmd = LocalCommand(v=0.0, w=0.0, mode="no_plan", trajectory=None, compute_ms=math.nan,
+                               lateral_error=math.nan, replan=False)
+            dec_ms = math.nan
         wants = getattr(cmd, "replan", False) or cmd.mode in ("replan", "no_valid_command")
         if wants and t - last_plan_t >= config.replan_min_interval_s:
             try_plan(t, est)
@@ -244,7 +277,7 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
         v_cmd, w_cmd = (cmd.v, cmd.w)
         if not (math.isfinite(v_cmd) and math.isfinite(w_cmd)):
             v_cmd, w_cmd = 0.0, 0.0
-        brake = cmd.mode in ("stop", "no_valid_command")
+        brake = cmd.mode in ("stop", "no_valid_command", "no_plan")
         robot.command(t, v_cmd, w_cmd, brake)
         if cmd.trajectory is not None:
             local_plans.append((t, cmd.trajectory))
@@ -259,12 +292,14 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
             tp = t + j * dt_p
             for o in obstacles:
                 o.maybe_trigger(tp, robot.pose[0], robot.pose[1], robot.pose[2], robot.true_v)
+                o.yield_to(tp, dt_p, robot.pose, hl, hw)
             x0, y0 = robot.pose[0], robot.pose[1]
             robot.step(tp, dt_p)
             step_d[j] = math.hypot(robot.pose[0] - x0, robot.pose[1] - y0)
             step_v[j] = robot.true_v
             steps[j] = robot.pose
             hist.add(tp + dt_p, robot.pose)
+            odom_hist.add(tp + dt_p, robot.odom)
             while next_scan + lidar.spec.period <= tp + dt_p + 1e-9:
                 pending_scans.append(lidar.scan(next_scan, hist.at, s_discs, s_boxes, obstacles))
                 next_scan += lidar.spec.period
@@ -302,6 +337,23 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
             range_min=lidar.spec.range_min, range_max=lidar.spec.range_max),
         laser_mount=(config.lidar.mount_x, config.lidar.mount_y, config.lidar.mount_yaw))
     return log
+
+
+def _compose(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Pose composition a (+) b of (N, 3) arrays (b expressed in a's frame)."""
+    c, s = np.cos(a[:, 2]), np.sin(a[:, 2])
+    out = np.empty((max(a.shape[0], b.shape[0]), 3))
+    out[:, 0] = a[:, 0] + c * b[:, 0] - s * b[:, 1]
+    out[:, 1] = a[:, 1] + s * b[:, 0] + c * b[:, 1]
+    out[:, 2] = a[:, 2] + b[:, 2]
+    return out
+
+
+def _relative(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """b expressed in the frame of pose a (a (-) b): a (3,), b (N, 3)."""
+    c, s = math.cos(a[2]), math.sin(a[2])
+    dx, dy = b[:, 0] - a[0], b[:, 1] - a[1]
+    return np.stack([c * dx + s * dy, -s * dx + c * dy, b[:, 2] - a[2]], axis=1)
 
 
 def _step_clearances(poses, times, trunks, obj_discs, obj_ids, boxes, box_ids, obstacles, hl, hw):
