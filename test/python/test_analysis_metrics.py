@@ -3,8 +3,7 @@ import numpy as np
 import pytest
 
 from orchard_plugins.analysis.metrics import (count_oscillations, cumulative_distance,
-                                              densify_path, lateral_errors, path_length,
-                                              project_to_path)
+                                              lateral_errors, path_length, project_to_path)
 
 
 def brute_distance(points, path):
@@ -72,14 +71,14 @@ def test_lateral_matches_brute_force_random_paths():
     for trial in range(20):
         m = rng.integers(1, 40)
         path = np.cumsum(rng.normal(0, 1.0, (m, 2)), axis=0)
-        if trial % 3 == 0:      # a path folding back on itself: the fallback branch
+        if trial % 3 == 0:      # a path folding back on itself
             path = np.vstack([path, path[::-1] + 0.3])
         pts = path.mean(axis=0) + rng.normal(0, 3.0, (200, 2))
         np.testing.assert_allclose(lateral_errors(pts, path), brute_distance(pts, path),
                                    atol=1e-9)
 
 
-def test_lateral_circle_centre_uses_fallback():
+def test_lateral_circle_centre():
     a = np.linspace(0, 2 * np.pi, 400)
     path = np.c_[np.cos(a), np.sin(a)] * 2.0
     pts = np.array([[0.0, 0.0], [0.1, -0.05], [2.5, 0.0]])
@@ -105,12 +104,14 @@ def test_lateral_bad_input(points, path, match):
         lateral_errors(points, path)
 
 
-def test_densify_and_lengths():
+def test_lengths():
     path = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 0.0], [1.0, 2.0]])
-    q = densify_path(path, 0.3)
-    assert np.all(np.hypot(*np.diff(q, axis=0).T) <= 0.3 + 1e-12)
-    assert path_length(q) == pytest.approx(3.0)
     assert path_length(path) == pytest.approx(3.0)
-    np.testing.assert_allclose(q[0], [0, 0])
-    np.testing.assert_allclose(q[-1], [1, 2])
     np.testing.assert_allclose(cumulative_distance([[0, 0], [3, 4]]), [0, 5])
+    assert cumulative_distance(np.zeros((0, 2))).shape == (0,)
+
+
+def test_side_of_a_one_pose_path_follows_its_yaw():
+    # a single pose heading +y: a point at +x is on its right
+    assert lateral_errors([[1.0, 0.0]], [[0.0, 0.0, np.pi / 2]], signed=True)[0] == \
+        pytest.approx(-1.0)

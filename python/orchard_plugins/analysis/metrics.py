@@ -1,20 +1,21 @@
 """Run figures shared by the bag analysis and the simulator benchmark (BENCH.md definitions).
 
-All functions are vectorised numpy; none needs ROS. Units: m, rad, s.
+Numpy on top of the core: the point-to-path projection is the core's (``_core.GlobalPath``);
+none needs ROS. Units: m, rad, s.
 """
 from __future__ import annotations
 
 from typing import Tuple
 
 import numpy as np
-from scipy.spatial import cKDTree
+
+from .. import _core
 
 __all__ = [
     "count_oscillations",
     "lateral_errors",
     "project_to_path",
     "path_length",
-    "densify_path",
     "cumulative_distance",
 ]
 
@@ -65,112 +66,39 @@ def path_length(path) -> float:
     return float(c[-1]) if c.size else 0.0
 
 
-def densify_path(path, spacing: float) -> np.ndarray:
-    """The polyline with extra vertices so that no segment is longer than ``spacing`` [m]
-    (the shape is unchanged; repeated vertices are dropped)."""
-    p = _as_points(path, "path")
-    if spacing <= 0 or not np.isfinite(spacing):
-        raise ValueError("spacing must be > 0")
-    if len(p) < 2:
-        return p.copy()
-    seg = np.diff(p, axis=0)
-    length = np.hypot(seg[:, 0], seg[:, 1])
-    keep = length > 0
-    if not np.any(keep):
-        return p[:1].copy()
-    a, seg, length = p[:-1][keep], seg[keep], length[keep]
-    n = np.maximum(1, np.ceil(length / spacing).astype(np.int64))
-    idx = np.repeat(np.arange(len(a)), n)
-    start = np.cumsum(n) - n
-    frac = (np.arange(idx.size) - np.repeat(start, n)) / np.repeat(n, n)
-    out = a[idx] + seg[idx] * frac[:, None]
-    last = p[1:][keep][-1]
-    return np.vstack([out, last])
-
-
-def _segment_distance(pts: np.ndarray, a: np.ndarray, b: np.ndarray):
-    """Distance of pts (N, 2) to segments a->b (N, K, 2) broadcast: (dist (N, K), signed
-    cross (N, K), arc parameter u (N, K))."""
-    ab = b - a
-    ap = pts[:, None, :] - a
-    den = np.einsum("nkj,nkj->nk", ab, ab)
-    u = np.where(den > 0, np.einsum("nkj,nkj->nk", ap, ab) / np.where(den > 0, den, 1.0), 0.0)
-    u = np.clip(u, 0.0, 1.0)
-    foot = a + ab * u[..., None]
-    d = pts[:, None, :] - foot
-    dist = np.hypot(d[..., 0], d[..., 1])
-    cross = ab[..., 0] * ap[..., 1] - ab[..., 1] * ap[..., 0]
-    return dist, cross, u
-
-
-def project_to_path(points, path, *, spacing: float = 0.05, k: int = 8
-                    ) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Exact distance of each point to a polyline, with the side and the arc length of the
-    closest point.
-
-    Method: the path is densified to segments of at most ``spacing`` [m] and put in a KD-tree;
-    the ``k`` nearest vertices give candidate segments. If the closest point lies on segment j,
-    one end of j is within sqrt(d*^2 + (spacing/2)^2) <= sqrt(d_v^2 + spacing^2 / 4) of the query
-    (d_v: distance to the nearest vertex), so when the k-th neighbour is farther than that the
-    answer is exact; the few points where it is not (a path folding back near them) are
-    computed against every segment.
+def project_to_path(points, path) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Distance of each point to a polyline, with the side and the arc length of the closest
+    point, by the core's path projection (``_core.GlobalPath.project``, the one the local
+    planner's re-plan trigger uses): an exact search over every segment.
 
     Args:
-        points: (N, 2) query points [m].
-        path: (M, 2) polyline [m], M >= 1.
+        points: (N, 2) query points [m] (extra columns ignored).
+        path: (M, 2) or (M, 3) polyline [m] (x, y[, yaw]), M >= 1; for a one-pose path the side
+            is taken from its yaw.
 
     Returns:
         (distance [m] (N,), signed distance [m] (N,) positive left of the path direction,
-        arc length [m] along the original path of the closest point (N,)).
+        arc length [m] along the path of the closest point (N,)).
     """
     pts = _as_points(points, "points")
-    p = _as_points(path, "path")
+    arr = np.asarray(path, dtype=np.float64)
+    p = _as_points(arr, "path")
     if len(p) == 0:
         raise ValueError("path is empty")
     n = len(pts)
+    out = np.empty((n, 3))
     if n == 0:
-        return np.zeros(0), np.zeros(0), np.zeros(0)
-    q = densify_path(p, spacing)
-    if len(q) == 1:
-        d = pts - q[0]
-        dist = np.hypot(d[:, 0], d[:, 1])
-        return dist, dist.copy(), np.zeros(n)
-    arc = cumulative_distance(q)
-    m = len(q) - 1                       # segments q[i] -> q[i+1]
-    kk = int(min(max(k, 2), len(q)))
-    tree = cKDTree(q)
-    dv, iv = tree.query(pts, k=kk)
-    # candidate segments: those ending or starting at each neighbour vertex
-    cand = np.concatenate([iv - 1, iv], axis=1).clip(0, m - 1)
-    dist, cross, u = _segment_distance(pts, q[cand], q[cand + 1])
-    j = np.argmin(dist, axis=1)
-    rows = np.arange(n)
-    best = dist[rows, j]
-    seg = cand[rows, j]
-    side = cross[rows, j]
-    along = arc[seg] + u[rows, j] * (arc[seg + 1] - arc[seg])
-    # exactness check
-    bound = np.sqrt(dv[:, 0] ** 2 + 0.25 * spacing ** 2)
-    unsure = np.flatnonzero((dv[:, -1] <= bound) & (kk < len(q)))
-    if unsure.size:
-        a, b = q[:-1], q[1:]
-        step = max(1, int(4_000_000 // max(m, 1)))
-        for s in range(0, unsure.size, step):
-            idx = unsure[s:s + step]
-            aa = np.broadcast_to(a, (idx.size, m, 2))
-            bb = np.broadcast_to(b, (idx.size, m, 2))
-            dd, cc, uu = _segment_distance(pts[idx], aa, bb)
-            jj = np.argmin(dd, axis=1)
-            r = np.arange(idx.size)
-            best[idx] = dd[r, jj]
-            side[idx] = cc[r, jj]
-            along[idx] = arc[jj] + uu[r, jj] * (arc[jj + 1] - arc[jj])
-    signed = np.where(side < 0, -best, best)
-    return best, signed, along
+        return out[:, 0], out[:, 1], out[:, 2]
+    yaw = arr[:, 2] if arr.shape[1] >= 3 and np.all(np.isfinite(arr[:, 2])) else np.zeros(len(p))
+    project = _core.GlobalPath(np.column_stack([p, yaw])).project
+    for i, (x, y) in enumerate(pts.tolist()):
+        r = project(x, y)
+        out[i] = (r.distance, r.lateral_error, r.s)
+    return out[:, 0], out[:, 1], out[:, 2]
 
 
 def lateral_errors(points_nx2, path_nx2, *, signed: bool = False) -> np.ndarray:
-    """Distance [m] of each point to the polyline ``path_nx2`` (exact, vectorised; see
+    """Distance [m] of each point to the polyline ``path_nx2`` (exact; see
     :func:`project_to_path`). With ``signed=True`` positive is left of the path direction."""
     dist, sgn, _ = project_to_path(points_nx2, path_nx2)
     return sgn if signed else dist
