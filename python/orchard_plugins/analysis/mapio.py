@@ -13,7 +13,6 @@ from typing import Optional, Tuple
 
 import numpy as np
 import yaml
-from scipy import ndimage
 
 __all__ = ["MapError", "OccupancyMap", "load_map", "footprint_outline"]
 
@@ -34,12 +33,17 @@ class OccupancyMap:
 
     @property
     def distance(self) -> np.ndarray:
-        """[m] distance of every cell centre to the nearest occupied cell centre (0 inside)."""
+        """[m] distance of every cell centre to the nearest occupied cell centre (0 inside), by
+        the core's exact distance field (``_core.DistanceField``, the planners' own)."""
         if self._dist is None:
             if not self.occupied.any():
                 self._dist = np.full(self.occupied.shape, np.inf)
             else:
-                self._dist = ndimage.distance_transform_edt(~self.occupied) * self.resolution
+                from .. import _core
+                field = _core.DistanceField()
+                costs = np.where(self.occupied, _core.COST_LETHAL, _core.COST_FREE).astype(np.uint8)
+                field.update(costs, self.resolution, (0.0, 0.0), int(_core.COST_LETHAL))
+                self._dist = np.array(field.data, dtype=np.float64)
         return self._dist
 
     def to_cells(self, xy: np.ndarray) -> Tuple[np.ndarray, np.ndarray]:
