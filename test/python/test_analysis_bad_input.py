@@ -347,7 +347,8 @@ def test_map_loading_and_distance_field(tmp_path):
     """Occupied pixels, row order (image top = map top) and the core's distance field against
     scipy's exact EDT."""
     from scipy import ndimage
-    m = load_map(write_map(tmp_path, [(0.0, 0.5, 0.3, 0.7)], size=(60, 40)))
+    m = load_map(write_map(tmp_path, [(0.0, 0.5, 0.3, 0.7)], size=(60, 40),
+                           origin=(-1.0, -1.0, 0.0)))
     assert m.occupied.shape == (40, 60) and m.resolution == 0.05
     rows, cols = np.nonzero(m.occupied)
     ys = m.origin[1] + (rows + 0.5) * m.resolution
@@ -355,6 +356,6 @@ def test_map_loading_and_distance_field(tmp_path):
     assert ys.min() >= 0.5 and ys.max() <= 0.7 and xs.min() >= 0.0 and xs.max() <= 0.3
     ref = ndimage.distance_transform_edt(~m.occupied) * m.resolution
     np.testing.assert_allclose(m.distance, ref, atol=1e-5)
-    c, inside = m.clearance(np.array([[0.15, 1.2], [100.0, 0.0]]))
+    c, inside = m.clearance(np.array([[0.15, 0.0], [100.0, 0.0]]))
     assert inside.tolist() == [True, False] and np.isnan(c[1])
     assert c[0] == pytest.approx(0.5 - 0.025, abs=0.05)
