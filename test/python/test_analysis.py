@@ -165,3 +165,70 @@ def test_cli_waypoint_file_and_bad_values(synthetic, tmp_path, capsys):
     assert "waypoints must be" in capsys.readouterr().err
     assert cli_main(["analyze", str(path), "--sample-rate", "0", "--no-plots"]) == 2
     assert "sample_rate must be" in capsys.readouterr().err
+
+
+def test_ros2_bag(tmp_path):
+    """A ROS 2 bag (rosbags' rosbag2 writer, Humble types) of the same kind of run."""
+    from rosbags.rosbag2 import Writer
+    from rosbags.typesys import Stores, get_typestore
+    run = make_synthetic_run(70.0, offset_amplitude=0.0, replan_times=())
+    store = get_typestore(Stores.ROS2_HUMBLE)
+    T = store.types
+
+    def header(t, frame):
+        ns = int(round(t * 1e9))
+        return T["std_msgs/msg/Header"](stamp=T["builtin_interfaces/msg/Time"](
+            sec=ns // 10**9, nanosec=ns % 10**9), frame_id=frame)
+
+    def pose(x, y, yaw):
+        return T["geometry_msgs/msg/Pose"](
+            position=T["geometry_msgs/msg/Point"](x=float(x), y=float(y), z=0.0),
+            orientation=T["geometry_msgs/msg/Quaternion"](x=0.0, y=0.0, z=float(np.sin(yaw / 2)),
+                                                          w=float(np.cos(yaw / 2))))
+
+    def twist(v, w):
+        V3 = T["geometry_msgs/msg/Vector3"]
+        return T["geometry_msgs/msg/Twist"](linear=V3(x=float(v), y=0.0, z=0.0),
+                                            angular=V3(x=0.0, y=0.0, z=float(w)))
+
+    d = tmp_path / "ros2run"
+    with Writer(d, version=8) as w:
+        c_odom = w.add_connection("/odom", "nav_msgs/msg/Odometry", typestore=store)
+        c_cmd = w.add_connection("/cmd_vel", "geometry_msgs/msg/Twist", typestore=store)
+        c_plan = w.add_connection("/plan", "nav_msgs/msg/Path", typestore=store)
+        c_tf = w.add_connection("/tf", "tf2_msgs/msg/TFMessage", typestore=store)
+        msgs = []
+        for i in range(0, len(run.t_odom), 2):
+            t = run.t_odom[i]
+            m = T["nav_msgs/msg/Odometry"](
+                header=header(t, "odom"), child_frame_id="base_link",
+                pose=T["geometry_msgs/msg/PoseWithCovariance"](pose=pose(*run.pose_odom[i]),
+                                                               covariance=np.zeros(36)),
+                twist=T["geometry_msgs/msg/TwistWithCovariance"](
+                    twist=twist(run.v_act[i], run.w_act[i]), covariance=np.zeros(36)))
+            msgs.append((t, c_odom, m, "nav_msgs/msg/Odometry"))
+            if i % 50 == 0:
+                tr = T["geometry_msgs/msg/TransformStamped"](
+                    header=header(t, "map"), child_frame_id="odom",
+                    transform=T["geometry_msgs/msg/Transform"](
+                        translation=T["geometry_msgs/msg/Vector3"](
+                            x=run.map_T_odom[0], y=run.map_T_odom[1], z=0.0),
+                        rotation=pose(0, 0, run.map_T_odom[2]).orientation))
+                msgs.append((t, c_tf, T["tf2_msgs/msg/TFMessage"](transforms=[tr]),
+                             "tf2_msgs/msg/TFMessage"))
+        for t, v, wz in zip(run.t_cmd, run.v_cmd, run.w_cmd):
+            msgs.append((t, c_cmd, twist(v, wz), "geometry_msgs/msg/Twist"))
+        for t, poses in run.plans:
+            ps = [T["geometry_msgs/msg/PoseStamped"](header=header(t, "map"), pose=pose(*p))
+                  for p in poses]
+            msgs.append((t, c_plan, T["nav_msgs/msg/Path"](header=header(t, "map"), poses=ps),
+                         "nav_msgs/msg/Path"))
+        for t, conn, m, typ in sorted(msgs, key=lambda x: x[0]):
+            w.write(conn, int(round(t * 1e9)), store.serialize_cdr(m, typ))
+    res = analyze_bag(d, AnalysisOptions(progress=False))
+    assert res.inputs["topics"]["plan"] == "/plan"
+    assert res.figures["mean_tracking_error_m"] == pytest.approx(0.05, abs=1e-3)
+    # odometry at 25 Hz here: half of its period plus the lag grid
+    assert res.figures["command_latency_s"] == pytest.approx(run.truth["command_latency_s"],
+                                                             abs=0.5 / 25.0 + 0.005)
+    assert res.figures["goals"] == run.truth["goals"]
