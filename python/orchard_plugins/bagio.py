@@ -408,7 +408,8 @@ class TopicData:
 
 
 def _stamp(header) -> float:
-    return header.stamp.sec + 1e-9 * header.stamp.nanosec
+    # via integer nanoseconds, the way record times are converted, so equal instants compare equal
+    return (header.stamp.sec * 1_000_000_000 + header.stamp.nanosec) * 1e-9
 
 
 #: ROS 1 wire layouts after the header strings (little-endian, packed): Odometry is
@@ -533,8 +534,8 @@ class _Collector:
                     np.all(raw[:, off + 4:off + 4 + int(lc[0])] == raw[0, off + 4:off + 4 + int(lc[0])])):
                 return False
             rec = np.ascontiguousarray(raw[:, off + 4 + int(lc[0]):]).view(_ODOM_TAIL).reshape(n)
-            sec, nsec = _u32(raw, 4).astype(np.float64), _u32(raw, 8).astype(np.float64)
-            self.stamp = sec + 1e-9 * nsec
+            ns = _u32(raw, 4).astype(np.int64) * 1_000_000_000 + _u32(raw, 8).astype(np.int64)
+            self.stamp = ns * 1e-9
             self.frames[frame] = n
             self.frame_ids = [frame.lstrip("/")] * n
             self.children[child] = n

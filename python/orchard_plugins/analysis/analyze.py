@@ -269,7 +269,8 @@ def _choose_time_base(data: Dict[str, TopicData], stamped: Sequence[str], source
 def _times(d: TopicData, base: str, problems: List[str]) -> np.ndarray:
     if base == "record" or not np.isfinite(d.stamp).any():
         return d.t
-    zero = ~(np.isfinite(d.stamp) & (d.stamp > 0))
+    # a zero stamp is "not set", unless the record time is zero too (a run starting at t = 0)
+    zero = ~np.isfinite(d.stamp) | ((d.stamp <= 0) & (d.t > 0.5))
     if zero.all():
         problems.append(f"{d.topic}: header stamps are zero: using record time")
         return d.t
