@@ -132,6 +132,11 @@ def test_report_folder(synthetic, tmp_path):
     text = (tmp_path / "out" / "summary.md").read_text()
     assert "mean tracking error" in text and "no map given" in text
     assert "![fig12_tracking_error.png]" in text
+    import re
+    rows = [ln for ln in text.splitlines() if ln.startswith("| ") and "`" in ln]
+    assert len(rows) >= 20
+    for ln in rows:     # three cells per figure row: escaped pipes do not split cells
+        assert len(re.findall(r"(?<!\\)\|", ln)) == 4, ln
 
 
 def test_cli(synthetic, tmp_path, capsys):

@@ -1,6 +1,5 @@
 """bagio: bags written here read back with the same numbers, carry the real ROS md5sums, open in
 Debian's rosbag, and every bad input gets a clear error."""
-import importlib
 import math
 import os
 from pathlib import Path

@@ -7,8 +7,6 @@ import json
 from pathlib import Path
 from typing import List
 
-import numpy as np
-
 from .analyze import FIGURE_KEYS, AnalysisResult
 
 __all__ = ["write_report", "summary_markdown", "UNITS"]
@@ -65,6 +63,7 @@ def summary_markdown(result: AnalysisResult) -> str:
         label, unit, fmt = UNITS[key]
         v = result.figures.get(key)
         val = fmt.format(v) if v is not None else "missing"
+        label = label.replace("|", "\\|")       # a pipe inside a table cell
         lines.append(f"| {label} (`{key}`) | {val} | {unit} |")
     if result.missing:
         lines += ["", "## Missing figures", ""]

@@ -13,13 +13,13 @@ map -> odom transform on /tf, so the analysis must use tf to get the truth.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Dict, Optional, Sequence
+from typing import Dict, Sequence
 
 import numpy as np
 
 from ..bagio import BagWriter
 from .metrics import cumulative_distance
-from .tf2d import apply, compose, invert
+from .tf2d import compose, invert
 
 __all__ = ["SyntheticRun", "make_synthetic_run", "write_synthetic_bag", "CYCLE_S"]
 
