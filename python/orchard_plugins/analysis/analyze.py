@@ -489,231 +489,269 @@ def _trajectory_in(frame: str, run: RunData, tg: np.ndarray, pose: np.ndarray,
     return compose(tr, pose), ok, None
 
 
+TRACK_KEYS = ("mean_tracking_error_m", "max_tracking_error_m", "p95_tracking_error_m",
+              "distance_weighted_mean_tracking_error_m", "tracking_samples",
+              "mean_waypoint_error_m", "max_waypoint_error_m")
+VELOCITY_KEYS = ("linear_velocity_tracking_error_mps", "angular_velocity_tracking_error_radps",
+                 "linear_velocity_tracking_error_latency_compensated_mps",
+                 "angular_velocity_tracking_error_latency_compensated_radps",
+                 "command_latency_s", "command_latency_correlation")
+CLEARANCE_KEYS = ("min_clearance_m", "min_clearance_centre_m")
+
+
+class _Figures:
+    """What the figure groups below fill in: values, reasons of the missing ones, problems,
+    plot series."""
+
+    def __init__(self, problems: List[str]):
+        self.fig: Dict[str, Optional[float]] = {k: None for k in FIGURE_KEYS}
+        self.missing: Dict[str, str] = {}
+        self.problems = list(problems)
+        self.series: Dict[str, np.ndarray] = {}
+
+    def miss(self, keys, why: str) -> None:
+        """Marks ``keys`` missing with ``why`` (the first reason given is kept)."""
+        for k in keys:
+            if self.fig.get(k) is None and k not in self.missing:
+                self.missing[k] = why
+
+
+def _trajectory(run: RunData) -> Optional[Series]:
+    return run.pose if run.pose is not None and len(run.pose) else run.odom
+
+
+def _distance_duration(run: RunData, opt: AnalysisOptions, out: _Figures):
+    """duration_s, distance_m; returns the odometry distance profile (t, cumulative [m])."""
+    spans = [s.t[[0, -1]] for s in (run.odom, run.cmd, run.pose) if s is not None and len(s)]
+    if spans:
+        out.fig["duration_s"] = float(max(s[1] for s in spans) - min(s[0] for s in spans))
+    else:
+        out.miss(["duration_s"], "no odometry, commands or pose messages")
+    src = run.odom if run.odom is not None and len(run.odom) else run.pose
+    if src is None or not len(src):
+        out.miss(["distance_m", "oscillations_per_10m", "stops", "stopped_time_s"],
+                 "no odometry or pose messages")
+        return None
+    tg, p, _ = _resample_pose(src, opt.sample_rate, opt.gap)
+    cum = cumulative_distance(p[:, :2])
+    out.fig["distance_m"] = float(cum[-1])
+    return tg, cum
+
+
+def _key_points(ref: Plan, opt: AnalysisOptions) -> np.ndarray:
+    """--waypoints, or n_waypoints evenly spaced by arc length along ``ref`` (ends included)."""
+    if opt.waypoints is not None:
+        return np.asarray(opt.waypoints, dtype=np.float64)
+    arc = cumulative_distance(ref.poses[:, :2])
+    s = np.linspace(0.0, arc[-1], int(opt.n_waypoints))
+    return np.column_stack([np.interp(s, arc, ref.poses[:, 0]), np.interp(s, arc, ref.poses[:, 1])])
+
+
+def _tracking(run: RunData, opt: AnalysisOptions, out: _Figures, odo) -> Tuple:
+    """Tracking error to the plan in force and key-point errors; returns (key points, their
+    errors) or (None, None)."""
+    traj = _trajectory(run)
+    plans = run.plans
+    plan_frames = sorted({p.frame for p in plans if len(p.poses)})
+    if traj is None or len(traj) < 2:
+        why = run.missing_inputs.get("pose") or run.missing_inputs.get("odometry") or \
+            "fewer than 2 trajectory poses"
+        out.miss(TRACK_KEYS, f"no trajectory: {why}")
+        return None, None
+    if not plans:
+        out.miss(TRACK_KEYS, f"no global plan: {run.missing_inputs.get('plan', 'no plan messages')}")
+        return None, None
+    if not plan_frames:
+        out.miss(TRACK_KEYS, "every global plan in the bag is empty")
+        return None, None
+    if len(plan_frames) > 1:
+        out.problems.append(f"plan: plans in several frames ({', '.join(plan_frames)}): "
+                            f"using '{plan_frames[0]}' ones")
+    pframe = plan_frames[0]
+    tg, pose, valid = _resample_pose(traj, opt.sample_rate, opt.gap)
+    gaps = int(np.count_nonzero(~valid))
+    if gaps:
+        out.problems.append(f"trajectory: {gaps} sample(s) inside gaps > {opt.gap} s of "
+                            f"{traj.name} skipped")
+    in_plan, ok, why = _trajectory_in(pframe, run, tg, pose, traj.frame)
+    if in_plan is None:
+        out.miss(TRACK_KEYS, why)
+        out.problems.append(f"tracking: {why}")
+        return None, None
+    valid &= ok
+    usable = [p for p in plans if p.frame == pframe]
+    which = np.searchsorted(np.array([p.t for p in usable]), tg, side="right") - 1
+    err = np.full(tg.size, np.nan)
+    signed = np.full(tg.size, np.nan)
+    for j in np.unique(which[(which >= 0) & valid]):
+        if len(usable[j].poses) == 0:        # an empty plan: nothing in force
+            continue
+        sel = (which == j) & valid
+        d, sd, _ = project_to_path(in_plan[sel, :2], usable[j].poses[:, :2])
+        err[sel], signed[sel] = d, sd
+    good = np.isfinite(err)
+    before = int(np.count_nonzero(valid & (which < 0)))
+    if before:
+        out.problems.append(f"tracking: {before} sample(s) before the first plan skipped")
+    if not good.any():
+        out.miss(TRACK_KEYS, "no trajectory sample has a plan in force")
+    else:
+        e = err[good]
+        f = out.fig
+        f["mean_tracking_error_m"] = float(e.mean())
+        f["max_tracking_error_m"] = float(e.max())
+        f["p95_tracking_error_m"] = float(np.percentile(e, 95))
+        f["tracking_samples"] = int(e.size)
+        along = np.interp(tg, *odo) if odo is not None else cumulative_distance(in_plan[:, :2])
+        w = np.gradient(along)[good]
+        if w.sum() > 0:
+            f["distance_weighted_mean_tracking_error_m"] = float((e * w).sum() / w.sum())
+        else:
+            out.miss(["distance_weighted_mean_tracking_error_m"], "the robot did not move")
+        out.series.update(track_t=tg[good], track_err=e, track_signed=signed[good],
+                          track_dist=along[good])
+    out.series.update(traj_t=tg[valid], traj_xy=in_plan[valid, :2])
+    driven = in_plan[valid, :2]
+    if len(driven) == 0:
+        out.miss(["mean_waypoint_error_m", "max_waypoint_error_m"], "no valid trajectory")
+        return None, None
+    wp = _key_points(next(p for p in usable if len(p.poses)), opt)
+    wpe = lateral_errors(wp, driven)
+    out.fig["mean_waypoint_error_m"] = float(wpe.mean())
+    out.fig["max_waypoint_error_m"] = float(wpe.max())
+    return wp, wpe
+
+
+def _replan_figures(run: RunData, opt: AnalysisOptions, out: _Figures) -> None:
+    if run.plans:
+        out.fig["replans"], out.fig["goals"] = _count_replans(run.plans, opt)
+        out.fig["plan_messages"] = len(run.plans)
+    else:
+        out.miss(["replans", "goals", "plan_messages"],
+                 f"no global plan: {run.missing_inputs.get('plan', 'no plan messages')}")
+
+
+def _velocity_figures(run: RunData, opt: AnalysisOptions, out: _Figures) -> None:
+    """Oscillations, velocity tracking errors, command latency."""
+    cmd, odom, f = run.cmd, run.odom, out.fig
+    if cmd is None or len(cmd) == 0:
+        out.miss(VELOCITY_KEYS + ("oscillations", "oscillations_per_10m"),
+                 f"no commands: {run.missing_inputs.get('commands', 'no command messages')}")
+        return
+    f["oscillations"] = count_oscillations(cmd["w"], opt.oscillation_threshold)
+    dist = f["distance_m"]
+    if dist is not None and dist >= 0.5:
+        f["oscillations_per_10m"] = f["oscillations"] * 10.0 / dist
+    elif dist is not None:
+        out.miss(["oscillations_per_10m"], f"the robot travelled only {dist:.2f} m")
+    out.series.update(cmd_t=cmd.t, cmd_v=cmd["v"], cmd_w=cmd["w"])
+    if odom is None or len(odom) < 2:
+        out.miss(VELOCITY_KEYS, "no odometry twist: "
+                 + run.missing_inputs.get("odometry", "fewer than 2 odometry messages"))
+        return
+
+    def errors(shift: float):
+        """mean |cmd(t - shift) - odom(t)| for v and w, or None without any pair."""
+        t = odom.t - shift
+        cv, ok = _hold(cmd.t, cmd["v"], t, opt.cmd_timeout)
+        cw, _ = _hold(cmd.t, cmd["w"], t, opt.cmd_timeout)
+        ok &= t <= cmd.t[-1] + opt.cmd_timeout
+        if not ok.any():
+            return None
+        return (float(np.abs(cv[ok] - odom["v"][ok]).mean()),
+                float(np.abs(cw[ok] - odom["w"][ok]).mean()))
+
+    raw = errors(0.0)
+    if raw is None:
+        out.miss(VELOCITY_KEYS, "no odometry sample while a command was in force "
+                 f"(cmd_timeout {opt.cmd_timeout} s)")
+        return
+    f["linear_velocity_tracking_error_mps"], f["angular_velocity_tracking_error_radps"] = raw
+    lat, corr, why = estimate_latency(cmd, odom, opt)
+    f["command_latency_correlation"] = corr
+    comp = ["linear_velocity_tracking_error_latency_compensated_mps",
+            "angular_velocity_tracking_error_latency_compensated_radps"]
+    if lat is None:
+        out.miss(["command_latency_s"] + comp, why)
+        if corr is None:
+            out.miss(["command_latency_correlation"], why)
+        return
+    f["command_latency_s"] = float(lat)
+    shifted = errors(lat)
+    if shifted is None:
+        out.miss(comp, "no odometry sample while a shifted command was in force")
+    else:
+        f[comp[0]], f[comp[1]] = shifted
+
+
+def _stop_figures(run: RunData, opt: AnalysisOptions, out: _Figures, odo) -> None:
+    odom = run.odom
+    if odom is not None and len(odom):
+        out.series.update(odom_t=odom.t, odom_v=odom["v"], odom_w=odom["w"])
+        out.fig["stops"], out.fig["stopped_time_s"] = _stops(odom.t, np.abs(odom["v"]), opt)
+    elif odo is not None and len(odo[0]) > 1:          # speed from the pose topic
+        out.fig["stops"], out.fig["stopped_time_s"] = _stops(odo[0], np.gradient(odo[1], odo[0]),
+                                                             opt)
+
+
+def _clearance_figures(run: RunData, opt: AnalysisOptions, out: _Figures,
+                       occupancy: Optional[OccupancyMap]) -> None:
+    traj = _trajectory(run)
+    if occupancy is None:
+        out.miss(CLEARANCE_KEYS, "no map given (--map)")
+        return
+    if traj is None or len(traj) < 1:
+        out.miss(CLEARANCE_KEYS, "no trajectory")
+        return
+    tg, pose, valid = _resample_pose(traj, opt.sample_rate, opt.gap)
+    in_map, ok, why = _trajectory_in(occupancy.frame, run, tg, pose, traj.frame)
+    if in_map is None:
+        out.miss(CLEARANCE_KEYS, why)
+        return
+    sel = valid & ok
+    poses = in_map[sel]
+    centre, inside = occupancy.clearance(poses[:, :2])
+    if not inside.any():
+        out.miss(CLEARANCE_KEYS, "the trajectory is entirely off the map")
+        return
+    if not inside.all():
+        out.problems.append(f"clearance: {int((~inside).sum())} trajectory sample(s) off the "
+                            f"map ignored")
+    f = out.fig
+    f["min_clearance_centre_m"] = float(np.nanmin(centre))
+    if opt.footprint is None:
+        f["min_clearance_m"] = f["min_clearance_centre_m"]
+        return
+    outline = footprint_outline(*opt.footprint, spacing=occupancy.resolution / 2)
+    c, _ = occupancy.clearance(apply(poses[:, None, :], outline[None, :, :]).reshape(-1, 2))
+    c = c.reshape(len(poses), -1)
+    if not np.isfinite(c).any():
+        out.miss(["min_clearance_m"], "the footprint is entirely off the map")
+        return
+    f["min_clearance_m"] = float(np.nanmin(c))
+    out.series.update(clear_t=tg[sel], clear=np.nanmin(c, axis=1))
+
+
 def analyze_run(run: RunData, options: Optional[AnalysisOptions] = None,
                 occupancy: Optional[OccupancyMap] = None) -> AnalysisResult:
     """Computes the figures of :data:`FIGURE_KEYS` from a :class:`RunData`."""
     opt = options or AnalysisOptions()
     opt.validate()
-    fig: Dict[str, Optional[float]] = {k: None for k in FIGURE_KEYS}
-    missing: Dict[str, str] = {}
-    problems = list(run.problems)
-    series: Dict[str, np.ndarray] = {}
-
-    def miss(keys, why):
-        for k in keys:
-            if fig.get(k) is None and k not in missing:
-                missing[k] = why
-
-    track_keys = ("mean_tracking_error_m", "max_tracking_error_m", "p95_tracking_error_m",
-                  "distance_weighted_mean_tracking_error_m", "tracking_samples",
-                  "mean_waypoint_error_m", "max_waypoint_error_m")
-    vel_keys = ("linear_velocity_tracking_error_mps", "angular_velocity_tracking_error_radps",
-                "linear_velocity_tracking_error_latency_compensated_mps",
-                "angular_velocity_tracking_error_latency_compensated_radps",
-                "command_latency_s", "command_latency_correlation")
-    clear_keys = ("min_clearance_m", "min_clearance_centre_m")
-
-    # ---- duration, distance -------------------------------------------------------------
-    spans = [s.t[[0, -1]] for s in (run.odom, run.cmd, run.pose) if s is not None and len(s)]
-    if spans:
-        fig["duration_s"] = float(max(s[1] for s in spans) - min(s[0] for s in spans))
-    else:
-        miss(["duration_s"], "no odometry, commands or pose messages")
-    dist_src = run.odom if run.odom is not None and len(run.odom) else run.pose
-    odo_t = odo_cum = None
-    if dist_src is not None and len(dist_src):
-        tg, p, _ = _resample_pose(dist_src, opt.sample_rate, opt.gap)
-        odo_t, odo_cum = tg, cumulative_distance(p[:, :2])
-        fig["distance_m"] = float(odo_cum[-1])
-    else:
-        miss(["distance_m", "oscillations_per_10m", "stops", "stopped_time_s"],
-             "no odometry or pose messages")
-
-    # ---- trajectory vs plan ---------------------------------------------------------------
-    traj = run.pose if run.pose is not None and len(run.pose) else run.odom
-    traj_frame = traj.frame if traj is not None else ""
-    plans = [p for p in run.plans]
-    plan_frames = sorted({p.frame for p in plans if len(p.poses)})
-    res_wp = res_wpe = None   # key points and their errors
-    if traj is None or len(traj) < 2:
-        why = run.missing_inputs.get("pose") or run.missing_inputs.get("odometry") or \
-            "fewer than 2 trajectory poses"
-        miss(track_keys, f"no trajectory: {why}")
-    elif not plans:
-        miss(track_keys, f"no global plan: {run.missing_inputs.get('plan', 'no plan messages')}")
-    elif not plan_frames:
-        miss(track_keys, "every global plan in the bag is empty")
-    else:
-        if len(plan_frames) > 1:
-            problems.append(f"plan: plans in several frames ({', '.join(plan_frames)}): "
-                            f"using '{plan_frames[0]}' ones")
-        pframe = plan_frames[0]
-        tg, pose, valid = _resample_pose(traj, opt.sample_rate, opt.gap)
-        gaps = int(np.count_nonzero(~valid))
-        if gaps:
-            problems.append(f"trajectory: {gaps} sample(s) inside gaps > {opt.gap} s of "
-                            f"{traj.name} skipped")
-        in_plan, ok, why = _trajectory_in(pframe, run, tg, pose, traj_frame)
-        if in_plan is None:
-            miss(track_keys, why)
-            problems.append(f"tracking: {why}")
-        else:
-            valid &= ok
-            usable = [p for p in plans if p.frame == pframe]
-            times = np.array([p.t for p in usable])
-            which = np.searchsorted(times, tg, side="right") - 1
-            err = np.full(tg.size, np.nan)
-            signed = np.full(tg.size, np.nan)
-            for j in np.unique(which[(which >= 0) & valid]):
-                if len(usable[j].poses) == 0:
-                    continue
-                sel = (which == j) & valid
-                d, s, _ = project_to_path(in_plan[sel, :2], usable[j].poses[:, :2])
-                err[sel], signed[sel] = d, s
-            good = np.isfinite(err)
-            before = int(np.count_nonzero(valid & (which < 0)))
-            if before:
-                problems.append(f"tracking: {before} sample(s) before the first plan skipped")
-            if not good.any():
-                miss(track_keys, "no trajectory sample has a plan in force")
-            else:
-                e = err[good]
-                fig["mean_tracking_error_m"] = float(e.mean())
-                fig["max_tracking_error_m"] = float(e.max())
-                fig["p95_tracking_error_m"] = float(np.percentile(e, 95))
-                fig["tracking_samples"] = int(e.size)
-                if odo_t is not None:
-                    along = np.interp(tg, odo_t, odo_cum)
-                else:
-                    along = cumulative_distance(in_plan[:, :2])
-                w = np.gradient(along)[good]
-                if w.sum() > 0:
-                    fig["distance_weighted_mean_tracking_error_m"] = float((e * w).sum() / w.sum())
-                else:
-                    miss(["distance_weighted_mean_tracking_error_m"], "the robot did not move")
-                series.update(track_t=tg[good], track_err=e, track_signed=signed[good],
-                              track_dist=along[good])
-            series.update(traj_t=tg[valid], traj_xy=in_plan[valid, :2])
-            # key points
-            ref = next(p for p in usable if len(p.poses))
-            if opt.waypoints is not None:
-                wp = np.asarray(opt.waypoints, dtype=np.float64)
-            else:
-                arc = cumulative_distance(ref.poses[:, :2])
-                s = np.linspace(0.0, arc[-1], int(opt.n_waypoints))
-                wp = np.column_stack([np.interp(s, arc, ref.poses[:, 0]),
-                                      np.interp(s, arc, ref.poses[:, 1])])
-            drv = in_plan[valid, :2]
-            if len(drv) >= 1:
-                wpe = lateral_errors(wp, drv)
-                fig["mean_waypoint_error_m"] = float(wpe.mean())
-                fig["max_waypoint_error_m"] = float(wpe.max())
-                res_wp, res_wpe = wp, wpe
-            else:
-                miss(["mean_waypoint_error_m", "max_waypoint_error_m"], "no valid trajectory")
-                res_wp = res_wpe = None
-
-    # ---- re-plans -------------------------------------------------------------------------
-    if plans:
-        fig["replans"], fig["goals"] = _count_replans(plans, opt)
-        fig["plan_messages"] = len(plans)
-    else:
-        miss(["replans", "goals", "plan_messages"],
-             f"no global plan: {run.missing_inputs.get('plan', 'no plan messages')}")
-
-    # ---- velocities -----------------------------------------------------------------------
-    cmd, odom = run.cmd, run.odom
-    if cmd is None or len(cmd) == 0:
-        miss(vel_keys + ("oscillations", "oscillations_per_10m"),
-             f"no commands: {run.missing_inputs.get('commands', 'no command messages')}")
-    else:
-        fig["oscillations"] = count_oscillations(cmd["w"], opt.oscillation_threshold)
-        dist = fig["distance_m"]
-        if dist is not None and dist >= 0.5:
-            fig["oscillations_per_10m"] = fig["oscillations"] * 10.0 / dist
-        elif dist is not None:
-            miss(["oscillations_per_10m"], f"the robot travelled only {dist:.2f} m")
-        series.update(cmd_t=cmd.t, cmd_v=cmd["v"], cmd_w=cmd["w"])
-        if odom is None or len(odom) < 2:
-            miss(vel_keys, "no odometry twist: "
-                 + run.missing_inputs.get("odometry", "fewer than 2 odometry messages"))
-        else:
-            (cv, okv) = _hold(cmd.t, cmd["v"], odom.t, opt.cmd_timeout)
-            (cw, _) = _hold(cmd.t, cmd["w"], odom.t, opt.cmd_timeout)
-            ok = okv & (odom.t <= cmd.t[-1] + opt.cmd_timeout)
-            if not ok.any():
-                miss(vel_keys, "no odometry sample while a command was in force "
-                     f"(cmd_timeout {opt.cmd_timeout} s)")
-            else:
-                fig["linear_velocity_tracking_error_mps"] = float(
-                    np.abs(cv[ok] - odom["v"][ok]).mean())
-                fig["angular_velocity_tracking_error_radps"] = float(
-                    np.abs(cw[ok] - odom["w"][ok]).mean())
-                lat, corr, why = estimate_latency(cmd, odom, opt)
-                fig["command_latency_correlation"] = corr
-                if lat is None:
-                    miss(["command_latency_s",
-                          "linear_velocity_tracking_error_latency_compensated_mps",
-                          "angular_velocity_tracking_error_latency_compensated_radps"], why)
-                    if corr is None:
-                        miss(["command_latency_correlation"], why)
-                else:
-                    fig["command_latency_s"] = float(lat)
-                    tl = odom.t - lat
-                    (lv, okl) = _hold(cmd.t, cmd["v"], tl, opt.cmd_timeout)
-                    (lw, _) = _hold(cmd.t, cmd["w"], tl, opt.cmd_timeout)
-                    okl &= tl <= cmd.t[-1] + opt.cmd_timeout
-                    if okl.any():
-                        fig["linear_velocity_tracking_error_latency_compensated_mps"] = float(
-                            np.abs(lv[okl] - odom["v"][okl]).mean())
-                        fig["angular_velocity_tracking_error_latency_compensated_radps"] = float(
-                            np.abs(lw[okl] - odom["w"][okl]).mean())
-    if odom is not None and len(odom):
-        series.update(odom_t=odom.t, odom_v=odom["v"], odom_w=odom["w"])
-        fig["stops"], fig["stopped_time_s"] = _stops(odom.t, np.abs(odom["v"]), opt)
-    elif run.pose is not None and len(run.pose) > 1 and odo_t is not None:
-        sp = np.gradient(odo_cum, odo_t)
-        fig["stops"], fig["stopped_time_s"] = _stops(odo_t, sp, opt)
-
-    # ---- clearance ------------------------------------------------------------------------
-    if occupancy is None:
-        miss(clear_keys, "no map given (--map)")
-    elif traj is None or len(traj) < 1:
-        miss(clear_keys, "no trajectory")
-    else:
-        tg, pose, valid = _resample_pose(traj, opt.sample_rate, opt.gap)
-        in_map, ok, why = _trajectory_in(occupancy.frame, run, tg, pose, traj_frame)
-        if in_map is None:
-            miss(clear_keys, why)
-        else:
-            sel = valid & ok
-            P = in_map[sel]
-            centre, inside = occupancy.clearance(P[:, :2])
-            if not inside.any():
-                miss(clear_keys, "the trajectory is entirely off the map")
-            else:
-                if not inside.all():
-                    problems.append(f"clearance: {int((~inside).sum())} trajectory sample(s) "
-                                    f"off the map ignored")
-                fig["min_clearance_centre_m"] = float(np.nanmin(centre))
-                if opt.footprint is None:
-                    fig["min_clearance_m"] = fig["min_clearance_centre_m"]
-                else:
-                    outline = footprint_outline(*opt.footprint, spacing=occupancy.resolution / 2)
-                    pts = apply(P[:, None, :], outline[None, :, :])
-                    c, ins = occupancy.clearance(pts.reshape(-1, 2))
-                    c = c.reshape(len(P), -1)
-                    fig["min_clearance_m"] = float(np.nanmin(c)) if np.isfinite(c).any() else None
-                    if fig["min_clearance_m"] is None:
-                        miss(["min_clearance_m"], "the footprint is entirely off the map")
-                    series.update(clear_t=tg[sel], clear=np.nanmin(c, axis=1))
-
+    out = _Figures(run.problems)
+    odo = _distance_duration(run, opt, out)
+    wp, wpe = _tracking(run, opt, out, odo)
+    _replan_figures(run, opt, out)
+    _velocity_figures(run, opt, out)
+    _stop_figures(run, opt, out, odo)
+    _clearance_figures(run, opt, out, occupancy)
+    traj = _trajectory(run)
     inputs = {"topics": dict(run.topics), "time_base": run.time_base,
-              "trajectory_frame": traj_frame, "plan_frames": plan_frames,
+              "trajectory_frame": traj.frame if traj is not None else "",
+              "plan_frames": sorted({p.frame for p in run.plans if len(p.poses)}),
               "sample_rate_hz": opt.sample_rate,
               "footprint_m": list(opt.footprint) if opt.footprint else None}
-    return AnalysisResult(fig, missing, problems, inputs, series, res_wp, res_wpe,
-                          [p for p in plans if len(p.poses)], occupancy)
+    return AnalysisResult(out.fig, out.missing, out.problems, inputs, out.series, wp, wpe,
+                          [p for p in run.plans if len(p.poses)], occupancy)
 
 
 def analyze_bag(path, options: Optional[AnalysisOptions] = None) -> AnalysisResult:
