@@ -292,3 +292,41 @@ def test_progress_bar_on_long_read(tmp_path, capsys):
         data = bag.read(progress=True, progress_min=1000)
     assert len(data["/cmd_vel"]) == 3000
     assert "reading long.bag" in capsys.readouterr().err
+
+
+def _slow_read(path, topic):
+    """Reference: rosbags' own deserialisation, message by message."""
+    from rosbags.highlevel import AnyReader
+    out = []
+    with AnyReader([Path(path)], default_typestore=ros1_typestore()) as r:
+        conns = [c for c in r.connections if c.topic == topic]
+        for c, ns, raw in r.messages(connections=conns):
+            out.append((ns, r.deserialize(raw, c.msgtype)))
+    return out
+
+
+@pytest.mark.parametrize("children", [("base_link",), ("base_link", "base_footprint")])
+def test_bulk_odometry_decoding_matches_rosbags(tmp_path, children):
+    """The numpy fast path (uniform layout) and its fallback (frame names of different
+    lengths) give rosbags' values."""
+    rng = np.random.default_rng(5)
+    p = tmp_path / "o.bag"
+    vals = rng.normal(size=(200, 5))
+    with BagWriter(p) as bag:
+        for i, (x, y, yaw, v, w) in enumerate(vals):
+            bag.odom(10.0 + 0.02 * i, x, y, yaw, v, w, child=children[i % len(children)],
+                     stamp=20.0 + 0.013 * i)
+            bag.cmd_vel(10.0 + 0.02 * i, v, -w)
+    _, data = read_bag(p)
+    odom, cmd = data["/odom"], data["/cmd_vel"]
+    ref = _slow_read(p, "/odom")
+    np.testing.assert_allclose(odom.t, [ns * 1e-9 for ns, _ in ref])
+    np.testing.assert_allclose(odom.stamp, [m.header.stamp.sec + 1e-9 * m.header.stamp.nanosec
+                                            for _, m in ref], atol=1e-9)
+    np.testing.assert_allclose(odom["x"], [m.pose.pose.position.x for _, m in ref])
+    np.testing.assert_allclose(odom["w"], [m.twist.twist.angular.z for _, m in ref])
+    np.testing.assert_allclose(np.cos(odom["yaw"] - vals[:, 2]), 1.0, atol=1e-12)
+    np.testing.assert_allclose(cmd["v"], vals[:, 3])
+    np.testing.assert_allclose(cmd["w"], -vals[:, 4])
+    assert odom.child_frame == "base_link"
+    assert set(odom.frame_ids) == {"odom"}
