@@ -48,6 +48,8 @@ def main(argv=None):
           f"tf 10 Hz): median {med:.2f} s over {len(times)} run(s) "
           f"(min {min(times):.2f}, max {max(times):.2f}); target < {args.target:.0f} s: "
           f"{'met' if med < args.target else 'NOT met'}")
+    tm = result.inputs["timings_s"]
+    print(f"last run: reading {tm['read']:.2f} s, figures {tm['figures']:.2f} s")
     if args.plots:
         out = Path(args.out) if args.out else Path(tmp.name) / "report"
         t = time.perf_counter()

@@ -8,6 +8,7 @@ in ``AnalysisResult.problems``. Definitions: docs/analysis.md and BENCH.md.
 from __future__ import annotations
 
 import math
+import time
 from dataclasses import dataclass, field
 from typing import Dict, List, Optional, Sequence, Tuple
 
@@ -759,9 +760,15 @@ def analyze_bag(path, options: Optional[AnalysisOptions] = None) -> AnalysisResu
     :class:`MapError` (unusable --map); everything else is reported in the result."""
     opt = options or AnalysisOptions()
     opt.validate()
+    t0 = time.perf_counter()
     occupancy = load_map(opt.map_path) if opt.map_path else None
+    t1 = time.perf_counter()
     run = load_run(path, opt)
+    t2 = time.perf_counter()
     result = analyze_run(run, opt, occupancy)
+    t3 = time.perf_counter()
+    result.inputs["timings_s"] = {"map": round(t1 - t0, 4), "read": round(t2 - t1, 4),
+                                  "figures": round(t3 - t2, 4)}
     result.inputs["bag"] = str(path)
     if opt.map_path:
         result.inputs["map"] = str(opt.map_path)

@@ -58,6 +58,10 @@ def summary_markdown(result: AnalysisResult) -> str:
                  f"'{inp.get('trajectory_frame')}', plan frame(s) "
                  f"{', '.join(inp.get('plan_frames') or []) or '-'}; sampled at "
                  f"{inp.get('sample_rate_hz')} Hz")
+    if "timings_s" in inp:
+        tm = inp["timings_s"]
+        lines[-1] += "  "
+        lines.append(f"Analysis time: reading {tm['read']:.2f} s, figures {tm['figures']:.2f} s")
     lines += ["", "| figure | value | unit |", "|---|---:|---|"]
     for key in FIGURE_KEYS:
         label, unit, fmt = UNITS[key]
