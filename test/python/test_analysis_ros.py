@@ -119,6 +119,9 @@ def test_rosbag_record_run(rospy_node, tmp_path):
             except subprocess.TimeoutExpired:
                 os.killpg(rec.pid, signal.SIGKILL)
                 rec.wait()
+        # the session's rospy node outlives this test: leave no (latched) publisher behind
+        for pub in (odom_pub, cmd_pub, plan_pub):
+            pub.unregister()
         # `rosbag` (Python) returns before its `record` child has closed and renamed the file
         active = bag.with_name(bag.name + ".active")
         deadline = time.monotonic() + 20.0
