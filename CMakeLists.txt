@@ -23,6 +23,11 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 # catkin is looked for only when not driven by pip; the ROS targets live in cmake/ros.cmake.
 set(ORCHARD_WITH_CATKIN OFF)
 if(NOT DEFINED SKBUILD_PROJECT_NAME AND NOT ORCHARD_NO_ROS)
+  # catkin's CMake imports catkin_pkg with PYTHON_EXECUTABLE; a pyenv or venv python3 first on
+  # PATH lacks it, so prefer the system interpreter that Debian's / ROS's catkin is built for.
+  if(NOT DEFINED PYTHON_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(PYTHON_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python used by catkin")
+  endif()
   find_package(catkin QUIET)
   if(catkin_FOUND)
     set(ORCHARD_WITH_CATKIN ON)
