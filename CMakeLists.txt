@@ -61,13 +61,13 @@ if(ORCHARD_BUILD_PYTHON)
   target_link_libraries(_core PRIVATE orchard_core)
   if(DEFINED SKBUILD_PROJECT_NAME)
     install(TARGETS _core LIBRARY DESTINATION orchard_plugins)
+  elseif(ORCHARD_INPLACE_MODULE)
+    set_target_properties(_core PROPERTIES LIBRARY_OUTPUT_DIRECTORY
+      ${CMAKE_CURRENT_SOURCE_DIR}/python/orchard_plugins)
   elseif(ORCHARD_WITH_CATKIN)
     set_target_properties(_core PROPERTIES LIBRARY_OUTPUT_DIRECTORY
       ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_PYTHON_DESTINATION})
     install(TARGETS _core LIBRARY DESTINATION ${CATKIN_PACKAGE_PYTHON_DESTINATION})
-  elseif(ORCHARD_INPLACE_MODULE)
-    set_target_properties(_core PROPERTIES LIBRARY_OUTPUT_DIRECTORY
-      ${CMAKE_CURRENT_SOURCE_DIR}/python/orchard_plugins)
   else()
     set_target_properties(_core PROPERTIES LIBRARY_OUTPUT_DIRECTORY
       ${CMAKE_BINARY_DIR}/python/orchard_plugins)

@@ -13,6 +13,9 @@ APT_PACKAGES=(
   ros-core-dev python3-rospy python3-rostest python3-roslaunch python3-rosmaster rosbash
   python3-rosbag python3-actionlib python3-tf2-ros libtf2-ros-dev pluginlib-dev
   libactionlib-dev ros-move-base-msgs python3-move-base-msgs python3-rosunit   # ROS 1 side
+  python3-std-msgs python3-geometry-msgs python3-nav-msgs python3-sensor-msgs     # messages
+  python3-visualization-msgs python3-tf2-msgs python3-rosgraph-msgs python3-actionlib-msgs
+  python3-genpy python3-genmsg
 )
 
 missing=()
