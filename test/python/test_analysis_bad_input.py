@@ -359,3 +359,14 @@ def test_map_loading_and_distance_field(tmp_path):
     c, inside = m.clearance(np.array([[0.15, 0.0], [100.0, 0.0]]))
     assert inside.tolist() == [True, False] and np.isnan(c[1])
     assert c[0] == pytest.approx(0.5 - 0.025, abs=0.05)
+
+
+def test_no_transform_but_amcl_pose(tmp_path, run):
+    """Odometry cannot be moved into the plan frame, but /amcl_pose is there: it becomes the
+    trajectory, and the report says so."""
+    p = tmp_path / "r.bag"
+    write_synthetic_bag(p, run, with_tf=False, amcl_rate=10.0)
+    res = analyze_bag(p, OPT)
+    assert any("no transform" in m and "using /amcl_pose" in m for m in res.problems)
+    assert res.inputs["trajectory_frame"] == "map" and res.inputs["topics"]["pose"] == "/amcl_pose"
+    assert res.figures["mean_tracking_error_m"] == pytest.approx(0.05, abs=2e-3)

@@ -38,6 +38,9 @@ FIGURE_KEYS = (
     "distance_m", "duration_s", "tracking_samples",
 )
 
+#: AMCL's pose estimate: the trajectory when odometry cannot be moved into the plan frame.
+AMCL_POSE = "/amcl_pose"
+
 #: Global plan topics tried, in order, when --plan-topic is not given.
 PLAN_TOPIC_CANDIDATES = (
     "/move_base/ImprovedAStarPlanner/plan",
@@ -129,6 +132,7 @@ class RunData:
     odom: Optional[Series] = None      # x, y, yaw, v, w in odom.frame
     cmd: Optional[Series] = None       # v, w
     pose: Optional[Series] = None      # x, y, yaw in pose.frame (the --pose-topic)
+    fallback_pose: Optional[Series] = None   # /amcl_pose, used when odometry cannot be moved
     plans: List[Plan] = field(default_factory=list)
     tf: TransformBuffer2D = field(default_factory=TransformBuffer2D)
     topics: Dict[str, str] = field(default_factory=dict)     # role -> topic used
@@ -308,7 +312,10 @@ def load_run(path, options: Optional[AnalysisOptions] = None) -> RunData:
                                  (POSE_WITH_COV, POSE_STAMPED, ODOMETRY), True, run)
         tf_topics = [t for t in ("/tf", "/tf_static") if t in topics
                      and topics[t][0] == TF_MESSAGE]
-        wanted = [t for t in (odom_t, cmd_t, plan_t, pose_t) if t] + tf_topics
+        fallback_t = None
+        if not opt.pose_topic and topics.get(AMCL_POSE, ("",))[0] == POSE_WITH_COV:
+            fallback_t = AMCL_POSE     # read too: the trajectory if /tf cannot place odometry
+        wanted = [t for t in (odom_t, cmd_t, plan_t, pose_t, fallback_t) if t] + tf_topics
         data = bag.read(wanted, progress=opt.progress)
     for role, topic in (("odometry", odom_t), ("commands", cmd_t), ("plan", plan_t),
                         ("pose", pose_t)):
@@ -332,6 +339,10 @@ def load_run(path, options: Optional[AnalysisOptions] = None) -> RunData:
         d = data[pose_t]
         run.pose = _clean(pose_t, _times(d, base, run.problems),
                           {k: d[k] for k in ("x", "y", "yaw")}, run.problems, d.frame)
+    if fallback_t and len(data.get(fallback_t, ())):
+        d = data[fallback_t]
+        run.fallback_pose = _clean(fallback_t, _times(d, base, []),
+                                   {k: d[k] for k in ("x", "y", "yaw")}, [], d.frame)
     if plan_t and len(data.get(plan_t, ())):
         d = data[plan_t]
         t = _times(d, base, run.problems)
@@ -509,6 +520,7 @@ class _Figures:
         self.missing: Dict[str, str] = {}
         self.problems = list(problems)
         self.series: Dict[str, np.ndarray] = {}
+        self.trajectory: Optional[Series] = None     # the one the tracking figures used
 
     def miss(self, keys, why: str) -> None:
         """Marks ``keys`` missing with ``why`` (the first reason given is kept)."""
@@ -575,11 +587,19 @@ def _tracking(run: RunData, opt: AnalysisOptions, out: _Figures, odo) -> Tuple:
         out.problems.append(f"trajectory: {gaps} sample(s) inside gaps > {opt.gap} s of "
                             f"{traj.name} skipped")
     in_plan, ok, why = _trajectory_in(pframe, run, tg, pose, traj.frame)
+    alt = run.fallback_pose
+    if in_plan is None and alt is not None and len(alt) >= 2 and alt.frame == pframe:
+        out.problems.append(f"tracking: {why}; using {alt.name} (frame '{alt.frame}') as the "
+                            f"trajectory instead")
+        traj = alt
+        tg, pose, valid = _resample_pose(traj, opt.sample_rate, opt.gap)
+        in_plan, ok, why = pose, np.ones(len(tg), bool), None
     if in_plan is None:
         out.miss(TRACK_KEYS, why)
         out.problems.append(f"tracking: {why}")
         return None, None
     valid &= ok
+    out.trajectory = traj
     usable = [p for p in plans if p.frame == pframe]
     which = np.searchsorted(np.array([p.t for p in usable]), tg, side="right") - 1
     err = np.full(tg.size, np.nan)
@@ -706,6 +726,10 @@ def _clearance_figures(run: RunData, opt: AnalysisOptions, out: _Figures,
         return
     tg, pose, valid = _resample_pose(traj, opt.sample_rate, opt.gap)
     in_map, ok, why = _trajectory_in(occupancy.frame, run, tg, pose, traj.frame)
+    alt = run.fallback_pose
+    if in_map is None and alt is not None and len(alt) >= 1 and alt.frame == occupancy.frame:
+        tg, in_map, valid = _resample_pose(alt, opt.sample_rate, opt.gap)
+        ok = np.ones(len(tg), bool)
     if in_map is None:
         out.miss(CLEARANCE_KEYS, why)
         return
@@ -745,8 +769,11 @@ def analyze_run(run: RunData, options: Optional[AnalysisOptions] = None,
     _velocity_figures(run, opt, out)
     _stop_figures(run, opt, out, odo)
     _clearance_figures(run, opt, out, occupancy)
-    traj = _trajectory(run)
-    inputs = {"topics": dict(run.topics), "time_base": run.time_base,
+    traj = out.trajectory or _trajectory(run)
+    topics = dict(run.topics)
+    if traj is not None and traj is run.fallback_pose:
+        topics["pose"] = traj.name
+    inputs = {"topics": topics, "time_base": run.time_base,
               "trajectory_frame": traj.frame if traj is not None else "",
               "plan_frames": sorted({p.frame for p in run.plans if len(p.poses)}),
               "sample_rate_hz": opt.sample_rate,
