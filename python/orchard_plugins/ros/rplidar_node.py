@@ -1,0 +1,80 @@
+"""rospy node for the RPLIDAR A1: publishes ``scan`` (sensor_msgs/LaserScan) per revolution.
+
+Conventions of the common ROS rplidar driver (rplidar_ros): frame ``laser``, ROS angle
+= pi - device angle, range_min 0.15 m, range_max 12 m, ``~inverted``, ``~angle_compensate``
+(360 beams per revolution, 1 deg apart), time_increment = scan_time / (beams - 1), the header
+stamp at the first sample. The scan assembly is the core's (``_core.rplidar.build_scan``).
+
+Private parameters: ~serial_port (/dev/ttyUSB0), ~serial_baudrate (115200), ~frame_id (laser),
+~inverted (false), ~angle_compensate (true), ~range_min (0.15 m), ~range_max (12.0 m),
+~scan_timeout (1.0 s), ~reconnect_interval (0.5 s).
+"""
+import sys
+
+from .. import _core
+from ..drivers.logging_adapter import CallableLogger
+from ..drivers.rplidar import LidarParams, RplidarA1
+
+_rp = _core.rplidar
+
+
+def make_scan_message(rev, data, frame_id):
+    """sensor_msgs/LaserScan from a driver Revolution and the core's LaserScanData."""
+    import rospy
+    from sensor_msgs.msg import LaserScan
+
+    msg = LaserScan()
+    msg.header.stamp = rospy.Time.from_sec(rev.stamp)
+    msg.header.frame_id = frame_id
+    n = len(data.ranges)
+    msg.angle_min = data.angle_min
+    msg.angle_max = data.angle_max
+    msg.angle_increment = data.angle_increment
+    msg.scan_time = rev.scan_time
+    msg.time_increment = rev.scan_time / (n - 1) if n > 1 else 0.0
+    msg.ranges = data.ranges.tolist()
+    msg.intensities = data.intensities.tolist()
+    return msg
+
+
+def main(argv=None):
+    import rospy
+    from sensor_msgs.msg import LaserScan
+
+    rospy.myargv(argv if argv is not None else sys.argv)
+    rospy.init_node("rplidar_node")
+    params = LidarParams(
+        serial_port=rospy.get_param("~serial_port", "/dev/ttyUSB0"),
+        serial_baudrate=int(rospy.get_param("~serial_baudrate", 115200)),
+        scan_timeout=float(rospy.get_param("~scan_timeout", 1.0)),
+        reconnect_interval=float(rospy.get_param("~reconnect_interval", 0.5)),
+    )
+    frame_id = rospy.get_param("~frame_id", "laser")
+    build = _rp.ScanBuildParams()
+    build.inverted = bool(rospy.get_param("~inverted", False))
+    build.angle_compensate = bool(rospy.get_param("~angle_compensate", True))
+    build.range_min = float(rospy.get_param("~range_min", 0.15))
+    build.range_max = float(rospy.get_param("~range_max", 12.0))
+    build.validate()
+    pub = rospy.Publisher("scan", LaserScan, queue_size=10)
+
+    def on_scan(rev):
+        data = _rp.build_scan(rev.samples, build)
+        if data.status != _rp.ScanStatus.OK:
+            rospy.logwarn_throttle(5.0, "rplidar_node: revolution skipped: %s" % data.reason)
+            return
+        msg = make_scan_message(rev, data, frame_id)
+        msg.range_min, msg.range_max = build.range_min, build.range_max
+        pub.publish(msg)
+
+    logger = CallableLogger(rospy.logdebug, rospy.loginfo, rospy.logwarn, rospy.logerr)
+    driver = RplidarA1(params, on_scan=on_scan, logger=logger)
+    rospy.loginfo("rplidar_node: opening %s at %d baud", params.serial_port, params.serial_baudrate)
+    driver.start()
+    rospy.on_shutdown(driver.stop)
+    rospy.spin()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
