@@ -507,3 +507,40 @@ def _wrap32(x):
 
 def _i16(x):
     return int(max(-32768, min(32767, round(x))))
+
+
+def main(argv=None):
+    """Run the emulators until Ctrl-C: ``python -m orchard_plugins.drivers.emulators``."""
+    import argparse
+
+    ap = argparse.ArgumentParser(description="RPLIDAR A1 and STM32 chassis emulators on pseudo-terminals")
+    ap.add_argument("--lidar", default="/tmp/orchard_rplidar", help="link path of the lidar ('' = none)")
+    ap.add_argument("--chassis", default="/tmp/orchard_stm32", help="link path of the chassis ('' = none)")
+    ap.add_argument("--sample-rate", type=float, default=8000.0, help="lidar samples/s")
+    ap.add_argument("--scan-hz", type=float, default=8.0, help="lidar revolutions/s")
+    ap.add_argument("--duration", type=float, default=0.0, help="stop after this many seconds (0 = never)")
+    args = ap.parse_args(argv)
+    logging.basicConfig(level=logging.INFO)
+    devices = []
+    if args.lidar:
+        devices.append(LidarEmulator(args.lidar, sample_rate=args.sample_rate, scan_hz=args.scan_hz).start())
+    if args.chassis:
+        devices.append(ChassisEmulator(args.chassis).start())
+    for d in devices:
+        print("%s emulator on %s" % (d.name, d.path), flush=True)
+    try:
+        end = time.monotonic() + args.duration if args.duration > 0 else None
+        while end is None or time.monotonic() < end:
+            time.sleep(0.2)
+    except KeyboardInterrupt:
+        pass
+    finally:
+        for d in devices:
+            d.close()
+    return 0
+
+
+if __name__ == "__main__":
+    import sys
+
+    sys.exit(main())
