@@ -95,8 +95,11 @@ def _sparse_disc_ranges(ox, oy, ang, dx, dy, discs, range_max):
     """
     n = ang.size
     r = np.full(n, np.inf)
-    mx, my = ox.mean(), oy.mean()
-    spread = float(np.hypot(ox - mx, oy - my).max()) if n > 1 else 0.0
+    # the beam origins of one revolution lie on a short arc: its mid point and half its chord
+    # (+ 1 cm for the arc's sagitta) bound every origin
+    m = n // 2
+    mx, my = ox[m], oy[m]
+    spread = 0.5 * float(np.hypot(ox[-1] - ox[0], oy[-1] - oy[0])) + 0.01 if n > 1 else 0.0
     ex, ey = discs[:, 0] - mx, discs[:, 1] - my
     d = np.hypot(ex, ey)
     reach = d <= range_max + discs[:, 2] + spread

@@ -363,7 +363,7 @@ def _step_clearances(poses, times, trunks, obj_discs, obj_ids, boxes, box_ids, o
     x, y, yaw = poses[:, 0:1], poses[:, 1:2], poses[:, 2:3]
     ct = np.full(S, np.inf)
     if trunks.shape[0]:
-        cx, cy = poses[:, 0].mean(), poses[:, 1].mean()
+        cx, cy = poses[S // 2, 0], poses[S // 2, 1]
         near = trunks[np.hypot(trunks[:, 0] - cx, trunks[:, 1] - cy) < 2.0 + trunks[:, 2]]
         if near.shape[0]:
             ct = rect_disc_clearance(x, y, yaw, hl, hw, near[None, :, 0], near[None, :, 1],
