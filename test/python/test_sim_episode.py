@@ -49,7 +49,7 @@ def test_same_seed_same_log_with_real_planners():
 def test_unknown_object_on_the_path_is_sensed_and_avoided_or_stopped_for():
     # a 0.2 m object in the alley the map does not know: the robot must not hit it
     cfg, w = _alley(8.0, obstacles=[ObstacleSpec(kind="parked", name="stone", x=7.0, lateral=-0.35,
-                                                 radius=0.1)])
+                                                 radius=0.1)], time_limit_s=25.0)
     log = run_episode(cfg, 5, _params("improved"))
     assert log.cause != "collision:obstacle:stone"
     assert not log.cause.startswith("collision:trunk")
@@ -68,7 +68,7 @@ def test_static_unknown_object_in_world_spec_is_not_in_the_map():
     spec = OrchardSpec(rows=3, trees_per_row=8, extra_objects=[StaticObject(x=6.0, y=3.0, radius=0.2)])
     w = OrchardWorld(spec)
     assert not w.occupancy()[int(3.0 / 0.05), int(6.0 / 0.05)]
-    cfg = EpisodeConfig(world=spec, route=[(3.0, 3.0, 0.0), (10.0, 3.0, 0.0)])
+    cfg = EpisodeConfig(world=spec, route=[(3.0, 3.0, 0.0), (10.0, 3.0, 0.0)], time_limit_s=25.0)
     log = run_episode(cfg, 2, _params("improved"))
     assert log.cause != "collision:obstacle:object0"
     assert np.nanmin(log.min_obstacle_clearance) > 0.0
