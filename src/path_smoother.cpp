@@ -13,18 +13,49 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using Vec2 = PathSmoother::Vec2;
 
-// Samples of a segment: spacing <= a quarter cell.
-int sampleCount(const Vec2& a, const Vec2& b, double res) {
-  return std::max(1, static_cast<int>(std::ceil((b - a).norm() / (0.25 * res))));
-}
-float segmentMin(const Vec2& a, const Vec2& b, const DistanceField& df) {
-  const int n = sampleCount(a, b, df.resolution());
-  float m = std::numeric_limits<float>::infinity();
-  for (int i = 0; i <= n; ++i) {
-    const Vec2 p = a + (b - a) * (static_cast<double>(i) / n);
-    m = std::min(m, df.distanceAt(p.x(), p.y()));
+// Visits every cell the segment a-b passes through (Amanatides & Woo grid traversal; at an
+// exact corner crossing both side cells too), calling visit(distance) until it returns false.
+// A cell outside the field counts as distance 0. Returns false when a visit returned false.
+template <typename Visit>
+bool traverse(const Vec2& a, const Vec2& b, const DistanceField& df, Visit visit) {
+  const double res = df.resolution();
+  const double ax = (a.x() - df.originX()) / res, ay = (a.y() - df.originY()) / res;
+  const double bx = (b.x() - df.originX()) / res, by = (b.y() - df.originY()) / res;
+  if (!std::isfinite(ax) || !std::isfinite(ay) || !std::isfinite(bx) || !std::isfinite(by))
+    return visit(0.0f);
+  int ix = static_cast<int>(std::floor(ax)), iy = static_cast<int>(std::floor(ay));
+  const int ex = static_cast<int>(std::floor(bx)), ey = static_cast<int>(std::floor(by));
+  const double dx = bx - ax, dy = by - ay;
+  const int sx = dx > 0 ? 1 : (dx < 0 ? -1 : 0);
+  const int sy = dy > 0 ? 1 : (dy < 0 ? -1 : 0);
+  constexpr double kBig = std::numeric_limits<double>::infinity();
+  const double tdx = sx != 0 ? std::abs(1.0 / dx) : kBig;
+  const double tdy = sy != 0 ? std::abs(1.0 / dy) : kBig;
+  double tmx = sx > 0 ? (ix + 1 - ax) * tdx : (sx < 0 ? (ax - ix) * tdx : kBig);
+  double tmy = sy > 0 ? (iy + 1 - ay) * tdy : (sy < 0 ? (ay - iy) * tdy : kBig);
+  if (!visit(df.distance(ix, iy))) return false;
+  const int max_steps = std::abs(ex - ix) + std::abs(ey - iy) + 2;
+  for (int n = 0; n < max_steps && (ix != ex || iy != ey); ++n) {
+    if (std::abs(tmx - tmy) < 1e-9) {
+      // Through (or within rounding of) a cell corner: the side cells count too, so that a point
+      // of the segment rounded into either of them is covered.
+      if (!visit(df.distance(ix + sx, iy)) || !visit(df.distance(ix, iy + sy))) return false;
+      ix += sx;
+      iy += sy;
+      tmx += tdx;
+      tmy += tdy;
+    } else if (tmx < tmy) {
+      if (tmx > 1.0) break;
+      ix += sx;
+      tmx += tdx;
+    } else {
+      if (tmy > 1.0) break;
+      iy += sy;
+      tmy += tdy;
+    }
+    if (!visit(df.distance(ix, iy))) return false;
   }
-  return m;
+  return true;
 }
 // Eq. 7: cubic Bezier with control points p1, p2.
 Vec2 bezier(const Vec2& p0, const Vec2& p1, const Vec2& p2, const Vec2& p3, double t) {
@@ -45,34 +76,47 @@ std::string SmootherParams::validate() const {
   if (!(corner_fraction > 0.0 && corner_fraction <= 0.5))
     e << "corner_fraction must be in (0, 0.5] (got " << corner_fraction << "); ";
   if (shrink_steps < 0 || shrink_steps > 30) e << "shrink_steps must be in 0..30; ";
+  if (resample_step > 0.0 && resample_step < 1e-3)
+    e << "resample_step must be 0 (one resolution) or >= 0.001 m (got " << resample_step << "); ";
   std::string s = e.str();
   if (s.size() >= 2) s.resize(s.size() - 2);
   return s;
 }
 
 double PathSmoother::required(double raw_min) const {
-  return std::max(params_.inscribed_radius, std::min(params_.r_safe, raw_min));
+  // min(r_safe, raw clearance), floored at the inscribed radius where the raw path kept it.
+  return std::min(std::max(params_.r_safe, params_.inscribed_radius), raw_min);
 }
 
 bool PathSmoother::segmentClear(const Vec2& a, const Vec2& b, double req, const DistanceField& df) {
-  const int n = sampleCount(a, b, df.resolution());
   const float r = static_cast<float>(req);
-  for (int i = 0; i <= n; ++i) {
-    const Vec2 p = a + (b - a) * (static_cast<double>(i) / n);
-    if (df.distanceAt(p.x(), p.y()) < r) return false;
-  }
-  return true;
+  return traverse(a, b, df, [r](float d) { return d >= r; });
 }
 
 std::vector<Vec2> PathSmoother::simplify(const std::vector<Vec2>& raw, const DistanceField& df) const {
+  std::vector<double> req;
+  return simplifyImpl(raw, df, req);
+}
+
+std::vector<Vec2> PathSmoother::simplifyImpl(const std::vector<Vec2>& raw, const DistanceField& df,
+                                             std::vector<double>& seg_req) const {
   const int n = static_cast<int>(raw.size());
-  if (n <= 2 || !params_.simplify || df.width() == 0) return raw;
+  seg_req.clear();
+  if (n < 2 || df.width() == 0) {
+    if (n >= 2) seg_req.assign(static_cast<std::size_t>(n - 1), params_.inscribed_radius);
+    return raw;
+  }
   std::vector<float> dv(raw.size());
   for (int i = 0; i < n; ++i) dv[i] = df.distanceAt(raw[i].x(), raw[i].y());
+  if (!params_.simplify) {
+    for (int i = 0; i + 1 < n; ++i) seg_req.push_back(required(std::min(dv[i], dv[i + 1])));
+    return raw;
+  }
   auto ok = [&](int i, int j, float raw_min) {
     return segmentClear(raw[i], raw[j], required(raw_min), df);
   };
   std::vector<Vec2> out{raw[0]};
+  std::vector<double> req;
   int i = 0;
   while (i < n - 1) {
     // lo: farthest accepted end (the next raw point always is); gallop, then bisect.
@@ -105,9 +149,25 @@ std::vector<Vec2> PathSmoother::simplify(const std::vector<Vec2>& raw, const Dis
       }
     }
     out.push_back(raw[lo]);
+    req.push_back(required(lo_min));
     i = lo;
   }
-  return out;
+  // Drop vertices collinear with their neighbours (each piece was checked, so is the union), so
+  // that corners are real corners and their cuts can use the whole segments.
+  std::vector<Vec2> merged{out[0]};
+  seg_req.push_back(req[0]);
+  for (std::size_t k = 1; k + 1 < out.size(); ++k) {
+    const Vec2 d1 = out[k] - merged.back(), d2 = out[k + 1] - out[k];
+    const double cross = d1.x() * d2.y() - d1.y() * d2.x();
+    if (std::abs(cross) <= 1e-9 * d1.norm() * d2.norm() && d1.dot(d2) > 0.0) {
+      seg_req.back() = std::min(seg_req.back(), req[k]);
+      continue;
+    }
+    merged.push_back(out[k]);
+    seg_req.push_back(req[k]);
+  }
+  merged.push_back(out.back());
+  return merged;
 }
 
 std::vector<Pose2D> PathSmoother::resample(const std::vector<Vec2>& in, double step, double goal_yaw) {
@@ -174,7 +234,8 @@ std::vector<Pose2D> PathSmoother::smooth(const std::vector<Vec2>& raw, double go
     if (stats) *stats = st;
     return out;
   }
-  const std::vector<Vec2> v = simplify(raw, df);
+  std::vector<double> seg_req;
+  const std::vector<Vec2> v = simplifyImpl(raw, df, seg_req);
   st.vertices = static_cast<int>(v.size());
   std::vector<Vec2> dense{v[0]};
   std::vector<Vec2> curve;
@@ -193,8 +254,10 @@ std::vector<Pose2D> PathSmoother::smooth(const std::vector<Vec2>& raw, double go
     for (int attempt = 0; attempt <= params_.shrink_steps && s > 1e-6; ++attempt, s *= 0.5) {
       const Vec2 a = v[i] - s * uin, b = v[i] + s * uout;
       const Vec2 c1 = a + (2.0 / 3.0) * s * uin, c2 = b - (2.0 / 3.0) * s * uout;
-      const double req = required(std::min(segmentMin(a, v[i], df), segmentMin(v[i], b, df)));
-      const int m = std::max(4, static_cast<int>(std::ceil(2.0 * s / (0.25 * res))));
+      // The curve replaces parts of segments i-1 and i: it must meet their requirement, which
+      // derives from the raw points they replaced (min(r_safe, raw clearance), inscribed floor).
+      const double req = std::min(seg_req[i - 1], seg_req[i]);
+      const int m = std::max(4, static_cast<int>(std::ceil(2.0 * s / (0.5 * res))));
       curve.clear();
       for (int k = 0; k <= m; ++k) curve.push_back(bezier(a, c1, c2, b, static_cast<double>(k) / m));
       bool clear = true;

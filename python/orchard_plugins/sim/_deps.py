@@ -1,9 +1,8 @@
 """The simulator's single doorway to the rest of the project (core and teammates' front ends).
 
-Every call into ``orchard_plugins._core``, the planners, the tracker and the bag writer goes
-through here, so an API change is fixed in one place. Where a dependency has not landed yet a
-clearly marked private stand-in is used (``_fallback_*``); each is TO BE REPLACED by the real
-implementation and is not part of the simulator's API.
+Every call into ``orchard_plugins._core`` (kinematics, inflation, distance fields), the
+planners and the tracker goes through here, so an API change is fixed in one place. No
+algorithm of the core is written again here.
 """
 from __future__ import annotations
 
@@ -13,95 +12,39 @@ from typing import Tuple
 
 import numpy as np
 
-try:  # the compiled core
-    from .. import _core
-except ImportError:  # pragma: no cover - the package is unusable without it
-    _core = None
-
-
-def _has(name: str) -> bool:
-    return _core is not None and hasattr(_core, name)
+from .. import _core
 
 
 # --------------------------------------------------------------------------- kinematics (eq. 1, 2)
-def _fallback_diff_drive():
-    """TO BE REPLACED by _core.wheel_speeds_from_twist / twist_from_wheel_speeds / integrate_arc
-    (branch `drivers`). The one place the simulator writes eq. 1 and eq. 2 itself."""
-
-    def wheels(v, w, track, vmax):
-        vl, vr = v - w * track / 2.0, v + w * track / 2.0          # eq. 1
-        m = max(abs(vl), abs(vr))
-        if vmax > 0 and m > vmax:                                   # keep the curvature
-            vl, vr = vl * vmax / m, vr * vmax / m
-        return vl, vr
-
-    def twist(vl, vr, track):
-        return (vl + vr) / 2.0, (vr - vl) / track                   # eq. 1 inverted
-
-    def arc(x, y, yaw, v, w, dt):                                   # eq. 2, exact on an arc
-        if abs(w) < 1e-9:
-            return x + v * dt * math.cos(yaw), y + v * dt * math.sin(yaw), yaw
-        r = v / w
-        yaw2 = yaw + w * dt
-        return x + r * (math.sin(yaw2) - math.sin(yaw)), y - r * (math.cos(yaw2) - math.cos(yaw)), yaw2
-
-    return wheels, twist, arc
-
-
-_fb_wheels, _fb_twist, _fb_arc = _fallback_diff_drive()
+_core_wheels = _core.wheel_speeds_from_twist
+_core_twist = _core.twist_from_wheel_speeds
+_core_arc = _core.integrate_arc
 
 
 def wheel_speeds_from_twist(v: float, w: float, track: float, vmax: float) -> Tuple[float, float]:
-    """(v_left, v_right) [m/s] for a body twist, eq. 1, scaled to the wheel-speed limit."""
-    if _has("wheel_speeds_from_twist"):
-        r = _core.wheel_speeds_from_twist(v, w, track, vmax)
-        return float(r[0]), float(r[1])
-    return _fb_wheels(v, w, track, vmax)
+    """(v_left, v_right) [m/s] for a body twist: eq. 1 in the core, both wheels scaled to the
+    wheel-speed limit keeping the curvature (a non-finite twist gives zero speeds)."""
+    r = _core_wheels(v, w, track, vmax)
+    return r.left, r.right
 
 
 def twist_from_wheel_speeds(vl: float, vr: float, track: float) -> Tuple[float, float]:
-    """(v, w) [m/s, rad/s] from wheel speeds, eq. 1."""
-    if _has("twist_from_wheel_speeds"):
-        r = _core.twist_from_wheel_speeds(vl, vr, track)
-        return float(r[0]), float(r[1])
-    return _fb_twist(vl, vr, track)
+    """(v, w) [m/s, rad/s] from wheel speeds: eq. 1 in the core."""
+    return _core_twist(vl, vr, track)
 
 
 def integrate_arc(x: float, y: float, yaw: float, v: float, w: float, dt: float):
-    """Pose after driving (v, w) for dt, eq. 2."""
-    if _has("integrate_arc"):
-        r = _core.integrate_arc(x, y, yaw, v, w, dt)
-        return float(r[0]), float(r[1]), float(r[2])
-    return _fb_arc(x, y, yaw, v, w, dt)
+    """Pose after driving (v, w) for dt: the exact arc of eq. 2, in the core."""
+    return _core_arc(x, y, yaw, v, w, dt)
 
 
 # --------------------------------------------------------------------------- rasterisation
 def _cell_centres(width_m, height_m, res, origin):
-    w = int(math.ceil(width_m / res - 1e-9))
-    h = int(math.ceil(height_m / res - 1e-9))
+    from ..maps import grid_shape
+    h, w = grid_shape(width_m, height_m, res)
     xs = origin[0] + (np.arange(w) + 0.5) * res
     ys = origin[1] + (np.arange(h) + 0.5) * res
     return xs, ys, w, h
-
-
-def _fallback_rasterize_discs(centers, radii, width_m, height_m, res, origin):
-    """TO BE REPLACED by orchard_plugins.maps.rasterize_discs (branch `global`): a cell is
-    occupied when the disc covers any part of it (centre distance <= r + half a cell diagonal
-    is not used: the test is the exact closest point of the cell square)."""
-    xs, ys, w, h = _cell_centres(width_m, height_m, res, origin)
-    occ = np.zeros((h, w), dtype=bool)
-    half = res / 2.0
-    for (cx, cy), r in zip(np.asarray(centers).reshape(-1, 2), np.asarray(radii).ravel()):
-        i0 = max(int((cx - r - origin[0]) / res) - 1, 0)
-        i1 = min(int((cx + r - origin[0]) / res) + 2, w)
-        j0 = max(int((cy - r - origin[1]) / res) - 1, 0)
-        j1 = min(int((cy + r - origin[1]) / res) + 2, h)
-        if i0 >= i1 or j0 >= j1:
-            continue
-        dx = np.maximum(np.abs(xs[i0:i1] - cx) - half, 0.0)
-        dy = np.maximum(np.abs(ys[j0:j1] - cy) - half, 0.0)
-        occ[j0:j1, i0:i1] |= (dx[None, :] ** 2 + dy[:, None] ** 2) < r * r
-    return occ
 
 
 def rasterize_boxes(boxes, width_m, height_m, res, origin):
@@ -123,39 +66,21 @@ def rasterize_boxes(boxes, width_m, height_m, res, origin):
 
 
 def rasterize_static(discs, boxes, width_m, height_m, res, origin):
-    """(H, W) bool occupancy of discs (N, 3) and boxes (M, 5) on a grid with the given origin."""
+    """(H, W) bool occupancy of discs (N, 3) (``maps.rasterize_discs``, every cell a disc
+    touches) and boxes (M, 5) on a grid with the given origin."""
+    from ..maps import rasterize_discs
     discs = np.asarray(discs, dtype=float).reshape(-1, 3)
-    try:
-        from ..maps import rasterize_discs
-    except ImportError:
-        rasterize_discs = None
-    if rasterize_discs is not None:
-        occ = np.asarray(rasterize_discs(discs[:, :2], discs[:, 2], width_m, height_m, res, origin))
-        occ = occ.astype(bool) if occ.dtype == bool else occ >= 254
-    else:
-        occ = _fallback_rasterize_discs(discs[:, :2], discs[:, 2], width_m, height_m, res, origin)
+    occ = rasterize_discs(discs[:, :2], discs[:, 2], width_m, height_m, res, origin) >= 254
     if len(boxes):
         occ = occ | rasterize_boxes(boxes, width_m, height_m, res, origin)
     return occ
 
 
 # --------------------------------------------------------------------------- costmaps
-_COSTMAP_CLASS = []
-
-
 def make_costmap(costs: np.ndarray, resolution: float, origin):
-    """The planners' ``orchard_plugins.Costmap`` over a uint8 cost array."""
-    if not _COSTMAP_CLASS:
-        try:
-            from .. import Costmap
-        except ImportError:
-            Costmap = None
-        _COSTMAP_CLASS.append(Costmap)
-    cls = _COSTMAP_CLASS[0]
-    if cls is not None:
-        return cls(costs, resolution, origin)
-    # TO BE REPLACED: before `global` lands, a plain record with the same fields
-    return SimpleNamespace(costs=costs, resolution=resolution, origin=tuple(origin))
+    """The planners' ``orchard_plugins.Costmap`` over a uint8 cost array (no copy)."""
+    from ..global_planner import Costmap
+    return Costmap(costs, resolution, origin)
 
 
 def inflation_params(inflation_radius: float, cost_scaling_factor: float, inscribed_radius: float):
@@ -191,7 +116,8 @@ class PlanFailed(RuntimeError):
 
 
 class LocalCommand(SimpleNamespace):
-    """v [m/s], w [rad/s], mode (str), trajectory (M, 3) or None, compute_ms, lateral_error."""
+    """v [m/s], w [rad/s], mode (str), trajectory (M, 3) or None, compute_ms, lateral_error,
+    replan (the planner asks for a new global plan: mode 'replan' or its replan flag)."""
 
 
 def _as_path(result) -> np.ndarray:
@@ -265,6 +191,8 @@ class DefaultPlanners:
                                          path, obstacles=obs)
         traj = getattr(cmd, "trajectory", None)
         traj = None if traj is None else np.asarray(traj, dtype=float)
-        return LocalCommand(v=float(cmd.v), w=float(cmd.w), mode=str(getattr(cmd, "mode", "normal")),
-                            trajectory=traj, compute_ms=float(getattr(cmd, "compute_ms", float("nan"))),
-                            lateral_error=float(getattr(cmd, "lateral_error", float("nan"))))
+        mode = str(getattr(cmd, "mode", "normal"))
+        return LocalCommand(v=float(cmd.v), w=float(cmd.w), mode=mode, trajectory=traj,
+                            compute_ms=float(getattr(cmd, "compute_ms", float("nan"))),
+                            lateral_error=float(getattr(cmd, "lateral_error", float("nan"))),
+                            replan=mode == "replan" or bool(getattr(cmd, "replan_needed", False)))

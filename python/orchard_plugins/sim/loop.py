@@ -20,7 +20,7 @@ from typing import List, Optional
 
 import numpy as np
 
-from ._deps import DefaultPlanners, PlanFailed
+from ._deps import DefaultPlanners, LocalCommand, PlanFailed
 from .costmaps import OrchardCostmaps
 from .episode import EpisodeConfig, EpisodeLog
 from .geometry import rect_box_clearance, rect_disc_clearance
@@ -53,12 +53,25 @@ def _nearest_index(path: np.ndarray, xy) -> int:
     return int(np.argmin(d))
 
 
+def _plan_goal(route: np.ndarray, i: int, start) -> np.ndarray:
+    """The goal pose handed to the global planner for waypoint ``i``: a position-only waypoint
+    (NaN yaw) gets the heading toward the next waypoint (or, for the last, from the start)."""
+    g = route[i].copy()
+    if math.isnan(g[2]):
+        nxt = route[i + 1] if i + 1 < len(route) else None
+        if nxt is not None and math.hypot(nxt[0] - g[0], nxt[1] - g[1]) > 1e-9:
+            g[2] = math.atan2(nxt[1] - g[1], nxt[0] - g[0])
+        else:
+            g[2] = math.atan2(g[1] - start[1], g[0] - start[0])
+    return g
+
+
 def _angle_diff(a: float, b: float) -> float:
     return math.atan2(math.sin(a - b), math.cos(a - b))
 
 
 class _PoseHistory:
-    """True poses at the physics rate, interpolated at arbitrary (beam) times."""
+    """True poses at the physics rate (yaw kept unwrapped), interpolated at beam times."""
 
     def __init__(self, n_max: int):
         self.t = np.empty(n_max)
@@ -69,16 +82,21 @@ class _PoseHistory:
         if self.n == self.t.size:  # grow (never expected: sized to the time limit)
             self.t = np.concatenate([self.t, np.empty(self.t.size)])
             self.p = np.concatenate([self.p, np.empty_like(self.p)])
+        yaw = pose[2]
+        if self.n:
+            prev = self.p[self.n - 1, 2]
+            yaw = prev + math.atan2(math.sin(yaw - prev), math.cos(yaw - prev))
         self.t[self.n] = t
-        self.p[self.n] = pose
+        self.p[self.n] = (pose[0], pose[1], yaw)
         self.n += 1
 
     def at(self, times: np.ndarray) -> np.ndarray:
         lo = max(0, int(np.searchsorted(self.t[:self.n], times[0])) - 2)
         t, p = self.t[lo:self.n], self.p[lo:self.n]
-        yaw = np.unwrap(p[:, 2])
-        return np.stack([np.interp(times, t, p[:, 0]), np.interp(times, t, p[:, 1]),
-                         np.interp(times, t, yaw)], axis=1)
+        out = np.empty((np.size(times), 3))
+        for i in range(3):
+            out[:, i] = np.interp(times, t, p[:, i])
+        return out
 
 
 def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict] = None,
@@ -120,6 +138,8 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
     n_max = int(math.ceil(t_limit / dt_c)) + 1
     hist = _PoseHistory(n_max * n_sub + 2)
     hist.add(0.0, robot.pose)
+    odom_hist = _PoseHistory(n_max * n_sub + 2)   # wheel odometry, for the per-beam TF
+    odom_hist.add(0.0, robot.odom)
 
     # logs (preallocated; trimmed at the end)
     K = len(obstacles)
@@ -129,6 +149,7 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
         ("path_distance", ()), ("min_trunk_clearance", ()), ("min_obstacle_clearance", ()),
         ("obstacle_xy", (K, 2)), ("waypoint_index", ()), ("lateral_error", ()))}
     modes: List[str] = []
+    plan_index = np.full(n_max, -1, dtype=np.int64)   # global plan in use at each cycle
     odom_log = np.full((n_max, 3), np.nan) if record else None
     scans_log = [] if record else None
     tracks_log = [] if record else None
@@ -137,10 +158,11 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
 
     wp_i = 1
     path: Optional[np.ndarray] = None
+    path_wp = 0              # waypoint the current path leads to
     replans = 0
     last_plan_t = -math.inf
     plan_fail_since: Optional[float] = None
-    outcome, cause, t_goal, t_coll = "timeout", "timeout", math.nan, math.nan
+    outcome, cause, t_goal, t_coll, v_coll = "timeout", "timeout", math.nan, math.nan, math.nan
     distance = 0.0
     next_scan = 0.0          # stamp of the next revolution to cast
     pending_scans = []
@@ -149,20 +171,24 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
     def est_at(stamp: float) -> np.ndarray:
         # the TF at the scan stamp: true pose then, plus the current localisation error
         p = hist.at(np.array([stamp]))[0]
-        return p + (robot.estimate() - robot.pose)
+        e = p + (robot.estimate() - robot.pose)
+        e[2] = math.atan2(math.sin(e[2]), math.cos(e[2]))
+        return e
 
     def try_plan(t: float, start) -> bool:
-        nonlocal path, last_plan_t, plan_fail_since, replans
+        """Plans to the current waypoint; a failure keeps the old path and starts the
+        patience clock. A new plan to the same waypoint counts as a re-plan."""
+        nonlocal path, path_wp, last_plan_t, plan_fail_since, replans
         last_plan_t = t
         try:
-            new = P.plan(cms.global_costmap(), start, route[wp_i])
+            new = P.plan(cms.global_costmap(), start, _plan_goal(route, wp_i, start))
         except PlanFailed:
             if plan_fail_since is None:
                 plan_fail_since = t
             return False
-        if path is not None:
+        if path is not None and path_wp == wp_i:
             replans += 1
-        path = new
+        path, path_wp = new, wp_i
         plan_fail_since = None
         global_plans.append((t, new.copy()))
         return True
@@ -170,8 +196,7 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
     k = 0
     t = 0.0
     est = robot.estimate()
-    if not try_plan(0.0, est):
-        outcome = cause = "no_plan"
+    try_plan(0.0, est)      # a failure is retried in the loop until planner_patience_s
     while outcome == "timeout" and k < n_max:
         t = k * dt_c
         if t > t_limit + 1e-9:
@@ -181,15 +206,21 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
         # ---- sensing: scans completed since the last cycle
         for sc in pending_scans:
             sp = est_at(sc.stamp)
-            c, s = math.cos(sp[2]), math.sin(sp[2])
             lm = config.lidar
-            laser = (sp[0] + c * lm.mount_x - s * lm.mount_y, sp[1] + s * lm.mount_x + c * lm.mount_y,
-                     sp[2] + lm.mount_yaw)
-            cms.update_scan(sc.ranges, sc.angle_min, sc.angle_increment, laser, sc.range_min)
+            mount = np.array([lm.mount_x, lm.mount_y, lm.mount_yaw])
+            laser = tuple(_compose(sp[None, :], mount[None, :])[0])
+            # Per-beam laser poses as the TF tree gives them (laser_geometry's high-fidelity
+            # projection that costmap_2d uses): the map pose at the stamp moved by the odometry
+            # between the stamp and each beam's time.
+            bt = sc.stamp + np.arange(sc.ranges.size) * sc.time_increment
+            od = odom_hist.at(bt)
+            beams = _compose(_compose(sp[None, :], _relative(od[0], od)), mount[None, :])
+            cms.update_scan(sc.ranges, sc.angle_min, sc.angle_increment, beams, sc.range_min)
             tracks = P.track(sc, laser, cms.static_costmap)
             if record:
                 scans_log.append((sc.stamp, sc.ranges.copy()))
-        if pending_scans and record:
+        sensed = bool(pending_scans)
+        if sensed and record:
             tracks_log.append((t, P.tracks_array(tracks)))
         pending_scans = []
         cms.clear_footprint(est)
@@ -206,16 +237,20 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
             else:
                 wp_i += 1
                 P.reset()
-                if not try_plan(t, est) and path is None:
-                    outcome = cause = "no_plan"
+                try_plan(t, est)
         if outcome != "timeout":
             _log_cycle(L, modes, k, t, start_state, est, (0.0, 0.0), math.nan, math.nan, "goal_reached",
                        math.nan, path, config, obstacles, wp_i, math.nan, math.nan)
+            plan_index[k] = len(global_plans) - 1
             k += 1
             break
 
-        # ---- blocked path: remaining path cells lethal in the global costmap
-        if path is not None and t - last_plan_t >= config.replan_min_interval_s:
+        # ---- a failed plan is retried (move_base's planner_frequency), then patience runs out
+        if plan_fail_since is not None and t - last_plan_t >= config.replan_min_interval_s:
+            try_plan(t, est)
+        # ---- blocked path: remaining path cells lethal in the global costmap (which changes
+        # only when a scan came in)
+        if sensed and path is not None and t - last_plan_t >= config.replan_min_interval_s:
             i0 = _nearest_index(path, est)
             rest = path[i0:]
             if config.lookahead_check_m is not None:
@@ -224,78 +259,74 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
             if cms.lethal_along(rest[:, :2]).any():
                 try_plan(t, est)
 
-        # ---- local planner
-        lc = cms.local_costmap(est)
-        w0 = time.perf_counter()
-        cmd = P.compute(lc, est, (robot.enc_v, robot.enc_w), path, tracks)
-        dec_ms = (time.perf_counter() - w0) * 1e3
-        if cmd.mode in ("replan", "no_valid_command") and t - last_plan_t >= config.replan_min_interval_s:
+        # ---- local planner (no plan to the current waypoint yet: stand still, as move_base)
+        if path_wp == wp_i:
+            lc = cms.local_costmap(est)
+            w0 = time.perf_counter()
+            cmd = P.compute(lc, est, (robot.enc_v, robot.enc_w), path, tracks)
+            dec_ms = (time.perf_counter() - w0) * 1e3
+        else:
+            cmd = LocalCommand(v=0.0, w=0.0, mode="no_plan", trajectory=None, compute_ms=math.nan,
+                               lateral_error=math.nan, replan=False)
+            dec_ms = math.nan
+        wants = getattr(cmd, "replan", False) or cmd.mode in ("replan", "no_valid_command")
+        if wants and t - last_plan_t >= config.replan_min_interval_s:
             try_plan(t, est)
         if plan_fail_since is not None and t - plan_fail_since >= config.planner_patience_s:
             outcome = cause = "no_plan"
         v_cmd, w_cmd = (cmd.v, cmd.w)
         if not (math.isfinite(v_cmd) and math.isfinite(w_cmd)):
             v_cmd, w_cmd = 0.0, 0.0
-        brake = cmd.mode in ("stop", "no_valid_command")
+        brake = cmd.mode in ("stop", "no_valid_command", "no_plan")
         robot.command(t, v_cmd, w_cmd, brake)
         if cmd.trajectory is not None:
             local_plans.append((t, cmd.trajectory))
         if record:
             odom_log[k] = robot.odom
 
-        # ---- physics and collisions until the next cycle
-        near = np.hypot(world.trunks[:, 0] - robot.pose[0], world.trunks[:, 1] - robot.pose[1]) < 3.0
-        trunks_near = world.trunks[near]
-        min_trunk, min_obs = math.inf, math.inf
-        hit = None
+        # ---- physics until the next cycle, then the collision checks of its steps (batched)
+        steps = np.empty((n_sub, 3))
+        step_v = np.empty(n_sub)
+        step_d = np.empty(n_sub)
         for j in range(n_sub):
             tp = t + j * dt_p
             for o in obstacles:
                 o.maybe_trigger(tp, robot.pose[0], robot.pose[1], robot.pose[2], robot.true_v)
-            prev = robot.pose[:2].copy()
+                o.yield_to(tp, dt_p, robot.pose, hl, hw)
+            x0, y0 = robot.pose[0], robot.pose[1]
             robot.step(tp, dt_p)
-            distance += math.hypot(robot.pose[0] - prev[0], robot.pose[1] - prev[1])
-            tn = tp + dt_p
-            hist.add(tn, robot.pose)
-            x, y, yaw = robot.pose
-            if trunks_near.shape[0]:
-                ct = rect_disc_clearance(x, y, yaw, hl, hw, trunks_near[:, 0], trunks_near[:, 1], trunks_near[:, 2])
-                m = float(ct.min())
-                min_trunk = min(min_trunk, m)
-                if m <= 0.0 and hit is None:
-                    hit = "collision:trunk"
-            clear = []
-            if obj_discs.shape[0]:
-                c = rect_disc_clearance(x, y, yaw, hl, hw, obj_discs[:, 0], obj_discs[:, 1], obj_discs[:, 2])
-                clear += list(zip(c, obj_disc_ids))
-            if s_boxes.shape[0]:
-                clear += list(zip(rect_box_clearance(x, y, yaw, hl, hw, s_boxes), s_box_ids))
-            for o in obstacles:
-                g = o.geometry(tn)
-                c = (rect_box_clearance(x, y, yaw, hl, hw, g[None, :])[0] if o.is_box else
-                     rect_disc_clearance(x, y, yaw, hl, hw, g[0:1], g[1:2], g[2:3])[0])
-                clear.append((c, o.name))
-            for c, name in clear:
-                min_obs = min(min_obs, float(c))
-                if c <= 0.0 and hit is None:
-                    hit = f"collision:obstacle:{name}"
-            while next_scan + lidar.spec.period <= tn + 1e-9:
+            step_d[j] = math.hypot(robot.pose[0] - x0, robot.pose[1] - y0)
+            step_v[j] = robot.true_v
+            steps[j] = robot.pose
+            hist.add(tp + dt_p, robot.pose)
+            odom_hist.add(tp + dt_p, robot.odom)
+            while next_scan + lidar.spec.period <= tp + dt_p + 1e-9:
                 pending_scans.append(lidar.scan(next_scan, hist.at, s_discs, s_boxes, obstacles))
                 next_scan += lidar.spec.period
-            if hit is not None:
-                outcome, cause, t_coll = "collision", hit, tn
-                break
+        times = t + dt_p * np.arange(1, n_sub + 1)
+        ct, co, names = _step_clearances(steps, times, world.trunks, obj_discs, obj_disc_ids, s_boxes,
+                                         s_box_ids, obstacles, hl, hw)
+        contact = np.nonzero((ct <= 0.0) | (co <= 0.0))[0]
+        last = int(contact[0]) if contact.size else n_sub - 1
+        distance += float(step_d[:last + 1].sum())
+        min_trunk = float(ct[:last + 1].min())
+        min_obs = float(co[:last + 1].min())
+        if contact.size:
+            cause = "collision:trunk" if ct[last] <= 0.0 else f"collision:obstacle:{names[last]}"
+            outcome, t_coll, v_coll = "collision", float(times[last]), float(step_v[last])
         _log_cycle(L, modes, k, t, start_state, est, (v_cmd, w_cmd), dec_ms, cmd.compute_ms, cmd.mode,
                    cmd.lateral_error, path, config, obstacles, wp_i, min_trunk, min_obs)
+        plan_index[k] = len(global_plans) - 1
         k += 1
 
     n = k
+    _path_metrics(L, n, plan_index, global_plans, config.reference_line)
     out = {key: arr[:n] for key, arr in L.items()}
     ref = None if config.reference_line is None else np.asarray(config.reference_line, dtype=float)
     log = EpisodeLog(
         **out, mode=np.array(modes[:n], dtype=object), global_plans=global_plans, local_plans=local_plans,
         outcome=outcome, cause=cause, time_to_goal=t_goal, distance=distance, replans=replans,
-        collision_time=t_coll, seed=int(seed), obstacle_names=[o.name for o in obstacles],
+        collision_time=t_coll, collision_speed=v_coll, seed=int(seed), obstacle_names=[o.name for o in obstacles],
         obstacle_radii=np.array([o.bounding_radius for o in obstacles]), trunks=world.trunks.copy(),
         static_objects=list(world.objects), route=route.copy(), reference_line=ref,
         world_size=(world.width, world.height), wall_time_s=time.perf_counter() - wall0,
@@ -306,6 +337,59 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
             range_min=lidar.spec.range_min, range_max=lidar.spec.range_max),
         laser_mount=(config.lidar.mount_x, config.lidar.mount_y, config.lidar.mount_yaw))
     return log
+
+
+def _compose(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Pose composition a (+) b of (N, 3) arrays (b expressed in a's frame)."""
+    c, s = np.cos(a[:, 2]), np.sin(a[:, 2])
+    out = np.empty((max(a.shape[0], b.shape[0]), 3))
+    out[:, 0] = a[:, 0] + c * b[:, 0] - s * b[:, 1]
+    out[:, 1] = a[:, 1] + s * b[:, 0] + c * b[:, 1]
+    out[:, 2] = a[:, 2] + b[:, 2]
+    return out
+
+
+def _relative(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """b expressed in the frame of pose a (a (-) b): a (3,), b (N, 3)."""
+    c, s = math.cos(a[2]), math.sin(a[2])
+    dx, dy = b[:, 0] - a[0], b[:, 1] - a[1]
+    return np.stack([c * dx + s * dy, -s * dx + c * dy, b[:, 2] - a[2]], axis=1)
+
+
+def _step_clearances(poses, times, trunks, obj_discs, obj_ids, boxes, box_ids, obstacles, hl, hw):
+    """Footprint clearances [m] at each physics step: to the nearest trunk (S,), to the nearest
+    other object (S,) and that object's id per step. Exact rectangle-disc / rectangle-box."""
+    S = poses.shape[0]
+    x, y, yaw = poses[:, 0:1], poses[:, 1:2], poses[:, 2:3]
+    ct = np.full(S, np.inf)
+    if trunks.shape[0]:
+        cx, cy = poses[S // 2, 0], poses[S // 2, 1]
+        near = trunks[np.hypot(trunks[:, 0] - cx, trunks[:, 1] - cy) < 2.0 + trunks[:, 2]]
+        if near.shape[0]:
+            ct = rect_disc_clearance(x, y, yaw, hl, hw, near[None, :, 0], near[None, :, 1],
+                                     near[None, :, 2]).min(axis=1)
+    cols, ids = [], []
+    if obj_discs.shape[0]:
+        cols.append(rect_disc_clearance(x, y, yaw, hl, hw, obj_discs[None, :, 0], obj_discs[None, :, 1],
+                                        obj_discs[None, :, 2]))
+        ids += list(obj_ids)
+    if boxes.shape[0]:
+        cols.append(np.array([rect_box_clearance(p[0], p[1], p[2], hl, hw, boxes) for p in poses]))
+        ids += list(box_ids)
+    for o in obstacles:
+        if o.is_box:
+            c = np.array([rect_box_clearance(p[0], p[1], p[2], hl, hw, o.geometry(ti)[None, :])[0]
+                          for p, ti in zip(poses, times)])
+        else:
+            q = o.position(times)
+            c = rect_disc_clearance(poses[:, 0], poses[:, 1], poses[:, 2], hl, hw, q[:, 0], q[:, 1], o.radius)
+        cols.append(c.reshape(S, 1))
+        ids.append(o.name)
+    if not cols:
+        return ct, np.full(S, np.inf), [""] * S
+    allc = np.concatenate(cols, axis=1)
+    j = allc.argmin(axis=1)
+    return ct, allc[np.arange(S), j], [ids[i] for i in j]
 
 
 def _log_cycle(L, modes, k, t, start_state, est, cmd, dec_ms, core_ms, mode, lat_err, path, config,
@@ -326,8 +410,19 @@ def _log_cycle(L, modes, k, t, start_state, est, cmd, dec_ms, core_ms, mode, lat
     modes.append(str(mode))
     for i, o in enumerate(obstacles):
         L["obstacle_xy"][k, i] = o.position(t)
-    if path is not None and np.isfinite(p).all():
-        L["path_distance"][k] = polyline_distance(p[None, :2], path)[0]
-    ref = config.reference_line if config.reference_line is not None else path
-    if ref is not None and np.isfinite(p).all():
-        L["lateral_deviation"][k] = polyline_distance(p[None, :2], np.asarray(ref, dtype=float))[0]
+
+
+def _path_metrics(L, n, plan_index, global_plans, reference_line):
+    """Distance of the true pose to the global path in use at each cycle, and to the reference
+    line (None: that same path), computed in one batch per plan."""
+    p = L["pose_true"][:n, :2]
+    pd = np.full(n, np.nan)
+    for j, (_, plan) in enumerate(global_plans):
+        sel = np.where(plan_index[:n] == j)[0]
+        if sel.size:
+            pd[sel] = polyline_distance(p[sel], plan)
+    L["path_distance"][:n] = pd
+    if reference_line is None:
+        L["lateral_deviation"][:n] = pd
+    else:
+        L["lateral_deviation"][:n] = polyline_distance(p, np.asarray(reference_line, dtype=float))
