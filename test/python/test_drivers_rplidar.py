@@ -53,7 +53,7 @@ def test_streams_revolutions_at_the_a1_rate(lidar):
         scan = _rp.build_scan(r.samples)
         assert scan.status == _rp.ScanStatus.OK and len(scan.ranges) == 360
         finite = np.isfinite(scan.ranges)
-        assert finite.mean() > 0.9 and np.all(scan.ranges[finite] < 4.0)
+        assert finite.mean() > 0.9 and np.all(scan.ranges[finite] < 4.5)  # room corner: 4.19 m
         assert drv.stats()["bytes_dropped"] == 0
     finally:
         drv.stop()
