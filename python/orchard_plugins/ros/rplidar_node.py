@@ -37,25 +37,40 @@ def make_scan_message(rev, data, frame_id):
     return msg
 
 
+def read_params(rospy):
+    """LidarParams from the private parameters; the dataclass holds the defaults."""
+    p = LidarParams()
+    for field in ("serial_port", "serial_baudrate", "scan_timeout", "reconnect_interval"):
+        default = getattr(p, field)
+        setattr(p, field, type(default)(rospy.get_param("~" + field, default)))
+    p.validate()
+    return p
+
+
+def read_scan_params(rospy):
+    """ScanBuildParams from the private parameters; the C++ struct holds the defaults
+    (range_min 0.15 m, range_max 12 m, angle_compensate true, inverted false)."""
+    build = _rp.ScanBuildParams()
+    for field in ("inverted", "angle_compensate", "range_min", "range_max"):
+        default = getattr(build, field)
+        setattr(build, field, type(default)(rospy.get_param("~" + field, default)))
+    build.validate()
+    return build
+
+
 def main(argv=None):
     import rospy
     from sensor_msgs.msg import LaserScan
 
     rospy.myargv(argv if argv is not None else sys.argv)
     rospy.init_node("rplidar_node")
-    params = LidarParams(
-        serial_port=rospy.get_param("~serial_port", "/dev/ttyUSB0"),
-        serial_baudrate=int(rospy.get_param("~serial_baudrate", 115200)),
-        scan_timeout=float(rospy.get_param("~scan_timeout", 1.0)),
-        reconnect_interval=float(rospy.get_param("~reconnect_interval", 0.5)),
-    )
+    try:
+        params = read_params(rospy)
+        build = read_scan_params(rospy)
+    except ValueError as exc:
+        rospy.logfatal("rplidar_node: bad parameter: %s", exc)
+        return 1
     frame_id = rospy.get_param("~frame_id", "laser")
-    build = _rp.ScanBuildParams()
-    build.inverted = bool(rospy.get_param("~inverted", False))
-    build.angle_compensate = bool(rospy.get_param("~angle_compensate", True))
-    build.range_min = float(rospy.get_param("~range_min", 0.15))
-    build.range_max = float(rospy.get_param("~range_max", 12.0))
-    build.validate()
     pub = rospy.Publisher("scan", LaserScan, queue_size=10)
 
     def on_scan(rev):

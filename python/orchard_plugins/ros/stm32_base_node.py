@@ -65,12 +65,16 @@ def main(argv=None):
 
     rospy.myargv(argv if argv is not None else sys.argv)
     rospy.init_node("stm32_base_node")
-    params = read_params(rospy)
+    try:
+        params = read_params(rospy)
+        pose_cov = _diag6(rospy.get_param("~pose_covariance_diagonal", DEFAULT_COVARIANCE))
+        twist_cov = _diag6(rospy.get_param("~twist_covariance_diagonal", DEFAULT_COVARIANCE))
+    except ValueError as exc:
+        rospy.logfatal("stm32_base_node: bad parameter: %s", exc)
+        return 1
     odom_frame = rospy.get_param("~odom_frame", "odom")
     base_frame = rospy.get_param("~base_frame", "base_link")
     publish_tf = bool(rospy.get_param("~publish_tf", True))
-    pose_cov = _diag6(rospy.get_param("~pose_covariance_diagonal", DEFAULT_COVARIANCE))
-    twist_cov = _diag6(rospy.get_param("~twist_covariance_diagonal", DEFAULT_COVARIANCE))
 
     odom_pub = rospy.Publisher("odom", Odometry, queue_size=20)
     battery_pub = rospy.Publisher("battery", BatteryState, queue_size=2)
