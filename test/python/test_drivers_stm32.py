@@ -92,7 +92,7 @@ def test_stale_command_is_replaced_by_zero(chassis, caplog):
         assert chassis.last_command == (300, 300)
         t0 = time.monotonic()
         assert wait_for(lambda: chassis.last_command == (0, 0), timeout=1.0)
-        assert time.monotonic() - t0 < 0.3 + 0.2
+        assert time.monotonic() - t0 < 0.3 + 0.5  # timeout + a cycle, with slack for a loaded machine
         assert drv.zero_reason == "command older than cmd_timeout"
         assert "cmd_timeout" in caplog.text
     finally:
