@@ -138,3 +138,25 @@ def test_stm32_base_node_cmd_vel_odom_tf_estop(rospy_node):
         out = stop_node(proc)
         emu.close()
     assert "Traceback" not in out, out
+
+
+def test_stm32_base_node_diagnostics_report_a_lost_link(rospy_node):
+    from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+
+    rospy = rospy_node
+    emu = ChassisEmulator().start()
+    diags = Latest()
+    sub = rospy.Subscriber("/diagnostics", DiagnosticArray, diags)
+    proc = start_node("stm32_base_node", "base_diag_test", {"port": emu.path, "link_timeout": 0.3})
+    try:
+        assert wait_for(lambda: diags.msg is not None and diags.msg.status[0].level == DiagnosticStatus.OK,
+                        timeout=20.0)
+        emu.set_silent(True)
+        assert wait_for(lambda: diags.msg.status[0].level == DiagnosticStatus.ERROR, timeout=5.0)
+        values = {kv.key: kv.value for kv in diags.msg.status[0].values}
+        assert values["link_ok"] == "False" and values["zero_reason"] == "link down"
+    finally:
+        sub.unregister()
+        out = stop_node(proc)
+        emu.close()
+    assert "Traceback" not in out, out

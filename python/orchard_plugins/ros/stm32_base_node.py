@@ -57,7 +57,6 @@ def fault_text(flags):
 def main(argv=None):
     import rospy
     import tf2_ros
-    from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
     from geometry_msgs.msg import TransformStamped, Twist
     from nav_msgs.msg import Odometry
     from sensor_msgs.msg import BatteryState
@@ -78,7 +77,12 @@ def main(argv=None):
 
     odom_pub = rospy.Publisher("odom", Odometry, queue_size=20)
     battery_pub = rospy.Publisher("battery", BatteryState, queue_size=2)
-    diag_pub = rospy.Publisher("diagnostics", DiagnosticArray, queue_size=2)
+    try:  # Debian package python3-diagnostic-msgs
+        from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+    except ImportError:
+        DiagnosticArray = None
+        rospy.logwarn("stm32_base_node: diagnostic_msgs is not installed: no diagnostics topic")
+    diag_pub = rospy.Publisher("diagnostics", DiagnosticArray, queue_size=2) if DiagnosticArray else None
     tf_pub = tf2_ros.TransformBroadcaster() if publish_tf else None
 
     def on_odom(o):
@@ -147,7 +151,8 @@ def main(argv=None):
 
     rospy.Subscriber("cmd_vel", Twist, on_cmd, queue_size=1)
     rospy.Subscriber("e_stop", Bool, on_estop, queue_size=1)
-    rospy.Timer(rospy.Duration(1.0), publish_diagnostics)
+    if diag_pub is not None:
+        rospy.Timer(rospy.Duration(1.0), publish_diagnostics)
     rospy.loginfo("stm32_base_node: %s at %d baud, track width %.3f m", params.port, params.baud, params.track_width)
     driver.start()
     rospy.on_shutdown(driver.stop)
