@@ -164,6 +164,10 @@ def test_record_and_bag(tmp_path):
               "/move_base/ImprovedDWAPlanner/local_plan", "/sim/obstacles"):
         assert t in topics, t
     assert len(data["/scan"]) == len(log.scans)
+    log2 = run_episode(_cfg(time_limit_s=1.0, plan_name="GlobalPlanner"), 1, planners=StraightLinePlanners(),
+                       record=True)
+    topics, _ = read_bag(log2.write_bag(str(tmp_path / "ep2.bag")))
+    assert "/move_base/GlobalPlanner/plan" in topics
     with pytest.raises(ValueError, match="record"):
         run_episode(_cfg(time_limit_s=1.0), 1, planners=StraightLinePlanners()).write_bag(str(tmp_path / "x.bag"))
 

@@ -178,14 +178,16 @@ class EpisodeLog:
     odom_pose: Optional[np.ndarray] = None
     tracks: Optional[List[Tuple[float, np.ndarray]]] = None
     laser_mount: Tuple[float, float, float] = (0.0, 0.0, 0.0)
+    plan_name: str = "ImprovedAStarPlanner"  #: EpisodeConfig.plan_name (bag topic of the plan)
 
     @property
     def success(self) -> bool:
         return self.outcome == "success"
 
-    def write_bag(self, path: str, plan_name: str = "ImprovedAStarPlanner") -> str:
+    def write_bag(self, path: str, plan_name: Optional[str] = None) -> str:
         """Writes a ROS 1 bag (orchard_plugins.bagio) with /odom, /scan, /cmd_vel, /tf
-        (map -> odom -> base_link -> laser), /move_base/<plan_name>/plan, the local plan and the
-        tracked obstacles as markers. Needs ``record=True``."""
+        (map -> odom -> base_link -> laser), /move_base/<plan_name>/plan (default: the
+        config's plan_name), the local plan and the tracked obstacles as markers. Needs
+        ``record=True``."""
         from .bag import write_episode_bag
-        return write_episode_bag(self, path, plan_name)
+        return write_episode_bag(self, path, plan_name or self.plan_name)

@@ -335,7 +335,8 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
             angle_min=lidar.spec.angle_min, angle_increment=lidar.spec.angle_increment,
             time_increment=lidar.spec.time_increment, scan_time=lidar.spec.period,
             range_min=lidar.spec.range_min, range_max=lidar.spec.range_max),
-        laser_mount=(config.lidar.mount_x, config.lidar.mount_y, config.lidar.mount_yaw))
+        laser_mount=(config.lidar.mount_x, config.lidar.mount_y, config.lidar.mount_yaw),
+        plan_name=config.plan_name)
     return log
 
 
