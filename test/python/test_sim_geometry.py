@@ -64,3 +64,16 @@ def test_rect_box_clearance_known_cases():
     assert c[2] == 0.0
     c = rect_box_clearance(0.0, 0.0, 0.0, hl, hw, np.array([[1.2, 0.0, 0.5, 0.5, math.pi / 4]]))
     assert c[0] == pytest.approx(1.2 - 0.5 * math.sqrt(2) - 0.3)
+
+
+def test_world_clearances_names_the_nearest_object():
+    from orchard_plugins.sim import MovingObstacle, OrchardSpec, OrchardWorld, StaticObject, world_clearances
+    w = OrchardWorld(OrchardSpec(rows=2, trees_per_row=2, headland_x=1.0, headland_y=1.0,
+                                 extra_objects=[StaticObject(x=1.0, y=2.0, radius=0.1, name="rock")]))
+    walker = MovingObstacle("bob", [(0.0, 2.0, 2.0), (1.0, 1.0, 2.0)], radius=0.2, start_time=0.0)
+    poses = np.array([[1.0, 1.5, 0.0], [1.0, 1.5, 0.0]])
+    ct, co, ids = world_clearances(w, [walker], poses, np.array([0.0, 1.0]), 0.3, 0.25)
+    # trunk (1, 1) r 0.075: 0.5 - 0.25 - 0.075; rock (1, 2) r 0.1: 0.5 - 0.25 - 0.1
+    assert np.allclose(ct, 0.175) and co[0] == pytest.approx(0.15) and ids[0] == "rock"
+    # at t = 1 the walker stands on the rock's spot: inside the footprint's reach
+    assert ids[1] == "bob" and co[1] == pytest.approx(0.5 - 0.25 - 0.2)

@@ -4,6 +4,7 @@ costmap_2d-style costmaps and the closed loop that drives the project's planners
 The simulator knows nothing of what the planners will do: they see only the simulated scan, the
 odometry and the localisation estimate. See docs/simulator.md for every model and parameter.
 """
+from .collision import step_clearances, world_clearances
 from .costmaps import CostmapSpec, OrchardCostmaps
 from .episode import OUTCOMES, EpisodeConfig, EpisodeLog
 from .lidar import Lidar, LidarSpec, Scan
@@ -19,4 +20,5 @@ __all__ = [
     "RobotSpec", "Robot",
     "CostmapSpec", "OrchardCostmaps",
     "EpisodeConfig", "EpisodeLog", "OUTCOMES", "run_episode", "build_world",
+    "step_clearances", "world_clearances",
 ]

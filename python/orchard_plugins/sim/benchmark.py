@@ -23,7 +23,8 @@ from ._deps import DefaultPlanners
 from .costmaps import CostmapSpec, OrchardCostmaps
 from .episode import EpisodeConfig
 from .lidar import Lidar, LidarSpec
-from .loop import _PoseHistory, _step_clearances, run_episode
+from .collision import step_clearances
+from .loop import _PoseHistory, run_episode
 from .obstacles import MovingObstacle, ObstacleSpec
 from .robot import Robot, RobotSpec
 from .world import OrchardSpec, OrchardWorld
@@ -64,7 +65,7 @@ def _components(n: int) -> List[tuple]:
         ("rolling local costmap 4x4 m + inflation", _time(lambda: cms.local_costmap((10.0, 3.0, 0.0)), n)),
         ("global costmap + inflation", _time(lambda: cms.global_costmap(), max(n // 10, 5))),
         ("collision checks of one cycle (5 steps)",
-         _time(lambda: _step_clearances(steps, times, world.trunks, empty, [], boxes, [], [ob], 0.3, 0.25), n)),
+         _time(lambda: step_clearances(steps, times, world.trunks, empty, [], boxes, [], [ob], 0.3, 0.25), n)),
         ("robot physics step", _time(lambda: robot.step(0.5, 0.02), n)),
     ]
 

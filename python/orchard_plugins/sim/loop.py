@@ -23,7 +23,7 @@ import numpy as np
 from ._deps import DefaultPlanners, LocalCommand, PlanFailed
 from .costmaps import OrchardCostmaps
 from .episode import EpisodeConfig, EpisodeLog
-from .geometry import rect_box_clearance, rect_disc_clearance
+from .collision import step_clearances
 from .lidar import Lidar
 from .obstacles import MovingObstacle, draw_obstacles
 from .robot import Robot
@@ -304,7 +304,7 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
                 pending_scans.append(lidar.scan(next_scan, hist.at, s_discs, s_boxes, obstacles))
                 next_scan += lidar.spec.period
         times = t + dt_p * np.arange(1, n_sub + 1)
-        ct, co, names = _step_clearances(steps, times, world.trunks, obj_discs, obj_disc_ids, s_boxes,
+        ct, co, names = step_clearances(steps, times, world.trunks, obj_discs, obj_disc_ids, s_boxes,
                                          s_box_ids, obstacles, hl, hw)
         contact = np.nonzero((ct <= 0.0) | (co <= 0.0))[0]
         last = int(contact[0]) if contact.size else n_sub - 1
@@ -355,42 +355,6 @@ def _relative(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     c, s = math.cos(a[2]), math.sin(a[2])
     dx, dy = b[:, 0] - a[0], b[:, 1] - a[1]
     return np.stack([c * dx + s * dy, -s * dx + c * dy, b[:, 2] - a[2]], axis=1)
-
-
-def _step_clearances(poses, times, trunks, obj_discs, obj_ids, boxes, box_ids, obstacles, hl, hw):
-    """Footprint clearances [m] at each physics step: to the nearest trunk (S,), to the nearest
-    other object (S,) and that object's id per step. Exact rectangle-disc / rectangle-box."""
-    S = poses.shape[0]
-    x, y, yaw = poses[:, 0:1], poses[:, 1:2], poses[:, 2:3]
-    ct = np.full(S, np.inf)
-    if trunks.shape[0]:
-        cx, cy = poses[S // 2, 0], poses[S // 2, 1]
-        near = trunks[np.hypot(trunks[:, 0] - cx, trunks[:, 1] - cy) < 2.0 + trunks[:, 2]]
-        if near.shape[0]:
-            ct = rect_disc_clearance(x, y, yaw, hl, hw, near[None, :, 0], near[None, :, 1],
-                                     near[None, :, 2]).min(axis=1)
-    cols, ids = [], []
-    if obj_discs.shape[0]:
-        cols.append(rect_disc_clearance(x, y, yaw, hl, hw, obj_discs[None, :, 0], obj_discs[None, :, 1],
-                                        obj_discs[None, :, 2]))
-        ids += list(obj_ids)
-    if boxes.shape[0]:
-        cols.append(np.array([rect_box_clearance(p[0], p[1], p[2], hl, hw, boxes) for p in poses]))
-        ids += list(box_ids)
-    for o in obstacles:
-        if o.is_box:
-            c = np.array([rect_box_clearance(p[0], p[1], p[2], hl, hw, o.geometry(ti)[None, :])[0]
-                          for p, ti in zip(poses, times)])
-        else:
-            q = o.position(times)
-            c = rect_disc_clearance(poses[:, 0], poses[:, 1], poses[:, 2], hl, hw, q[:, 0], q[:, 1], o.radius)
-        cols.append(c.reshape(S, 1))
-        ids.append(o.name)
-    if not cols:
-        return ct, np.full(S, np.inf), [""] * S
-    allc = np.concatenate(cols, axis=1)
-    j = allc.argmin(axis=1)
-    return ct, allc[np.arange(S), j], [ids[i] for i in j]
 
 
 def _log_cycle(L, modes, k, t, start_state, est, cmd, dec_ms, core_ms, mode, lat_err, path, config,
