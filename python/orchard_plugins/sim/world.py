@@ -264,18 +264,17 @@ class OrchardWorld:
 
 
 def polyline_distance(points: np.ndarray, line: np.ndarray) -> np.ndarray:
-    """Distance [m] of each of ``points`` (K, 2) to the polyline ``line`` (N, 2), vectorised."""
+    """Distance [m] of each of ``points`` (K, 2) to the polyline ``line`` (N, 2 or 3): the
+    core's path projection (``_core.GlobalPath.project``, the one the local planner's re-plan
+    trigger and ``analysis.metrics`` use), exact over every segment. Non-finite points give
+    NaN; an empty line gives inf."""
+    from ._deps import project_distances
     p = np.asarray(points, dtype=float).reshape(-1, 2)
-    line = np.asarray(line, dtype=float)[:, :2]
-    if line.shape[0] == 0:
+    line = np.asarray(line, dtype=float)
+    if line.ndim != 2 or line.shape[0] == 0 or line.shape[1] < 2:
         return np.full(p.shape[0], np.inf)
-    if line.shape[0] == 1:
-        return np.hypot(p[:, 0] - line[0, 0], p[:, 1] - line[0, 1])
-    a, b = line[:-1], line[1:]
-    ab = b - a
-    L2 = np.maximum((ab ** 2).sum(1), 1e-18)
-    ap = p[:, None, :] - a[None, :, :]
-    t = np.clip((ap * ab[None]).sum(2) / L2[None], 0.0, 1.0)
-    d = ap - t[..., None] * ab[None]
-    return np.sqrt((d ** 2).sum(2)).min(1)
-
+    out = np.full(p.shape[0], np.nan)
+    ok = np.isfinite(p).all(axis=1)
+    if ok.any():
+        out[ok] = project_distances(p[ok], line)
+    return out
