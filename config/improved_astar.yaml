@@ -12,6 +12,7 @@ ImprovedAStarPlanner:
   inscribed_radius: 0.25  # [m] cells closer than this to an obstacle are never on a path
   allow_unknown: true     # unknown cells are traversable
   default_tolerance: 0.0  # [m] plan to the nearest free cell within this of a blocked goal
+  escape_start: true      # a start inside the inflated (not lethal) zone is left outward
   heuristic: octile       # octile | euclidean | zero
   lethal_cost: 254        # [cost] cells at or above this are obstacles
   max_expansions: 0       # [-] cap on expansions (0 = none)

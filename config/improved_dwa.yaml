@@ -12,7 +12,7 @@ ImprovedDWAPlanner:
   target_vel_x: 0.3                 # [m/s] operating speed: normal samples are capped to it
   footprint_length: 0.60            # [m] rectangle along x, centred on base_link
   footprint_width: 0.50             # [m] rectangle along y
-  footprint_padding: 0.0            # [m] added on every side
+  footprint_padding: 0.02           # [m] added on every side
   footprint_circle_spacing: 0.25    # [m] pitch of the covering circles
   # trajectory sampling
   vx_samples: 20                    # linear velocity samples of the window
@@ -85,6 +85,7 @@ ImprovedDWAPlanner:
     range_noise_ratio: 0.01         # [-] 1-sigma range noise as a fraction of the range
     range_noise_min: 0.005          # [m] lower bound of that sigma
     breakpoint_lambda: 0.1745       # [rad] adaptive breakpoint angle (Borges-Aldon), 10 deg
+    breakpoint_max_distance: 0.6    # [m] points farther apart are never one object
     min_cluster_points: 2           # clusters with fewer points are noise
     max_cluster_radius: 0.8         # [m] wider clusters (walls, hedges) are not tracked
     min_radius: 0.05                # [m] lower bound of the reported radius

@@ -1,15 +1,15 @@
 <!-- The robot's hardware drivers alone: STM32 chassis (cmd_vel -> wheels, odom + odom->base_link)
      and RPLIDAR A1 (scan), plus the static base_link -> laser transform of the laser mount. -->
 <launch>
-  <arg name="base_port" default="/dev/ttyUSB0" doc="serial port of the STM32 chassis board"/>
+  <arg name="base_port" default="/dev/ttyACM0" doc="serial port of the STM32 chassis board"/>
   <arg name="base_baud" default="115200" doc="baud rate of the STM32 link"/>
-  <arg name="lidar_port" default="/dev/ttyUSB1" doc="serial port of the RPLIDAR A1"/>
+  <arg name="lidar_port" default="/dev/ttyUSB0" doc="serial port of the RPLIDAR A1"/>
   <arg name="lidar_baud" default="115200" doc="baud rate of the RPLIDAR A1 (A1: 115200)"/>
   <arg name="odom_frame" default="odom"/>
   <arg name="base_frame" default="base_link"/>
   <arg name="laser_frame" default="laser"/>
   <arg name="track_width" default="0.42" doc="[m] wheel separation B (eq. 1)"/>
-  <arg name="max_wheel_speed" default="0.75" doc="[m/s] wheel speed limit"/>
+  <arg name="max_wheel_speed" default="1.0" doc="[m/s] wheel speed limit"/>
   <arg name="cmd_timeout" default="0.5" doc="[s] stale cmd_vel stops the wheels"/>
   <arg name="publish_odom_tf" default="true" doc="false when another node publishes odom->base_link"/>
   <arg name="laser_inverted" default="false" doc="true when the A1 is mounted upside down"/>

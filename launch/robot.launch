@@ -5,9 +5,9 @@
 <launch>
   <arg name="map_file" default="$(find orchard_plugins)/config/maps/orchard_40x20.yaml"
        doc="map_server map (YAML + image)"/>
-  <arg name="base_port" default="/dev/ttyUSB0"/>
+  <arg name="base_port" default="/dev/ttyACM0"/>
   <arg name="base_baud" default="115200"/>
-  <arg name="lidar_port" default="/dev/ttyUSB1"/>
+  <arg name="lidar_port" default="/dev/ttyUSB0"/>
   <arg name="lidar_baud" default="115200"/>
   <arg name="map_frame" default="map"/>
   <arg name="odom_frame" default="odom"/>

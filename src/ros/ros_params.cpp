@@ -86,6 +86,7 @@ ObstacleTrackerParams loadTrackerParams(const ros::NodeHandle& nh) {
   ORCHARD_LOAD(p, range_noise_ratio);
   ORCHARD_LOAD(p, range_noise_min);
   ORCHARD_LOAD(p, breakpoint_lambda);
+  ORCHARD_LOAD(p, breakpoint_max_distance);
   ORCHARD_LOAD(p, min_cluster_points);
   ORCHARD_LOAD(p, max_cluster_radius);
   ORCHARD_LOAD(p, min_radius);

@@ -49,15 +49,15 @@ def test_robot_launch_brings_up_the_paper_stack():
     assert p["/move_base/global_costmap/resolution"].value == 0.05
     assert p["/move_base/ImprovedAStarPlanner/r_safe"].value == 0.4
     assert p["/amcl/odom_model_type"].value == "diff-corrected"
-    assert p["/stm32_base/port"].value == "/dev/ttyUSB0"
-    assert p["/rplidar/serial_port"].value == "/dev/ttyUSB1"
+    assert p["/stm32_base/port"].value == "/dev/ttyACM0"
+    assert p["/rplidar/serial_port"].value == "/dev/ttyUSB0"
     map_server = next(n for n in cfg.nodes if n.type == "map_server")
     map_file = pathlib.Path(map_server.args)
     assert map_file.is_file() and (map_file.parent / "orchard_40x20.pgm").is_file()
 
 
 def test_robot_launch_arguments_override():
-    cfg = load("robot.launch", ["base_port:=/dev/ttyACM0", "lidar_port:=/dev/ttyACM1",
+    cfg = load("robot.launch", ["base_port:=/dev/ttyS5", "lidar_port:=/dev/ttyACM1",
                                 "base_frame:=chassis", "with_drivers:=false",
                                 "global_planner:=global_planner/GlobalPlanner",
                                 "map_file:=/tmp/other.yaml"])
