@@ -15,7 +15,7 @@ APT_PACKAGES=(
   libactionlib-dev ros-move-base-msgs python3-move-base-msgs python3-rosunit   # ROS 1 side
   python3-std-msgs python3-geometry-msgs python3-nav-msgs python3-sensor-msgs     # messages
   python3-visualization-msgs python3-tf2-msgs python3-rosgraph-msgs python3-actionlib-msgs
-  python3-genpy python3-genmsg
+  python3-diagnostic-msgs python3-genpy python3-genmsg
 )
 
 missing=()
