@@ -57,7 +57,6 @@ def fault_text(flags):
 def main(argv=None):
     import rospy
     import tf2_ros
-    from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
     from geometry_msgs.msg import TransformStamped, Twist
     from nav_msgs.msg import Odometry
     from sensor_msgs.msg import BatteryState
@@ -65,16 +64,25 @@ def main(argv=None):
 
     rospy.myargv(argv if argv is not None else sys.argv)
     rospy.init_node("stm32_base_node")
-    params = read_params(rospy)
+    try:
+        params = read_params(rospy)
+        pose_cov = _diag6(rospy.get_param("~pose_covariance_diagonal", DEFAULT_COVARIANCE))
+        twist_cov = _diag6(rospy.get_param("~twist_covariance_diagonal", DEFAULT_COVARIANCE))
+    except ValueError as exc:
+        rospy.logfatal("stm32_base_node: bad parameter: %s", exc)
+        return 1
     odom_frame = rospy.get_param("~odom_frame", "odom")
     base_frame = rospy.get_param("~base_frame", "base_link")
     publish_tf = bool(rospy.get_param("~publish_tf", True))
-    pose_cov = _diag6(rospy.get_param("~pose_covariance_diagonal", DEFAULT_COVARIANCE))
-    twist_cov = _diag6(rospy.get_param("~twist_covariance_diagonal", DEFAULT_COVARIANCE))
 
     odom_pub = rospy.Publisher("odom", Odometry, queue_size=20)
     battery_pub = rospy.Publisher("battery", BatteryState, queue_size=2)
-    diag_pub = rospy.Publisher("diagnostics", DiagnosticArray, queue_size=2)
+    try:  # Debian package python3-diagnostic-msgs
+        from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+    except ImportError:
+        DiagnosticArray = None
+        rospy.logwarn("stm32_base_node: diagnostic_msgs is not installed: no diagnostics topic")
+    diag_pub = rospy.Publisher("diagnostics", DiagnosticArray, queue_size=2) if DiagnosticArray else None
     tf_pub = tf2_ros.TransformBroadcaster() if publish_tf else None
 
     def on_odom(o):
@@ -143,7 +151,8 @@ def main(argv=None):
 
     rospy.Subscriber("cmd_vel", Twist, on_cmd, queue_size=1)
     rospy.Subscriber("e_stop", Bool, on_estop, queue_size=1)
-    rospy.Timer(rospy.Duration(1.0), publish_diagnostics)
+    if diag_pub is not None:
+        rospy.Timer(rospy.Duration(1.0), publish_diagnostics)
     rospy.loginfo("stm32_base_node: %s at %d baud, track width %.3f m", params.port, params.baud, params.track_width)
     driver.start()
     rospy.on_shutdown(driver.stop)
