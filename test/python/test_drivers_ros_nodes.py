@@ -25,8 +25,10 @@ def wait_for(cond, timeout=10.0, period=0.05):
 
 
 def start_node(exe, name, params):
+    # The node imports orchard_plugins the way this test process does (the installed package,
+    # or PYTHONPATH in a development tree); prepending the source tree would hide the installed
+    # _core module behind a source folder that has none.
     env = dict(os.environ)
-    env["PYTHONPATH"] = os.pathsep.join([str(ROOT / "python"), env.get("PYTHONPATH", "")])
     args = [sys.executable, str(ROOT / "nodes" / exe), "__name:=" + name]
     args += ["_%s:=%s" % kv for kv in params.items()]
     return subprocess.Popen(args, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
