@@ -92,7 +92,7 @@ std::string DWAParams::validate() const {
       path_alignment_weight, escape_heading_weight, clearance_cap, conflict_angle,
       forward_clearance, closing_gain, lateral_clearance, path_distance_scale, lookahead,
       replan_lateral_error, local_goal_margin, threat_alpha, threat_warn_on, threat_warn_off,
-      threat_stop_on, threat_stop_off, threat_hold_time, threat_range, threat_horizon,
+      threat_stop_on, threat_stop_off, threat_hold_time, threat_range, threat_horizon, emergency_decel,
       threat_min_lateral, warn_speed_ratio, escape_no_progress_time, escape_progress_distance,
       escape_braking_distance, escape_min_vel, escape_hold_time, rotate_heading_threshold,
       rotate_exit_threshold};
@@ -131,6 +131,7 @@ std::string DWAParams::validate() const {
     err << "threat thresholds must satisfy 0 <= warn_off <= warn_on <= stop_on, warn_off <= stop_off <= stop_on; ";
   if (threat_hold_time < 0.0 || threat_range <= 0.0 || threat_horizon <= 0.0 || threat_min_lateral <= 0.0)
     err << "threat_hold_time >= 0, threat_range, threat_horizon, threat_min_lateral > 0 required; ";
+  if (emergency_decel < acc_lim_x) err << "emergency_decel must be >= acc_lim_x; ";
   if (warn_speed_ratio < 0.0 || warn_speed_ratio > 1.0) err << "warn_speed_ratio must be in [0, 1]; ";
   if (escape_no_progress_time <= 0.0 || escape_hold_time <= 0.0 || escape_progress_distance <= 0.0)
     err << "escape times and progress distance must be > 0; ";
@@ -195,6 +196,7 @@ void ImprovedDWA::configureCritics() {
 void ImprovedDWA::reset() {
   threat_level_ = ThreatLevel::kNone;
   threat_timer_ = 0.0;
+  stop_latched_ = false;
   rotating_ = false;
   progress_ref_s_ = -1.0;
   progress_timer_ = 0.0;
@@ -260,6 +262,29 @@ double ImprovedDWA::lateralThreat(const Pose2D& pose, double v, const Obstacle& 
   if (std::min(x_a, x_b) > reach || std::max(x_a, x_b) < -reach) return 0.0;
   // Eq. 10: T = alpha_t |v_obs sin(theta_obs)| / |d_lat|.
   return params_.threat_alpha * std::fabs(vyr) / std::max(d_lat, params_.threat_min_lateral);
+}
+
+bool ImprovedDWA::stopIsSafe(const Pose2D& pose, double v, const Obstacle& o) const {
+  // Where the robot stands after an emergency stop (emergency_decel), and the obstacle's swept path over the
+  // threat horizon sampled every 0.05 m.
+  // One control period passes before the stop command acts (command latency), then braking.
+  const double d = std::max(v, 0.0) * params_.controller_period +
+                   brakingDistance(std::max(v, 0.0), params_.emergency_decel);
+  TrajPose stop;
+  stop.x = pose.x + d * std::cos(pose.yaw);
+  stop.y = pose.y + d * std::sin(pose.yaw);
+  stop.yaw = pose.yaw;
+  stop.c = std::cos(pose.yaw);
+  stop.s = std::sin(pose.yaw);
+  const double speed = std::hypot(o.vx, o.vy);
+  const double len = speed * params_.threat_horizon;
+  const int n = std::max(1, static_cast<int>(std::ceil(len / 0.05)));
+  for (int i = 0; i <= n; ++i) {
+    const double t = params_.threat_horizon * i / n;
+    if (footprint_.distanceTo(stop, o.x + o.vx * t, o.y + o.vy * t) <= o.radius + footprint_.padding)
+      return false;
+  }
+  return true;
 }
 
 void ImprovedDWA::updateThreat(double T, DWAResult& out) {
@@ -557,6 +582,7 @@ void ImprovedDWA::compute(const DistanceField& field, const GridView& grid, cons
   }
 
   // --- eq. 10: lateral threat with hysteresis ---
+  bool stop_unsafe = false;
   if (p.use_lateral_braking) {
     // The nominal motion (operating speed) decides the collision course, so braking itself
     // does not clear the threat and make the mode chatter.
@@ -569,9 +595,31 @@ void ImprovedDWA::compute(const DistanceField& field, const GridView& grid, cons
       }
     }
     updateThreat(out.threat, out);
-    if (threat_level_ == ThreatLevel::kStop) {
+    // Braking only helps if the robot, once stopped, is out of the obstacle's way; when the
+    // obstacle would walk into the stopped robot, the sampler (which checks every rollout against
+    // the obstacle at the same future time) must drive out of its way instead, uncapped.
+    // While warned, the robot stops at the last point where stopping is still safe (one more
+    // period of motion would put the stopped robot in the obstacle's way).
+    // A stop, once commanded, holds until the threat is over (re-deciding on a still
+    // decelerating robot would release it in the obstacle's way).
+    if (threat_level_ == ThreatLevel::kNone) stop_latched_ = false;
+    bool stop_now = threat_level_ == ThreatLevel::kStop || stop_latched_;
+    if (threat_level_ != ThreatLevel::kNone && out.threat_obstacle >= 0) {
+      const Obstacle& o = obstacles[static_cast<std::size_t>(out.threat_obstacle)];
+      stop_unsafe = !stopIsSafe(pose, v, o);
+      // Moving on (at least at the warn speed, so that a stopped robot stays stopped) for one
+      // more period, could it still stop out of the way?
+      const double v_next = std::max(v, p.warn_speed_ratio * p.target_vel_x);
+      const double step = v_next * p.controller_period;
+      const Pose2D next(pose.x + step * std::cos(pose.yaw), pose.y + step * std::sin(pose.yaw), pose.yaw);
+      if (!stop_unsafe && !stopIsSafe(next, v_next, o)) stop_now = true;
+    }
+    if (stop_latched_) stop_unsafe = false;
+    if (stop_now && !stop_unsafe) {
+      stop_latched_ = true;
       std::ostringstream r;
-      r << "lateral threat T=" << out.threat << " (stop above " << p.threat_stop_on << "): emergency stop";
+      r << "lateral threat T=" << out.threat << " (stop above " << p.threat_stop_on
+        << ", or the last safe stopping point): emergency stop";
       stopWith(DWAMode::kStop, r.str(), out);
       return finish();
     }
@@ -598,11 +646,15 @@ void ImprovedDWA::compute(const DistanceField& field, const GridView& grid, cons
 
   // --- dynamic window sampling (eq. 8) ---
   double vcap = p.target_vel_x;
-  if (threat_level_ == ThreatLevel::kWarn) vcap = std::min(vcap, p.warn_speed_ratio * p.target_vel_x);
+  if (threat_level_ != ThreatLevel::kNone && !stop_unsafe)
+    vcap = std::min(vcap, p.warn_speed_ratio * p.target_vel_x);
   const double v_hi = std::max(win.v_min, std::min(win.v_max, vcap));
   int best = sampleAndScore(win.v_min, v_hi, p.vx_samples, win.w_min, win.w_max, p.vth_samples, false, out);
-  DWAMode mode = threat_level_ == ThreatLevel::kWarn ? DWAMode::kWarn : DWAMode::kNormal;
-  std::string reason = threat_level_ == ThreatLevel::kWarn ? "lateral threat: speed capped" : "";
+  DWAMode mode = threat_level_ != ThreatLevel::kNone ? DWAMode::kWarn : DWAMode::kNormal;
+  std::string reason = threat_level_ == ThreatLevel::kNone
+                           ? ""
+                           : (stop_unsafe ? "lateral threat, but stopping here is in its way: avoiding"
+                                          : "lateral threat: speed capped");
 
   // --- adaptive window expansion: escape velocity candidates ---
   bool blocked = false;
@@ -615,7 +667,10 @@ void ImprovedDWA::compute(const DistanceField& field, const GridView& grid, cons
       progress_timer_ += p.controller_period;  // waiting for a crosser is not a dead-lock
     }
     const bool stalled = progress_timer_ >= p.escape_no_progress_time;
-    if ((best < 0 || stalled) && escape_timer_ <= 0.0) {
+    // Not while a moving obstacle threatens: the escape rollouts are only checked over their
+    // braking horizon, which is a static-world argument.
+    if (threat_level_ != ThreatLevel::kNone) escape_timer_ = 0.0;
+    else if ((best < 0 || stalled) && escape_timer_ <= 0.0) {
       escape_timer_ = p.escape_hold_time;
       progress_timer_ = 0.0;
       ++escapes_since_progress_;

@@ -79,6 +79,7 @@ struct DWAParams {
   double threat_horizon = 6.0;        ///< [s] collision-course look-ahead
   double threat_min_lateral = 0.05;   ///< [m] floor of |d_lat| in eq. 10
   double warn_speed_ratio = 0.5;      ///< [-] warn caps v at this times target_vel_x
+  double emergency_decel = 1.0;       ///< [m/s^2] braking of an emergency stop (where a stop ends)
 
   // --- adaptive window expansion (escape) ---
   double escape_no_progress_time = 3.0;   ///< [s] without progress before escaping
@@ -193,6 +194,8 @@ class ImprovedDWA {
                      DWAResult& out);
   void rollout(double v, double w, TrajPose* poses) const;
   void updateThreat(double T, DWAResult& out);
+  /// False when the robot, braked to a stop, would still be in the obstacle's swept path.
+  bool stopIsSafe(const Pose2D& pose, double v, const Obstacle& o) const;
 
   DWAParams params_;
   std::string param_error_;
@@ -225,6 +228,7 @@ class ImprovedDWA {
   // State.
   ThreatLevel threat_level_ = ThreatLevel::kNone;
   double threat_timer_ = 0.0;          // [s] in the current threat level
+  bool stop_latched_ = false;          // an emergency stop holds until the threat is over
   bool rotating_ = false;
   double progress_ref_s_ = -1.0;
   double progress_timer_ = 0.0;        // [s] since the last progress

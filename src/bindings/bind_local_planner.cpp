@@ -315,6 +315,7 @@ void defineLocalPlanner(py::module& m) {
       .def_readwrite("threat_horizon", &DWAParams::threat_horizon, "[s] collision-course look-ahead")
       .def_readwrite("threat_min_lateral", &DWAParams::threat_min_lateral, "[m] floor of |d_lat| in eq. 10")
       .def_readwrite("warn_speed_ratio", &DWAParams::warn_speed_ratio, "[-] warn caps v at this times target_vel_x")
+      .def_readwrite("emergency_decel", &DWAParams::emergency_decel, "[m/s^2] braking of an emergency stop (where a stop ends)")
       .def_readwrite("escape_no_progress_time", &DWAParams::escape_no_progress_time, "[s] without progress before escaping")
       .def_readwrite("escape_progress_distance", &DWAParams::escape_progress_distance, "[m] path progress that counts")
       .def_readwrite("escape_braking_distance", &DWAParams::escape_braking_distance, "[m] max braking distance of the escape velocity")

@@ -138,13 +138,17 @@ TEST(ImprovedDWA, WarnThenStopWithHysteresis) {
   EXPECT_EQ(r.w, 0.0);
   // T falls to 0.44 (> stop_off 0.4): stays stopped.
   EXPECT_EQ(step(0.9).mode, DWAMode::kStop);
-  // Below stop_off, but it steps down to warn only once it has been stopped for the hold time
-  // (0.5 s = 5 cycles, counting the two stop cycles above).
-  int cycles = 2;
+  // An emergency stop holds while the threat lasts (T = 0.27: still a warning).
+  for (int k = 0; k < 20; ++k) ASSERT_EQ(step(1.2).mode, DWAMode::kStop) << k;
+  // The threat is gone (y = 2.0: no collision course within threat_horizon): the level, which
+  // has already stepped down to warn during the 2 s above, drops to none after at most one
+  // hold time (0.5 s) and the robot drives on.
+  int cycles = 0;
   DWAResult last;
-  while ((last = step(1.2)).mode == DWAMode::kStop) ++cycles;
-  EXPECT_EQ(cycles, 5);
-  EXPECT_EQ(last.mode, DWAMode::kWarn);
+  while ((last = step(2.0)).mode == DWAMode::kStop && cycles < 100) ++cycles;
+  EXPECT_LE(cycles, 5);
+  EXPECT_EQ(last.mode, DWAMode::kNormal);
+  EXPECT_GT(last.v, 0.0);
   dwa.reset();
   EXPECT_EQ(step(1.5).mode, DWAMode::kNormal);
 }
