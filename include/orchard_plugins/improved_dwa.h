@@ -48,9 +48,9 @@ struct DWAParams {
   double yaw_goal_tolerance = 0.3;  ///< [rad]
 
   // --- score weights (eq. 8; costs normalised to [0, 1]) ---
-  double heading_weight = 1.0;
-  double clearance_weight = 1.0;
-  double velocity_weight = 0.5;
+  double heading_weight = 1.0;        ///< [-] heading to the (sub-)goal
+  double clearance_weight = 1.0;      ///< [-] clearance (eq. 8 dist / eq. 9)
+  double velocity_weight = 0.5;       ///< [-] speed toward target_vel_x
   double path_distance_weight = 1.0;   ///< improved only (use_path_alignment)
   double path_alignment_weight = 0.5;  ///< improved only (use_path_alignment)
   double escape_heading_weight = 2.0;  ///< global heading weight of the escape candidates
@@ -98,8 +98,8 @@ struct DWAParams {
   bool use_conflict_cone = true;     ///< eq. 9 clearance
   bool use_lateral_braking = true;   ///< eq. 10 warn / stop
   bool use_window_expansion = true;  ///< escape velocity candidates
-  bool use_rotate_in_place = true;
-  bool use_replan_trigger = true;
+  bool use_rotate_in_place = true;   ///< turn on the spot when the heading error is large
+  bool use_replan_trigger = true;    ///< report re-plan on lateral error or a blocked path
 
   /// Empty string when consistent, otherwise every problem found.
   std::string validate() const;
