@@ -290,9 +290,9 @@ void defineLocalPlanner(py::module& m) {
       .def_readwrite("publish_samples", &DWAParams::publish_samples, "keep every sample (and score all fully) for display")
       .def_readwrite("xy_goal_tolerance", &DWAParams::xy_goal_tolerance, "[m]")
       .def_readwrite("yaw_goal_tolerance", &DWAParams::yaw_goal_tolerance, "[rad]")
-      .def_readwrite("heading_weight", &DWAParams::heading_weight, "heading weight")
-      .def_readwrite("clearance_weight", &DWAParams::clearance_weight, "clearance weight")
-      .def_readwrite("velocity_weight", &DWAParams::velocity_weight, "velocity weight")
+      .def_readwrite("heading_weight", &DWAParams::heading_weight, "[-] heading to the (sub-)goal")
+      .def_readwrite("clearance_weight", &DWAParams::clearance_weight, "[-] clearance (eq. 8 dist / eq. 9)")
+      .def_readwrite("velocity_weight", &DWAParams::velocity_weight, "[-] speed toward target_vel_x")
       .def_readwrite("path_distance_weight", &DWAParams::path_distance_weight, "improved only (use_path_alignment)")
       .def_readwrite("path_alignment_weight", &DWAParams::path_alignment_weight, "improved only (use_path_alignment)")
       .def_readwrite("escape_heading_weight", &DWAParams::escape_heading_weight, "global heading weight of the escape candidates")
@@ -328,8 +328,8 @@ void defineLocalPlanner(py::module& m) {
       .def_readwrite("use_conflict_cone", &DWAParams::use_conflict_cone, "eq. 9 clearance")
       .def_readwrite("use_lateral_braking", &DWAParams::use_lateral_braking, "eq. 10 warn / stop")
       .def_readwrite("use_window_expansion", &DWAParams::use_window_expansion, "escape velocity candidates")
-      .def_readwrite("use_rotate_in_place", &DWAParams::use_rotate_in_place, "use rotate in place")
-      .def_readwrite("use_replan_trigger", &DWAParams::use_replan_trigger, "use replan trigger")
+      .def_readwrite("use_rotate_in_place", &DWAParams::use_rotate_in_place, "turn on the spot when the heading error is large")
+      .def_readwrite("use_replan_trigger", &DWAParams::use_replan_trigger, "report re-plan on lateral error or a blocked path")
       .def("validate", &DWAParams::validate, "Empty string when consistent, else the problems")
       .def_static(
           "preset",

@@ -156,3 +156,13 @@ def test_empty_costmap_is_a_safe_stop():
     cmd = ImprovedDWA().compute(Grid(np.zeros((0, 0), np.uint8)), (0, 0, 0), (0, 0),
                                 straight_path())
     assert cmd.mode == "no_valid_command" and "costmap" in cmd.reason
+
+
+def test_accepts_the_global_planners_costmap():
+    costmap = op.Costmap(np.zeros((80, 80), np.uint8), 0.05, (-2.0, -2.0))
+    cmd = ImprovedDWA().compute(costmap, (0.0, 0.0, 0.0), (0.2, 0.0), straight_path())
+    assert cmd.mode == "normal" and cmd.v > 0.0
+    tracker = ObstacleTracker()
+    assert tracker.update(np.full(360, np.inf, np.float32), -math.pi, math.radians(1.0),
+                          (0.0, 0.0, 0.0), 0.0, costmap) == []
+    assert tracker.last_result.status == "ok"
