@@ -7,8 +7,6 @@ import json
 from pathlib import Path
 from typing import List
 
-import numpy as np
-
 from .analyze import FIGURE_KEYS, AnalysisResult
 
 __all__ = ["write_report", "summary_markdown", "UNITS"]
@@ -60,11 +58,16 @@ def summary_markdown(result: AnalysisResult) -> str:
                  f"'{inp.get('trajectory_frame')}', plan frame(s) "
                  f"{', '.join(inp.get('plan_frames') or []) or '-'}; sampled at "
                  f"{inp.get('sample_rate_hz')} Hz")
+    if "timings_s" in inp:
+        tm = inp["timings_s"]
+        lines[-1] += "  "
+        lines.append(f"Analysis time: reading {tm['read']:.2f} s, figures {tm['figures']:.2f} s")
     lines += ["", "| figure | value | unit |", "|---|---:|---|"]
     for key in FIGURE_KEYS:
         label, unit, fmt = UNITS[key]
         v = result.figures.get(key)
         val = fmt.format(v) if v is not None else "missing"
+        label = label.replace("|", "\\|")       # a pipe inside a table cell
         lines.append(f"| {label} (`{key}`) | {val} | {unit} |")
     if result.missing:
         lines += ["", "## Missing figures", ""]

@@ -121,7 +121,8 @@ class EpisodeLog:
         cmd (n, 2) commanded (v, w); odom_twist (n, 2) (v, w) from wheel odometry at the cycle
         start; true_twist (n, 2); decision_ms (n,) wall time of the local planner call;
         core_ms (n,) the planner's own compute_ms (NaN if it gives none); mode (n,) DWA mode
-        strings; lateral_deviation (n,) [m] true centre to the reference line;
+        strings, or "no_plan" while there is no plan to the current waypoint yet (the robot
+        is stopped, as move_base does) and "goal_reached" on the final row of a success; lateral_deviation (n,) [m] true centre to the reference line;
         path_distance (n,) [m] true centre to the current global path; min_trunk_clearance
         (n,) [m] smallest footprint-to-trunk distance over the cycle's physics steps;
         min_obstacle_clearance (n,) [m] same for every other object (inf if none);
@@ -130,7 +131,8 @@ class EpisodeLog:
     Lists: global_plans [(t, (N, 3))], local_plans [(t, (M, 3))] (the chosen trajectory).
     Scalars: outcome ("success" | "collision" | "timeout" | "no_plan"), cause ("success",
     "collision:trunk", "collision:obstacle:<id>", "timeout", "no_plan"), time_to_goal [s]
-    (NaN unless success), distance [m] travelled (true), replans, collision_time [s] or NaN,
+    (NaN unless success), distance [m] travelled (true), replans (new plans to the same
+    waypoint), collision_time [s] or NaN,
     collision_speed [m/s] (the robot's true speed at contact: ~0 when an obstacle walked into a
     stopped robot), seed.
     """
@@ -176,14 +178,16 @@ class EpisodeLog:
     odom_pose: Optional[np.ndarray] = None
     tracks: Optional[List[Tuple[float, np.ndarray]]] = None
     laser_mount: Tuple[float, float, float] = (0.0, 0.0, 0.0)
+    plan_name: str = "ImprovedAStarPlanner"  #: EpisodeConfig.plan_name (bag topic of the plan)
 
     @property
     def success(self) -> bool:
         return self.outcome == "success"
 
-    def write_bag(self, path: str, plan_name: str = "ImprovedAStarPlanner") -> str:
+    def write_bag(self, path: str, plan_name: Optional[str] = None) -> str:
         """Writes a ROS 1 bag (orchard_plugins.bagio) with /odom, /scan, /cmd_vel, /tf
-        (map -> odom -> base_link -> laser), /move_base/<plan_name>/plan, the local plan and the
-        tracked obstacles as markers. Needs ``record=True``."""
+        (map -> odom -> base_link -> laser), /move_base/<plan_name>/plan (default: the
+        config's plan_name), the local plan and the tracked obstacles as markers. Needs
+        ``record=True``."""
         from .bag import write_episode_bag
-        return write_episode_bag(self, path, plan_name)
+        return write_episode_bag(self, path, plan_name or self.plan_name)

@@ -95,8 +95,11 @@ def _sparse_disc_ranges(ox, oy, ang, dx, dy, discs, range_max):
     """
     n = ang.size
     r = np.full(n, np.inf)
-    mx, my = ox.mean(), oy.mean()
-    spread = float(np.hypot(ox - mx, oy - my).max()) if n > 1 else 0.0
+    # the beam origins of one revolution lie on a short arc: its mid point and half its chord
+    # (+ 1 cm for the arc's sagitta) bound every origin
+    m = n // 2
+    mx, my = ox[m], oy[m]
+    spread = 0.5 * float(np.hypot(ox[-1] - ox[0], oy[-1] - oy[0])) + 0.01 if n > 1 else 0.0
     ex, ey = discs[:, 0] - mx, discs[:, 1] - my
     d = np.hypot(ex, ey)
     reach = d <= range_max + discs[:, 2] + spread
@@ -110,8 +113,7 @@ def _sparse_disc_ranges(ox, oy, ang, dx, dy, discs, range_max):
                          discs[None, :, 0], discs[None, :, 1], discs[None, :, 2])
     inc = (rel[-1] / (n - 1)) if n > 1 else 2 * np.pi
     margin = discs[:, 2] + spread + 1e-9
-    with np.errstate(invalid="ignore", divide="ignore"):
-        half = np.where(d > margin, np.arcsin(np.clip(margin / np.maximum(d, 1e-12), 0, 1)), np.pi)
+    half = np.where(d > margin, np.arcsin(np.minimum(margin / np.maximum(d, 1e-12), 1.0)), np.pi)
     half = half + inc                                           # one beam of slack each side
     lo = np.mod(np.arctan2(ey, ex) - half - ang[0], 2 * np.pi)
     idx_list, disc_list = [], []
@@ -204,8 +206,7 @@ class Lidar:
         sigma = np.maximum(s.noise_fraction * np.where(np.isfinite(r), r, 0.0), s.noise_min)
         noise = self.rng.normal(0.0, 1.0, size=r.size) * sigma
         drop = self.rng.random(r.size) < s.dropout
-        with np.errstate(invalid="ignore"):
-            meas = r + noise
+        meas = r + noise                       # inf stays inf
         bad = drop | ~np.isfinite(meas) | (meas < s.range_min) | (meas > s.range_max)
         meas = np.where(bad, np.inf, meas).astype(np.float32)
         p0 = poses[0]
