@@ -48,9 +48,9 @@ struct DWAParams {
   double yaw_goal_tolerance = 0.3;  ///< [rad]
 
   // --- score weights (eq. 8; costs normalised to [0, 1]) ---
-  double heading_weight = 1.0;
-  double clearance_weight = 1.0;
-  double velocity_weight = 0.5;
+  double heading_weight = 1.0;        ///< [-] heading to the (sub-)goal
+  double clearance_weight = 1.0;      ///< [-] clearance (eq. 8 dist / eq. 9)
+  double velocity_weight = 0.5;       ///< [-] speed toward target_vel_x
   double path_distance_weight = 1.0;   ///< improved only (use_path_alignment)
   double path_alignment_weight = 0.5;  ///< improved only (use_path_alignment)
   double escape_heading_weight = 2.0;  ///< global heading weight of the escape candidates
@@ -79,6 +79,7 @@ struct DWAParams {
   double threat_horizon = 6.0;        ///< [s] collision-course look-ahead
   double threat_min_lateral = 0.05;   ///< [m] floor of |d_lat| in eq. 10
   double warn_speed_ratio = 0.5;      ///< [-] warn caps v at this times target_vel_x
+  double emergency_decel = 1.0;       ///< [m/s^2] braking of an emergency stop (where a stop ends)
 
   // --- adaptive window expansion (escape) ---
   double escape_no_progress_time = 3.0;   ///< [s] without progress before escaping
@@ -97,8 +98,8 @@ struct DWAParams {
   bool use_conflict_cone = true;     ///< eq. 9 clearance
   bool use_lateral_braking = true;   ///< eq. 10 warn / stop
   bool use_window_expansion = true;  ///< escape velocity candidates
-  bool use_rotate_in_place = true;
-  bool use_replan_trigger = true;
+  bool use_rotate_in_place = true;   ///< turn on the spot when the heading error is large
+  bool use_replan_trigger = true;    ///< report re-plan on lateral error or a blocked path
 
   /// Empty string when consistent, otherwise every problem found.
   std::string validate() const;
@@ -193,6 +194,8 @@ class ImprovedDWA {
                      DWAResult& out);
   void rollout(double v, double w, TrajPose* poses) const;
   void updateThreat(double T, DWAResult& out);
+  /// False when the robot, braked to a stop, would still be in the obstacle's swept path.
+  bool stopIsSafe(const Pose2D& pose, double v, const Obstacle& o) const;
 
   DWAParams params_;
   std::string param_error_;
@@ -225,6 +228,7 @@ class ImprovedDWA {
   // State.
   ThreatLevel threat_level_ = ThreatLevel::kNone;
   double threat_timer_ = 0.0;          // [s] in the current threat level
+  bool stop_latched_ = false;          // an emergency stop holds until the threat is over
   bool rotating_ = false;
   double progress_ref_s_ = -1.0;
   double progress_timer_ = 0.0;        // [s] since the last progress
