@@ -53,6 +53,7 @@ ImprovedDWAPlanner:
   threat_horizon: 6.0               # [s] collision-course look-ahead
   threat_min_lateral: 0.05          # [m] floor of |d_lat| in eq. 10
   warn_speed_ratio: 0.5             # [-] warn caps v at this times target_vel_x
+  emergency_decel: 1.0              # [m/s^2] braking of an emergency stop (where a stop ends)
   # adaptive window expansion (escape)
   escape_no_progress_time: 3.0      # [s] without progress before escaping
   escape_progress_distance: 0.05    # [m] path progress that counts

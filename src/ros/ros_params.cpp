@@ -61,6 +61,7 @@ DWAParams loadDWAParams(const ros::NodeHandle& nh) {
   ORCHARD_LOAD(p, threat_horizon);
   ORCHARD_LOAD(p, threat_min_lateral);
   ORCHARD_LOAD(p, warn_speed_ratio);
+  ORCHARD_LOAD(p, emergency_decel);
   ORCHARD_LOAD(p, escape_no_progress_time);
   ORCHARD_LOAD(p, escape_progress_distance);
   ORCHARD_LOAD(p, escape_braking_distance);
