@@ -24,7 +24,10 @@ start: [1.0, 2.0, 0.0]
 def test_blocked_alley_makes_it_replan(roscore, rospy_node, tmp_path):
     world = tmp_path / "blocked.yaml"
     world.write_text(BLOCKED)
-    launch = Launch(tmp_path, f"world_file:={world}")
+    # Slower than the other end-to-end tests: the tractor must be seen and the plan changed
+    # before the robot is on top of it, and a loaded machine can starve the navigation node's
+    # 10 Hz loop while the simulator keeps its pace (seen once at 3x under a full parallel load).
+    launch = Launch(tmp_path, f"world_file:={world}", rtf=1.5)
     robot = None
     try:
         robot = Robot(rospy_node, launch)

@@ -31,12 +31,12 @@ def launch_env():
 class Launch:
     """`roslaunch orchard_plugins sim.launch ...` in its own process group."""
 
-    def __init__(self, tmp, *args):
+    def __init__(self, tmp, *args, rtf=RTF):
         self.log_path = pathlib.Path(tmp) / "roslaunch.log"
         self.log = open(self.log_path, "wb")
         self.proc = subprocess.Popen(
             ["roslaunch", "--wait", "orchard_plugins", "sim.launch", "noise:=false",
-             f"real_time_factor:={RTF}", *args],
+             f"real_time_factor:={rtf}", *args],
             env=launch_env(), stdout=self.log, stderr=subprocess.STDOUT,
             stdin=subprocess.DEVNULL, start_new_session=True)
 
