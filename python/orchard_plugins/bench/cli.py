@@ -1,5 +1,194 @@
-"""Placeholder until this sub-command lands; replaced wholesale by its owner."""
+"""``orchard-nav bench`` and ``orchard-nav demo``.
+
+``bench SCENARIO.yaml``: every configuration of the scenario over the same seeds, in parallel
+worker processes, then results.json, report.md, plots and (``--bags K``) ROS 1 bags of the first
+K seeds into ``--out`` (default ``reports/<scenario>/``).
+
+``demo``: the paper's multi-point orchard run with a lateral cut-in (``scenarios/demo.yaml``),
+both configurations; prints the comparison table, writes the picture of the run and a bag per
+configuration.
+"""
+from __future__ import annotations
+
+import os
+import pathlib
+import shlex
+import sys
+from typing import Optional
+
+__all__ = ["register", "cmd_bench", "cmd_demo", "find_scenario", "main"]
 
 
-def register(subparsers):
-    """Adds nothing yet."""
+def find_scenario(name: str) -> pathlib.Path:
+    """A shipped scenario file by name (``demo.yaml``): ``$ORCHARD_SCENARIOS``, ./scenarios,
+    then the source checkout's scenarios/ next to the package."""
+    candidates = []
+    env = os.environ.get("ORCHARD_SCENARIOS")
+    if env:
+        candidates.append(pathlib.Path(env) / name)
+    candidates.append(pathlib.Path.cwd() / "scenarios" / name)
+    candidates.append(pathlib.Path(__file__).resolve().parents[3] / "scenarios" / name)
+    for c in candidates:
+        if c.is_file():
+            return c
+    raise FileNotFoundError(f"scenario {name} not found (looked in "
+                            f"{', '.join(str(c.parent) for c in candidates)}; set "
+                            f"ORCHARD_SCENARIOS to the project's scenarios/ folder)")
+
+
+def _positive_int(text: str) -> int:
+    import argparse
+
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be >= 1, got {value}")
+    return value
+
+
+def _count(text: str) -> int:
+    import argparse
+
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"must be >= 0, got {value}")
+    return value
+
+
+def _print_table(doc, figures, file=None):
+    from .report import format_table
+
+    print(format_table(doc, figures), file=file or sys.stdout)
+
+
+def _run(scenario_path, *, episodes, jobs, out, configs, bags, plots, progress, command,
+         figures=None) -> int:
+    from .report import check_goals, write_all
+    from .runner import run_benchmark
+    from .scenario import ScenarioError, load_scenario
+
+    try:
+        scenario = load_scenario(scenario_path)
+    except ScenarioError as exc:
+        print(f"orchard-nav: {exc}", file=sys.stderr)
+        return 2
+    out_dir = pathlib.Path(out) if out else pathlib.Path("reports") / scenario.name
+    names = [c.strip() for c in configs.split(",") if c.strip()] if configs else None
+    try:
+        bench = run_benchmark(scenario, episodes=episodes, jobs=jobs, configs=names, bags=bags,
+                              bag_dir=str(out_dir / "bags"), traces=1, progress=progress)
+    except ValueError as exc:
+        print(f"orchard-nav: {exc}", file=sys.stderr)
+        return 2
+    doc = write_all(bench, out_dir, plots=plots, command=command, goals=scenario.goals)
+    n = len(bench.seeds)
+    print(f"{scenario.name}: {n} episode(s) x {len(bench.results)} configuration(s) in "
+          f"{bench.wall_s:.1f} s with {bench.jobs} job(s)")
+    _print_table(doc, figures if figures is not None else scenario.figures)
+    for name, cfg in doc["configs"].items():
+        fails = cfg["summary"]["failures"]
+        if fails:
+            shown = ", ".join(f"seed {f['seed']}: {f['cause']}" for f in fails[:5])
+            more = f" (+{len(fails) - 5} more)" if len(fails) > 5 else ""
+            print(f"{name}: {len(fails)} failed: {shown}{more}")
+    if scenario.goals:
+        for fig, goal, value, met in check_goals(doc, scenario.goals):
+            shown = "-" if value is None else f"{value:.4g}"
+            verdict = "-" if met is None else ("met" if met else "MISSED")
+            print(f"goal {fig} {goal}: {shown} {verdict}")
+    bags_written = [r.bag for res in bench.results.values() for r in res if r.bag]
+    print(f"report: {out_dir / 'report.md'}  results: {out_dir / 'results.json'}")
+    if plots:
+        print(f"plots: {out_dir}/*.png")
+    for b in bags_written:
+        print(f"bag: {b}")
+    return 0
+
+
+def _command_line(name: str, args) -> str:
+    """The command that reproduces this run (for report.md)."""
+    parts = ["orchard-nav", name]
+    if name == "bench":
+        parts.append(str(args.scenario))
+    for opt in ("episodes", "jobs", "out", "configs", "bags"):
+        value = getattr(args, opt, None)
+        if value is not None and not (opt == "bags" and value == 0):
+            parts += [f"--{opt}", str(value)]
+    if getattr(args, "no_plots", False):
+        parts.append("--no-plots")
+    return " ".join(shlex.quote(p) for p in parts)
+
+
+def cmd_bench(args) -> int:
+    command = _command_line("bench", args)
+    return _run(args.scenario, episodes=args.episodes, jobs=args.jobs, out=args.out,
+                configs=args.configs, bags=args.bags, plots=not args.no_plots,
+                progress=not args.quiet, command=command)
+
+
+def cmd_demo(args) -> int:
+    try:
+        path = find_scenario("demo.yaml")
+    except FileNotFoundError as exc:
+        print(f"orchard-nav: {exc}", file=sys.stderr)
+        return 2
+    command = _command_line("demo", args)
+    return _run(path, episodes=args.episodes, jobs=args.jobs,
+                out=args.out or "reports/demo", configs=None, bags=1, plots=not args.no_plots,
+                progress=not args.quiet, command=command)
+
+
+def register(subparsers) -> None:
+    """Add ``bench`` and ``demo`` to ``orchard-nav``'s sub-commands."""
+    bench = subparsers.add_parser(
+        "bench", help="run a scenario benchmark (every configuration, same seeds)",
+        description="Run every planner configuration of a scenario over the same seed list "
+                    "and write report.md, results.json, plots and bags.")
+    bench.add_argument("scenario", help="scenario YAML file (see docs/benchmarks.md)")
+    bench.add_argument("--episodes", type=_positive_int, default=None,
+                       help="episodes per configuration (default: the file's)")
+    bench.add_argument("--jobs", type=_positive_int, default=2,
+                       help="worker processes (default 2)")
+    bench.add_argument("--out", default=None, help="output folder (default reports/<scenario>)")
+    bench.add_argument("--configs", default=None,
+                       help="comma-separated configurations to run (default: all)")
+    bench.add_argument("--bags", type=_count, default=0,
+                       help="record ROS 1 bags of the first K seeds of every configuration")
+    bench.add_argument("--no-plots", action="store_true", help="skip the plots")
+    bench.add_argument("--quiet", action="store_true", help="no progress bar")
+    bench.set_defaults(func=cmd_bench)
+
+    demo = subparsers.add_parser(
+        "demo", help="the paper's multi-point orchard run with a lateral cut-in, both planners",
+        description="Run scenarios/demo.yaml (S2's route plus a crosser) with the traditional "
+                    "and the improved planners, print the comparison and write the picture of "
+                    "the run and a bag per configuration.")
+    demo.add_argument("--out", default=None, help="output folder (default reports/demo)")
+    demo.add_argument("--episodes", type=_positive_int, default=None,
+                      help="episodes per configuration (default: demo.yaml's)")
+    demo.add_argument("--jobs", type=_positive_int, default=2, help="worker processes (default 2)")
+    demo.add_argument("--no-plots", action="store_true", help="skip the plots")
+    demo.add_argument("--quiet", action="store_true", help="no progress bar")
+    demo.set_defaults(func=cmd_demo)
+
+
+def main(argv: Optional[list] = None) -> int:
+    """``python -m orchard_plugins.bench.cli bench ...`` (same as ``orchard-nav bench ...``)."""
+    import argparse
+
+    parser = argparse.ArgumentParser(prog="orchard-nav")
+    sub = parser.add_subparsers(dest="command")
+    sub.required = True
+    register(sub)
+    argv = list(sys.argv[1:] if argv is None else argv)
+    args = parser.parse_args(argv)
+    return int(args.func(args) or 0)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,379 @@
+"""Reports of a benchmark run: results.json, report.md, plots and the console table.
+
+``results.json`` is exactly ``{"scenario": NAME, "configs": {CONFIG: {"summary": {...},
+"episodes": [{...}, ...]}}}``: every figure of :data:`~.metrics.FIGURES` per episode (with its
+seed, outcome and cause) and, in the summary, each figure's mean with ``<figure>_ci95`` beside it
+(``None`` where no episode has the figure; JSON has no NaN).
+"""
+from __future__ import annotations
+
+import json
+import math
+import pathlib
+from typing import Any, Dict, List, Optional, Sequence
+
+import numpy as np
+
+from .metrics import FIGURES, RATE_FIGURES, WORST_FIGURES, summarize
+from .runner import BenchResult
+
+__all__ = ["FIGURE_LABELS", "build_results", "write_results", "write_report", "write_plots",
+           "format_table", "check_goals", "write_all"]
+
+#: Row label and unit of every figure in the tables.
+FIGURE_LABELS = {
+    "success_rate": ("success", "%"),
+    "collision_rate": ("collisions", "%"),
+    "trunk_collisions": ("trunk collisions per episode", ""),
+    "max_lateral_deviation_m": ("max lateral deviation", "m"),
+    "mean_lateral_deviation_m": ("mean lateral deviation", "m"),
+    "oscillations_per_10m": ("oscillations per 10 m", ""),
+    "decision_ms_median": ("decision time, median", "ms"),
+    "decision_ms_p99": ("decision time, p99", "ms"),
+    "mean_tracking_error_m": ("mean tracking error", "m"),
+    "max_tracking_error_m": ("max tracking error", "m"),
+    "mean_w_tracking_error_rad_s": ("mean |w_cmd - w_odom|", "rad/s"),
+    "min_clearance_m": ("min trunk clearance", "m"),
+    "min_obstacle_clearance_m": ("min obstacle clearance", "m"),
+    "time_to_goal_s": ("time to goal (successes)", "s"),
+    "replans": ("re-plans", ""),
+    "stops": ("stops", ""),
+    "distance_m": ("distance driven", "m"),
+}
+
+
+def _clean(value: Any) -> Any:
+    """JSON-safe: NaN/inf -> None, numpy scalars and arrays -> Python."""
+    if isinstance(value, dict):
+        return {str(k): _clean(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_clean(v) for v in value]
+    if isinstance(value, np.ndarray):
+        return _clean(value.tolist())
+    if isinstance(value, np.generic):
+        value = value.item()
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    return value
+
+
+def build_results(bench: BenchResult) -> Dict[str, Any]:
+    """The results.json document of a run."""
+    configs = {}
+    for name, episodes in bench.results.items():
+        eps = [dict(r.figures) for r in episodes]
+        configs[name] = {"summary": summarize(eps), "episodes": eps}
+    return _clean({"scenario": bench.scenario.name, "configs": configs})
+
+
+def write_results(doc: Dict[str, Any], path) -> pathlib.Path:
+    path = pathlib.Path(path)
+    path.write_text(json.dumps(doc, indent=1, allow_nan=False) + "\n")
+    return path
+
+
+# ------------------------------------------------------------------------------------ tables
+def _fmt(name: str, value: Optional[float], digits: int = 3) -> str:
+    if value is None:
+        return "-"
+    if name in RATE_FIGURES:
+        return f"{100.0 * value:.1f}"
+    if abs(value) >= 100:
+        return f"{value:.0f}"
+    return f"{value:.{digits}f}"
+
+
+def _cell(summary: Dict[str, Any], name: str) -> str:
+    mean, ci = summary.get(name), summary.get(f"{name}_ci95")
+    if mean is None:
+        return "-"
+    if ci is None:
+        return _fmt(name, mean)
+    return f"{_fmt(name, mean)} [{_fmt(name, ci[0])}, {_fmt(name, ci[1])}]"
+
+
+def _order(figures: Sequence[str]) -> List[str]:
+    main = [f for f in figures if f in FIGURES]
+    return main + [f for f in FIGURES if f not in main]
+
+
+def _change(name: str, base: Dict[str, Any], other: Dict[str, Any]) -> str:
+    a, b = base.get(name), other.get(name)
+    if a is None or b is None:
+        return "-"
+    if name in RATE_FIGURES:
+        return f"{100.0 * (b - a):+.1f} pt"
+    if abs(a) < 1e-12:
+        return "-"
+    return f"{100.0 * (b - a) / abs(a):+.1f}%"
+
+
+def table_rows(doc: Dict[str, Any], figures: Sequence[str] = ()) -> List[List[str]]:
+    """Rows [figure, unit, CONFIG..., change] of the comparison table (mean [95% CI])."""
+    names = list(doc["configs"])
+    compare = "traditional" in names and len(names) > 1
+    header = ["figure", "unit"] + names
+    if compare:
+        header.append(f"{names[-1] if names[-1] != 'traditional' else names[0]} vs traditional")
+    rows = [header]
+    sums = {n: doc["configs"][n]["summary"] for n in names}
+    other = next((n for n in reversed(names) if n != "traditional"), None)
+    main = set(figures)
+    for fig in _order(figures):
+        label, unit = FIGURE_LABELS[fig]
+        if fig in RATE_FIGURES:
+            unit = "%"
+        row = [f"**{label}**" if fig in main else label, unit]
+        row += [_cell(sums[n], fig) for n in names]
+        if compare:
+            row.append(_change(fig, sums["traditional"], sums[other]))
+        rows.append(row)
+    return rows
+
+
+def _markdown(rows: List[List[str]]) -> str:
+    out = ["| " + " | ".join(rows[0]) + " |", "|" + "---|" * len(rows[0])]
+    out += ["| " + " | ".join(r) + " |" for r in rows[1:]]
+    return "\n".join(out)
+
+
+def format_table(doc: Dict[str, Any], figures: Sequence[str] = (), *, markup: bool = False) -> str:
+    """The comparison table as plain text for the console (mean [95% CI] per configuration)."""
+    rows = [[c.replace("**", "") for c in r] for r in table_rows(doc, figures)]
+    widths = [max(len(r[i]) for r in rows) for i in range(len(rows[0]))]
+    lines = []
+    for k, r in enumerate(rows):
+        lines.append("  ".join(c.ljust(w) if i < 2 else c.rjust(w)
+                               for i, (c, w) in enumerate(zip(r, widths))))
+        if k == 0:
+            lines.append("  ".join("-" * w for w in widths))
+    return "\n".join(lines)
+
+
+# ------------------------------------------------------------------------------------ goals
+from .scenario import GOAL_PATTERN as _GOAL  # noqa: E402
+
+
+def _goal_value(doc, fig: str, config: str):
+    sums = doc["configs"]
+    if fig == "oscillation_reduction":
+        base = sums.get("traditional", {}).get("summary", {}).get("oscillations_per_10m")
+        mine = sums.get(config, {}).get("summary", {}).get("oscillations_per_10m")
+        if base is None or mine is None or base <= 0:
+            return None
+        return 1.0 - mine / base
+    summary = sums.get(config, {}).get("summary", {})
+    if fig in WORST_FIGURES:
+        return summary.get(f"{fig}_worst")
+    return summary.get(fig)
+
+
+def check_goals(doc: Dict[str, Any], goals: Dict[str, str], config: str = "improved"):
+    """[(figure, goal, measured, met)] for goals like ``{"success_rate": ">= 0.995"}``.
+
+    Max lateral deviation and min clearances are judged on the worst episode
+    (:data:`~.metrics.WORST_FIGURES`), the rest on the mean; ``oscillation_reduction`` is 1 - improved / traditional oscillations per 10 m.
+    """
+    out = []
+    for fig, text in goals.items():
+        m = _GOAL.match(str(text))
+        if not m:
+            raise ValueError(f"goal for {fig}: expected e.g. '<= 0.05', got {text!r}")
+        op, target = m.group(1), float(m.group(2))
+        value = _goal_value(doc, fig, config)
+        met = None if value is None else {"<=": value <= target, ">=": value >= target,
+                                          "<": value < target, ">": value > target}[op]
+        out.append((fig, f"{op} {target:g}", value, met))
+    return out
+
+
+# ------------------------------------------------------------------------------------ report.md
+def write_report(bench: BenchResult, doc: Dict[str, Any], path, *, command: str = "",
+                 goals: Optional[Dict[str, str]] = None, plots: Sequence[str] = ()) -> pathlib.Path:
+    sc = bench.scenario
+    n = len(bench.seeds)
+    lines = [f"# {sc.name}", "", sc.description, "",
+             f"- scenario file: `{sc.source}`",
+             f"- episodes: {n} per configuration, seeds {bench.seeds[0]}..{bench.seeds[-1]} "
+             f"(the same for every configuration)" if n else "- episodes: 0",
+             f"- nominal time {sc.nominal_time():.1f} s, time limit {sc.time_limit():.1f} s "
+             f"(goal {sc.goal_tolerance_xy} m / {sc.goal_tolerance_yaw} rad)",
+             f"- wall time {bench.wall_s:.1f} s with {bench.jobs} job(s)"]
+    if command:
+        lines.append(f"- command: `{command}`")
+    lines += ["", "Mean [95% interval] per configuration: Wilson interval for rates, Student-t "
+                  "for the other figures; the scenario's main figures are in bold; time to goal "
+                  "over successful episodes only.", "", _markdown(table_rows(doc, sc.figures)), ""]
+    for name, cfg in doc["configs"].items():
+        s = cfg["summary"]
+        lines.append(f"- {name}: worst episode: max lateral deviation "
+                     f"{_fmt('x', s.get('max_lateral_deviation_m_worst'))} m, min trunk "
+                     f"clearance {_fmt('x', s.get('min_clearance_m_worst'))} m, min obstacle "
+                     f"clearance {_fmt('x', s.get('min_obstacle_clearance_m_worst'))} m; trunk "
+                     f"collisions in all episodes: {s.get('trunk_collisions_total')}")
+    if goals:
+        lines += ["", "## Goals (BENCH.md), judged on `improved`", "",
+                  "| figure | goal | measured | met |", "|---|---|---|---|"]
+        for fig, goal, value, met in check_goals(doc, goals):
+            shown = "-" if value is None else f"{value:.4g}"
+            lines.append(f"| {fig} | {goal} | {shown} | "
+                         f"{'-' if met is None else ('yes' if met else 'NO')} |")
+    lines += ["", "## Failed episodes", ""]
+    any_failed = False
+    for name, cfg in doc["configs"].items():
+        fails = cfg["summary"]["failures"]
+        if not fails:
+            continue
+        any_failed = True
+        lines.append(f"**{name}**: {len(fails)} of {cfg['summary']['episodes']}")
+        lines.append("")
+        for f in fails:
+            lines.append(f"- seed {f['seed']}: {f['outcome']} ({f['cause']})")
+        lines.append("")
+    if not any_failed:
+        lines.append("None.")
+    if plots:
+        lines += ["", "## Plots", ""] + [f"![{p}]({p})" for p in plots]
+    path = pathlib.Path(path)
+    path.write_text("\n".join(lines) + "\n")
+    return path
+
+
+# ------------------------------------------------------------------------------------ plots
+_COLOURS = {"traditional": "tab:red", "improved": "tab:blue"}
+
+
+def _colour(name: str, i: int) -> str:
+    return _COLOURS.get(name, f"C{i + 2}")
+
+
+def _first_traces(bench: BenchResult):
+    out = {}
+    for name, results in bench.results.items():
+        tr = next((r.trace for r in results if r.trace is not None), None)
+        if tr is not None:
+            out[name] = tr
+    return out
+
+
+def write_plots(bench: BenchResult, out_dir) -> List[str]:
+    """Trajectories over the orchard, lateral deviation over distance, v and w commanded vs
+    actual (the paper's Fig. 8), decision-time histogram. Returns the file names written."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.collections import PatchCollection
+    from matplotlib.patches import Circle, Polygon
+
+    out_dir = pathlib.Path(out_dir)
+    traces = _first_traces(bench)
+    written: List[str] = []
+    if traces:
+        any_tr = next(iter(traces.values()))
+        fig, ax = plt.subplots(figsize=(11, 4.5))
+        trunks = np.asarray(any_tr["trunks"]).reshape(-1, 3)
+        ax.add_collection(PatchCollection([Circle((x, y), r) for x, y, r in trunks],
+                                          facecolor="saddlebrown", edgecolor="none"))
+        for box in any_tr.get("boxes", []):
+            ax.add_patch(Polygon(box, closed=True, facecolor="0.5", alpha=0.7))
+        for i, (name, tr) in enumerate(traces.items()):
+            c = _colour(name, i)
+            for k, plan in enumerate(tr["plans"]):
+                plan = np.asarray(plan)
+                if len(plan):
+                    ax.plot(plan[:, 0], plan[:, 1], "--", color=c, lw=0.8, alpha=0.6,
+                            label=f"{name} global plan" if k == 0 else None)
+            ax.plot(tr["x"], tr["y"], color=c, lw=1.6,
+                    label=f"{name} driven (seed {tr['seed']}, {tr['outcome']})")
+            obs = np.asarray(tr.get("obstacles", np.zeros((0, 0, 2))))
+            if obs.size and i == 0:
+                radii = tr.get("obstacle_radii", [0.2] * obs.shape[1])
+                for j in range(obs.shape[1]):
+                    ax.plot(obs[:, j, 0], obs[:, j, 1], ":", color="k", lw=1.0,
+                            label="obstacle track" if j == 0 else None)
+                    ax.add_patch(Circle(obs[-1, j], radii[j], facecolor="none", edgecolor="k"))
+        start, goal = bench.scenario.route.start, bench.scenario.route.goal()
+        ax.plot(*start[:2], "go", label="start")
+        wps = np.array([w[:2] for w in bench.scenario.route.waypoints])
+        ax.plot(wps[:, 0], wps[:, 1], "k^", ms=5, label="waypoints")
+        ax.plot(*goal[:2], "r*", ms=12, label="goal")
+        xmin, ymin, xmax, ymax = any_tr["bounds"]
+        ax.set_xlim(xmin, xmax)
+        ax.set_ylim(ymin, ymax)
+        ax.set_aspect("equal")
+        ax.set_xlabel("x [m]")
+        ax.set_ylabel("y [m]")
+        ax.set_title(f"{bench.scenario.name}: trajectories")
+        ax.legend(loc="upper left", fontsize=7, ncol=2)
+        fig.tight_layout()
+        fig.savefig(out_dir / "trajectories.png", dpi=120)
+        plt.close(fig)
+        written.append("trajectories.png")
+
+        fig, ax = plt.subplots(figsize=(8, 3.5))
+        for i, (name, tr) in enumerate(traces.items()):
+            ax.plot(tr["s"], tr["lateral"], color=_colour(name, i), label=name)
+        ax.set_xlabel("distance travelled [m]")
+        ax.set_ylabel("lateral deviation [m]")
+        ref = bench.scenario.reference.kind
+        ax.set_title(f"lateral deviation to the {'global path' if ref == 'global_path' else 'reference line'}")
+        ax.grid(alpha=0.3)
+        ax.legend()
+        fig.tight_layout()
+        fig.savefig(out_dir / "lateral_deviation.png", dpi=120)
+        plt.close(fig)
+        written.append("lateral_deviation.png")
+
+        fig, axes = plt.subplots(2, len(traces), figsize=(5.5 * len(traces), 5), squeeze=False,
+                                 sharex="col")
+        for i, (name, tr) in enumerate(traces.items()):
+            a, b = axes[0, i], axes[1, i]
+            a.plot(tr["t"], tr["v_cmd"], label="v commanded")
+            a.plot(tr["t"], tr["v_act"], label="v actual", alpha=0.8)
+            b.plot(tr["t"], tr["w_cmd"], label="w commanded")
+            b.plot(tr["t"], tr["w_act"], label="w actual", alpha=0.8)
+            a.set_title(name)
+            a.set_ylabel("v [m/s]")
+            b.set_ylabel("w [rad/s]")
+            b.set_xlabel("t [s]")
+            for axx in (a, b):
+                axx.grid(alpha=0.3)
+                axx.legend(fontsize=7)
+        fig.tight_layout()
+        fig.savefig(out_dir / "velocities.png", dpi=120)
+        plt.close(fig)
+        written.append("velocities.png")
+
+    samples = {n: np.concatenate([np.asarray(r.decision_ms, float).ravel() for r in res
+                                  if r.decision_ms is not None] or [np.zeros(0)])
+               for n, res in bench.results.items()}
+    if any(v.size for v in samples.values()):
+        fig, ax = plt.subplots(figsize=(7, 3.5))
+        hi = max(float(np.percentile(v, 99.9)) for v in samples.values() if v.size)
+        bins = np.linspace(0.0, max(hi, 1e-3), 60)
+        for i, (name, v) in enumerate(samples.items()):
+            if v.size:
+                ax.hist(np.clip(v, 0, bins[-1]), bins=bins, alpha=0.6, color=_colour(name, i),
+                        label=f"{name} (median {np.median(v):.3f} ms)")
+        ax.set_xlabel("local planning cycle [ms]")
+        ax.set_ylabel("cycles")
+        ax.set_title("decision time per cycle")
+        ax.legend()
+        fig.tight_layout()
+        fig.savefig(out_dir / "decision_time.png", dpi=120)
+        plt.close(fig)
+        written.append("decision_time.png")
+    return written
+
+
+def write_all(bench: BenchResult, out_dir, *, plots: bool = True, command: str = "",
+              goals: Optional[Dict[str, str]] = None) -> Dict[str, Any]:
+    """results.json, report.md and (unless ``plots`` is False) the plots into ``out_dir``."""
+    out_dir = pathlib.Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    doc = build_results(bench)
+    write_results(doc, out_dir / "results.json")
+    written = write_plots(bench, out_dir) if plots else []
+    write_report(bench, doc, out_dir / "report.md", command=command, goals=goals, plots=written)
+    return doc

@@ -1,0 +1,181 @@
+"""The one place the benchmark touches the simulator (``orchard_plugins.sim``).
+
+- :func:`section_targets`: the simulator dataclasses scenario sections are checked against;
+- :func:`world_geometry`: trunks, bounds and alley count for the geometry checks;
+- :func:`episode_config`: a scenario and a seed -> the simulator's ``EpisodeConfig``;
+- :func:`run_one`: one episode of one configuration -> figures (+ trace, decision times, bag).
+"""
+from __future__ import annotations
+
+from typing import Any, Dict, List, Optional, Tuple
+
+import numpy as np
+
+__all__ = ["section_targets", "obstacle_kinds", "world_geometry", "episode_config", "run_one",
+           "error_figures", "reference_polyline"]
+
+
+def _sim():
+    try:
+        from orchard_plugins import sim
+    except ImportError:  # the simulator is not importable (a partial install)
+        return None
+    return sim if hasattr(sim, "OrchardSpec") else None
+
+
+#: EpisodeConfig fields a scenario sets through its own top-level keys (not through ``sim:``).
+SCENARIO_KEYS = {"world": "world", "robot": "robot", "lidar": "sensor", "costmap": "costmap",
+                 "obstacles": "obstacles", "route": "route", "reference_line": "reference",
+                 "time_limit_factor": "time_limit_factor", "nominal_speed": "nominal_speed",
+                 "goal_xy_tolerance": "goal_tolerance_xy",
+                 "goal_yaw_tolerance": "goal_tolerance_yaw"}
+
+
+def section_targets() -> Dict[str, Any]:
+    """Scenario section -> simulator dataclass its keys are checked against (``sim`` is the
+    rest of ``EpisodeConfig``: rates, re-plan timing, ...)."""
+    sim = _sim()
+    if sim is None:
+        return {}
+    out = {"world": getattr(sim, "OrchardSpec", None), "robot": getattr(sim, "RobotSpec", None),
+           "sensor": getattr(sim, "LidarSpec", None),
+           "costmap": getattr(sim, "CostmapSpec", None),
+           "obstacle": getattr(sim, "ObstacleSpec", None),
+           "sim": getattr(sim, "EpisodeConfig", None)}
+    return {k: v for k, v in out.items() if v is not None}
+
+
+def obstacle_kinds() -> Tuple[str, ...]:
+    from orchard_plugins.sim import obstacles
+
+    return tuple(obstacles.KINDS)
+
+
+def _world(scenario, rng=None):
+    sim = _sim()
+    spec = sim.OrchardSpec.from_dict(dict(scenario.world))
+    return sim.OrchardWorld(spec, rng)
+
+
+def world_geometry(scenario) -> Optional[Dict[str, Any]]:
+    """Keyword arguments of :func:`~.scenario.check_geometry` for the scenario's orchard (drawn
+    with its first seed), or None without the simulator."""
+    if _sim() is None:
+        return None
+    world = _world(scenario, np.random.default_rng(scenario.seed))
+    half_width = float(scenario.robot.get("width", 0.50)) / 2.0
+    discs, _ = world.discs()
+    return {"trunks": discs, "bounds": world.bounds(), "n_alleys": world.n_alleys,
+            "half_width": half_width}
+
+
+def reference_polyline(scenario, world=None) -> Optional[np.ndarray]:
+    """(N, 2) reference line of a scenario (alley centre line or explicit points); None when the
+    reference is the current global path."""
+    ref = scenario.reference
+    if ref.kind == "line":
+        return np.asarray(ref.points, dtype=float)
+    if ref.kind == "alley":
+        world = world or _world(scenario)
+        return world.alley_centerline(ref.alley)
+    return None
+
+
+def error_figures(cause: str) -> Dict[str, Any]:
+    """Figures of an episode that could not be run (the simulator raised): kept, never dropped."""
+    from .metrics import FIGURES
+
+    figs: Dict[str, Any] = {name: None for name in FIGURES}
+    figs.update(success_rate=0.0, collision_rate=0.0, trunk_collisions=0, replans=0, stops=0,
+                outcome="error", cause=cause)
+    return figs
+
+
+def episode_config(scenario):
+    """The simulator's ``EpisodeConfig`` of a scenario (the seed goes to ``run_episode``)."""
+    sim = _sim()
+    if sim is None:
+        raise RuntimeError("orchard_plugins.sim is not importable")
+    route = [tuple(scenario.route.start)]
+    poses = scenario.route.poses()
+    for wp, pose in zip(scenario.route.waypoints[:-1], poses[:-1]):
+        route.append((wp[0], wp[1], wp[2] if len(wp) == 3 else float("nan")))
+    route.append(tuple(poses[-1]))  # the goal always has a yaw (BENCH.md: 0.2 m, 0.3 rad)
+    d = {"world": dict(scenario.world), "robot": dict(scenario.robot),
+         "lidar": dict(scenario.sensor), "costmap": dict(scenario.costmap),
+         "obstacles": [dict(o) for o in scenario.obstacles], "route": route,
+         "reference_line": reference_polyline(scenario),
+         "time_limit_factor": scenario.time_limit_factor,
+         "nominal_speed": scenario.nominal_speed,
+         "goal_xy_tolerance": scenario.goal_tolerance_xy,
+         "goal_yaw_tolerance": scenario.goal_tolerance_yaw, **scenario.sim}
+    return sim.EpisodeConfig.from_dict(d)
+
+
+def figures_from_log(log) -> Dict[str, Any]:
+    """Every figure of one EpisodeLog, plus its outcome and cause."""
+    from .metrics import episode_figures_from_series
+
+    ttg = float(log.time_to_goal)
+    figs = episode_figures_from_series(
+        t=log.t, lateral_distance=log.lateral_deviation, path_distance=log.path_distance,
+        w_cmd=log.cmd[:, 1], w_actual=log.odom_twist[:, 1], v_cmd=log.cmd[:, 0],
+        decision_ms=log.decision_ms, clearance=log.min_trunk_clearance,
+        obstacle_clearance=log.min_obstacle_clearance, distance_m=float(log.distance),
+        outcome=str(log.outcome), cause=str(log.cause),
+        time_to_goal_s=ttg if np.isfinite(ttg) else None, replans=int(log.replans),
+        success=log.outcome == "success")
+    figs["outcome"] = str(log.outcome)
+    figs["cause"] = str(log.cause)
+    return figs
+
+
+def trace_from_log(log) -> Dict[str, Any]:
+    """The time series the report plots (trajectories, deviation, Fig. 8 velocities)."""
+    from orchard_plugins.analysis.metrics import cumulative_distance
+
+    xy = np.asarray(log.pose_true[:, :2], dtype=float)
+    ok = np.isfinite(xy).all(axis=1)
+    s = np.full(len(xy), np.nan)
+    s[ok] = cumulative_distance(xy[ok])
+    boxes = []
+    for o in log.static_objects or []:
+        if getattr(o, "is_box", False):
+            from orchard_plugins.sim.geometry import box_corners
+
+            boxes.append(np.asarray(box_corners(np.array([[o.x, o.y, o.length / 2,
+                                                           o.width / 2, o.yaw]])))[0])
+    w, h = log.world_size
+    return {"seed": int(log.seed), "outcome": str(log.outcome), "cause": str(log.cause),
+            "t": np.asarray(log.t), "x": xy[:, 0], "y": xy[:, 1], "s": s,
+            "lateral": np.asarray(log.lateral_deviation),
+            "v_cmd": log.cmd[:, 0], "w_cmd": log.cmd[:, 1],
+            "v_act": log.odom_twist[:, 0], "w_act": log.odom_twist[:, 1],
+            "plans": [np.asarray(p)[:, :2] for _, p in log.global_plans],
+            "obstacles": np.asarray(log.obstacle_xy),
+            "obstacle_radii": [] if log.obstacle_radii is None else
+            [float(r) for r in log.obstacle_radii],
+            "trunks": np.asarray(log.trunks), "boxes": boxes, "bounds": (0.0, 0.0, w, h)}
+
+
+def run_one(scenario, config: str, seed: int, *, bag_path: Optional[str] = None,
+            keep_trace: bool = False):
+    """One episode of configuration ``config`` with ``seed``.
+
+    Returns (figures, trace or None, decision_ms, bag path or None); the bag is written with
+    ``EpisodeLog.write_bag`` when ``bag_path`` is given (the episode is then recorded).
+    """
+    from orchard_plugins.sim import run_episode
+
+    cfg = episode_config(scenario)
+    params = scenario.configs[config].planner_params()
+    log = run_episode(cfg, int(seed), params, record=bag_path is not None)
+    figures = figures_from_log(log)
+    bag = None
+    if bag_path is not None:
+        import pathlib
+
+        pathlib.Path(bag_path).parent.mkdir(parents=True, exist_ok=True)
+        bag = str(log.write_bag(bag_path) or bag_path)
+    trace = trace_from_log(log) if keep_trace else None
+    return figures, trace, np.asarray(log.decision_ms, dtype=float), bag

@@ -1,0 +1,35 @@
+# S3 lateral cut-in (BENCH.md): S1 plus a 0.4 m obstacle crossing the alley at 0.2 m/s out of
+# an inter-tree gap, released when the robot is 2-4 s from the crossing point (the simulator's
+# meet_time trigger reads the robot's true state, never the planner's).
+# Main figures: success rate, collisions, max lateral deviation.
+name: s3_lateral_cut_in
+description: S1 plus a 0.4 m crosser at 0.2 m/s from a gap, meeting the robot 2-4 s ahead
+episodes: 400
+seed: 3000
+nominal_speed: 0.3
+world:
+  rows: 4
+  trees_per_row: 14
+  row_spacing: 2.0
+  plant_spacing: 2.0
+  trunk_diameter: 0.15
+route:
+  start: [4.0, 5.0, 0.0]
+  waypoints:
+    - [24.0, 5.0, 0.0]
+reference:
+  kind: alley
+  alley: 1
+obstacles:
+  - kind: crosser
+    alley: 1
+    radius: 0.2           # [m] 0.4 m across
+    speed: 0.2            # [m/s]
+    x: [8.0, 20.0]        # [m] drawn; the crosser uses the nearest inter-tree gap
+    side: 0               # 0: from either row at random
+    meet_time: [2.0, 4.0] # [s] released when the robot is this far (in time) from the gap
+figures: [success_rate, collision_rate, max_lateral_deviation_m]
+configs:
+  traditional:
+    preset: traditional
+  improved: {}

@@ -1,0 +1,34 @@
+# S5 unknown objects (BENCH.md): 1-3 objects of 0.2-0.5 m in the alley that the map does not
+# have (the lidar sees them, the global planner's first plan does not).
+# Main figures: success rate, re-plans, clearance.
+name: s5_unknown_objects
+description: 1-3 unknown objects of 0.2-0.5 m in the alley, not in the map
+episodes: 100
+seed: 5000
+nominal_speed: 0.3
+world:
+  rows: 4
+  trees_per_row: 14
+  row_spacing: 2.0
+  plant_spacing: 2.0
+  trunk_diameter: 0.15
+route:
+  start: [4.0, 5.0, 0.0]
+  waypoints:
+    - [24.0, 5.0, 0.0]
+reference:
+  kind: global_path
+obstacles:
+  - kind: parked
+    name: object
+    alley: 1
+    count: [1, 3]         # drawn and rounded
+    radius: [0.1, 0.25]   # [m] 0.2-0.5 m across
+    x: [8.0, 20.0]        # [m]
+    lateral: [-0.4, 0.4]  # [m] from the centre line
+    meet_time: null
+figures: [success_rate, replans, min_clearance_m]
+configs:
+  traditional:
+    preset: traditional
+  improved: {}
