@@ -32,7 +32,7 @@ FIGURE_LABELS = {
     "decision_ms_p99": ("decision time, p99", "ms"),
     "mean_tracking_error_m": ("mean tracking error", "m"),
     "max_tracking_error_m": ("max tracking error", "m"),
-    "mean_w_tracking_error_rad_s": ("mean |w_cmd - w_odom|", "rad/s"),
+    "mean_w_tracking_error_rad_s": ("mean angular velocity tracking error", "rad/s"),
     "min_clearance_m": ("min trunk clearance", "m"),
     "min_obstacle_clearance_m": ("min obstacle clearance", "m"),
     "time_to_goal_s": ("time to goal (successes)", "s"),
@@ -192,7 +192,7 @@ def write_report(bench: BenchResult, doc: Dict[str, Any], path, *, command: str 
                  goals: Optional[Dict[str, str]] = None, plots: Sequence[str] = ()) -> pathlib.Path:
     sc = bench.scenario
     n = len(bench.seeds)
-    lines = [f"# {sc.name}", "", sc.description, "",
+    lines = [f"# {sc.name}", ""] + ([sc.description, ""] if sc.description else []) + [
              f"- scenario file: `{sc.source}`",
              f"- episodes: {n} per configuration, seeds {bench.seeds[0]}..{bench.seeds[-1]} "
              f"(the same for every configuration)" if n else "- episodes: 0",
@@ -271,7 +271,9 @@ def write_plots(bench: BenchResult, out_dir) -> List[str]:
     written: List[str] = []
     if traces:
         any_tr = next(iter(traces.values()))
-        fig, ax = plt.subplots(figsize=(11, 4.5))
+        xmin, ymin, xmax, ymax = any_tr["bounds"]
+        aspect = (ymax - ymin) / max(xmax - xmin, 1e-9)
+        fig, ax = plt.subplots(figsize=(11, float(np.clip(11 * aspect + 1.2, 3.0, 11.0))))
         trunks = np.asarray(any_tr["trunks"]).reshape(-1, 3)
         ax.add_collection(PatchCollection([Circle((x, y), r) for x, y, r in trunks],
                                           facecolor="saddlebrown", edgecolor="none"))
@@ -298,7 +300,6 @@ def write_plots(bench: BenchResult, out_dir) -> List[str]:
         wps = np.array([w[:2] for w in bench.scenario.route.waypoints])
         ax.plot(wps[:, 0], wps[:, 1], "k^", ms=5, label="waypoints")
         ax.plot(*goal[:2], "r*", ms=12, label="goal")
-        xmin, ymin, xmax, ymax = any_tr["bounds"]
         ax.set_xlim(xmin, xmax)
         ax.set_ylim(ymin, ymax)
         ax.set_aspect("equal")
@@ -348,6 +349,7 @@ def write_plots(bench: BenchResult, out_dir) -> List[str]:
     samples = {n: np.concatenate([np.asarray(r.decision_ms, float).ravel() for r in res
                                   if r.decision_ms is not None] or [np.zeros(0)])
                for n, res in bench.results.items()}
+    samples = {n: v[np.isfinite(v)] for n, v in samples.items()}  # the goal cycle has none
     if any(v.size for v in samples.values()):
         fig, ax = plt.subplots(figsize=(7, 3.5))
         hi = max(float(np.percentile(v, 99.9)) for v in samples.values() if v.size)

@@ -57,23 +57,24 @@ def select_configs(scenario: Scenario, names: Optional[Sequence[str]]) -> List[s
     return list(names)
 
 
-_WORKER_SCENARIO: Optional[Scenario] = None
+_WORKER: Dict[str, Any] = {}
 
 
-def _init_worker(scenario: Scenario):
-    global _WORKER_SCENARIO
-    _WORKER_SCENARIO = scenario
+def _init_worker(scenario: Scenario, planners):
+    _WORKER["scenario"] = scenario
+    _WORKER["planners"] = planners
 
 
 def _run_task(config: str, seed: int, bag_path: Optional[str], keep_trace: bool,
-              scenario: Optional[Scenario] = None) -> EpisodeResult:
+              scenario: Optional[Scenario] = None, planners=None) -> EpisodeResult:
     from . import sim_adapter
 
-    scenario = scenario or _WORKER_SCENARIO
+    if scenario is None:
+        scenario, planners = _WORKER["scenario"], _WORKER["planners"]
     start = time.perf_counter()
     try:
         figures, trace, decision_ms, bag = sim_adapter.run_one(
-            scenario, config, seed, bag_path=bag_path, keep_trace=keep_trace)
+            scenario, config, seed, bag_path=bag_path, keep_trace=keep_trace, planners=planners)
     except Exception as exc:  # the episode is reported with its cause, never dropped
         last = traceback.extract_tb(exc.__traceback__)[-1]
         figures = sim_adapter.error_figures(
@@ -88,7 +89,7 @@ def _run_task(config: str, seed: int, bag_path: Optional[str], keep_trace: bool,
 def run_benchmark(scenario: Scenario, *, episodes: Optional[int] = None, jobs: int = 2,
                   configs: Optional[Sequence[str]] = None, bags: int = 0,
                   bag_dir: Optional[str] = None, traces: int = 1,
-                  progress: bool = True) -> BenchResult:
+                  progress: bool = True, planners=None) -> BenchResult:
     """Run ``episodes`` seeds (default: the scenario's) of every selected configuration.
 
     Args:
@@ -97,6 +98,9 @@ def run_benchmark(scenario: Scenario, *, episodes: Optional[int] = None, jobs: i
             ``bag_dir`` (``<config>_seed<seed>.bag``).
         traces: keep the time series of the first ``traces`` seeds per configuration for plots.
         progress: show a tqdm progress bar on stderr.
+        planners: None (the project's planners) or a picklable top-level callable
+            ``planner_params -> planners object`` handed to the simulator (see
+            :func:`~.sim_adapter.run_one`).
     """
     names = select_configs(scenario, configs)
     seeds = scenario.seeds(episodes)
@@ -114,13 +118,14 @@ def run_benchmark(scenario: Scenario, *, episodes: Optional[int] = None, jobs: i
     try:
         if out.jobs == 1:
             for task in tasks:
-                out.results[task[0]].append(_run_task(*task, scenario=scenario))
+                out.results[task[0]].append(_run_task(*task, scenario=scenario,
+                                                      planners=planners))
                 bar.update(1)
         else:
             ctx = mp.get_context("spawn")
             with ProcessPoolExecutor(max_workers=out.jobs, mp_context=ctx,
                                      initializer=_init_worker,
-                                     initargs=(scenario,)) as pool:
+                                     initargs=(scenario, planners)) as pool:
                 futures = [pool.submit(_run_task, *task) for task in tasks]
                 for fut in as_completed(futures):
                     res = fut.result()

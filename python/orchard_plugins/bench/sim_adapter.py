@@ -159,17 +159,21 @@ def trace_from_log(log) -> Dict[str, Any]:
 
 
 def run_one(scenario, config: str, seed: int, *, bag_path: Optional[str] = None,
-            keep_trace: bool = False):
+            keep_trace: bool = False, planners=None):
     """One episode of configuration ``config`` with ``seed``.
 
-    Returns (figures, trace or None, decision_ms, bag path or None); the bag is written with
-    ``EpisodeLog.write_bag`` when ``bag_path`` is given (the episode is then recorded).
+    ``planners``: None for the project's planners, or a callable ``planner_params -> object``
+    with the simulator's planner interface (``run_episode(planners=...)``) to benchmark other
+    planners (or a test double). Returns (figures, trace or None, decision_ms, bag path or
+    None); the bag is written with ``EpisodeLog.write_bag`` when ``bag_path`` is given (the
+    episode is then recorded).
     """
     from orchard_plugins.sim import run_episode
 
     cfg = episode_config(scenario)
     params = scenario.configs[config].planner_params()
-    log = run_episode(cfg, int(seed), params, record=bag_path is not None)
+    driver = None if planners is None else planners(params)
+    log = run_episode(cfg, int(seed), params, record=bag_path is not None, planners=driver)
     figures = figures_from_log(log)
     bag = None
     if bag_path is not None:
