@@ -104,6 +104,12 @@ def _drop(*path):
     (_set("seed", True), "scenarios/s3.yaml: seed: expected an integer, got a boolean (True)"),
     (_set("nominal_speed", float("nan")),
      "scenarios/s3.yaml: nominal_speed: expected a finite number, got nan"),
+    # planner configurations are judged by the planners themselves
+    (_set("configs", "improved", {"global": {"r_safee": 0.4}}),
+     "scenarios/s3.yaml: configs.improved.global: ImprovedAStar got an unknown parameter "
+     "'r_safee'"),
+    (_set("configs", "improved", {"preset": "fancy"}),
+     "scenarios/s3.yaml: configs.improved.preset: unknown preset 'fancy'"),
     # missing field
     (_drop("episodes"), "scenarios/s3.yaml: episodes: missing required field"),
     (_drop("route", "waypoints"), "scenarios/s3.yaml: route.waypoints: missing required field"),

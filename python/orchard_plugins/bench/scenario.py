@@ -531,6 +531,12 @@ def parse_scenario(data: Any, source: str = "<scenario>", *, geometry: bool = Tr
     configs = {}
     for cname in list(cfg_sec.data):
         configs[cname] = _parse_config(cname, cfg_sec.section(cname))
+        problem = sim_adapter.check_planner_config(configs[cname].planner_params())
+        if problem is not None:
+            section, message = problem
+            where = "preset" if configs[cname].preset is not None and "preset" in message \
+                else section
+            cfg_sec.fail(f"{cname}.{where}", message)
     for need in REQUIRED_CONFIGS:
         if need not in configs:
             top.fail("configs", f"missing configuration '{need}' (every scenario compares "

@@ -11,7 +11,7 @@ from typing import Any, Dict, List, Optional, Tuple
 
 import numpy as np
 
-__all__ = ["section_targets", "obstacle_kinds", "world_geometry", "episode_config", "run_one",
+__all__ = ["section_targets", "check_planner_config", "obstacle_kinds", "world_geometry", "episode_config", "run_one",
            "error_figures", "reference_polyline"]
 
 
@@ -43,6 +43,32 @@ def section_targets() -> Dict[str, Any]:
            "obstacle": getattr(sim, "ObstacleSpec", None),
            "sim": getattr(sim, "EpisodeConfig", None)}
     return {k: v for k, v in out.items() if v is not None}
+
+
+def check_planner_config(params: Dict[str, Any]) -> Optional[Tuple[str, str]]:
+    """Build the planners of a ``planner_params`` dict once, as the simulator will; returns
+    (section, message) of the first error ("global", "local" or "tracker"), or None.
+
+    Presets, parameter names and values are judged by the planners themselves; a planner that is
+    not importable (a partial install) is not checked here.
+    """
+    import orchard_plugins as op
+
+    builders = (("global", getattr(op, "ImprovedAStar", None)),
+                ("local", getattr(op, "ImprovedDWA", None)),
+                ("tracker", getattr(op, "ObstacleTracker", None)))
+    for section, cls in builders:
+        if cls is None:
+            continue
+        kw = dict(params.get(section) or {})
+        try:
+            if section == "tracker":
+                cls(**kw)
+            else:
+                cls(kw.pop("preset", None), **kw)
+        except (TypeError, ValueError, RuntimeError) as exc:
+            return section, str(exc)
+    return None
 
 
 def obstacle_kinds() -> Tuple[str, ...]:
