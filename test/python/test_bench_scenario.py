@@ -208,3 +208,26 @@ def test_a_valid_variation_loads_and_keeps_defaults():
     assert sc.name == "v"  # from the file name when the file gives none
     data["name"] = "named"
     assert parse_scenario(data, "v.yaml").name == "named"
+
+
+def test_docs_list_every_key_and_figure():
+    import dataclasses
+
+    from orchard_plugins import sim
+    from orchard_plugins.bench.metrics import FIGURES
+
+    doc = (ROOT / "docs" / "benchmarks.md").read_text()
+    for cls in (sim.OrchardSpec, sim.ObstacleSpec, sim.RobotSpec, sim.LidarSpec, sim.CostmapSpec,
+                sim.StaticObject):
+        for f in dataclasses.fields(cls):
+            assert f"| `{f.name}` |" in doc, f"{cls.__name__}.{f.name} is not in the docs"
+    for f in dataclasses.fields(sim.EpisodeConfig):
+        assert f"`{f.name}`" in doc or f.name in (
+            "world", "robot", "lidar", "costmap", "obstacles", "route", "reference_line",
+            "time_limit_factor", "nominal_speed", "goal_xy_tolerance", "goal_yaw_tolerance")
+    for fig in FIGURES:
+        assert f"`{fig}`" in doc
+    for key in ("name", "description", "episodes", "seed", "nominal_speed", "time_limit_factor",
+                "goal_tolerance_xy", "goal_tolerance_yaw", "world", "route", "reference",
+                "obstacles", "configs", "figures", "goals"):
+        assert f"| `{key}` |" in doc
