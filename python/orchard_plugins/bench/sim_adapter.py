@@ -122,11 +122,10 @@ def episode_config(scenario):
     sim = _sim()
     if sim is None:
         raise RuntimeError("orchard_plugins.sim is not importable")
-    route = [tuple(scenario.route.start)]
-    poses = scenario.route.poses()
-    for wp, pose in zip(scenario.route.waypoints[:-1], poses[:-1]):
-        route.append((wp[0], wp[1], wp[2] if len(wp) == 3 else float("nan")))
-    route.append(tuple(poses[-1]))  # the goal always has a yaw (BENCH.md: 0.2 m, 0.3 rad)
+    # Every waypoint gets a yaw: the file's, or the heading of the segment into it. Intermediate
+    # yaws are not checked unless sim.waypoint_yaw_check is set, but the planner is handed each
+    # waypoint as its goal and rejects a NaN yaw (non_finite_goal).
+    route = [tuple(scenario.route.start)] + [tuple(p) for p in scenario.route.poses()]
     d = {"world": dict(scenario.world), "robot": dict(scenario.robot),
          "lidar": dict(scenario.sensor), "costmap": dict(scenario.costmap),
          "obstacles": [dict(o) for o in scenario.obstacles], "route": route,
