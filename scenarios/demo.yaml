@@ -3,7 +3,7 @@
 # 2-4 s from it. Both configurations, a few seeds: the README's main job.
 name: demo
 description: multi-point orchard run (S2 route) with a lateral cut-in in alley 1
-episodes: 2
+episodes: 4
 seed: 7000
 nominal_speed: 0.3
 world:

@@ -273,7 +273,7 @@ def write_plots(bench: BenchResult, out_dir) -> List[str]:
         any_tr = next(iter(traces.values()))
         xmin, ymin, xmax, ymax = any_tr["bounds"]
         aspect = (ymax - ymin) / max(xmax - xmin, 1e-9)
-        fig, ax = plt.subplots(figsize=(11, float(np.clip(11 * aspect + 1.2, 3.0, 11.0))))
+        fig, ax = plt.subplots(figsize=(11, float(np.clip(11 * aspect + 2.4, 4.0, 12.0))))
         trunks = np.asarray(any_tr["trunks"]).reshape(-1, 3)
         ax.add_collection(PatchCollection([Circle((x, y), r) for x, y, r in trunks],
                                           facecolor="saddlebrown", edgecolor="none"))
@@ -288,13 +288,16 @@ def write_plots(bench: BenchResult, out_dir) -> List[str]:
                             label=f"{name} global plan" if k == 0 else None)
             ax.plot(tr["x"], tr["y"], color=c, lw=1.6,
                     label=f"{name} driven (seed {tr['seed']}, {tr['outcome']})")
+            if tr["outcome"] == "collision" and len(tr["x"]):
+                ax.plot(tr["x"][-1], tr["y"][-1], "x", color=c, ms=10, mew=2,
+                        label=f"{name} collision ({tr['cause']})")
             obs = np.asarray(tr.get("obstacles", np.zeros((0, 0, 2))))
-            if obs.size and i == 0:
-                radii = tr.get("obstacle_radii", [0.2] * obs.shape[1])
+            if obs.size:
+                radii = tr.get("obstacle_radii") or [0.2] * obs.shape[1]
                 for j in range(obs.shape[1]):
-                    ax.plot(obs[:, j, 0], obs[:, j, 1], ":", color="k", lw=1.0,
-                            label="obstacle track" if j == 0 else None)
-                    ax.add_patch(Circle(obs[-1, j], radii[j], facecolor="none", edgecolor="k"))
+                    ax.plot(obs[:, j, 0], obs[:, j, 1], ":", color=c, lw=1.2,
+                            label=f"obstacles in the {name} run" if j == 0 else None)
+                    ax.add_patch(Circle(obs[-1, j], radii[j], facecolor="none", edgecolor=c))
         start, goal = bench.scenario.route.start, bench.scenario.route.goal()
         ax.plot(*start[:2], "go", label="start")
         wps = np.array([w[:2] for w in bench.scenario.route.waypoints])
@@ -306,9 +309,9 @@ def write_plots(bench: BenchResult, out_dir) -> List[str]:
         ax.set_xlabel("x [m]")
         ax.set_ylabel("y [m]")
         ax.set_title(f"{bench.scenario.name}: trajectories")
-        ax.legend(loc="upper left", fontsize=7, ncol=2)
+        ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.13), fontsize=7, ncol=3)
         fig.tight_layout()
-        fig.savefig(out_dir / "trajectories.png", dpi=120)
+        fig.savefig(out_dir / "trajectories.png", dpi=120, bbox_inches="tight")
         plt.close(fig)
         written.append("trajectories.png")
 
@@ -331,9 +334,9 @@ def write_plots(bench: BenchResult, out_dir) -> List[str]:
         for i, (name, tr) in enumerate(traces.items()):
             a, b = axes[0, i], axes[1, i]
             a.plot(tr["t"], tr["v_cmd"], label="v commanded")
-            a.plot(tr["t"], tr["v_act"], label="v actual", alpha=0.8)
+            a.plot(tr["t"], tr["v_act"], label="v odometry", alpha=0.8)
             b.plot(tr["t"], tr["w_cmd"], label="w commanded")
-            b.plot(tr["t"], tr["w_act"], label="w actual", alpha=0.8)
+            b.plot(tr["t"], tr["w_act"], label="w odometry", alpha=0.8)
             a.set_title(name)
             a.set_ylabel("v [m/s]")
             b.set_ylabel("w [rad/s]")
