@@ -68,7 +68,7 @@ def _print_table(doc, figures, file=None):
 
 def _run(scenario_path, *, episodes, jobs, out, configs, bags, plots, progress, command,
          figures=None) -> int:
-    from .report import check_goals, write_all
+    from .report import _timing, check_goals, write_all
     from .runner import run_benchmark
     from .scenario import ScenarioError, load_scenario
 
@@ -88,7 +88,7 @@ def _run(scenario_path, *, episodes, jobs, out, configs, bags, plots, progress, 
     doc = write_all(bench, out_dir, plots=plots, command=command, goals=scenario.goals)
     n = len(bench.seeds)
     print(f"{scenario.name}: {n} episode(s) x {len(bench.results)} configuration(s) in "
-          f"{bench.wall_s:.1f} s with {bench.jobs} job(s)")
+          f"{bench.wall_s:.1f} s with {bench.jobs} job(s) ({_timing(bench)})")
     _print_table(doc, figures if figures is not None else scenario.figures)
     for name, cfg in doc["configs"].items():
         fails = cfg["summary"]["failures"]

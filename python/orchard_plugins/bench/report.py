@@ -188,6 +188,15 @@ def check_goals(doc: Dict[str, Any], goals: Dict[str, str], config: str = "impro
 
 
 # ------------------------------------------------------------------------------------ report.md
+def _timing(bench: BenchResult) -> str:
+    """Per-episode CPU time, which a loaded machine inflates less than wall time."""
+    cpu = np.array([r.cpu_s for res in bench.results.values() for r in res], dtype=float)
+    if cpu.size == 0:
+        return "no episodes"
+    return (f"CPU time per episode median {np.median(cpu):.2f} s, total {cpu.sum():.0f} s "
+            f"(= {cpu.sum() / 2:.0f} s of wall time on 2 idle cores)")
+
+
 def write_report(bench: BenchResult, doc: Dict[str, Any], path, *, command: str = "",
                  goals: Optional[Dict[str, str]] = None, plots: Sequence[str] = ()) -> pathlib.Path:
     sc = bench.scenario
@@ -198,7 +207,8 @@ def write_report(bench: BenchResult, doc: Dict[str, Any], path, *, command: str 
              f"(the same for every configuration)" if n else "- episodes: 0",
              f"- nominal time {sc.nominal_time():.1f} s, time limit {sc.time_limit():.1f} s "
              f"(goal {sc.goal_tolerance_xy} m / {sc.goal_tolerance_yaw} rad)",
-             f"- wall time {bench.wall_s:.1f} s with {bench.jobs} job(s)"]
+             f"- wall time {bench.wall_s:.1f} s with {bench.jobs} job(s); "
+             f"{_timing(bench)}"]
     if command:
         lines.append(f"- command: `{command}`")
     lines += ["", "Mean [95% interval] per configuration: Wilson interval for rates, Student-t "

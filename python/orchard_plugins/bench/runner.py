@@ -24,7 +24,8 @@ __all__ = ["EpisodeResult", "BenchResult", "run_benchmark", "select_configs"]
 @dataclass
 class EpisodeResult:
     """One episode: its figures (with seed, outcome, cause), an optional trace for plots, the
-    per-cycle decision times (ms) and the bag written for it, if any."""
+    per-cycle decision times (ms), the bag written for it, if any, and its wall-clock and CPU
+    time (s) in the worker."""
 
     config: str
     seed: int
@@ -33,6 +34,7 @@ class EpisodeResult:
     decision_ms: Any = None
     bag: Optional[str] = None
     wall_s: float = 0.0
+    cpu_s: float = 0.0
 
 
 @dataclass
@@ -71,7 +73,7 @@ def _run_task(config: str, seed: int, bag_path: Optional[str], keep_trace: bool,
 
     if scenario is None:
         scenario, planners = _WORKER["scenario"], _WORKER["planners"]
-    start = time.perf_counter()
+    start, cpu = time.perf_counter(), time.process_time()
     try:
         figures, trace, decision_ms, bag = sim_adapter.run_one(
             scenario, config, seed, bag_path=bag_path, keep_trace=keep_trace, planners=planners)
@@ -83,7 +85,7 @@ def _run_task(config: str, seed: int, bag_path: Optional[str], keep_trace: bool,
         trace, decision_ms, bag = None, None, None
     figures = {"seed": int(seed), **figures}
     return EpisodeResult(config, int(seed), figures, trace, decision_ms, bag,
-                         time.perf_counter() - start)
+                         time.perf_counter() - start, time.process_time() - cpu)
 
 
 def run_benchmark(scenario: Scenario, *, episodes: Optional[int] = None, jobs: int = 2,
