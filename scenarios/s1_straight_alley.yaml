@@ -24,6 +24,11 @@ reference:
   alley: 1
 obstacles: []
 figures: [max_lateral_deviation_m, mean_lateral_deviation_m, oscillations_per_10m]
+goals:                    # BENCH.md goals, judged on the mean of `improved`
+  max_lateral_deviation_m: "<= 0.05"
+  oscillation_reduction: ">= 0.9"
+  decision_ms_median: "<= 1"
+  trunk_collisions: "<= 0"
 configs:
   traditional:
     preset: traditional   # the paper's baseline A*-DWA: improvements switched off

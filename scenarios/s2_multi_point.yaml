@@ -23,6 +23,10 @@ reference:
   kind: global_path
 obstacles: []
 figures: [mean_tracking_error_m, max_tracking_error_m, min_clearance_m]
+goals:                    # BENCH.md goals, judged on the mean of `improved`
+  mean_tracking_error_m: "<= 0.025"
+  trunk_collisions: "<= 0"
+  decision_ms_median: "<= 1"
 configs:
   traditional:
     preset: traditional

@@ -29,6 +29,12 @@ obstacles:
     side: 0               # 0: from either row at random
     meet_time: [2.0, 4.0] # [s] released when the robot is this far (in time) from the gap
 figures: [success_rate, collision_rate, max_lateral_deviation_m]
+goals:                    # BENCH.md goals, judged on the mean of `improved`
+  success_rate: ">= 0.995"
+  max_lateral_deviation_m: "<= 0.05"
+  oscillation_reduction: ">= 0.9"
+  trunk_collisions: "<= 0"
+  decision_ms_median: "<= 1"
 configs:
   traditional:
     preset: traditional

@@ -30,6 +30,8 @@ obstacles:
     start_time: 0.0       # [s]
     travel: 24.0          # [m] walks past the robot to the far headland
 figures: [success_rate, min_clearance_m, stops]
+goals:                    # BENCH.md goals, judged on the mean of `improved`
+  trunk_collisions: "<= 0"
 configs:
   traditional:
     preset: traditional

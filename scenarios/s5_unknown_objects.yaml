@@ -28,6 +28,8 @@ obstacles:
     lateral: [-0.4, 0.4]  # [m] from the centre line
     meet_time: null
 figures: [success_rate, replans, min_clearance_m]
+goals:                    # BENCH.md goals, judged on the mean of `improved`
+  trunk_collisions: "<= 0"
 configs:
   traditional:
     preset: traditional

@@ -29,6 +29,8 @@ obstacles:
     lateral: 0.0
     meet_time: null
 figures: [success_rate, time_to_goal_s, replans]
+goals:                    # BENCH.md goals, judged on the mean of `improved`
+  trunk_collisions: "<= 0"
 configs:
   traditional:
     preset: traditional

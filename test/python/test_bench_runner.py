@@ -146,7 +146,7 @@ def test_results_json_schema_report_and_plots(tmp_path):
         assert 0.0 < lo < 1.0 and hi == pytest.approx(1.0)
     md = (tmp_path / "report.md").read_text()
     assert "| figure | unit | traditional | improved | improved vs traditional |" in md
-    assert "orchard-nav bench short.yaml" in md and "## Goals" in md
+    assert "orchard-nav bench short.yaml" in md and "Goals (BENCH.md)" in md
     for png in ("trajectories.png", "lateral_deviation.png", "velocities.png", "decision_time.png"):
         assert (tmp_path / png).stat().st_size > 1000
         assert f"]({png})" in md
@@ -166,7 +166,8 @@ def test_check_goals_and_console_table():
                                    "mean_tracking_error_m": "<= 0.025"})
     assert got[0][0] == "oscillation_reduction" and got[0][2] == pytest.approx(0.95) and got[0][3]
     assert got[1][3] is False                      # 0.99 < 0.995
-    assert got[2][2] == 0.07 and got[2][3] is False  # judged on the worst episode
+    assert got[2][2] == 0.03 and got[2][3] is True   # judged on the mean ...
+    assert got[2][4] == 0.07                         # ... the worst episode shown beside it
     assert got[3][2] is None and got[3][3] is None   # not measured: neither met nor missed
     table = report.format_table({"configs": {
         n: {"summary": {**d["summary"], "success_rate_ci95": [0.5, 1.0]}}

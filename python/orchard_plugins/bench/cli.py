@@ -97,7 +97,7 @@ def _run(scenario_path, *, episodes, jobs, out, configs, bags, plots, progress, 
             more = f" (+{len(fails) - 5} more)" if len(fails) > 5 else ""
             print(f"{name}: {len(fails)} failed: {shown}{more}")
     if scenario.goals:
-        for fig, goal, value, met in check_goals(doc, scenario.goals):
+        for fig, goal, value, met, _ in check_goals(doc, scenario.goals):
             shown = "-" if value is None else f"{value:.4g}"
             verdict = "-" if met is None else ("met" if met else "MISSED")
             print(f"goal {fig} {goal}: {shown} {verdict}")

@@ -18,7 +18,7 @@ from .metrics import FIGURES, RATE_FIGURES, WORST_FIGURES, summarize
 from .runner import BenchResult
 
 __all__ = ["FIGURE_LABELS", "build_results", "write_results", "write_report", "write_plots",
-           "format_table", "check_goals", "write_all"]
+           "format_table", "table_markdown", "check_goals", "goals_markdown", "write_all"]
 
 #: Row label and unit of every figure in the tables.
 FIGURE_LABELS = {
@@ -137,6 +137,11 @@ def _markdown(rows: List[List[str]]) -> str:
     return "\n".join(out)
 
 
+def table_markdown(doc: Dict[str, Any], figures: Sequence[str] = ()) -> str:
+    """The comparison table in Markdown (as in report.md and docs/benchmarks.md)."""
+    return _markdown(table_rows(doc, figures))
+
+
 def format_table(doc: Dict[str, Any], figures: Sequence[str] = (), *, markup: bool = False) -> str:
     """The comparison table as plain text for the console (mean [95% CI] per configuration)."""
     rows = [[c.replace("**", "") for c in r] for r in table_rows(doc, figures)]
@@ -162,17 +167,16 @@ def _goal_value(doc, fig: str, config: str):
         if base is None or mine is None or base <= 0:
             return None
         return 1.0 - mine / base
-    summary = sums.get(config, {}).get("summary", {})
-    if fig in WORST_FIGURES:
-        return summary.get(f"{fig}_worst")
-    return summary.get(fig)
+    return sums.get(config, {}).get("summary", {}).get(fig)
 
 
 def check_goals(doc: Dict[str, Any], goals: Dict[str, str], config: str = "improved"):
-    """[(figure, goal, measured, met)] for goals like ``{"success_rate": ">= 0.995"}``.
+    """[(figure, goal, measured, met, worst)] for goals like ``{"success_rate": ">= 0.995"}``.
 
-    Max lateral deviation and min clearances are judged on the worst episode
-    (:data:`~.metrics.WORST_FIGURES`), the rest on the mean; ``oscillation_reduction`` is 1 - improved / traditional oscillations per 10 m.
+    Goals are judged on the summary mean (BENCH.md reports every figure as a mean);
+    ``worst`` is the worst episode's value for :data:`~.metrics.WORST_FIGURES` (None otherwise),
+    shown beside it. ``oscillation_reduction`` is 1 - improved / traditional mean oscillations
+    per 10 m.
     """
     out = []
     for fig, text in goals.items():
@@ -183,8 +187,22 @@ def check_goals(doc: Dict[str, Any], goals: Dict[str, str], config: str = "impro
         value = _goal_value(doc, fig, config)
         met = None if value is None else {"<=": value <= target, ">=": value >= target,
                                           "<": value < target, ">": value > target}[op]
-        out.append((fig, f"{op} {target:g}", value, met))
+        worst = doc["configs"].get(config, {}).get("summary", {}).get(f"{fig}_worst") \
+            if fig in WORST_FIGURES else None
+        out.append((fig, f"{op} {target:g}", value, met, worst))
     return out
+
+
+def goals_markdown(doc: Dict[str, Any], goals: Dict[str, str], config: str = "improved") -> str:
+    """The goals table: figure, goal, mean measured on ``config``, met, worst episode."""
+    lines = [f"Goals (BENCH.md), judged on the mean of `{config}`:", "",
+             "| figure | goal | measured (mean) | met | worst episode |", "|---|---|---|---|---|"]
+    for fig, goal, value, met, worst in check_goals(doc, goals, config):
+        shown = "-" if value is None else f"{value:.4g}"
+        lines.append(f"| {fig} | {goal} | {shown} | "
+                     f"{'-' if met is None else ('yes' if met else 'NO')} | "
+                     f"{'-' if worst is None else f'{worst:.4g}'} |")
+    return "\n".join(lines)
 
 
 # ------------------------------------------------------------------------------------ report.md
@@ -222,12 +240,7 @@ def write_report(bench: BenchResult, doc: Dict[str, Any], path, *, command: str 
                      f"clearance {_fmt('x', s.get('min_obstacle_clearance_m_worst'))} m; trunk "
                      f"collisions in all episodes: {s.get('trunk_collisions_total')}")
     if goals:
-        lines += ["", "## Goals (BENCH.md), judged on `improved`", "",
-                  "| figure | goal | measured | met |", "|---|---|---|---|"]
-        for fig, goal, value, met in check_goals(doc, goals):
-            shown = "-" if value is None else f"{value:.4g}"
-            lines.append(f"| {fig} | {goal} | {shown} | "
-                         f"{'-' if met is None else ('yes' if met else 'NO')} |")
+        lines += ["", goals_markdown(doc, goals)]
     lines += ["", "## Failed episodes", ""]
     any_failed = False
     for name, cfg in doc["configs"].items():
