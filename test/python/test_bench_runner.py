@@ -110,6 +110,8 @@ def test_a_failing_episode_is_kept_with_its_cause():
         assert doc["configs"][name]["summary"]["failures"] == [
             {"seed": 11, "outcome": "timeout", "cause": "timeout"},
             {"seed": 12, "outcome": "timeout", "cause": "timeout"}]
+        assert doc["configs"][name]["summary"]["failure_causes"] == {"timeout": 2}
+    assert "- improved: 2 of 2 failed (timeout x 2)" in report.failures_markdown(doc)
 
 
 def broken_planners(params):

@@ -216,8 +216,8 @@ def episode_figures_from_series(*, t, lateral_distance, path_distance, w_cmd, w_
 
 def summarize(episodes: Sequence[Dict[str, Any]]) -> Dict[str, Any]:
     """Summary of per-episode figure dicts: each figure's mean and ``<figure>_ci95`` [low, high],
-    ``<figure>_n`` (episodes that have the figure), plus episode and failure counts and the
-    failure list (seed, outcome, cause)."""
+    ``<figure>_n`` (episodes that have the figure), plus episode and failure counts, the
+    failure list (seed, outcome, cause) and the count of each failure cause."""
     out: Dict[str, Any] = {"episodes": len(episodes)}
     for name in FIGURES:
         values = [e.get(name) for e in episodes]
@@ -238,4 +238,8 @@ def summarize(episodes: Sequence[Dict[str, Any]]) -> Dict[str, Any]:
         for e in episodes if not e.get("success_rate")]
     out["failures"] = failures
     out["failed"] = len(failures)
+    causes: Dict[str, int] = {}
+    for f in failures:
+        causes[str(f["cause"])] = causes.get(str(f["cause"]), 0) + 1
+    out["failure_causes"] = dict(sorted(causes.items(), key=lambda kv: (-kv[1], kv[0])))
     return out

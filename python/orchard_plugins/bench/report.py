@@ -18,7 +18,8 @@ from .metrics import FIGURES, RATE_FIGURES, WORST_FIGURES, summarize
 from .runner import BenchResult
 
 __all__ = ["FIGURE_LABELS", "build_results", "write_results", "write_report", "write_plots",
-           "format_table", "table_markdown", "check_goals", "goals_markdown", "write_all"]
+           "format_table", "table_markdown", "check_goals", "goals_markdown", "failures_markdown",
+           "write_all"]
 
 #: Row label and unit of every figure in the tables.
 FIGURE_LABELS = {
@@ -215,6 +216,17 @@ def _timing(bench: BenchResult) -> str:
             f"(= {cpu.sum() / 2:.0f} s of wall time on 2 idle cores)")
 
 
+def failures_markdown(doc: Dict[str, Any]) -> str:
+    """One line per configuration: failed episodes out of all, by cause."""
+    lines = []
+    for name, cfg in doc["configs"].items():
+        s = cfg["summary"]
+        causes = ", ".join(f"{c} x {n}" for c, n in s.get("failure_causes", {}).items())
+        lines.append(f"- {name}: {s['failed']} of {s['episodes']} failed"
+                     + (f" ({causes})" if causes else ""))
+    return "\n".join(lines)
+
+
 def write_report(bench: BenchResult, doc: Dict[str, Any], path, *, command: str = "",
                  goals: Optional[Dict[str, str]] = None, plots: Sequence[str] = ()) -> pathlib.Path:
     sc = bench.scenario
@@ -241,7 +253,7 @@ def write_report(bench: BenchResult, doc: Dict[str, Any], path, *, command: str 
                      f"collisions in all episodes: {s.get('trunk_collisions_total')}")
     if goals:
         lines += ["", goals_markdown(doc, goals)]
-    lines += ["", "## Failed episodes", ""]
+    lines += ["", "## Failed episodes", "", failures_markdown(doc), ""]
     any_failed = False
     for name, cfg in doc["configs"].items():
         fails = cfg["summary"]["failures"]
