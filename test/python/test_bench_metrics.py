@@ -82,7 +82,7 @@ def test_mean_ci95_is_the_student_t_interval():
     assert (mean, n) == (3.0, 2)
     # t(0.975, 1) = 12.706; sd = 1.4142; half = 12.706 * 1.4142 / 1.4142 = 12.706
     assert ci[1] - mean == pytest.approx(12.7062, abs=1e-3)
-    assert m.mean_ci95([7.0]) == (7.0, [7.0, 7.0], 1)
+    assert m.mean_ci95([7.0]) == (7.0, None, 1)   # one value: no interval
     assert m.mean_ci95([None]) == (None, None, 0)
 
 

@@ -187,3 +187,12 @@ def test_cli_bench_writes_the_report(tmp_path, capsys):
     assert rc == 2 and "nope.yaml: cannot read the file" in capsys.readouterr().err
     rc = cli.main(["bench", str(path), "--configs", "improved,unknown", "--out", str(tmp_path)])
     assert rc == 2 and "no configuration named unknown" in capsys.readouterr().err
+
+
+def test_table_cell_shows_how_many_episodes_have_the_figure():
+    summary = {"episodes": 10, "time_to_goal_s": 80.0, "time_to_goal_s_ci95": [70.0, 90.0],
+               "time_to_goal_s_n": 4, "replans": 2.0, "replans_ci95": None, "replans_n": 10}
+    table = report.format_table({"configs": {"improved": {"summary": summary}}},
+                                ["time_to_goal_s", "replans"])
+    assert "80.000 [70.000, 90.000] (n=4)" in table
+    assert "2.000" in table and "2.000 (n=" not in table   # every episode has it: no count

@@ -144,7 +144,7 @@ def decision_stats(decision_ms):
 def mean_ci95(values: Iterable[Optional[float]]):
     """(mean, [low, high], n) with the two-sided 95% Student-t interval of the mean.
 
-    ``None`` and NaN values are left out. With one value the interval is that value; with none,
+    ``None`` and NaN values are left out. With one value there is no interval (None); with none,
     everything is None.
     """
     v = _finite([np.nan if x is None else x for x in values])
@@ -153,7 +153,7 @@ def mean_ci95(values: Iterable[Optional[float]]):
         return None, None, 0
     mean = float(v.mean())
     if n == 1:
-        return mean, [mean, mean], 1
+        return mean, None, 1
     half = float(stats.t.ppf(0.975, n - 1) * v.std(ddof=1) / math.sqrt(n))
     return mean, [mean - half, mean + half], n
 

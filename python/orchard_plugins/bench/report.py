@@ -19,7 +19,7 @@ from .runner import BenchResult
 
 __all__ = ["FIGURE_LABELS", "build_results", "write_results", "write_report", "write_plots",
            "format_table", "table_markdown", "check_goals", "goals_markdown", "failures_markdown",
-           "write_all"]
+           "results_section", "write_all"]
 
 #: Row label and unit of every figure in the tables.
 FIGURE_LABELS = {
@@ -85,12 +85,15 @@ def _fmt(name: str, value: Optional[float], digits: int = 3) -> str:
 
 
 def _cell(summary: Dict[str, Any], name: str) -> str:
+    """``mean [low, high]``, with ``(n=K)`` when only K of the episodes have the figure."""
     mean, ci = summary.get(name), summary.get(f"{name}_ci95")
     if mean is None:
         return "-"
+    n, total = summary.get(f"{name}_n"), summary.get("episodes")
+    count = f" (n={n})" if n is not None and total is not None and n < total else ""
     if ci is None:
-        return _fmt(name, mean)
-    return f"{_fmt(name, mean)} [{_fmt(name, ci[0])}, {_fmt(name, ci[1])}]"
+        return _fmt(name, mean) + count
+    return f"{_fmt(name, mean)} [{_fmt(name, ci[0])}, {_fmt(name, ci[1])}]{count}"
 
 
 def _order(figures: Sequence[str]) -> List[str]:
@@ -221,10 +224,27 @@ def failures_markdown(doc: Dict[str, Any]) -> str:
     lines = []
     for name, cfg in doc["configs"].items():
         s = cfg["summary"]
-        causes = ", ".join(f"{c} x {n}" for c, n in s.get("failure_causes", {}).items())
+        counts: Dict[str, int] = {}
+        for f in s["failures"]:
+            counts[str(f["cause"])] = counts.get(str(f["cause"]), 0) + 1
+        causes = ", ".join(f"{c} x {n}" for c, n in
+                           sorted(counts.items(), key=lambda kv: (-kv[1], kv[0])))
         lines.append(f"- {name}: {s['failed']} of {s['episodes']} failed"
                      + (f" ({causes})" if causes else ""))
     return "\n".join(lines)
+
+
+def results_section(doc: Dict[str, Any], scenario, command: str, note: str = "") -> str:
+    """A scenario's results for docs/benchmarks.md from its results.json document: the command,
+    the comparison table, the goals and the failures."""
+    n = doc["configs"][next(iter(doc["configs"]))]["summary"]["episodes"]
+    parts = [f"### {scenario.name}", "", f"    {command}", "",
+             f"{n} episodes per configuration, seeds {scenario.seed}..{scenario.seed + n - 1}."
+             + (f" {note}" if note else ""), "", table_markdown(doc, scenario.figures), ""]
+    if scenario.goals:
+        parts += [goals_markdown(doc, scenario.goals), ""]
+    parts += [failures_markdown(doc), ""]
+    return "\n".join(parts)
 
 
 def write_report(bench: BenchResult, doc: Dict[str, Any], path, *, command: str = "",
