@@ -72,6 +72,7 @@ def short_scenario(**extra):
     return parse_scenario(data, "short.yaml")
 
 
+@pytest.mark.slow
 def test_same_seeds_for_every_config_and_figures_per_episode():
     sc = short_scenario()
     bench = run_benchmark(sc, jobs=1, progress=False, planners=make_planners)
@@ -87,6 +88,7 @@ def test_same_seeds_for_every_config_and_figures_per_episode():
     assert slow > fast   # 0.2 vs 0.3 m/s over the same 3 m
 
 
+@pytest.mark.slow
 def test_parallel_spawn_gives_the_same_figures_as_in_process():
     sc = short_scenario(episodes=2)
     serial = run_benchmark(sc, jobs=1, progress=False, planners=make_planners)
@@ -98,6 +100,7 @@ def test_parallel_spawn_gives_the_same_figures_as_in_process():
             assert fa == fb
 
 
+@pytest.mark.slow
 def test_a_failing_episode_is_kept_with_its_cause():
     # a 0.1 s time limit: every episode times out, and each is still reported
     sc = short_scenario(time_limit_factor=0.01)
@@ -126,6 +129,7 @@ def test_an_episode_that_raises_is_an_error_outcome():
     assert f["success_rate"] == 0.0 and f["seed"] == 11
 
 
+@pytest.mark.slow
 def test_results_json_schema_report_and_plots(tmp_path):
     sc = short_scenario()
     bench = run_benchmark(sc, jobs=1, progress=False, planners=make_planners, bags=1,
