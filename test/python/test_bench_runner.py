@@ -200,3 +200,20 @@ def test_table_cell_shows_how_many_episodes_have_the_figure():
                                 ["time_to_goal_s", "replans"])
     assert "80.000 [70.000, 90.000] (n=4)" in table
     assert "2.000" in table and "2.000 (n=" not in table   # every episode has it: no count
+
+
+def test_orchard_nav_has_bench_and_demo():
+    from orchard_plugins.bench import cli as bench_cli
+    from orchard_plugins.cli import build_parser
+
+    parser = build_parser()
+    args = parser.parse_args(["bench", "s3.yaml", "--episodes", "5", "--jobs", "3",
+                              "--configs", "improved", "--bags", "2", "--no-plots"])
+    assert args.func is bench_cli.cmd_bench
+    assert (args.scenario, args.episodes, args.jobs, args.configs, args.bags, args.no_plots) == (
+        "s3.yaml", 5, 3, "improved", 2, True)
+    args = parser.parse_args(["demo", "--episodes", "1", "--out", "x"])
+    assert args.func is bench_cli.cmd_demo and (args.episodes, args.out, args.jobs) == (1, "x", 2)
+    assert parser.parse_args(["bench", "s.yaml"]).jobs == 2
+    with pytest.raises(SystemExit):
+        parser.parse_args(["bench", "s.yaml", "--jobs", "0"])
