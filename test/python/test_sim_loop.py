@@ -164,6 +164,10 @@ def test_record_and_bag(tmp_path):
               "/move_base/ImprovedDWAPlanner/local_plan", "/sim/obstacles"):
         assert t in topics, t
     assert len(data["/scan"]) == len(log.scans)
+    log2 = run_episode(_cfg(time_limit_s=1.0, plan_name="GlobalPlanner"), 1, planners=StraightLinePlanners(),
+                       record=True)
+    topics, _ = read_bag(log2.write_bag(str(tmp_path / "ep2.bag")))
+    assert "/move_base/GlobalPlanner/plan" in topics
     with pytest.raises(ValueError, match="record"):
         run_episode(_cfg(time_limit_s=1.0), 1, planners=StraightLinePlanners()).write_bag(str(tmp_path / "x.bag"))
 
@@ -183,3 +187,43 @@ def test_failed_plan_to_next_waypoint_stops_then_retries_or_gives_up():
     assert log.outcome == "no_plan"
     t_wait = log.t[log.mode == "no_plan"]
     assert t_wait[-1] - t_wait[0] == pytest.approx(5.0, abs=0.25)
+
+
+class NaNPlanners(StraightLinePlanners):
+    def compute(self, *a, **kw):
+        c = super().compute(*a, **kw)
+        c.v, c.w = float("nan"), float("inf")
+        return c
+
+
+def test_bad_values_give_a_safe_outcome():
+    # a local planner returning NaN / inf commands: the robot stays stopped, the episode times out
+    log = run_episode(_cfg(time_limit_s=3.0), 1, planners=NaNPlanners())
+    assert log.outcome == "timeout" and log.distance == 0.0
+    # a silent lidar (every beam a dropout): nothing sensed, no crash
+    from orchard_plugins.sim import LidarSpec
+    log = run_episode(_cfg(lidar=LidarSpec(dropout=1.0)), 1, planners=StraightLinePlanners())
+    assert log.outcome == "success"
+    # a start off the map: the real planner cannot plan
+    log = run_episode(_cfg(route=[(-5.0, -5.0, 0.0), (5.0, 3.0, 0.0)], time_limit_s=20.0), 1,
+                      {"global": {"preset": "improved"}, "local": {"preset": "improved"}})
+    assert log.outcome == "no_plan"
+    with pytest.raises(ValueError, match="radius"):
+        run_episode(_cfg(obstacles=[ObstacleSpec(kind="crosser", radius=0.0)]), 1,
+                    planners=StraightLinePlanners())
+
+
+def test_collision_with_a_parked_box_and_a_static_box_object():
+    from orchard_plugins.sim import StaticObject
+    cfg = _cfg(obstacles=[ObstacleSpec(kind="parked", name="tractor", x=6.5, length=1.5, width=1.2)])
+    log = run_episode(cfg, 1, planners=StraightLinePlanners())
+    assert log.cause == "collision:obstacle:tractor"
+    # front of the robot (0.3 m) at the box's near face 6.5 - 0.75
+    assert log.pose_true[-1][0] == pytest.approx(6.5 - 0.75 - 0.3, abs=0.05)
+    assert log.collision_speed > 0.2          # the robot drove into it
+    w = OrchardWorld(OrchardSpec(rows=3, trees_per_row=6))
+    spec = OrchardSpec(rows=3, trees_per_row=6,
+                       extra_objects=[StaticObject(x=6.0, y=w.alley_y(0), radius=None, length=0.4, width=0.4,
+                                                   yaw=0.7, name="crate")])
+    log = run_episode(_cfg(world=spec), 1, planners=StraightLinePlanners())
+    assert log.cause == "collision:obstacle:crate"

@@ -131,7 +131,8 @@ class EpisodeLog:
     Lists: global_plans [(t, (N, 3))], local_plans [(t, (M, 3))] (the chosen trajectory).
     Scalars: outcome ("success" | "collision" | "timeout" | "no_plan"), cause ("success",
     "collision:trunk", "collision:obstacle:<id>", "timeout", "no_plan"), time_to_goal [s]
-    (NaN unless success), distance [m] travelled (true), replans, collision_time [s] or NaN,
+    (NaN unless success), distance [m] travelled (true), replans (new plans to the same
+    waypoint), collision_time [s] or NaN,
     collision_speed [m/s] (the robot's true speed at contact: ~0 when an obstacle walked into a
     stopped robot), seed.
     """
@@ -177,14 +178,16 @@ class EpisodeLog:
     odom_pose: Optional[np.ndarray] = None
     tracks: Optional[List[Tuple[float, np.ndarray]]] = None
     laser_mount: Tuple[float, float, float] = (0.0, 0.0, 0.0)
+    plan_name: str = "ImprovedAStarPlanner"  #: EpisodeConfig.plan_name (bag topic of the plan)
 
     @property
     def success(self) -> bool:
         return self.outcome == "success"
 
-    def write_bag(self, path: str, plan_name: str = "ImprovedAStarPlanner") -> str:
+    def write_bag(self, path: str, plan_name: Optional[str] = None) -> str:
         """Writes a ROS 1 bag (orchard_plugins.bagio) with /odom, /scan, /cmd_vel, /tf
-        (map -> odom -> base_link -> laser), /move_base/<plan_name>/plan, the local plan and the
-        tracked obstacles as markers. Needs ``record=True``."""
+        (map -> odom -> base_link -> laser), /move_base/<plan_name>/plan (default: the
+        config's plan_name), the local plan and the tracked obstacles as markers. Needs
+        ``record=True``."""
         from .bag import write_episode_bag
-        return write_episode_bag(self, path, plan_name)
+        return write_episode_bag(self, path, plan_name or self.plan_name)

@@ -23,7 +23,7 @@ import numpy as np
 from ._deps import DefaultPlanners, LocalCommand, PlanFailed
 from .costmaps import OrchardCostmaps
 from .episode import EpisodeConfig, EpisodeLog
-from .geometry import rect_box_clearance, rect_disc_clearance
+from .collision import step_clearances
 from .lidar import Lidar
 from .obstacles import MovingObstacle, draw_obstacles
 from .robot import Robot
@@ -53,6 +53,19 @@ def _nearest_index(path: np.ndarray, xy) -> int:
     return int(np.argmin(d))
 
 
+def _plan_goal(route: np.ndarray, i: int, start) -> np.ndarray:
+    """The goal pose handed to the global planner for waypoint ``i``: a position-only waypoint
+    (NaN yaw) gets the heading toward the next waypoint (or, for the last, from the start)."""
+    g = route[i].copy()
+    if math.isnan(g[2]):
+        nxt = route[i + 1] if i + 1 < len(route) else None
+        if nxt is not None and math.hypot(nxt[0] - g[0], nxt[1] - g[1]) > 1e-9:
+            g[2] = math.atan2(nxt[1] - g[1], nxt[0] - g[0])
+        else:
+            g[2] = math.atan2(g[1] - start[1], g[0] - start[0])
+    return g
+
+
 def _angle_diff(a: float, b: float) -> float:
     return math.atan2(math.sin(a - b), math.cos(a - b))
 
@@ -80,8 +93,10 @@ class _PoseHistory:
     def at(self, times: np.ndarray) -> np.ndarray:
         lo = max(0, int(np.searchsorted(self.t[:self.n], times[0])) - 2)
         t, p = self.t[lo:self.n], self.p[lo:self.n]
-        return np.stack([np.interp(times, t, p[:, 0]), np.interp(times, t, p[:, 1]),
-                         np.interp(times, t, p[:, 2])], axis=1)
+        out = np.empty((np.size(times), 3))
+        for i in range(3):
+            out[:, i] = np.interp(times, t, p[:, i])
+        return out
 
 
 def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict] = None,
@@ -166,7 +181,7 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
         nonlocal path, path_wp, last_plan_t, plan_fail_since, replans
         last_plan_t = t
         try:
-            new = P.plan(cms.global_costmap(), start, route[wp_i])
+            new = P.plan(cms.global_costmap(), start, _plan_goal(route, wp_i, start))
         except PlanFailed:
             if plan_fail_since is None:
                 plan_fail_since = t
@@ -181,8 +196,7 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
     k = 0
     t = 0.0
     est = robot.estimate()
-    if not try_plan(0.0, est):
-        outcome = cause = "no_plan"
+    try_plan(0.0, est)      # a failure is retried in the loop until planner_patience_s
     while outcome == "timeout" and k < n_max:
         t = k * dt_c
         if t > t_limit + 1e-9:
@@ -205,7 +219,8 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
             tracks = P.track(sc, laser, cms.static_costmap)
             if record:
                 scans_log.append((sc.stamp, sc.ranges.copy()))
-        if pending_scans and record:
+        sensed = bool(pending_scans)
+        if sensed and record:
             tracks_log.append((t, P.tracks_array(tracks)))
         pending_scans = []
         cms.clear_footprint(est)
@@ -233,8 +248,9 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
         # ---- a failed plan is retried (move_base's planner_frequency), then patience runs out
         if plan_fail_since is not None and t - last_plan_t >= config.replan_min_interval_s:
             try_plan(t, est)
-        # ---- blocked path: remaining path cells lethal in the global costmap
-        if path is not None and t - last_plan_t >= config.replan_min_interval_s:
+        # ---- blocked path: remaining path cells lethal in the global costmap (which changes
+        # only when a scan came in)
+        if sensed and path is not None and t - last_plan_t >= config.replan_min_interval_s:
             i0 = _nearest_index(path, est)
             rest = path[i0:]
             if config.lookahead_check_m is not None:
@@ -276,6 +292,7 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
             tp = t + j * dt_p
             for o in obstacles:
                 o.maybe_trigger(tp, robot.pose[0], robot.pose[1], robot.pose[2], robot.true_v)
+                o.yield_to(tp, dt_p, robot.pose, hl, hw)
             x0, y0 = robot.pose[0], robot.pose[1]
             robot.step(tp, dt_p)
             step_d[j] = math.hypot(robot.pose[0] - x0, robot.pose[1] - y0)
@@ -287,7 +304,7 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
                 pending_scans.append(lidar.scan(next_scan, hist.at, s_discs, s_boxes, obstacles))
                 next_scan += lidar.spec.period
         times = t + dt_p * np.arange(1, n_sub + 1)
-        ct, co, names = _step_clearances(steps, times, world.trunks, obj_discs, obj_disc_ids, s_boxes,
+        ct, co, names = step_clearances(steps, times, world.trunks, obj_discs, obj_disc_ids, s_boxes,
                                          s_box_ids, obstacles, hl, hw)
         contact = np.nonzero((ct <= 0.0) | (co <= 0.0))[0]
         last = int(contact[0]) if contact.size else n_sub - 1
@@ -318,15 +335,19 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
             angle_min=lidar.spec.angle_min, angle_increment=lidar.spec.angle_increment,
             time_increment=lidar.spec.time_increment, scan_time=lidar.spec.period,
             range_min=lidar.spec.range_min, range_max=lidar.spec.range_max),
-        laser_mount=(config.lidar.mount_x, config.lidar.mount_y, config.lidar.mount_yaw))
+        laser_mount=(config.lidar.mount_x, config.lidar.mount_y, config.lidar.mount_yaw),
+        plan_name=config.plan_name)
     return log
 
 
 def _compose(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """Pose composition a (+) b of (N, 3) arrays (b expressed in a's frame)."""
     c, s = np.cos(a[:, 2]), np.sin(a[:, 2])
-    return np.stack([a[:, 0] + c * b[:, 0] - s * b[:, 1], a[:, 1] + s * b[:, 0] + c * b[:, 1],
-                     a[:, 2] + b[:, 2]], axis=1)
+    out = np.empty((max(a.shape[0], b.shape[0]), 3))
+    out[:, 0] = a[:, 0] + c * b[:, 0] - s * b[:, 1]
+    out[:, 1] = a[:, 1] + s * b[:, 0] + c * b[:, 1]
+    out[:, 2] = a[:, 2] + b[:, 2]
+    return out
 
 
 def _relative(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -334,42 +355,6 @@ def _relative(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     c, s = math.cos(a[2]), math.sin(a[2])
     dx, dy = b[:, 0] - a[0], b[:, 1] - a[1]
     return np.stack([c * dx + s * dy, -s * dx + c * dy, b[:, 2] - a[2]], axis=1)
-
-
-def _step_clearances(poses, times, trunks, obj_discs, obj_ids, boxes, box_ids, obstacles, hl, hw):
-    """Footprint clearances [m] at each physics step: to the nearest trunk (S,), to the nearest
-    other object (S,) and that object's id per step. Exact rectangle-disc / rectangle-box."""
-    S = poses.shape[0]
-    x, y, yaw = poses[:, 0:1], poses[:, 1:2], poses[:, 2:3]
-    ct = np.full(S, np.inf)
-    if trunks.shape[0]:
-        cx, cy = poses[:, 0].mean(), poses[:, 1].mean()
-        near = trunks[np.hypot(trunks[:, 0] - cx, trunks[:, 1] - cy) < 2.0 + trunks[:, 2]]
-        if near.shape[0]:
-            ct = rect_disc_clearance(x, y, yaw, hl, hw, near[None, :, 0], near[None, :, 1],
-                                     near[None, :, 2]).min(axis=1)
-    cols, ids = [], []
-    if obj_discs.shape[0]:
-        cols.append(rect_disc_clearance(x, y, yaw, hl, hw, obj_discs[None, :, 0], obj_discs[None, :, 1],
-                                        obj_discs[None, :, 2]))
-        ids += list(obj_ids)
-    if boxes.shape[0]:
-        cols.append(np.array([rect_box_clearance(p[0], p[1], p[2], hl, hw, boxes) for p in poses]))
-        ids += list(box_ids)
-    for o in obstacles:
-        if o.is_box:
-            c = np.array([rect_box_clearance(p[0], p[1], p[2], hl, hw, o.geometry(ti)[None, :])[0]
-                          for p, ti in zip(poses, times)])
-        else:
-            q = o.position(times)
-            c = rect_disc_clearance(poses[:, 0], poses[:, 1], poses[:, 2], hl, hw, q[:, 0], q[:, 1], o.radius)
-        cols.append(c.reshape(S, 1))
-        ids.append(o.name)
-    if not cols:
-        return ct, np.full(S, np.inf), [""] * S
-    allc = np.concatenate(cols, axis=1)
-    j = allc.argmin(axis=1)
-    return ct, allc[np.arange(S), j], [ids[i] for i in j]
 
 
 def _log_cycle(L, modes, k, t, start_state, est, cmd, dec_ms, core_ms, mode, lat_err, path, config,
