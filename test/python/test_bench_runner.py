@@ -217,3 +217,19 @@ def test_orchard_nav_has_bench_and_demo():
     assert parser.parse_args(["bench", "s.yaml"]).jobs == 2
     with pytest.raises(SystemExit):
         parser.parse_args(["bench", "s.yaml", "--jobs", "0"])
+
+
+def dying_planners(params):
+    import os
+
+    os._exit(3)  # a worker process that dies outright (as a crash in the core would)
+
+
+@pytest.mark.slow
+def test_a_dead_worker_does_not_lose_episodes():
+    sc = short_scenario(episodes=1)
+    bench = run_benchmark(sc, jobs=2, progress=False, planners=dying_planners)
+    for name in ("traditional", "improved"):
+        (res,) = bench.results[name]
+        assert res.seed == 11 and res.figures["outcome"] == "error"
+        assert res.figures["cause"].startswith("error:worker:BrokenProcessPool")

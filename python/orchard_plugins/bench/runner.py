@@ -128,9 +128,17 @@ def run_benchmark(scenario: Scenario, *, episodes: Optional[int] = None, jobs: i
             with ProcessPoolExecutor(max_workers=out.jobs, mp_context=ctx,
                                      initializer=_init_worker,
                                      initargs=(scenario, planners)) as pool:
-                futures = [pool.submit(_run_task, *task) for task in tasks]
+                futures = {pool.submit(_run_task, *task): task for task in tasks}
                 for fut in as_completed(futures):
-                    res = fut.result()
+                    try:
+                        res = fut.result()
+                    except Exception as exc:  # the worker died (e.g. a crash in the core)
+                        name, seed = futures[fut][:2]
+                        from . import sim_adapter
+
+                        figures = {"seed": int(seed), **sim_adapter.error_figures(
+                            f"error:worker:{type(exc).__name__}: {exc}")}
+                        res = EpisodeResult(name, int(seed), figures)
                     out.results[res.config].append(res)
                     bar.update(1)
     finally:
