@@ -25,8 +25,10 @@ def wait_for(cond, timeout=10.0, period=0.05):
 
 
 def start_node(exe, name, params):
+    # The node imports orchard_plugins the way this test process does (the installed package,
+    # or PYTHONPATH in a development tree); prepending the source tree would hide the installed
+    # _core module behind a source folder that has none.
     env = dict(os.environ)
-    env["PYTHONPATH"] = os.pathsep.join([str(ROOT / "python"), env.get("PYTHONPATH", "")])
     args = [sys.executable, str(ROOT / "nodes" / exe), "__name:=" + name]
     args += ["_%s:=%s" % kv for kv in params.items()]
     return subprocess.Popen(args, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
@@ -135,6 +137,28 @@ def test_stm32_base_node_cmd_vel_odom_tf_estop(rospy_node):
         cmd_pub.unregister()
         estop_pub.unregister()
         listener.unregister() if hasattr(listener, "unregister") else None
+        out = stop_node(proc)
+        emu.close()
+    assert "Traceback" not in out, out
+
+
+def test_stm32_base_node_diagnostics_report_a_lost_link(rospy_node):
+    from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+
+    rospy = rospy_node
+    emu = ChassisEmulator().start()
+    diags = Latest()
+    sub = rospy.Subscriber("/diagnostics", DiagnosticArray, diags)
+    proc = start_node("stm32_base_node", "base_diag_test", {"port": emu.path, "link_timeout": 0.3})
+    try:
+        assert wait_for(lambda: diags.msg is not None and diags.msg.status[0].level == DiagnosticStatus.OK,
+                        timeout=20.0)
+        emu.set_silent(True)
+        assert wait_for(lambda: diags.msg.status[0].level == DiagnosticStatus.ERROR, timeout=5.0)
+        values = {kv.key: kv.value for kv in diags.msg.status[0].values}
+        assert values["link_ok"] == "False" and values["zero_reason"] == "link down"
+    finally:
+        sub.unregister()
         out = stop_node(proc)
         emu.close()
     assert "Traceback" not in out, out
