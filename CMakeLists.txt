@@ -61,6 +61,10 @@ if(ORCHARD_BUILD_PYTHON)
   target_link_libraries(_core PRIVATE orchard_core)
   if(DEFINED SKBUILD_PROJECT_NAME)
     install(TARGETS _core LIBRARY DESTINATION orchard_plugins)
+    # The shipped benchmark scenarios travel with the package, so `orchard-nav demo` and
+    # `orchard-nav bench s3_lateral_cut_in.yaml` work from any directory after `pip install .`.
+    install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/ DESTINATION orchard_plugins/scenarios
+            FILES_MATCHING PATTERN "*.yaml")
   elseif(ORCHARD_INPLACE_MODULE)
     set_target_properties(_core PROPERTIES LIBRARY_OUTPUT_DIRECTORY
       ${CMAKE_CURRENT_SOURCE_DIR}/python/orchard_plugins)

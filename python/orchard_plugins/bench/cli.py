@@ -21,13 +21,15 @@ __all__ = ["register", "cmd_bench", "cmd_demo", "find_scenario", "main"]
 
 def find_scenario(name: str) -> pathlib.Path:
     """A shipped scenario file by name (``demo.yaml``): ``$ORCHARD_SCENARIOS``, ./scenarios,
-    then the source checkout's scenarios/ next to the package."""
+    the copy installed inside the package (pip), then the source checkout's scenarios/."""
     candidates = []
     env = os.environ.get("ORCHARD_SCENARIOS")
     if env:
         candidates.append(pathlib.Path(env) / name)
     candidates.append(pathlib.Path.cwd() / "scenarios" / name)
-    candidates.append(pathlib.Path(__file__).resolve().parents[3] / "scenarios" / name)
+    package = pathlib.Path(__file__).resolve().parents[1]
+    candidates.append(package / "scenarios" / name)
+    candidates.append(package.parents[1] / "scenarios" / name)
     for c in candidates:
         if c.is_file():
             return c
