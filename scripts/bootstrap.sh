@@ -16,6 +16,8 @@ APT_PACKAGES=(
   python3-std-msgs python3-geometry-msgs python3-nav-msgs python3-sensor-msgs     # messages
   python3-visualization-msgs python3-tf2-msgs python3-rosgraph-msgs python3-actionlib-msgs
   python3-diagnostic-msgs python3-genpy python3-genmsg
+  libtf2-dev libtf2-geometry-msgs-dev libgeometry-msgs-dev libnav-msgs-dev libsensor-msgs-dev
+  libvisualization-msgs-dev libmove-base-msgs-dev                   # the catkin build's C++ deps
 )
 
 missing=()
