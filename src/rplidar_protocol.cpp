@@ -38,6 +38,13 @@ std::optional<Descriptor> knownDescriptor(std::uint8_t type) {
   }
 }
 
+std::vector<std::uint8_t> expressScanPayload() { return std::vector<std::uint8_t>(5, 0); }
+
+bool DeviceInfo::supportsExpressScan() const {
+  return firmware_major > kExpressMinFirmwareMajor ||
+         (firmware_major == kExpressMinFirmwareMajor && firmware_minor >= kExpressMinFirmwareMinor);
+}
+
 std::string DeviceInfo::serialHex() const {
   std::string s;
   char buf[3];
@@ -162,6 +169,8 @@ void Decoder::feed(const std::uint8_t* data, std::size_t size, DecodeOutput& out
   }
   process(out);
   compact();
+  stats_.capsules_estimated = sequencer_.stats().capsules_estimated;
+  stats_.capsules_dropped = sequencer_.stats().capsules_dropped;
 }
 
 void Decoder::resetStream() {
@@ -169,10 +178,13 @@ void Decoder::resetStream() {
   head_ = 0;
   state_ = State::kSearch;
   in_sync_ = false;
+  capsule_gap_ = 0;
+  sequencer_.resetStream();
 }
 
 void Decoder::reset() {
   resetStream();
+  sequencer_.reset();
   stats_ = DecoderStats{};
 }
 
@@ -220,13 +232,64 @@ bool Decoder::tryDescriptor(bool known_only, DecodeOutput& out) {
   out.descriptors.push_back(d);
   current_ = d;
   in_sync_ = false;
+  if (state_ == State::kExpress) {
+    // The express stream ends here: finish its held capsule, start the next stream afresh.
+    const std::size_t before = out.samples.size();
+    sequencer_.breakSequence(out.samples);
+    stats_.samples += out.samples.size() - before;
+    stats_.express_samples += out.samples.size() - before;
+  }
+  sequencer_.resetStream();
   if (d.mode == SendMode::kSingle) {
     state_ = State::kSingle;
   } else if (d.type == resp::kScan) {
     state_ = State::kScan;
+  } else if (d.type == resp::kExpressScan) {
+    state_ = State::kExpress;
+    in_sync_ = true;  // the first capsule starts right after the descriptor
+    capsule_gap_ = 0;
   } else {
     state_ = State::kOtherStream;
   }
+  return true;
+}
+
+bool Decoder::processExpress(DecodeOutput& out) {
+  const std::size_t avail = buffer_.size() - head_;
+  const std::uint8_t* b = buffer_.data() + head_;
+  // 0xA5 0x5A is also a possible capsule start (sync nibbles A and 5): only an exact known
+  // descriptor ends the capsule stream.
+  if (avail >= 2 && b[0] == kDescriptorSync1 && b[1] == kDescriptorSync2) {
+    if (avail < kDescriptorSize) return false;
+    if (tryDescriptor(true, out)) return true;
+  }
+  if (avail < kCapsuleSize) return false;
+  const std::size_t before = out.samples.size();
+  if (capsuleLooksValid(b)) {
+    const ExpressCapsule c = decodeCapsule(b);
+    head_ += kCapsuleSize;
+    ++stats_.capsules;
+    sequencer_.push(c, in_sync_ ? capsule_gap_ : -1, out.samples);
+    in_sync_ = true;
+    capsule_gap_ = 0;
+  } else if (in_sync_) {
+    // Look at the capsule slot after the broken one: valid -> only this capsule is corrupted.
+    if (avail < 2 * kCapsuleSize) return false;
+    ++stats_.capsule_failures;
+    if (capsuleLooksValid(b + kCapsuleSize)) {
+      dropBytes(kCapsuleSize);
+      ++capsule_gap_;
+    } else {
+      sequencer_.breakSequence(out.samples);
+      in_sync_ = false;
+      dropBytes(1);
+    }
+  } else {
+    dropBytes(1);
+  }
+  const std::size_t n = out.samples.size() - before;
+  stats_.samples += n;
+  stats_.express_samples += n;
   return true;
 }
 
@@ -306,6 +369,9 @@ void Decoder::process(DecodeOutput& out) {
         in_sync_ = true;
         continue;
       }
+      case State::kExpress:
+        if (!processExpress(out)) return;
+        continue;
     }
   }
 }

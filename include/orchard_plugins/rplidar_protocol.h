@@ -5,6 +5,7 @@
 // Device -> host: a response descriptor 0xA5 0x5A, a 32-bit little-endian word (bits 0-29 the
 // response length in bytes, bits 30-31 the send mode: 0 single response, 1 multiple responses)
 // and a data-type byte, followed by the response data.
+// Legacy EXPRESS_SCAN data (type 0x82) is a stream of 84-byte capsules: see rplidar_express.h.
 // Scan data (SCAN / FORCE_SCAN, data type 0x81) is a stream of 5-byte samples:
 //   byte 0: quality[5:0] << 2 | !S << 1 | S      (S = first sample of a new revolution)
 //   byte 1: angle_q6[6:0] << 1 | C               (C, the check bit, is always 1)
@@ -20,6 +21,8 @@
 #include <optional>
 #include <string>
 #include <vector>
+
+#include "orchard_plugins/rplidar_express.h"
 
 namespace orchard_plugins {
 namespace rplidar {
@@ -81,6 +84,13 @@ struct ScanSample {
   std::uint8_t start = 0;         ///< 1 on the first sample of a revolution
 };
 
+/// Payload of a legacy EXPRESS_SCAN request (working mode 0, no flags, no parameter).
+std::vector<std::uint8_t> expressScanPayload();
+/// Firmware (major, minor) from which a device supports legacy EXPRESS_SCAN: 1.17, the version
+/// Slamtec's SDK checks in GET_INFO before it sends the request.
+constexpr std::uint8_t kExpressMinFirmwareMajor = 1;
+constexpr std::uint8_t kExpressMinFirmwareMinor = 17;
+
 /// GET_INFO payload (20 bytes).
 struct DeviceInfo {
   std::uint8_t model = 0;
@@ -90,6 +100,8 @@ struct DeviceInfo {
   std::uint8_t serial[16] = {0};
   /// Serial number as 32 upper-case hexadecimal digits.
   std::string serialHex() const;
+  /// True when the firmware is at least 1.17 (kExpressMinFirmware*): legacy EXPRESS_SCAN.
+  bool supportsExpressScan() const;
 };
 
 /// GET_HEALTH payload (3 bytes).
@@ -140,6 +152,11 @@ struct DecoderStats {
   std::uint64_t bytes_dropped = 0;      ///< bytes skipped while searching or resynchronising
   std::uint64_t check_failures = 0;     ///< times an in-sync sample failed its checks (resyncs)
   std::uint64_t unknown_descriptors = 0;///< descriptors of an unsupported type or size, skipped
+  std::uint64_t capsules = 0;           ///< express capsules that passed their checks (84 bytes each)
+  std::uint64_t capsule_failures = 0;   ///< in-sync capsules that failed sync nibbles / checksum
+  std::uint64_t express_samples = 0;    ///< samples emitted from capsules (included in `samples`)
+  std::uint64_t capsules_estimated = 0; ///< capsules expanded with the last span (successor lost)
+  std::uint64_t capsules_dropped = 0;   ///< checked capsules whose samples could not be placed
 };
 
 /// A completed single response (after its descriptor).
@@ -160,17 +177,25 @@ struct DecodeOutput {
   }
 };
 
-/// Streaming decoder: descriptors, single responses and 5-byte scan samples.
+/// Streaming decoder: descriptors, single responses, 5-byte scan samples and express capsules.
 ///
-/// States: searching for a descriptor; reading a single response; in a scan stream. In the scan
-/// stream a sample is emitted only when it passes sampleLooksValid() AND the 5 bytes after it
-/// also do (one sample of look-ahead, so a sample is held back until its successor arrives).
-/// A failure drops one byte and resynchronises at the next offset where two consecutive samples
-/// pass, so garbage, a lost byte or a flipped check bit costs the broken sample (and at most the
-/// bytes that could not be aligned), counted in DecoderStats. A new descriptor inside a scan
-/// stream (the host re-issued a request) is recognised when it is a known descriptor.
-/// Multiple-response streams other than SCAN (EXPRESS_SCAN) are not decoded: their descriptor is
-/// reported and their bytes are counted as dropped.
+/// States: searching for a descriptor; reading a single response; in a scan stream; in an
+/// express stream. In the scan stream a sample is emitted only when it passes
+/// sampleLooksValid() AND the 5 bytes after it also do (one sample of look-ahead, so a sample is
+/// held back until its successor arrives). A failure drops one byte and resynchronises at the
+/// next offset where two consecutive samples pass, so garbage, a lost byte or a flipped check bit
+/// costs the broken sample (and at most the bytes that could not be aligned), counted in
+/// DecoderStats. A new descriptor inside a scan stream (the host re-issued a request) is
+/// recognised when it is a known descriptor.
+///
+/// In the express stream (descriptor type 0x82) each 84-byte capsule must pass
+/// capsuleLooksValid(); the CapsuleSequencer turns capsules into samples (one capsule held back
+/// for the interpolation). A capsule that fails in sync is dropped whole when the capsule after
+/// it is valid (a corrupted capsule: one capsule_failure, 84 bytes dropped, the span across the
+/// gap halved); otherwise bytes were lost or inserted, the held capsule is finished with the last
+/// span, and the decoder drops one byte at a time until a capsule passes again. Multiple-response
+/// streams of other types are not decoded: their descriptor is reported and their bytes counted
+/// as dropped.
 class Decoder {
  public:
   /// Largest single response accepted from an unknown descriptor.
@@ -187,19 +212,24 @@ class Decoder {
   const DecoderStats& stats() const { return stats_; }
   /// True while in a SCAN sample stream.
   bool inScanStream() const { return state_ == State::kScan; }
-  /// Bytes buffered and not yet decided on.
+  /// True while in a legacy EXPRESS_SCAN capsule stream.
+  bool inExpressStream() const { return state_ == State::kExpress; }
+  /// Bytes buffered and not yet decided on (a capsule held for interpolation is not counted).
   std::size_t pending() const { return buffer_.size() - head_; }
 
  private:
-  enum class State { kSearch, kSingle, kScan, kOtherStream };
+  enum class State { kSearch, kSingle, kScan, kExpress, kOtherStream };
   void process(DecodeOutput& out);
+  bool processExpress(DecodeOutput& out);
   bool tryDescriptor(bool known_only, DecodeOutput& out);
   void dropBytes(std::size_t n);
   void compact();
 
   State state_ = State::kSearch;
   Descriptor current_;
-  bool in_sync_ = false;  ///< scan stream aligned (the last emitted sample was valid)
+  bool in_sync_ = false;  ///< scan / express stream aligned (the last accepted item was valid)
+  int capsule_gap_ = 0;   ///< express: broken capsules skipped since the last valid one
+  CapsuleSequencer sequencer_;
   std::vector<std::uint8_t> buffer_;
   std::size_t head_ = 0;  ///< first unconsumed byte of buffer_
   DecoderStats stats_;

@@ -59,6 +59,14 @@ py::array_t<T> toArray(std::vector<T>&& v) {
                         heap->data(), owner);
 }
 
+/// `a` as a C-contiguous array of T (cast like numpy's astype), or ValueError.
+template <typename T>
+py::array_t<T, py::array::c_style> ensureArray(const py::array& a, const char* name) {
+  auto r = py::array_t<T, py::array::c_style | py::array::forcecast>::ensure(a);
+  if (!r) throw py::value_error(std::string(name) + ": cannot convert to " + std::string(py::str(py::dtype::of<T>())));
+  return r;
+}
+
 /// A 1-D integer-typed array converted to T (values are range-checked by the caller's encoder
 /// semantics: quality is masked to 6 bits, angle to 15 bits), or ValueError.
 template <typename T>
@@ -68,7 +76,18 @@ py::array_t<T, py::array::c_style> intArray(const py::array& a, const char* name
     throw py::value_error(std::string(name) + ": expected an integer or bool array, got dtype " +
                           std::string(py::str(a.dtype())));
   if (a.ndim() != 1) throw py::value_error(std::string(name) + ": expected a 1-D array");
-  return py::array_t<T, py::array::c_style>::ensure(a);
+  return ensureArray<T>(a, name);
+}
+
+/// An integer-typed array of shape (n, cols) converted to T, or ValueError.
+template <typename T>
+py::array_t<T, py::array::c_style> intMatrix(const py::array& a, const char* name, py::ssize_t cols) {
+  const char kind = a.dtype().kind();
+  if (kind != 'i' && kind != 'u')
+    throw py::value_error(std::string(name) + ": expected an integer array, got dtype " + std::string(py::str(a.dtype())));
+  if (a.ndim() != 2 || a.shape(1) != cols)
+    throw py::value_error(std::string(name) + ": expected shape (n, " + std::to_string(cols) + ")");
+  return ensureArray<T>(a, name);
 }
 
 /// A 1-D C-contiguous array of ScanSample records, or ValueError.
@@ -94,6 +113,11 @@ py::dict statsDict(const rplidar::DecoderStats& s) {
   d["bytes_dropped"] = s.bytes_dropped;
   d["check_failures"] = s.check_failures;
   d["unknown_descriptors"] = s.unknown_descriptors;
+  d["capsules"] = s.capsules;
+  d["capsule_failures"] = s.capsule_failures;
+  d["express_samples"] = s.express_samples;
+  d["capsules_estimated"] = s.capsules_estimated;
+  d["capsules_dropped"] = s.capsules_dropped;
   return d;
 }
 
@@ -139,6 +163,10 @@ void defineRplidar(py::module& parent) {
   m.attr("SAMPLE_SIZE") = kSampleSize;
   m.attr("DESCRIPTOR_SIZE") = kDescriptorSize;
   m.attr("SAMPLE_DTYPE") = py::dtype::of<ScanSample>();
+  m.attr("CAPSULE_SIZE") = kCapsuleSize;
+  m.attr("SAMPLES_PER_CAPSULE") = kSamplesPerCapsule;
+  m.attr("EXPRESS_QUALITY") = kExpressQuality;
+  m.attr("EXPRESS_MIN_FIRMWARE") = py::make_tuple(kExpressMinFirmwareMajor, kExpressMinFirmwareMinor);
 
   py::enum_<SendMode>(m, "SendMode").value("SINGLE", SendMode::kSingle).value("MULTIPLE", SendMode::kMultiple);
   py::enum_<HealthStatus>(m, "HealthStatus")
@@ -179,7 +207,9 @@ void defineRplidar(py::module& parent) {
             if (s.size() != 16) throw py::value_error("serial: expected 16 bytes");
             std::memcpy(i.serial, s.data(), 16);
           })
-      .def_property_readonly("serial_hex", &DeviceInfo::serialHex);
+      .def_property_readonly("serial_hex", &DeviceInfo::serialHex)
+      .def_property_readonly("supports_express_scan", &DeviceInfo::supportsExpressScan,
+                             "firmware >= 1.17: legacy EXPRESS_SCAN (the SDK's GET_INFO check)");
   py::class_<DeviceHealth>(m, "DeviceHealth", "GET_HEALTH payload")
       .def(py::init([](HealthStatus s, std::uint16_t e) { return DeviceHealth{s, e}; }),
            py::arg("status") = HealthStatus::kGood, py::arg("error_code") = 0)
@@ -235,6 +265,71 @@ void defineRplidar(py::module& parent) {
       py::arg("angle_q6"), py::arg("distance_q2"), py::arg("quality"), py::arg("start"),
       "Encode 5-byte scan samples from four equal-length integer arrays");
   m.def(
+      "express_scan_payload", []() { return toBytes(expressScanPayload()); },
+      "the 5-byte payload of a legacy EXPRESS_SCAN request (working mode 0)");
+  m.def("angle_diff_q6", &angleDiffQ6, py::arg("a_q6"), py::arg("b_q6"),
+        "AngleDiff of the express protocol [deg/64]: b - a, or 360 deg + b - a when a > b");
+
+  py::class_<ExpressCapsule>(m, "ExpressCapsule", "one legacy express capsule (84 bytes, 32 samples)")
+      .def(py::init<>())
+      .def_readwrite("start_angle_q6", &ExpressCapsule::start_angle_q6, "[deg/64] omega")
+      .def_readwrite("start", &ExpressCapsule::start, "S: first capsule of a new express scan")
+      .def_property_readonly(
+          "distance_mm",
+          [](const ExpressCapsule& c) {
+            return toArray(std::vector<std::uint16_t>(c.distance_mm.begin(), c.distance_mm.end()));
+          },
+          "[mm] 32 distances in time order (a copy)")
+      .def_property_readonly(
+          "dtheta_q3",
+          [](const ExpressCapsule& c) {
+            return toArray(std::vector<std::int8_t>(c.dtheta_q3.begin(), c.dtheta_q3.end()));
+          },
+          "[deg/8] 32 signed angle compensations (a copy)");
+  m.def(
+      "capsule_looks_valid",
+      [](const py::buffer& b) {
+        const ByteView v = byteView(b, "capsule");
+        return v.size == kCapsuleSize && capsuleLooksValid(v.data);
+      },
+      py::arg("capsule"), "84 bytes with sync nibbles 0xA / 0x5, a matching XOR checksum and angle < 360 deg");
+  m.def(
+      "decode_capsule",
+      [](const py::buffer& b) {
+        const ByteView v = byteView(b, "capsule");
+        if (v.size != kCapsuleSize) throw py::value_error("capsule: expected 84 bytes, got " + std::to_string(v.size));
+        return decodeCapsule(v.data);
+      },
+      py::arg("capsule"), "decode 84 bytes without checking them (see capsule_looks_valid)");
+  m.def(
+      "encode_capsules",
+      [](const py::array& start_angle_q6, const py::array& start, const py::array& distance_mm,
+         const py::array& dtheta_q3) {
+        auto a = intArray<std::uint16_t>(start_angle_q6, "start_angle_q6");
+        auto s = intArray<std::uint8_t>(start, "start");
+        auto d = intMatrix<std::uint16_t>(distance_mm, "distance_mm", kSamplesPerCapsule);
+        auto t = intMatrix<std::int8_t>(dtheta_q3, "dtheta_q3", kSamplesPerCapsule);
+        const py::ssize_t n = a.size();
+        if (s.size() != n || d.shape(0) != n || t.shape(0) != n)
+          throw py::value_error("encode_capsules: the four arrays must describe the same number of capsules");
+        std::vector<std::uint8_t> out;
+        out.reserve(static_cast<std::size_t>(n) * kCapsuleSize);
+        for (py::ssize_t i = 0; i < n; ++i) {
+          ExpressCapsule c;
+          c.start_angle_q6 = a.data()[i];
+          c.start = s.data()[i] != 0;
+          for (std::size_t k = 0; k < kSamplesPerCapsule; ++k) {
+            c.distance_mm[k] = d.data()[i * kSamplesPerCapsule + k];
+            c.dtheta_q3[k] = t.data()[i * kSamplesPerCapsule + k];
+          }
+          encodeCapsule(c, out);
+        }
+        return toBytes(out);
+      },
+      py::arg("start_angle_q6"), py::arg("start"), py::arg("distance_mm"), py::arg("dtheta_q3"),
+      "Encode n capsules: start_angle_q6 (n,), start (n,), distance_mm (n, 32) [mm, clipped to 14 bits], "
+      "dtheta_q3 (n, 32) [deg/8, clipped to -32..31]");
+  m.def(
       "parse_info",
       [](const py::buffer& b) {
         const ByteView v = byteView(b, "payload");
@@ -264,6 +359,13 @@ void defineRplidar(py::module& parent) {
       .def_readonly("bytes_dropped", &DecoderStats::bytes_dropped)
       .def_readonly("check_failures", &DecoderStats::check_failures)
       .def_readonly("unknown_descriptors", &DecoderStats::unknown_descriptors)
+      .def_readonly("capsules", &DecoderStats::capsules, "express capsules that passed their checks")
+      .def_readonly("capsule_failures", &DecoderStats::capsule_failures, "in-sync capsules that failed")
+      .def_readonly("express_samples", &DecoderStats::express_samples, "samples from capsules")
+      .def_readonly("capsules_estimated", &DecoderStats::capsules_estimated,
+                    "capsules expanded with the last span (successor lost)")
+      .def_readonly("capsules_dropped", &DecoderStats::capsules_dropped,
+                    "checked capsules whose samples could not be placed")
       .def("as_dict", [](const DecoderStats& s) { return statsDict(s); });
 
   py::class_<Response>(m, "Response", "A single response after its descriptor")
@@ -277,7 +379,7 @@ void defineRplidar(py::module& parent) {
 
   py::class_<Decoder>(m, "Decoder",
                       "Streaming decoder of the device byte stream (descriptors, single responses, "
-                      "5-byte samples with resynchronisation)")
+                      "5-byte samples and 84-byte express capsules, with resynchronisation)")
       .def(py::init<>())
       .def(
           "feed",
@@ -300,6 +402,7 @@ void defineRplidar(py::module& parent) {
       .def("assume_scan_stream", &Decoder::assumeScanStream)
       .def_property_readonly("stats", [](const Decoder& d) { return d.stats(); })
       .def_property_readonly("in_scan_stream", &Decoder::inScanStream)
+      .def_property_readonly("in_express_stream", &Decoder::inExpressStream)
       .def_property_readonly("pending", &Decoder::pending);
 
   py::class_<Request>(m, "Request")
