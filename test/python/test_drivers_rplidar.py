@@ -1,4 +1,9 @@
-"""RPLIDAR A1 driver against the lidar emulator on a real pty, end to end through pyserial."""
+"""RPLIDAR A1 driver against the lidar emulator on a real pty, end to end through pyserial.
+
+The stream tests run in both scan modes: SCAN (5-byte samples, 8000 samples/s) and legacy
+EXPRESS_SCAN (84-byte capsules, the A1's 4000 samples/s). test_rplidar_express_driver.py has
+the express-only cases (mode choice, fall back, geometry).
+"""
 import logging
 import time
 
@@ -22,9 +27,13 @@ def wait_for(cond, timeout=3.0, period=0.01):
     return cond()
 
 
-@pytest.fixture
-def lidar():
-    emu = LidarEmulator(sample_rate=8000.0, scan_hz=8.0, motor_default_on=False)
+RATE = {"standard": 8000.0, "express": 4000.0}  # [samples/s] emulated A1 per mode
+
+
+@pytest.fixture(params=["standard", "express"])
+def lidar(request):
+    emu = LidarEmulator(sample_rate=RATE["standard"], express_rate=RATE["express"], scan_hz=8.0,
+                        motor_default_on=False, express=request.param == "express")
     emu.spin_up = 0.05
     emu.start()
     yield emu
@@ -32,21 +41,31 @@ def lidar():
 
 
 def start_driver(emu, serial_class=DtrSerial, **kw):
+    """The driver in scan_mode "auto": express on the express-capable emulator (firmware 1.29),
+    SCAN after one refused EXPRESS_SCAN on the other (kw can set scan_mode to skip that)."""
     revs = []
-    params = LidarParams(serial_port=emu.path, spin_up_time=0.3, scan_timeout=0.3, reconnect_interval=0.1, **kw)
+    kw = dict(dict(spin_up_time=0.3, scan_timeout=0.3, reconnect_interval=0.1, response_timeout=0.3), **kw)
+    params = LidarParams(serial_port=emu.path, **kw)
     drv = RplidarA1(params, on_scan=revs.append, serial_class=serial_class).start()
     return drv, revs
 
 
+def mode_of(emu):
+    return "express" if emu.express else "standard"
+
+
 def test_streams_revolutions_at_the_a1_rate(lidar):
     drv, revs = start_driver(lidar)
+    mode = mode_of(lidar)
+    per_rev = RATE[mode] / 8.0  # 1000 (SCAN) or 500 (EXPRESS_SCAN) samples per revolution at 8 Hz
     try:
         assert wait_for(lambda: len(revs) >= 4)
         assert lidar.motor_on  # DTR cleared by the driver
         assert drv.info.model == 0x18 and drv.info.firmware_minor == 29
         assert drv.health.status == _rp.HealthStatus.GOOD
+        assert drv.scan_mode_active == mode and lidar.mode == mode
         counts = [len(r.samples) for r in revs[1:4]]
-        assert all(abs(c - 1000) <= 10 for c in counts), counts  # 8000 samples/s at 8 Hz
+        assert all(abs(c - per_rev) <= 33 for c in counts), counts  # express: +-1 capsule
         r = revs[2]
         assert r.samples["start"][0] == 1 and r.samples["start"][1:].sum() == 0
         assert 0.05 < r.scan_time < 0.3
@@ -55,21 +74,45 @@ def test_streams_revolutions_at_the_a1_rate(lidar):
         finite = np.isfinite(scan.ranges)
         assert finite.mean() > 0.9 and np.all(scan.ranges[finite] < 4.5)  # room corner: 4.19 m
         assert drv.stats()["bytes_dropped"] == 0
+        if mode == "express":
+            assert drv.stats()["capsules"] > 0 and drv.stats()["capsule_failures"] == 0
     finally:
         drv.stop()
     assert wait_for(lambda: not lidar.scanning and not lidar.motor_on)  # STOP sent, DTR asserted
 
 
 def test_motor_needs_dtr(lidar, caplog):
-    """A plain Serial cannot set DTR on a pty: the driver warns, the motor stays off, no scan."""
+    """A plain Serial cannot set DTR on a pty: the driver warns once, the motor stays off, no
+    scan, and the driver keeps trying (restarts) without crashing."""
     drv, revs = start_driver(lidar, serial_class=serial.Serial)
     try:
-        assert wait_for(lambda: drv.scan_restarts >= 1, timeout=3.0)
+        assert wait_for(lambda: drv.scan_restarts >= 2, timeout=4.0)
         assert revs == [] and not lidar.motor_on
-        assert "motor control unavailable" in caplog.text
+        assert caplog.text.count("motor control unavailable") == 1
         assert "restarting the scan" in caplog.text
+        assert drv._worker.alive
     finally:
         drv.stop()
+
+
+class RefusingDtrSerial(serial.Serial):
+    """A port whose driver rejects the modem-line ioctl with some other error than ENOTTY."""
+
+    def _update_dtr_state(self):
+        raise serial.SerialException("DTR not supported by this adapter")
+
+
+def test_port_refusing_dtr_does_not_crash_the_driver(caplog):
+    # Motor on by default (an adapter that ties the motor enable high): the scan works anyway.
+    with LidarEmulator(motor_default_on=True, express=False) as emu:
+        emu.spin_up = 0.0
+        drv, revs = start_driver(emu, serial_class=RefusingDtrSerial, scan_mode="standard")
+        try:
+            assert wait_for(lambda: len(revs) >= 2)
+            assert caplog.text.count("motor control unavailable") == 1
+        finally:
+            drv.stop()  # the last DTR attempt fails quietly too
+        assert "Traceback" not in caplog.text
 
 
 @pytest.mark.parametrize("fault", ["garbage", "lost_byte", "check_bit"])
@@ -88,13 +131,17 @@ def test_stream_faults_cost_single_samples(lidar, fault):
         n = len(revs)
         assert wait_for(lambda: len(revs) >= n + 2)
         s = drv.stats()
-        assert s["check_failures"] >= 5
+        failures = s["capsule_failures"] if lidar.express else s["check_failures"]
+        assert failures >= 5
         assert s["bytes_dropped"] >= 5
-        assert s["check_failures"] <= 15  # each fault costs one or two resyncs, not a flood
+        assert failures <= 15  # each fault costs one or two resyncs, not a flood
         assert drv.reconnects == 0 and drv.scan_restarts == 0
         snap = list(revs)  # the driver thread keeps appending
         total = sum(len(r.samples) for r in snap[1:])
-        assert total >= 1000 * (len(snap) - 1) - 40
+        per_rev = RATE[mode_of(lidar)] / 8.0
+        # SCAN: a fault costs a sample or two; EXPRESS_SCAN: at most the one broken capsule (32)
+        lost = 40 if not lidar.express else 5 * 32 + 40
+        assert total >= per_rev * (len(snap) - 1) - lost
     finally:
         drv.stop()
 

@@ -205,8 +205,7 @@ def test_chassis_watchdog_stops_wheels_when_host_goes_quiet(chassis):
     drv = make_driver(chassis)
     assert wait_for(lambda: drv.link_ok)
     keep_commanding(drv, 0.3, 0.0, 0.3)
-    drv._stop.set()  # the host hangs: no more frames, not even the stop() zero
-    drv._thread.join()
+    drv._worker.stop()  # the host hangs: no more frames, not even the stop() zero
     assert wait_for(lambda: chassis.watchdog_tripped, timeout=1.0)
     assert wait_for(lambda: chassis.speed == [0.0, 0.0], timeout=1.0)
     drv._close()

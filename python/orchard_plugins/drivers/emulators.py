@@ -29,6 +29,7 @@ import numpy as np
 import serial
 
 from .. import _core
+from .worker import Worker
 
 log = logging.getLogger(__name__)
 _rp = _core.rplidar
@@ -76,8 +77,7 @@ class PtyDevice:
         self._master = None
         self._slave = None
         self._lock = threading.RLock()
-        self._stop = threading.Event()
-        self._thread = None
+        self._worker = Worker(self._run, "emu-" + name, join_timeout=2.0)
         self.silent = False
         self._garbage = bytearray()
         self.bytes_written = 0
@@ -87,15 +87,11 @@ class PtyDevice:
     # -- life cycle ------------------------------------------------------------------------
     def start(self):
         self._open_pty()
-        self._stop.clear()
-        self._thread = threading.Thread(target=self._run, name="emu-" + self.name, daemon=True)
-        self._thread.start()
+        self._worker.start()
         return self
 
     def close(self):
-        self._stop.set()
-        if self._thread is not None:
-            self._thread.join(timeout=2.0)
+        self._worker.stop()
         self._close_pty()
         if self._tmpdir is not None:
             try:
@@ -178,7 +174,7 @@ class PtyDevice:
         self.bytes_lost += len(data) - n
 
     def _run(self):
-        while not self._stop.is_set():
+        while not self._worker.stopping.is_set():
             with self._lock:
                 master = self._master
             if master is None:
@@ -218,23 +214,40 @@ def room_ranges(angles_deg, half_x=3.0, half_y=2.0, offset=(0.5, -0.3)):
     return np.minimum(tx, ty)
 
 
+def express_dtheta_deg(distance_m, baseline=0.025, bias=1.5):
+    """Angle compensation [deg] the emulated A1 reports for a return at `distance_m`.
+
+    A model, not Slamtec's optics: the parallax of a triangulation baseline, atan(baseline / d),
+    less a constant bias, so both signs occur (about +1.4 deg at 0.5 m, -0.8 deg at 2 m).
+    """
+    d = np.maximum(np.asarray(distance_m, dtype=float), 0.05)
+    return np.degrees(np.arctan(baseline / d)) - bias
+
+
 class LidarEmulator(PtyDevice):
-    """RPLIDAR A1 on a pty: answers requests, streams SCAN samples, obeys DTR for the motor.
+    """RPLIDAR A1 on a pty: answers requests, streams SCAN samples or legacy EXPRESS_SCAN
+    capsules, obeys DTR for the motor.
 
     Parameters
     ----------
-    sample_rate : float  [samples/s] while scanning (A1 datasheet: 8000; standard SCAN mode on a
-        real 115200-baud link is limited to 2304 by the line rate, a pty has no such limit)
+    sample_rate : float  [samples/s] in SCAN mode (A1 datasheet: 8000; standard SCAN on a real
+        115200-baud link is limited to 2304 by the line rate, a pty has no such limit)
     scan_hz : float  [Hz] revolutions per second (A1: 5.5 typical, up to 10)
     ranges_fn : callable(angles_deg) -> ranges [m]; default: a 6 x 4 m room
     dropout : float  fraction of samples with no return (distance 0)
     motor_default_on : bool  motor state when no DTR is ever set through DtrSerial
+    express : bool  answer EXPRESS_SCAN (legacy capsules); False: ignore the request, as a
+        firmware without express mode does
+    express_rate : float  [samples/s] in EXPRESS_SCAN mode: the A1's 4000 (GET_SAMPLERATE's
+        express 250 us); 84-byte capsules of 32 samples, 125 capsules/s at 8 Hz
+    firmware : (major, minor)  reported by GET_INFO; 1.17 and later announce express support
     """
 
     spin_up = 0.2  # [s] after the motor starts before samples flow
 
     def __init__(self, link_path=None, sample_rate=8000.0, scan_hz=8.0, ranges_fn=None, dropout=0.02,
-                 motor_default_on=True, seed=1, health=(0, 0), model=0x18, firmware=(1, 29), hardware=7):
+                 motor_default_on=True, seed=1, health=(0, 0), model=0x18, firmware=(1, 29), hardware=7,
+                 express=True, express_rate=4000.0):
         super().__init__(link_path, name="rplidar")
         self.sample_rate = float(sample_rate)
         self.scan_hz = float(scan_hz)
@@ -248,16 +261,22 @@ class LidarEmulator(PtyDevice):
         self.info.firmware_major, self.info.firmware_minor = firmware
         self.info.hardware = hardware
         self.info.serial = bytes(range(0xA0, 0xB0))
+        self.express = bool(express)
+        self.express_rate = float(express_rate)
         self.motor_on = bool(motor_default_on)
         self._motor_since = time.monotonic()
         self.scanning = False
+        self.mode = None  # "standard" or "express" while scanning
         self._requests = _rp.RequestDecoder()
         self.requests_seen = []  # command bytes in arrival order
         self._angle = 0.0  # [deg] current device angle
         self._last_emit = None
+        self._capsule_due = 0.0  # [capsules] owed since the last tick (fraction)
+        self._next_capsule_start = True
         self._drop_bytes = 0
         self._clear_check_bits = 0
         self.samples_sent = 0
+        self.capsules_sent = 0
         self.revolutions_sent = 0
 
     def start(self):
@@ -277,7 +296,8 @@ class LidarEmulator(PtyDevice):
             self._drop_bytes += count
 
     def clear_check_bit(self, count=1):
-        """Clear the C bit of the first sample of the next `count` chunks."""
+        """Clear the C bit of the first sample of the next `count` chunks (express: flip a bit
+        inside the first capsule, so its checksum fails)."""
         with self._lock:
             self._clear_check_bits += count
 
@@ -292,25 +312,32 @@ class LidarEmulator(PtyDevice):
 
     def _on_reappear(self):
         self.scanning = False
+        self.mode = None
         self._requests = _rp.RequestDecoder()
 
     def _on_bytes(self, data):
         for req in self._requests.feed(data):
             self.requests_seen.append(req.command)
-            self._handle(req.command)
+            self._handle(req.command, req.payload)
 
     def _respond(self, resp_type, payload):
         self._write(_rp.encode_descriptor(_rp.known_descriptor(resp_type)) + payload)
 
-    def _handle(self, command):
+    def _handle(self, command, payload=b""):
         if command in (_rp.CMD_SCAN, _rp.CMD_FORCE_SCAN):
             self._respond(_rp.RESP_SCAN, b"")
-            self.scanning = True
-            self._last_emit = time.monotonic()
+            self._start_streaming("standard")
+        elif command == _rp.CMD_EXPRESS_SCAN:
+            # Legacy mode only (working_mode 0); no express support: no answer at all.
+            if self.express and len(payload) == 5 and payload[0] == 0:
+                self._respond(_rp.RESP_EXPRESS_SCAN, b"")
+                self._start_streaming("express")
         elif command == _rp.CMD_STOP:
             self.scanning = False
+            self.mode = None
         elif command == _rp.CMD_RESET:
             self.scanning = False
+            self.mode = None
             if self.reset_clears_error:
                 self.health_status, self.health_error = 0, 0
             # The A1 prints a boot banner after a reset: text the host must skip.
@@ -321,15 +348,25 @@ class LidarEmulator(PtyDevice):
         elif command == _rp.CMD_GET_INFO:
             self._respond(_rp.RESP_INFO, _rp.encode_info(self.info))
         elif command == _rp.CMD_GET_SAMPLERATE:
-            us = int(round(1e6 / self.sample_rate))
-            self._respond(_rp.RESP_SAMPLERATE, _rp.encode_sample_rate(_rp.SampleRate(us, us // 2)))
-        # EXPRESS_SCAN and unknown commands: no answer (this emulated A1 has no express mode).
+            rate = _rp.SampleRate(int(round(1e6 / self.sample_rate)), int(round(1e6 / self.express_rate)))
+            self._respond(_rp.RESP_SAMPLERATE, _rp.encode_sample_rate(rate))
+        # Unknown commands: no answer.
+
+    def _start_streaming(self, mode):
+        self.scanning = True
+        self.mode = mode
+        self._last_emit = time.monotonic()
+        self._capsule_due = 0.0
+        self._next_capsule_start = True
 
     def _tick(self, now):
         if not self.scanning:
             return
         if not self.motor_on or now - self._motor_since < self.spin_up:
             self._last_emit = now  # no samples while the motor is stopped or spinning up
+            return
+        if self.mode == "express":
+            self._tick_express(now)
             return
         n = int((now - self._last_emit) * self.sample_rate)
         if n <= 0:
@@ -357,6 +394,44 @@ class LidarEmulator(PtyDevice):
             self._drop_bytes -= 1
             del chunk[3]
         self.samples_sent += n
+        self._write(bytes(chunk))
+
+    def _tick_express(self, now):
+        per = _rp.SAMPLES_PER_CAPSULE
+        self._capsule_due += (now - self._last_emit) * self.express_rate / per
+        self._last_emit = now
+        n = int(self._capsule_due)
+        if n <= 0:
+            return
+        self._capsule_due -= n
+        step = 360.0 * self.scan_hz / self.express_rate  # [deg/sample]
+        # omega of capsules i and i + 1, quantised as the device sends them
+        omega = np.mod(np.round((self._angle + step * per * np.arange(n + 1)) * 64.0), 23040)
+        span = np.mod(omega[1:] - omega[:-1], 23040)  # AngleDiff, [deg/64]
+        raw = omega[:-1, None] / 64.0 + span[:, None] / 64.0 * np.arange(per)[None, :] / per  # [deg]
+        self._angle = float(np.mod(self._angle + step * per * n, 360.0))
+        # Each sample's true direction is its raw angle minus the compensation the device reports.
+        guess = np.asarray(self.ranges_fn(np.mod(raw, 360.0)), dtype=float)
+        dtheta_q3 = np.clip(np.round(express_dtheta_deg(guess) * 8.0), -32, 31).astype(np.int8)
+        true_angle = np.mod(raw - dtheta_q3 / 8.0, 360.0)
+        r = np.asarray(self.ranges_fn(true_angle.ravel()), dtype=float).reshape(n, per)
+        r = r * (1.0 + 0.005 * self.rng.standard_normal((n, per)))
+        dist_mm = np.clip(np.round(r * 1000.0), 0, 16383)
+        dist_mm[(self.rng.random((n, per)) < self.dropout) | ~np.isfinite(r) | (r > 12.0)] = 0
+        start = np.zeros(n, np.uint8)
+        start[0] = 1 if self._next_capsule_start else 0
+        self._next_capsule_start = False
+        chunk = bytearray(_rp.encode_capsules(omega[:-1].astype(np.uint16), start, dist_mm.astype(np.uint16),
+                                              dtheta_q3))
+        if self._clear_check_bits > 0:
+            self._clear_check_bits -= 1
+            chunk[40] ^= 0x04  # a distance bit: the capsule's checksum fails
+        if self._drop_bytes > 0 and len(chunk) > 3:
+            self._drop_bytes -= 1
+            del chunk[3]
+        self.samples_sent += n * per
+        self.capsules_sent += n
+        self.revolutions_sent += int(np.count_nonzero(np.diff(np.mod(raw.ravel(), 360.0)) < 0))
         self._write(bytes(chunk))
 
 

@@ -2,24 +2,33 @@
 
 Start sequence: open the port, STOP, health check (GET_HEALTH; an ERROR status gets one RESET
 and a second check, then the driver gives up on this connection and retries later), GET_INFO,
-motor on (DTR cleared), SCAN. Samples are cut into revolutions at the start flag and handed to
-``on_scan(Revolution)``. No samples for ``scan_timeout`` restarts the scan; a serial error
-(unplugged device) closes the port, and the driver reopens it every ``reconnect_interval``.
+motor on (DTR cleared), then EXPRESS_SCAN or SCAN (``scan_mode``). With ``scan_mode`` "auto"
+the driver asks for legacy EXPRESS_SCAN when GET_INFO reports firmware 1.17 or later (the rule
+of Slamtec's SDK, which the common rplidar_ros driver uses), and falls back to SCAN when the
+device does not answer with an express descriptor within ``response_timeout`` (or answers with
+another one); the fall back is remembered until the port is reopened.
+
+Samples (from either mode: the core decodes both) are cut into revolutions at the start flag
+and handed to ``on_scan(Revolution)``. No samples for ``scan_timeout`` restarts the scan; a
+serial error (unplugged device) closes the port, and the driver reopens it every
+``reconnect_interval``. A port that refuses the DTR ioctl (a pty, some adapters) is logged once
+and otherwise ignored: the motor is then not under the driver's control.
 """
 import dataclasses
 import logging
-import threading
 import time
 
 import numpy as np
 import serial
 
 from .. import _core
+from .worker import Worker
 
 _rp = _core.rplidar
 log = logging.getLogger(__name__)
 
 START_MAX_ANGLE_Q6 = 30 * 64  # [deg/64] a revolution's first sample lies within 30 deg of 0
+SCAN_MODES = ("auto", "standard", "express")
 
 
 
@@ -38,10 +47,13 @@ class LidarParams:
     reconnect_interval: float = 0.5  # [s] between attempts to reopen the port
     read_size: int = 4096  # [bytes] per read
     spin_up_time: float = 1.0  # [s] after SCAN before the no-sample timeout starts counting
+    scan_mode: str = "auto"  # "auto" (express when the firmware has it), "standard", "express"
 
     def validate(self):
         if self.serial_baudrate <= 0:
             raise ValueError("serial_baudrate must be > 0")
+        if self.scan_mode not in SCAN_MODES:
+            raise ValueError("scan_mode must be one of %s, got %r" % (", ".join(SCAN_MODES), self.scan_mode))
         for name in ("response_timeout", "scan_timeout", "reconnect_interval", "spin_up_time"):
             if not getattr(self, name) > 0:
                 raise ValueError("%s must be > 0" % name)
@@ -73,11 +85,13 @@ class RplidarA1:
         self.reconnects = 0
         self.scan_restarts = 0
         self.revolutions = 0
+        self.express_fallbacks = 0
+        self.scan_mode_active = None  # "standard" or "express" while scanning
         self.last_error = ""
         self._ser = None
-        self._stop = threading.Event()
-        self._thread = None
+        self._worker = Worker(self._run, "rplidar")
         self._dtr_warned = False
+        self._express_refused = False
         self._rev = []  # sample arrays of the revolution being built
         self._rev_t0 = None  # [s] monotonic time of its first sample
         self._period = None  # [s] smoothed revolution period
@@ -85,20 +99,17 @@ class RplidarA1:
 
     # -- public ----------------------------------------------------------------------------
     def start(self):
-        self._stop.clear()
-        self._thread = threading.Thread(target=self._run, name="rplidar", daemon=True)
-        self._thread.start()
+        self._worker.start()
         return self
 
     def stop(self):
-        self._stop.set()
-        if self._thread is not None:
-            self._thread.join(timeout=3.0)
+        self._worker.stop()
         self._close(stop_device=True)
 
     def stats(self):
         d = self.decoder.stats.as_dict()
-        d.update(reconnects=self.reconnects, scan_restarts=self.scan_restarts, revolutions=self.revolutions)
+        d.update(reconnects=self.reconnects, scan_restarts=self.scan_restarts, revolutions=self.revolutions,
+                 express_fallbacks=self.express_fallbacks)
         return d
 
     # -- device requests -------------------------------------------------------------------
@@ -106,16 +117,22 @@ class RplidarA1:
         p = self.params
         ser = self.serial_class(port=None, baudrate=p.serial_baudrate, timeout=0.02, write_timeout=0.5)
         ser.port = p.serial_port
-        ser.dtr = True  # motor held off while the port opens (A1 adapter)
+        # pyserial's open() sets DTR itself and lets any error but ENOTTY / EINVAL abort the
+        # open; with dsrdtr set it leaves DTR alone (dsrdtr has no other effect on POSIX), and
+        # the driver sets it right after through _set_motor, which tolerates a refusing port.
+        ser.dsrdtr = True
         ser.open()
+        self._set_motor(False, ser)  # motor held off (DTR asserted) until the scan starts
         self._ser = ser
         self.connected = True
+        self._express_refused = False  # maybe another device after a replug
         self.decoder.reset_stream()
 
     def _close(self, stop_device=False):
         ser, self._ser = self._ser, None
         self.connected = False
         self.scanning = False
+        self.scan_mode_active = None
         if ser is None:
             return
         if stop_device:
@@ -130,10 +147,12 @@ class RplidarA1:
             pass
 
     def _set_motor(self, on, ser=None):
+        """DTR cleared spins the A1's motor. A port that refuses the ioctl (ENOTTY on a pty, an
+        adapter without modem lines, a driver raising ValueError) is logged once, never raised."""
         ser = ser or self._ser
         try:
             ser.dtr = not on  # DTR asserted stops the A1's motor
-        except (OSError, serial.SerialException) as exc:
+        except (OSError, ValueError, serial.SerialException) as exc:
             if not self._dtr_warned:
                 self.log.warning("rplidar: cannot set DTR on %s (%s): motor control unavailable",
                                  self.params.serial_port, exc)
@@ -145,6 +164,7 @@ class RplidarA1:
         self._ser.reset_input_buffer()
         self.decoder.reset_stream()
         self.scanning = False
+        self.scan_mode_active = None
 
     def request(self, command, response_type):
         """Send a request and return the payload of its single response; LidarError on timeout."""
@@ -180,29 +200,68 @@ class RplidarA1:
                 self._ser.reset_input_buffer()
         raise LidarError("device health ERROR persists after a reset (code 0x%04X)" % health.error_code)
 
+    def _want_express(self):
+        mode = self.params.scan_mode
+        if mode == "standard" or self._express_refused:
+            return False
+        if mode == "express":
+            return True
+        return self.info is not None and self.info.supports_express_scan
+
     def _start_scan(self):
         self._send_stop()
         self.check_health()
+        self.info = None
         info = _rp.parse_info(self.request(_rp.CMD_GET_INFO, _rp.RESP_INFO))
         if info is not None:
             self.info = info
             self.log.info("rplidar: model 0x%02X firmware %d.%02d hardware %d serial %s", info.model,
                           info.firmware_major, info.firmware_minor, info.hardware, info.serial_hex)
         self._set_motor(True)
-        self.decoder.reset_stream()
-        self._ser.write(_rp.encode_request(_rp.CMD_SCAN))
-        self.scanning = True
         self._rev, self._rev_t0, self._started_rev = [], None, False
+        if not (self._want_express() and self._start_express()):
+            self.decoder.reset_stream()
+            self._ser.write(_rp.encode_request(_rp.CMD_SCAN))
+            self.scan_mode_active = "standard"
+        self.scanning = True
         self._last_sample = time.monotonic() + self.params.spin_up_time
+
+    def _start_express(self):
+        """EXPRESS_SCAN; True when the express descriptor came back. Samples that arrive with it
+        are kept. On no answer (or another descriptor) the device is stopped and False returned."""
+        self.decoder.reset_stream()
+        self._ser.write(_rp.encode_request(_rp.CMD_EXPRESS_SCAN, _rp.express_scan_payload()))
+        deadline = time.monotonic() + self.params.response_timeout
+        other = None
+        while time.monotonic() < deadline and other is None:
+            data = self._ser.read(self.params.read_size)
+            if not data:
+                continue
+            out = self.decoder.feed(data)
+            for d in out.descriptors:
+                if d.type == _rp.RESP_EXPRESS_SCAN:
+                    self.scan_mode_active = "express"
+                    if len(out.samples):
+                        self._add_samples(out.samples, time.monotonic())
+                    return True
+                other = d
+        self.express_fallbacks += 1
+        self._express_refused = True
+        self.log.warning("rplidar: EXPRESS_SCAN %s; falling back to SCAN",
+                         "answered with data type 0x%02X" % other.type if other is not None
+                         else "not answered within %.2f s" % self.params.response_timeout)
+        self._send_stop()
+        return False
 
     # -- thread ----------------------------------------------------------------------------
     def _run(self):
         next_try = 0.0
-        while not self._stop.is_set():
+        stopping = self._worker.stopping
+        while not stopping.is_set():
             if self._ser is None:
                 now = time.monotonic()
                 if now < next_try:
-                    self._stop.wait(min(0.05, next_try - now))
+                    stopping.wait(min(0.05, next_try - now))
                     continue
                 next_try = now + self.params.reconnect_interval
                 try:
@@ -260,8 +319,13 @@ class RplidarA1:
             self._rev.append(samples[pos:])
 
     def _plausible_start(self, samples, i):
-        """A start flag opens a revolution only near 0 deg and after the previous sample passed
-        180 deg; a misaligned sample decoded during a resync cannot split a revolution."""
+        """SCAN: a start flag opens a revolution only near 0 deg and after the previous sample
+        passed 180 deg; a misaligned sample decoded during a resync cannot split a revolution.
+        EXPRESS_SCAN: the core sets the flag where the raw (uncompensated) angle of checksummed
+        capsules wraps, which is trusted as is (the compensated angles around it may already
+        have wrapped a few samples earlier)."""
+        if self.scan_mode_active == "express":
+            return True
         if samples["angle_q6"][i] >= START_MAX_ANGLE_Q6:
             return False
         if i > 0:

@@ -23,6 +23,7 @@ import time
 import serial
 
 from .. import _core
+from .worker import Worker
 
 _base = _core.base
 log = logging.getLogger(__name__)
@@ -102,8 +103,7 @@ class Stm32Base:
         self._last_rx = None
         self._prev_ticks = None
         self._prev_time_ms = None
-        self._stop = threading.Event()
-        self._thread = None
+        self._worker = Worker(self._run, "stm32_base")
         self._next_try = 0.0
         self._sent_estop = None
 
@@ -118,16 +118,12 @@ class Stm32Base:
             self.estop = bool(engaged)
 
     def start(self):
-        self._stop.clear()
-        self._thread = threading.Thread(target=self._run, name="stm32_base", daemon=True)
-        self._thread.start()
+        self._worker.start()
         return self
 
     def stop(self):
         """Stop the thread; a last zero command goes out if the port is open."""
-        self._stop.set()
-        if self._thread is not None:
-            self._thread.join(timeout=3.0)
+        self._worker.stop()
         if self._ser is not None:
             try:
                 self._write(_base.WheelCommand(0, 0))
@@ -144,14 +140,15 @@ class Stm32Base:
     def _run(self):
         period = 1.0 / self.params.rate
         next_cycle = time.monotonic()
-        while not self._stop.is_set():
+        stopping = self._worker.stopping
+        while not stopping.is_set():
             self.step()
             next_cycle += period
             delay = next_cycle - time.monotonic()
             if delay < -period:  # fell behind (loaded machine): do not try to catch up
                 next_cycle = time.monotonic()
                 delay = 0.0
-            self._stop.wait(max(0.0, delay))
+            stopping.wait(max(0.0, delay))
 
     def step(self):
         """One cycle: (re)connect, read, decide the command, send it. Never raises serial errors."""
