@@ -20,7 +20,19 @@ def test_rplidar_defaults_match_the_docs():
     b = rplidar_node.read_scan_params(fake)
     assert (p.serial_port, p.serial_baudrate) == ("/dev/ttyUSB0", 115200)
     assert (b.range_min, b.range_max, b.angle_compensate, b.inverted) == (0.15, 12.0, True, False)
-    assert {"~serial_port", "~serial_baudrate", "~inverted", "~angle_compensate"} <= set(fake.asked)
+    assert {"~serial_port", "~serial_baudrate", "~inverted", "~angle_compensate", "~scan_mode"} <= set(fake.asked)
+    assert p.scan_mode == "auto"
+
+
+@pytest.mark.parametrize("value,mode", [("", "auto"), ("Express", "express"), ("Standard", "standard"),
+                                        ("auto", "auto")])
+def test_rplidar_scan_mode_spellings(value, mode):
+    assert rplidar_node.read_params(FakeRospy({"~scan_mode": value})).scan_mode == mode
+
+
+def test_rplidar_unknown_scan_mode_is_refused():
+    with pytest.raises(ValueError, match="scan_mode"):
+        rplidar_node.read_params(FakeRospy({"~scan_mode": "Boost"}))
 
 
 def test_rplidar_overrides_and_validation():

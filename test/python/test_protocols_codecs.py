@@ -22,6 +22,7 @@ def revolution_bytes(n=360, seed=0):
 
 
 SCAN_DESC = _rp.encode_descriptor(_rp.known_descriptor(_rp.RESP_SCAN))
+EXPRESS_DESC = _rp.encode_descriptor(_rp.known_descriptor(_rp.RESP_EXPRESS_SCAN))
 
 
 # -- RPLIDAR ---------------------------------------------------------------------------------
@@ -84,13 +85,14 @@ def test_build_scan_conventions():
 @FUZZ
 @given(st.binary(max_size=2000))
 def test_fuzz_rplidar_decoder_random_bytes(data):
-    for prefix in (b"", SCAN_DESC):
+    for prefix in (b"", SCAN_DESC, EXPRESS_DESC):
         dec = _rp.Decoder()
         out = dec.feed(prefix + data)
         st_ = dec.stats
         assert st_.bytes_in == len(prefix) + len(data)
         assert len(out.samples) == st_.samples
-        consumed = 7 * st_.descriptors + 5 * st_.samples + sum(len(r.payload) for r in out.responses)
+        consumed = (7 * st_.descriptors + 5 * (st_.samples - st_.express_samples) + 84 * st_.capsules +
+                    sum(len(r.payload) for r in out.responses))
         assert consumed + st_.bytes_dropped + dec.pending == st_.bytes_in
         assert np.all(out.samples["angle_q6"] < 23040)
         assert np.all(out.samples["quality"] < 64)

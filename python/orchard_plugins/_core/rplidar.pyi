@@ -7,7 +7,7 @@ import numpy.dtypes
 import numpy.typing
 import typing
 import typing_extensions
-__all__: list[str] = ['CMD_EXPRESS_SCAN', 'CMD_FORCE_SCAN', 'CMD_GET_HEALTH', 'CMD_GET_INFO', 'CMD_GET_SAMPLERATE', 'CMD_RESET', 'CMD_SCAN', 'CMD_STOP', 'DESCRIPTOR_SIZE', 'DecodeOutput', 'Decoder', 'DecoderStats', 'Descriptor', 'DeviceHealth', 'DeviceInfo', 'HealthStatus', 'LaserScanData', 'RESP_EXPRESS_SCAN', 'RESP_HEALTH', 'RESP_INFO', 'RESP_SAMPLERATE', 'RESP_SCAN', 'Request', 'RequestDecoder', 'RequestDecoderStats', 'Response', 'SAMPLE_DTYPE', 'SAMPLE_SIZE', 'SampleRate', 'ScanBuildParams', 'ScanStatus', 'SendMode', 'build_scan', 'encode_descriptor', 'encode_health', 'encode_info', 'encode_request', 'encode_sample_rate', 'encode_samples', 'known_descriptor', 'parse_health', 'parse_info', 'parse_sample_rate']
+__all__: list[str] = ['CAPSULE_SIZE', 'CMD_EXPRESS_SCAN', 'CMD_FORCE_SCAN', 'CMD_GET_HEALTH', 'CMD_GET_INFO', 'CMD_GET_SAMPLERATE', 'CMD_RESET', 'CMD_SCAN', 'CMD_STOP', 'DESCRIPTOR_SIZE', 'DecodeOutput', 'Decoder', 'DecoderStats', 'Descriptor', 'DeviceHealth', 'DeviceInfo', 'EXPRESS_MIN_FIRMWARE', 'EXPRESS_QUALITY', 'ExpressCapsule', 'HealthStatus', 'LaserScanData', 'RESP_EXPRESS_SCAN', 'RESP_HEALTH', 'RESP_INFO', 'RESP_SAMPLERATE', 'RESP_SCAN', 'Request', 'RequestDecoder', 'RequestDecoderStats', 'Response', 'SAMPLES_PER_CAPSULE', 'SAMPLE_DTYPE', 'SAMPLE_SIZE', 'SampleRate', 'ScanBuildParams', 'ScanStatus', 'SendMode', 'angle_diff_q6', 'build_scan', 'capsule_looks_valid', 'decode_capsule', 'encode_capsules', 'encode_descriptor', 'encode_health', 'encode_info', 'encode_request', 'encode_sample_rate', 'encode_samples', 'express_scan_payload', 'known_descriptor', 'parse_health', 'parse_info', 'parse_sample_rate']
 class SendMode:
     """
     Members:
@@ -209,6 +209,43 @@ class DeviceInfo:
     @property
     def serial_hex(self) -> str:
         ...
+    @property
+    def supports_express_scan(self) -> bool:
+        """
+        firmware >= 1.17: legacy EXPRESS_SCAN (the SDK's GET_INFO check)
+        """
+class ExpressCapsule:
+    """
+    one legacy express capsule (84 bytes, 32 samples)
+    """
+    def __init__(self) -> None:
+        ...
+    @property
+    def distance_mm(self) -> numpy.typing.NDArray[numpy.uint16]:
+        """
+        [mm] 32 distances in time order (a copy)
+        """
+    @property
+    def dtheta_q3(self) -> numpy.typing.NDArray[numpy.int8]:
+        """
+        [deg/8] 32 signed angle compensations (a copy)
+        """
+    @property
+    def start(self) -> bool:
+        """
+        S: first capsule of a new express scan
+        """
+    @start.setter
+    def start(self, arg0: bool) -> None:
+        ...
+    @property
+    def start_angle_q6(self) -> int:
+        """
+        [deg/64] omega
+        """
+    @start_angle_q6.setter
+    def start_angle_q6(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
 class DeviceHealth:
     """
     GET_HEALTH payload
@@ -254,11 +291,36 @@ class DecoderStats:
     def bytes_in(self) -> int:
         ...
     @property
+    def capsule_failures(self) -> int:
+        """
+        in-sync capsules that failed
+        """
+    @property
+    def capsules(self) -> int:
+        """
+        express capsules that passed their checks
+        """
+    @property
+    def capsules_dropped(self) -> int:
+        """
+        checked capsules whose samples could not be placed
+        """
+    @property
+    def capsules_estimated(self) -> int:
+        """
+        capsules expanded with the last span (successor lost)
+        """
+    @property
     def check_failures(self) -> int:
         ...
     @property
     def descriptors(self) -> int:
         ...
+    @property
+    def express_samples(self) -> int:
+        """
+        samples from capsules
+        """
     @property
     def responses(self) -> int:
         ...
@@ -292,7 +354,7 @@ class DecodeOutput:
         """
 class Decoder:
     """
-    Streaming decoder of the device byte stream (descriptors, single responses, 5-byte samples with resynchronisation)
+    Streaming decoder of the device byte stream (descriptors, single responses, 5-byte samples and 84-byte express capsules, with resynchronisation)
     """
     def __init__(self) -> None:
         ...
@@ -306,6 +368,9 @@ class Decoder:
         """
         forget buffered bytes and state, keep counters
         """
+    @property
+    def in_express_stream(self) -> bool:
+        ...
     @property
     def in_scan_stream(self) -> bool:
         ...
@@ -409,9 +474,25 @@ class LaserScanData:
     @property
     def status(self) -> ScanStatus:
         ...
+def angle_diff_q6(a_q6: typing.SupportsInt | typing.SupportsIndex, b_q6: typing.SupportsInt | typing.SupportsIndex) -> int:
+    """
+    AngleDiff of the express protocol [deg/64]: b - a, or 360 deg + b - a when a > b
+    """
 def build_scan(samples: numpy.ndarray, params: ScanBuildParams = ...) -> LaserScanData:
     """
     One revolution of samples -> LaserScan body (ROS angle = pi - device angle)
+    """
+def capsule_looks_valid(capsule: typing_extensions.Buffer) -> bool:
+    """
+    84 bytes with sync nibbles 0xA / 0x5, a matching XOR checksum and angle < 360 deg
+    """
+def decode_capsule(capsule: typing_extensions.Buffer) -> ExpressCapsule:
+    """
+    decode 84 bytes without checking them (see capsule_looks_valid)
+    """
+def encode_capsules(start_angle_q6: numpy.ndarray, start: numpy.ndarray, distance_mm: numpy.ndarray, dtheta_q3: numpy.ndarray) -> bytes:
+    """
+    Encode n capsules: start_angle_q6 (n,), start (n,), distance_mm (n, 32) [mm, clipped to 14 bits], dtheta_q3 (n, 32) [deg/8, clipped to -32..31]
     """
 def encode_descriptor(descriptor: Descriptor) -> bytes:
     ...
@@ -429,6 +510,10 @@ def encode_samples(angle_q6: numpy.ndarray, distance_q2: numpy.ndarray, quality:
     """
     Encode 5-byte scan samples from four equal-length integer arrays
     """
+def express_scan_payload() -> bytes:
+    """
+    the 5-byte payload of a legacy EXPRESS_SCAN request (working mode 0)
+    """
 def known_descriptor(type: typing.SupportsInt | typing.SupportsIndex) -> Descriptor | None:
     """
     The descriptor the device sends for a data type, None when unknown
@@ -445,6 +530,7 @@ def parse_sample_rate(payload: typing_extensions.Buffer) -> SampleRate | None:
     """
     GET_SAMPLERATE payload (4 bytes) or None
     """
+CAPSULE_SIZE: int = 84
 CMD_EXPRESS_SCAN: int = 130
 CMD_FORCE_SCAN: int = 33
 CMD_GET_HEALTH: int = 82
@@ -454,6 +540,8 @@ CMD_RESET: int = 64
 CMD_SCAN: int = 32
 CMD_STOP: int = 37
 DESCRIPTOR_SIZE: int = 7
+EXPRESS_MIN_FIRMWARE: tuple = (1, 17)
+EXPRESS_QUALITY: int = 47
 RESP_EXPRESS_SCAN: int = 130
 RESP_HEALTH: int = 6
 RESP_INFO: int = 4
@@ -461,3 +549,4 @@ RESP_SAMPLERATE: int = 21
 RESP_SCAN: int = 129
 SAMPLE_DTYPE: numpy.dtypes.VoidDType
 SAMPLE_SIZE: int = 5
+SAMPLES_PER_CAPSULE: int = 32

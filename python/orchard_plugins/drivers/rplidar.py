@@ -6,7 +6,8 @@ motor on (DTR cleared), then EXPRESS_SCAN or SCAN (``scan_mode``). With ``scan_m
 the driver asks for legacy EXPRESS_SCAN when GET_INFO reports firmware 1.17 or later (the rule
 of Slamtec's SDK, which the common rplidar_ros driver uses), and falls back to SCAN when the
 device does not answer with an express descriptor within ``response_timeout`` (or answers with
-another one); the fall back is remembered until the port is reopened.
+another one); the fall back is remembered for that device (by the serial number of GET_INFO),
+so restarts and reconnects go straight to SCAN until another device answers on the port.
 
 Samples (from either mode: the core decodes both) are cut into revolutions at the start flag
 and handed to ``on_scan(Revolution)``. No samples for ``scan_timeout`` restarts the scan; a
@@ -91,7 +92,7 @@ class RplidarA1:
         self._ser = None
         self._worker = Worker(self._run, "rplidar")
         self._dtr_warned = False
-        self._express_refused = False
+        self._express_refused_by = ()  # serial numbers (hex) of devices that refused EXPRESS_SCAN
         self._rev = []  # sample arrays of the revolution being built
         self._rev_t0 = None  # [s] monotonic time of its first sample
         self._period = None  # [s] smoothed revolution period
@@ -125,7 +126,6 @@ class RplidarA1:
         self._set_motor(False, ser)  # motor held off (DTR asserted) until the scan starts
         self._ser = ser
         self.connected = True
-        self._express_refused = False  # maybe another device after a replug
         self.decoder.reset_stream()
 
     def _close(self, stop_device=False):
@@ -200,9 +200,12 @@ class RplidarA1:
                 self._ser.reset_input_buffer()
         raise LidarError("device health ERROR persists after a reset (code 0x%04X)" % health.error_code)
 
+    def _serial_hex(self):
+        return self.info.serial_hex if self.info is not None else None
+
     def _want_express(self):
         mode = self.params.scan_mode
-        if mode == "standard" or self._express_refused:
+        if mode == "standard" or self._serial_hex() in self._express_refused_by:
             return False
         if mode == "express":
             return True
@@ -246,7 +249,7 @@ class RplidarA1:
                     return True
                 other = d
         self.express_fallbacks += 1
-        self._express_refused = True
+        self._express_refused_by += (self._serial_hex(),)
         self.log.warning("rplidar: EXPRESS_SCAN %s; falling back to SCAN",
                          "answered with data type 0x%02X" % other.type if other is not None
                          else "not answered within %.2f s" % self.params.response_timeout)

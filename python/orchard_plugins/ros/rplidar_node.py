@@ -7,7 +7,9 @@ stamp at the first sample. The scan assembly is the core's (``_core.rplidar.buil
 
 Private parameters: ~serial_port (/dev/ttyUSB0), ~serial_baudrate (115200), ~frame_id (laser),
 ~inverted (false), ~angle_compensate (true), ~range_min (0.15 m), ~range_max (12.0 m),
-~scan_timeout (1.0 s), ~reconnect_interval (0.5 s).
+~scan_timeout (1.0 s), ~reconnect_interval (0.5 s), ~scan_mode ("auto": legacy EXPRESS_SCAN when
+GET_INFO reports firmware >= 1.17, else SCAN; "standard"; "express"; rplidar_ros's spellings
+"Standard" / "Express" and "" (its default) are accepted).
 """
 import sys
 
@@ -43,6 +45,7 @@ def read_params(rospy):
     for field in ("serial_port", "serial_baudrate", "scan_timeout", "reconnect_interval"):
         default = getattr(p, field)
         setattr(p, field, type(default)(rospy.get_param("~" + field, default)))
+    p.scan_mode = str(rospy.get_param("~scan_mode", p.scan_mode)).strip().lower() or "auto"
     p.validate()
     return p
 
@@ -84,7 +87,8 @@ def main(argv=None):
 
     logger = CallableLogger(rospy.logdebug, rospy.loginfo, rospy.logwarn, rospy.logerr)
     driver = RplidarA1(params, on_scan=on_scan, logger=logger)
-    rospy.loginfo("rplidar_node: opening %s at %d baud", params.serial_port, params.serial_baudrate)
+    rospy.loginfo("rplidar_node: opening %s at %d baud, scan_mode %s", params.serial_port,
+                  params.serial_baudrate, params.scan_mode)
     driver.start()
     rospy.on_shutdown(driver.stop)
     rospy.spin()
