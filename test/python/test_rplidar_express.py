@@ -153,3 +153,12 @@ def test_fuzz_express_single_bit_flip_costs_one_capsule(where, byte, bit):
     # The capsule before the broken one spans two capsule slots, halved: equal to 640 here.
     np.testing.assert_array_equal(got["angle_q6"], angle[keep])
     np.testing.assert_array_equal(got["distance_q2"], dist_q2[keep])
+
+
+def test_benchmark_script_prints_the_express_rows(capsys):
+    import runpy
+
+    bench = runpy.run_path(str(__import__("pathlib").Path(__file__).parents[2] / "bench" / "bench_protocols.py"))
+    assert bench["main"](["--reps", "1", "--samples", "3200", "--paced", "0.1"]) == 0
+    out = capsys.readouterr().out
+    assert "rplidar express decoder, 210 B chunks" in out and "EXPRESS_SCAN at 4000 samples/s" in out
