@@ -46,3 +46,42 @@ def test_plain_serial_cannot_set_dtr_on_a_pty():
                 pass
             else:
                 raise AssertionError("a pty accepted a DTR ioctl: the DtrSerial side channel is moot")
+
+
+def test_a_pty_carries_no_modem_lines_to_its_master():
+    """Why DTR reaches the emulator only in-process (DtrSerial): the Linux pty driver has no
+    modem-line state. TIOCMGET / TIOCMBIS fail with ENOTTY on both ends, and even in packet mode
+    with EXTPROC (where the master is told of termios changes) a DTR attempt leaves no trace.
+    socat's PTY address is the same kernel pty, so it cannot do better."""
+    import errno
+    import fcntl
+    import select
+    import struct
+    import termios
+    import tty
+
+    import pytest
+
+    master, slave = os.openpty()
+    try:
+        tty.setraw(slave)
+        for fd in (master, slave):
+            for req in (termios.TIOCMGET, termios.TIOCMBIS):
+                with pytest.raises(OSError) as exc:
+                    fcntl.ioctl(fd, req, struct.pack("I", termios.TIOCM_DTR))
+                assert exc.value.errno == errno.ENOTTY
+        fcntl.ioctl(master, termios.TIOCPKT, struct.pack("i", 1))
+        attrs = termios.tcgetattr(slave)
+        attrs[3] |= 0o200000  # EXTPROC: report termios changes to the master
+        termios.tcsetattr(slave, termios.TCSANOW, attrs)
+        if select.select([master], [], [], 0.1)[0]:
+            os.read(master, 64)  # the EXTPROC change itself
+        with pytest.raises(OSError):
+            fcntl.ioctl(slave, termios.TIOCMBIC, struct.pack("I", termios.TIOCM_DTR))
+        assert not select.select([master], [], [], 0.2)[0]
+        attrs[2] ^= termios.HUPCL  # a real termios change is seen, to show the channel works
+        termios.tcsetattr(slave, termios.TCSANOW, attrs)
+        assert select.select([master], [], [], 0.2)[0]
+    finally:
+        os.close(master)
+        os.close(slave)
