@@ -54,6 +54,9 @@ ImprovedDWAPlanner:
   threat_min_lateral: 0.05          # [m] floor of |d_lat| in eq. 10
   warn_speed_ratio: 0.5             # [-] warn caps v at this times target_vel_x
   emergency_decel: 1.0              # [m/s^2] braking of an emergency stop (where a stop ends)
+  obstacle_margin: 0.05             # [m] added to a moving track's radius (size / velocity error)
+  moving_speed_min: 0.1             # [m/s] slower tracks count as standing for the terminal check
+  prediction_margin_rate: 0.05      # [m/s] growth of that margin with the prediction time
   # adaptive window expansion (escape)
   escape_no_progress_time: 3.0      # [s] without progress before escaping
   escape_progress_distance: 0.05    # [m] path progress that counts
@@ -71,6 +74,8 @@ ImprovedDWAPlanner:
   use_window_expansion: true        # escape velocity candidates
   use_rotate_in_place: true
   use_replan_trigger: true
+  use_terminal_check: true          # braking or driving on after a rollout must stay clear of moving tracks
+  use_pass_ahead: true              # accelerating candidates when no constant-speed sample is admissible
   # adapter only (not in DWAParams)
   odom_topic: odom                  # current velocity (nav_msgs/Odometry)
   laser_topics: [scan]              # sensor_msgs/LaserScan topics fed to the obstacle tracker

@@ -103,17 +103,26 @@ void ClearanceCritic::prepare(const CriticContext& ctx) {
                    : clearance_cap;
   // Keep the obstacles whose constant-velocity path comes within reach of the robot.
   dyn_.clear();
+  moving_.clear();
   if (ctx.obstacles) {
-    const double reach = ctx.max_vel_x * ctx.horizon + fp_->reach + max_range_;
     for (const Obstacle& o : *ctx.obstacles) {
       if (!o.finite()) continue;
+      const double vv = o.vx * o.vx + o.vy * o.vy;
+      const bool moving = vv >= moving_speed_min * moving_speed_min;
+      // A moving track checked after the rollout may meet the robot later and farther away:
+      // the robot drives on at most at max_vel_x until the terminal horizon.
+      const double horizon = (terminal_check && moving) ? std::max(ctx.horizon, terminal_horizon) : ctx.horizon;
+      const double reach = ctx.max_vel_x * horizon + fp_->reach + max_range_ +
+                           (moving ? moving_margin + moving_margin_rate * horizon : 0.0);
       // Closest approach of the segment o.p + t o.v, t in [0, horizon], to the robot.
       const double rx = o.x - ctx.robot.x, ry = o.y - ctx.robot.y;
-      const double vv = o.vx * o.vx + o.vy * o.vy;
       double t = vv > 1e-12 ? -(rx * o.vx + ry * o.vy) / vv : 0.0;
-      t = std::min(std::max(t, 0.0), ctx.horizon);
+      t = std::min(std::max(t, 0.0), horizon);
       const double d = std::hypot(rx + t * o.vx, ry + t * o.vy);
-      if (d <= reach + o.radius) dyn_.push_back(o);
+      if (d <= reach + o.radius) {
+        dyn_.push_back(o);
+        moving_.push_back(moving ? 1 : 0);
+      }
     }
   }
 }
@@ -221,12 +230,14 @@ double ClearanceCritic::score(const Trajectory& traj, const CriticContext& /*ctx
     }
     // Tracked obstacles at the same future time t_k (constant-velocity prediction).
     const double t = (k + 1) * traj.dt;
-    for (const Obstacle& o : dyn_) {
+    for (std::size_t i = 0; i < dyn_.size(); ++i) {
+      const Obstacle& o = dyn_[i];
       const double ox = o.x + o.vx * t, oy = o.y + o.vy * t;
       const double rx = ox - p.x, ry = oy - p.y;
-      const double lim = fp.circumradius + o.radius + max_range_;
+      const double radius = o.radius + (moving_[i] ? moving_margin + moving_margin_rate * t : 0.0);
+      const double lim = fp.circumradius + radius + max_range_;
       if (rx * rx + ry * ry > lim * lim) continue;
-      const double c = fp.distanceTo(p, ox, oy) - o.radius;
+      const double c = fp.distanceTo(p, ox, oy) - radius;
       if (c <= fp.padding) {
         last_min_clearance_ = c;
         return -1.0;
@@ -242,8 +253,60 @@ double ClearanceCritic::score(const Trajectory& traj, const CriticContext& /*ctx
       }
     }
   }
+  if (terminal_check && traj.n > 0 && !terminalSafe(traj)) {
+    last_min_clearance_ = min_clear;
+    return -1.0;
+  }
   last_min_clearance_ = min_clear;
   return worst;
+}
+
+bool ClearanceCritic::terminalSafe(const Trajectory& traj) const {
+  const Footprint& fp = *fp_;
+  const double dt = traj.dt;
+  // Stop continuation: the command is executed for one control period (commit_time), then the
+  // robot brakes straight at brake_decel and stands (at its stop pose from then on: the pose it
+  // holds for most of the check). Drive-on continuation: the whole rollout, then straight along
+  // its end heading at its end speed.
+  const int k1 = std::min(traj.n - 1, std::max(0, static_cast<int>(std::lround(commit_time / dt)) - 1));
+  const TrajPose& p1 = traj.poses[k1];
+  const double t1 = (k1 + 1) * dt;
+  const double v1 = std::max(0.0, traj.v);
+  const double d_brake = v1 * v1 / (2.0 * brake_decel);
+  TrajPose s = p1;
+  s.x += d_brake * p1.c;
+  s.y += d_brake * p1.s;
+  const TrajPose& e = traj.end();
+  const double t_end = traj.n * dt;
+  const double ve = std::max(0.0, traj.v_end);
+  // One continuation must be clear of every moving track (the rollout itself is checked at the
+  // same future times above).
+  bool stop_ok = true;
+  bool go_ok = ve > 1e-3 || t_end >= terminal_horizon;
+  for (std::size_t i = 0; i < dyn_.size() && (stop_ok || go_ok); ++i) {
+    if (!moving_[i]) continue;
+    const Obstacle& o = dyn_[i];
+    for (double t = t1; t <= terminal_horizon + 1e-9 && (stop_ok || go_ok); t += dt) {
+      const double ox = o.x + o.vx * t, oy = o.y + o.vy * t;
+      // Footprint distance that is safe: the track's radius, its margin, the rollout padding.
+      const double clear = o.radius + moving_margin + moving_margin_rate * t + fp.padding;
+      const double lim = fp.circumradius + clear;
+      if (stop_ok) {
+        const double rx = ox - s.x, ry = oy - s.y;
+        if (rx * rx + ry * ry <= lim * lim && fp.distanceTo(s, ox, oy) <= clear) stop_ok = false;
+      }
+      if (go_ok && t >= t_end) {
+        // Driving on: straight along the end heading at the end speed.
+        TrajPose g = e;
+        const double d = ve * (t - t_end);
+        g.x += d * e.c;
+        g.y += d * e.s;
+        const double rx = ox - g.x, ry = oy - g.y;
+        if (rx * rx + ry * ry <= lim * lim && fp.distanceTo(g, ox, oy) <= clear) go_ok = false;
+      }
+    }
+  }
+  return stop_ok || go_ok;
 }
 
 }  // namespace orchard_plugins

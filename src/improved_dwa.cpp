@@ -76,6 +76,8 @@ bool DWAParams::preset(const std::string& name, DWAParams& out) {
     out.use_window_expansion = false;
     out.use_rotate_in_place = false;
     out.use_replan_trigger = false;
+    out.use_terminal_check = false;
+    out.use_pass_ahead = false;
     return true;
   }
   return false;
@@ -93,7 +95,7 @@ std::string DWAParams::validate() const {
       forward_clearance, closing_gain, lateral_clearance, path_distance_scale, lookahead,
       replan_lateral_error, local_goal_margin, threat_alpha, threat_warn_on, threat_warn_off,
       threat_stop_on, threat_stop_off, threat_hold_time, threat_range, threat_horizon, emergency_decel,
-      threat_min_lateral, warn_speed_ratio, escape_no_progress_time, escape_progress_distance,
+      threat_min_lateral, warn_speed_ratio, obstacle_margin, moving_speed_min, prediction_margin_rate, escape_no_progress_time, escape_progress_distance,
       escape_braking_distance, escape_min_vel, escape_hold_time, rotate_heading_threshold,
       rotate_exit_threshold};
   for (double x : finite_fields) {
@@ -132,6 +134,8 @@ std::string DWAParams::validate() const {
   if (threat_hold_time < 0.0 || threat_range <= 0.0 || threat_horizon <= 0.0 || threat_min_lateral <= 0.0)
     err << "threat_hold_time >= 0, threat_range, threat_horizon, threat_min_lateral > 0 required; ";
   if (emergency_decel < acc_lim_x) err << "emergency_decel must be >= acc_lim_x; ";
+  if (obstacle_margin < 0.0 || moving_speed_min < 0.0 || prediction_margin_rate < 0.0)
+    err << "obstacle_margin, moving_speed_min and prediction_margin_rate must be >= 0; ";
   if (warn_speed_ratio < 0.0 || warn_speed_ratio > 1.0) err << "warn_speed_ratio must be in [0, 1]; ";
   if (escape_no_progress_time <= 0.0 || escape_hold_time <= 0.0 || escape_progress_distance <= 0.0)
     err << "escape times and progress distance must be > 0; ";
@@ -159,7 +163,8 @@ std::string ImprovedDWA::setParams(const DWAParams& params) {
     footprint_.build();
     steps_ = std::max(1, static_cast<int>(std::ceil(params_.sim_time / params_.sim_granularity - 1e-9)));
     const std::size_t n_normal = static_cast<std::size_t>(params_.vx_samples) * params_.vth_samples;
-    const std::size_t n_total = n_normal + static_cast<std::size_t>(params_.vth_samples);
+    // Normal samples, then the escape and the pass-ahead candidates (one per angular sample).
+    const std::size_t n_total = n_normal + 2 * static_cast<std::size_t>(params_.vth_samples);
     buffer_.assign(n_total * static_cast<std::size_t>(steps_), TrajPose());
     costs_.assign(n_total, 0.0);
     vs_.reserve(params_.vx_samples);
@@ -187,6 +192,13 @@ void ImprovedDWA::configureCritics() {
   clearance_.forward_clearance = p.forward_clearance;
   clearance_.closing_gain = p.closing_gain;
   clearance_.lateral_clearance = p.lateral_clearance;
+  clearance_.terminal_check = p.use_terminal_check;
+  clearance_.terminal_horizon = p.threat_horizon;
+  clearance_.brake_decel = p.emergency_decel;
+  clearance_.commit_time = p.controller_period;
+  clearance_.moving_speed_min = p.moving_speed_min;
+  clearance_.moving_margin = p.use_terminal_check ? p.obstacle_margin : 0.0;
+  clearance_.moving_margin_rate = p.use_terminal_check ? p.prediction_margin_rate : 0.0;
   // Scoring order: the cheap terms first so that pruning skips the expensive collision check.
   critics_ = {&velocity_, &heading_, &path_distance_, &path_alignment_, &clearance_};
   terms_.resize(critics_.size());
@@ -277,11 +289,14 @@ bool ImprovedDWA::stopIsSafe(const Pose2D& pose, double v, const Obstacle& o) co
   stop.c = std::cos(pose.yaw);
   stop.s = std::sin(pose.yaw);
   const double speed = std::hypot(o.vx, o.vy);
+  const bool pad = params_.use_terminal_check;
+  const double margin = footprint_.padding + (pad ? params_.obstacle_margin : 0.0);
   const double len = speed * params_.threat_horizon;
   const int n = std::max(1, static_cast<int>(std::ceil(len / 0.05)));
   for (int i = 0; i <= n; ++i) {
     const double t = params_.threat_horizon * i / n;
-    if (footprint_.distanceTo(stop, o.x + o.vx * t, o.y + o.vy * t) <= o.radius + footprint_.padding)
+    const double grow = pad ? params_.prediction_margin_rate * t : 0.0;
+    if (footprint_.distanceTo(stop, o.x + o.vx * t, o.y + o.vy * t) <= o.radius + margin + grow)
       return false;
   }
   return true;
@@ -306,14 +321,17 @@ void ImprovedDWA::updateThreat(double T, DWAResult& out) {
   out.threat_level = threat_level_;
 }
 
-void ImprovedDWA::rollout(double v, double w, TrajPose* poses) const {
+void ImprovedDWA::rollout(double v, double w, TrajPose* poses, double v_end, double accel) const {
   const double dt = params_.sim_granularity;
   const double cw = std::cos(w * dt), sw = std::sin(w * dt);
   double x = ctx_.robot.x, y = ctx_.robot.y, yaw = ctx_.robot.yaw;
   double c = std::cos(yaw), s = std::sin(yaw);
-  const double step = v * dt, dyaw = w * dt;
+  double speed = v;
+  const double dv = accel * dt, dyaw = w * dt;
   for (int k = 0; k < steps_; ++k) {
     // Eq. 2 with the heading's cosine and sine advanced by a rotation (no trigonometry per pose).
+    const double step = speed * dt;
+    speed = std::min(v_end, speed + dv);
     x += step * c;
     y += step * s;
     yaw = wrapFast(yaw + dyaw);
@@ -330,8 +348,12 @@ void ImprovedDWA::rollout(double v, double w, TrajPose* poses) const {
 }
 
 int ImprovedDWA::sampleAndScore(double v0, double v1, int nv, double w0, double w1, int nw,
-                                bool escape, DWAResult& out) {
+                                int kind, DWAResult& out) {
   const DWAParams& p = params_;
+  const bool escape = kind == 1;
+  // Pass-ahead candidates: command v1 now and keep accelerating to max_vel_x along the rollout.
+  const bool ramp = kind == 2;
+  const double v_end_ramp = std::max(v1, p.max_vel_x);
   vs_.clear();
   ws_.clear();
   for (int i = 0; i < nv; ++i) vs_.push_back(nv == 1 ? v1 : v0 + (v1 - v0) * i / (nv - 1));
@@ -354,8 +376,9 @@ int ImprovedDWA::sampleAndScore(double v0, double v1, int nv, double w0, double 
     wts[4] = 0.0;                          // clearance rejects only
   }
   const bool prune = !p.publish_samples;
-  ctx_.rollout_reach = std::max(std::fabs(v0), std::fabs(v1)) * ctx_.horizon;
-  const std::size_t base = escape ? static_cast<std::size_t>(p.vx_samples) * p.vth_samples : 0;
+  ctx_.rollout_reach = (ramp ? v_end_ramp : std::max(std::fabs(v0), std::fabs(v1))) * ctx_.horizon;
+  const std::size_t n_normal = static_cast<std::size_t>(p.vx_samples) * p.vth_samples;
+  const std::size_t base = kind == 0 ? 0 : (escape ? n_normal : n_normal + static_cast<std::size_t>(p.vth_samples));
   double best_cost = 1e300;
   int best = -1;
   int idx = 0;
@@ -372,8 +395,9 @@ int ImprovedDWA::sampleAndScore(double v0, double v1, int nv, double w0, double 
   for (double v : vs_) {
     for (double w : ws_) {
       TrajPose* poses = buffer_.data() + (base + idx) * steps_;
-      rollout(v, w, poses);
+      rollout(v, w, poses, ramp ? v_end_ramp : v, ramp ? p.acc_lim_x : 0.0);
       t.v = v;
+      t.v_end = ramp ? std::min(v_end_ramp, v + p.acc_lim_x * p.sim_granularity * steps_) : v;
       t.w = w;
       t.poses = poses;
       t.projected = false;
@@ -417,6 +441,7 @@ int ImprovedDWA::sampleAndScore(double v0, double v1, int nv, double w0, double 
   // Full per-term scores of the winner.
   t.poses = buffer_.data() + (base + best) * steps_;
   t.v = vs_[best / nw];
+  t.v_end = ramp ? std::min(v_end_ramp, t.v + p.acc_lim_x * p.sim_granularity * steps_) : t.v;
   t.w = ws_[best % nw];
   t.projected = false;
   clearance_.reject_only = escape;
@@ -604,15 +629,26 @@ void ImprovedDWA::compute(const DistanceField& field, const GridView& grid, cons
     // decelerating robot would release it in the obstacle's way).
     if (threat_level_ == ThreatLevel::kNone) stop_latched_ = false;
     bool stop_now = threat_level_ == ThreatLevel::kStop || stop_latched_;
-    if (threat_level_ != ThreatLevel::kNone && out.threat_obstacle >= 0) {
-      const Obstacle& o = obstacles[static_cast<std::size_t>(out.threat_obstacle)];
-      stop_unsafe = !stopIsSafe(pose, v, o);
+    if (threat_level_ != ThreatLevel::kNone) {
+      // Every obstacle that could walk into the stopped robot counts, not only the top threat:
+      // the raised level outlives the threat that raised it (hysteresis), and T falls to 0 once
+      // the robot's own speed takes it off the collision course.
       // Moving on (at least at the warn speed, so that a stopped robot stays stopped) for one
       // more period, could it still stop out of the way?
       const double v_next = std::max(v, p.warn_speed_ratio * p.target_vel_x);
       const double step = v_next * p.controller_period;
       const Pose2D next(pose.x + step * std::cos(pose.yaw), pose.y + step * std::sin(pose.yaw), pose.yaw);
-      if (!stop_unsafe && !stopIsSafe(next, v_next, o)) stop_now = true;
+      bool next_unsafe = false;
+      for (std::size_t i = 0; i < obstacles.size(); ++i) {
+        const Obstacle& o = obstacles[i];
+        if (!o.finite()) continue;
+        const bool relevant = static_cast<int>(i) == out.threat_obstacle ||
+                              (p.use_terminal_check && std::hypot(o.vx, o.vy) >= p.moving_speed_min);
+        if (!relevant) continue;
+        if (!stopIsSafe(pose, v, o)) stop_unsafe = true;
+        else if (!stopIsSafe(next, v_next, o)) next_unsafe = true;
+      }
+      if (!stop_unsafe && next_unsafe) stop_now = true;
     }
     if (stop_latched_) stop_unsafe = false;
     if (stop_now && !stop_unsafe) {
@@ -626,7 +662,16 @@ void ImprovedDWA::compute(const DistanceField& field, const GridView& grid, cons
   }
 
   // --- rotate in place when the heading error to the path is large ---
-  if (p.use_rotate_in_place) {
+  // Not while an obstacle threatens, or a moving track is near: turning on the spot is checked
+  // against the static map only, and a crosser walks into a robot that stands turning.
+  bool moving_near = false;
+  if (p.use_terminal_check) {
+    for (const Obstacle& o : obstacles)
+      moving_near = moving_near || (o.finite() && std::hypot(o.vx, o.vy) >= p.moving_speed_min &&
+                                    std::hypot(o.x - pose.x, o.y - pose.y) <= p.threat_range);
+  }
+  if (p.use_rotate_in_place && (threat_level_ != ThreatLevel::kNone || moving_near)) rotating_ = false;
+  else if (p.use_rotate_in_place) {
     const double gx = ctx_.sub_goal.x - pose.x, gy = ctx_.sub_goal.y - pose.y;
     const double bearing = (gx * gx + gy * gy > 0.01) ? std::atan2(gy, gx) : proj.tangent_yaw;
     const double err = normalizeAngle(bearing - pose.yaw);
@@ -645,16 +690,44 @@ void ImprovedDWA::compute(const DistanceField& field, const GridView& grid, cons
   }
 
   // --- dynamic window sampling (eq. 8) ---
+  // Normal samples are capped to the operating speed, to the warn speed under a threat; when
+  // stopping would leave the robot in the obstacle's way, the whole window (up to max_vel_x).
   double vcap = p.target_vel_x;
-  if (threat_level_ != ThreatLevel::kNone && !stop_unsafe)
-    vcap = std::min(vcap, p.warn_speed_ratio * p.target_vel_x);
+  if (threat_level_ != ThreatLevel::kNone)
+    vcap = stop_unsafe ? p.max_vel_x : std::min(vcap, p.warn_speed_ratio * p.target_vel_x);
   const double v_hi = std::max(win.v_min, std::min(win.v_max, vcap));
-  int best = sampleAndScore(win.v_min, v_hi, p.vx_samples, win.w_min, win.w_max, p.vth_samples, false, out);
+  int best = sampleAndScore(win.v_min, v_hi, p.vx_samples, win.w_min, win.w_max, p.vth_samples, 0, out);
   DWAMode mode = threat_level_ != ThreatLevel::kNone ? DWAMode::kWarn : DWAMode::kNormal;
   std::string reason = threat_level_ == ThreatLevel::kNone
                            ? ""
                            : (stop_unsafe ? "lateral threat, but stopping here is in its way: avoiding"
                                           : "lateral threat: speed capped");
+
+  // --- pass ahead: no constant-speed sample is admissible, but accelerating may clear a moving
+  // obstacle's way (a constant-speed rollout cannot represent "speed up, then hold") ---
+  // Stopping is preferred: while an emergency stop from here is clear of every moving track,
+  // the robot stops (the window's gentler braking was not enough); only when it is not does it
+  // try to pass ahead.
+  if (best < 0 && p.use_pass_ahead && win.v_max > 0.0) {
+    bool any_moving = false, stop_safe = true;
+    for (const Obstacle& o : obstacles) {
+      if (!o.finite() || std::hypot(o.vx, o.vy) < p.moving_speed_min) continue;
+      any_moving = true;
+      stop_safe = stop_safe && stopIsSafe(pose, v, o);
+    }
+    if (any_moving && stop_safe) {
+      stop_latched_ = threat_level_ != ThreatLevel::kNone;
+      stopWith(DWAMode::kStop, "a moving obstacle blocks every sample, stopping here is clear of it: emergency stop", out);
+      return finish();
+    }
+    if (any_moving) {
+      const int pb = sampleAndScore(win.v_max, win.v_max, 1, win.w_min, win.w_max, p.vth_samples, 2, out);
+      if (pb >= 0) {
+        best = pb;
+        reason = "a moving obstacle blocks every constant-speed sample and stopping is in its way: passing ahead (accelerating)";
+      }
+    }
+  }
 
   // --- adaptive window expansion: escape velocity candidates ---
   bool blocked = false;
@@ -686,7 +759,7 @@ void ImprovedDWA::compute(const DistanceField& field, const GridView& grid, cons
       out.escape_velocity = escapeVelocity(remainingLength(path_, proj));
       const bool had_best = best >= 0;
       const int eb = sampleAndScore(out.escape_velocity, out.escape_velocity, 1, -p.max_vel_theta,
-                                    p.max_vel_theta, p.vth_samples, true, out);
+                                    p.max_vel_theta, p.vth_samples, 1, out);
       if (eb >= 0) {
         best = eb;
         mode = DWAMode::kEscape;

@@ -26,7 +26,8 @@ struct TrajPose {
 
 /// A sampled trajectory: poses at t = dt, 2 dt, ... n dt under constant (v, w) (eq. 2).
 struct Trajectory {
-  double v = 0.0;                  ///< [m/s]
+  double v = 0.0;                  ///< [m/s] commanded speed (the first step's)
+  double v_end = 0.0;              ///< [m/s] speed at the last pose (= v unless the rollout ramps)
   double w = 0.0;                  ///< [rad/s]
   double dt = 0.1;                 ///< [s] time between poses
   const TrajPose* poses = nullptr; ///< n poses owned by the planner's buffer
@@ -142,6 +143,12 @@ class PathAlignmentCritic : public TrajectoryCritic {
 ///  - forward conflict (|bearing| <= conflict_angle): forward_clearance + closing_gain * closing
 ///    speed (the safety distance grows with the closing speed),
 ///  - lateral obstacle (a trunk beside the alley): lateral_clearance (more tolerant).
+/// With `terminal_check`, a trajectory is also rejected when neither continuation is clear of the
+/// moving tracks (speed >= moving_speed_min) up to terminal_horizon: braking at brake_decel after
+/// one control period and standing, or the whole rollout then driving on straight at its end
+/// speed. A robot that brakes in a crosser's lane is hit even when the crosser arrives after the
+/// rollout's horizon (the failure of a plain DWA: it stops in the lane and the crosser walks
+/// into it); this check keeps only commands after which stopping, or going on, stays clear.
 class ClearanceCritic : public TrajectoryCritic {
  public:
   bool use_conflict_cone = false;
@@ -151,6 +158,13 @@ class ClearanceCritic : public TrajectoryCritic {
   double closing_gain = 1.0;         ///< [s] extra range per m/s of closing speed
   double lateral_clearance = 0.1;    ///< [m] lateral range
   bool reject_only = false;          ///< escape scoring: only reject, cost 0
+  bool terminal_check = false;       ///< check the continuations after the rollout (see above)
+  double terminal_horizon = 6.0;     ///< [s] from now: how far the continuations are checked
+  double brake_decel = 1.0;          ///< [m/s^2] braking of the stop continuation
+  double commit_time = 0.1;          ///< [s] the command runs this long before braking could start
+  double moving_speed_min = 0.1;     ///< [m/s] tracks at least this fast are "moving"
+  double moving_margin = 0.0;        ///< [m] added to a moving track's radius
+  double moving_margin_rate = 0.0;   ///< [m/s] and this much per second of prediction
 
   const char* name() const override { return "clearance"; }
   bool canReject() const override { return true; }
@@ -164,6 +178,8 @@ class ClearanceCritic : public TrajectoryCritic {
  private:
   double interpolate(double wx, double wy) const;
   double rangeFor(double ux, double uy, const TrajPose& p, double closing) const;
+  /// False when neither continuation after the trajectory's end is clear of the moving tracks.
+  bool terminalSafe(const Trajectory& traj) const;
 
   const DistanceField* field_ = nullptr;
   const Footprint* fp_ = nullptr;
@@ -174,6 +190,7 @@ class ClearanceCritic : public TrajectoryCritic {
   double max_range_ = 0.6;
   double robot_speed_ = 0.0;
   std::vector<Obstacle> dyn_;  // obstacles that can reach the robot within the horizon
+  std::vector<char> moving_;   // per dyn_ entry: fast enough for the margin and terminal check
   double last_min_clearance_ = 0.0;
 };
 

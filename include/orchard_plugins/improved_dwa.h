@@ -81,6 +81,11 @@ struct DWAParams {
   double warn_speed_ratio = 0.5;      ///< [-] warn caps v at this times target_vel_x
   double emergency_decel = 1.0;       ///< [m/s^2] braking of an emergency stop (where a stop ends)
 
+  // --- moving obstacles beyond the rollout (terminal check) and passing ahead ---
+  double obstacle_margin = 0.05;      ///< [m] added to a moving track's radius (size / velocity error)
+  double moving_speed_min = 0.1;      ///< [m/s] slower tracks count as standing for the terminal check
+  double prediction_margin_rate = 0.05;  ///< [m/s] growth of that margin with the prediction time (velocity error)
+
   // --- adaptive window expansion (escape) ---
   double escape_no_progress_time = 3.0;   ///< [s] without progress before escaping
   double escape_progress_distance = 0.05; ///< [m] path progress that counts
@@ -100,6 +105,8 @@ struct DWAParams {
   bool use_window_expansion = true;  ///< escape velocity candidates
   bool use_rotate_in_place = true;   ///< turn on the spot when the heading error is large
   bool use_replan_trigger = true;    ///< report re-plan on lateral error or a blocked path
+  bool use_terminal_check = true;    ///< a rollout must end where braking or driving on is clear of moving tracks
+  bool use_pass_ahead = true;        ///< accelerating candidates when no constant-speed sample is admissible
 
   /// Empty string when consistent, otherwise every problem found.
   std::string validate() const;
@@ -190,9 +197,12 @@ class ImprovedDWA {
   void setPath(const double* path, std::size_t n);
   void stopWith(DWAMode mode, const std::string& reason, DWAResult& out) const;
   /// Rolls out and scores vx x vth samples of [v0, v1] x [w0, w1]; returns the best index or -1.
-  int sampleAndScore(double v0, double v1, int nv, double w0, double w1, int nw, bool escape,
+  /// `kind`: 0 normal, 1 escape (see escapeVelocity), 2 pass-ahead (the speed ramps from v1 to
+  /// max_vel_x at acc_lim_x along the rollout).
+  int sampleAndScore(double v0, double v1, int nv, double w0, double w1, int nw, int kind,
                      DWAResult& out);
-  void rollout(double v, double w, TrajPose* poses) const;
+  /// Eq. 2 rollout from the current pose; the speed starts at v and ramps at `accel` up to v_end.
+  void rollout(double v, double w, TrajPose* poses, double v_end, double accel) const;
   void updateThreat(double T, DWAResult& out);
   /// False when the robot, braked to a stop, would still be in the obstacle's swept path.
   bool stopIsSafe(const Pose2D& pose, double v, const Obstacle& o) const;

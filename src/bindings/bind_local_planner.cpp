@@ -316,6 +316,9 @@ void defineLocalPlanner(py::module& m) {
       .def_readwrite("threat_min_lateral", &DWAParams::threat_min_lateral, "[m] floor of |d_lat| in eq. 10")
       .def_readwrite("warn_speed_ratio", &DWAParams::warn_speed_ratio, "[-] warn caps v at this times target_vel_x")
       .def_readwrite("emergency_decel", &DWAParams::emergency_decel, "[m/s^2] braking of an emergency stop (where a stop ends)")
+      .def_readwrite("obstacle_margin", &DWAParams::obstacle_margin, "[m] added to a moving track's radius (size / velocity error)")
+      .def_readwrite("moving_speed_min", &DWAParams::moving_speed_min, "[m/s] slower tracks count as standing for the terminal check")
+      .def_readwrite("prediction_margin_rate", &DWAParams::prediction_margin_rate, "[m/s] growth of that margin with the prediction time (velocity error)")
       .def_readwrite("escape_no_progress_time", &DWAParams::escape_no_progress_time, "[s] without progress before escaping")
       .def_readwrite("escape_progress_distance", &DWAParams::escape_progress_distance, "[m] path progress that counts")
       .def_readwrite("escape_braking_distance", &DWAParams::escape_braking_distance, "[m] max braking distance of the escape velocity")
@@ -330,6 +333,8 @@ void defineLocalPlanner(py::module& m) {
       .def_readwrite("use_window_expansion", &DWAParams::use_window_expansion, "escape velocity candidates")
       .def_readwrite("use_rotate_in_place", &DWAParams::use_rotate_in_place, "turn on the spot when the heading error is large")
       .def_readwrite("use_replan_trigger", &DWAParams::use_replan_trigger, "report re-plan on lateral error or a blocked path")
+      .def_readwrite("use_terminal_check", &DWAParams::use_terminal_check, "a rollout must end where braking or driving on is clear of moving tracks")
+      .def_readwrite("use_pass_ahead", &DWAParams::use_pass_ahead, "accelerating candidates when no constant-speed sample is admissible")
       .def("validate", &DWAParams::validate, "Empty string when consistent, else the problems")
       .def_static(
           "preset",

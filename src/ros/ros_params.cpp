@@ -62,6 +62,9 @@ DWAParams loadDWAParams(const ros::NodeHandle& nh) {
   ORCHARD_LOAD(p, threat_min_lateral);
   ORCHARD_LOAD(p, warn_speed_ratio);
   ORCHARD_LOAD(p, emergency_decel);
+  ORCHARD_LOAD(p, obstacle_margin);
+  ORCHARD_LOAD(p, moving_speed_min);
+  ORCHARD_LOAD(p, prediction_margin_rate);
   ORCHARD_LOAD(p, escape_no_progress_time);
   ORCHARD_LOAD(p, escape_progress_distance);
   ORCHARD_LOAD(p, escape_braking_distance);
@@ -74,6 +77,8 @@ DWAParams loadDWAParams(const ros::NodeHandle& nh) {
   ORCHARD_LOAD(p, use_conflict_cone);
   ORCHARD_LOAD(p, use_lateral_braking);
   ORCHARD_LOAD(p, use_window_expansion);
+  ORCHARD_LOAD(p, use_terminal_check);
+  ORCHARD_LOAD(p, use_pass_ahead);
   ORCHARD_LOAD(p, use_rotate_in_place);
   ORCHARD_LOAD(p, use_replan_trigger);
   return p;

@@ -1137,6 +1137,46 @@ class DWAParams:
     def emergency_decel(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def moving_speed_min(self) -> float:
+        """
+        [m/s] slower tracks count as standing for the terminal check
+        """
+    @moving_speed_min.setter
+    def moving_speed_min(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def obstacle_margin(self) -> float:
+        """
+        [m] added to a moving track's radius (size / velocity error)
+        """
+    @obstacle_margin.setter
+    def obstacle_margin(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def prediction_margin_rate(self) -> float:
+        """
+        [m/s] growth of that margin with the prediction time (velocity error)
+        """
+    @prediction_margin_rate.setter
+    def prediction_margin_rate(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def use_pass_ahead(self) -> bool:
+        """
+        accelerating candidates when no constant-speed sample is admissible
+        """
+    @use_pass_ahead.setter
+    def use_pass_ahead(self, arg0: bool) -> None:
+        ...
+    @property
+    def use_terminal_check(self) -> bool:
+        """
+        a rollout must end where braking or driving on is clear of moving tracks
+        """
+    @use_terminal_check.setter
+    def use_terminal_check(self, arg0: bool) -> None:
+        ...
+    @property
     def escape_braking_distance(self) -> float:
         """
         [m] max braking distance of the escape velocity
