@@ -279,14 +279,21 @@ bool ClearanceCritic::terminalSafe(const Trajectory& traj) const {
   const TrajPose& e = traj.end();
   const double t_end = traj.n * dt;
   const double ve = std::max(0.0, traj.v_end);
+  // Rollout-then-stop continuation: the whole rollout, then braking straight and standing (a
+  // robot that turns its front out of a crosser's lane on the spot, or slows down in time).
+  const double d_brake_end = ve * ve / (2.0 * brake_decel);
+  TrajPose se = e;
+  se.x += d_brake_end * e.c;
+  se.y += d_brake_end * e.s;
   // One continuation must be clear of every moving track (the rollout itself is checked at the
   // same future times above).
   bool stop_ok = true;
+  bool end_stop_ok = true;
   bool go_ok = ve > 1e-3 || t_end >= terminal_horizon;
-  for (std::size_t i = 0; i < dyn_.size() && (stop_ok || go_ok); ++i) {
+  for (std::size_t i = 0; i < dyn_.size() && (stop_ok || end_stop_ok || go_ok); ++i) {
     if (!moving_[i]) continue;
     const Obstacle& o = dyn_[i];
-    for (double t = t1; t <= terminal_horizon + 1e-9 && (stop_ok || go_ok); t += dt) {
+    for (double t = t1; t <= terminal_horizon + 1e-9 && (stop_ok || end_stop_ok || go_ok); t += dt) {
       const double ox = o.x + o.vx * t, oy = o.y + o.vy * t;
       // Footprint distance that is safe: the track's radius, its margin, the rollout padding.
       const double clear = o.radius + moving_margin + moving_margin_rate * t + fp.padding;
@@ -294,6 +301,10 @@ bool ClearanceCritic::terminalSafe(const Trajectory& traj) const {
       if (stop_ok) {
         const double rx = ox - s.x, ry = oy - s.y;
         if (rx * rx + ry * ry <= lim * lim && fp.distanceTo(s, ox, oy) <= clear) stop_ok = false;
+      }
+      if (end_stop_ok && t >= t_end) {
+        const double rx = ox - se.x, ry = oy - se.y;
+        if (rx * rx + ry * ry <= lim * lim && fp.distanceTo(se, ox, oy) <= clear) end_stop_ok = false;
       }
       if (go_ok && t >= t_end) {
         // Driving on: straight along the end heading at the end speed.
@@ -306,7 +317,7 @@ bool ClearanceCritic::terminalSafe(const Trajectory& traj) const {
       }
     }
   }
-  return stop_ok || go_ok;
+  return stop_ok || end_stop_ok || go_ok;
 }
 
 }  // namespace orchard_plugins

@@ -276,7 +276,7 @@ double ImprovedDWA::lateralThreat(const Pose2D& pose, double v, const Obstacle& 
   return params_.threat_alpha * std::fabs(vyr) / std::max(d_lat, params_.threat_min_lateral);
 }
 
-bool ImprovedDWA::stopIsSafe(const Pose2D& pose, double v, const Obstacle& o) const {
+bool ImprovedDWA::stopIsSafe(const Pose2D& pose, double v, const Obstacle& o, bool nominal) const {
   // Where the robot stands after an emergency stop (emergency_decel), and the obstacle's swept path over the
   // threat horizon sampled every 0.05 m.
   // One control period passes before the stop command acts (command latency), then braking.
@@ -289,7 +289,7 @@ bool ImprovedDWA::stopIsSafe(const Pose2D& pose, double v, const Obstacle& o) co
   stop.c = std::cos(pose.yaw);
   stop.s = std::sin(pose.yaw);
   const double speed = std::hypot(o.vx, o.vy);
-  const bool pad = params_.use_terminal_check;
+  const bool pad = params_.use_terminal_check && !nominal;
   const double margin = footprint_.padding + (pad ? params_.obstacle_margin : 0.0);
   const double len = speed * params_.threat_horizon;
   const int n = std::max(1, static_cast<int>(std::ceil(len / 0.05)));
@@ -726,6 +726,29 @@ void ImprovedDWA::compute(const DistanceField& field, const GridView& grid, cons
         best = pb;
         reason = "a moving obstacle blocks every constant-speed sample and stopping is in its way: passing ahead (accelerating)";
       }
+    }
+    // Nothing keeps the safety margins of the moving tracks: the nominal prediction (margins
+    // off) still separates a command that clears the track from one that does not, and any
+    // motion that keeps clear beats standing in its way.
+    if (best < 0 && any_moving && (p.obstacle_margin > 0.0 || p.prediction_margin_rate > 0.0)) {
+      bool nominal_stop_safe = true;
+      for (const Obstacle& o : obstacles)
+        if (o.finite() && std::hypot(o.vx, o.vy) >= p.moving_speed_min)
+          nominal_stop_safe = nominal_stop_safe && stopIsSafe(pose, v, o, true);
+      if (nominal_stop_safe) {
+        stop_latched_ = threat_level_ != ThreatLevel::kNone;
+        stopWith(DWAMode::kStop, "no command keeps the margin of a moving obstacle, stopping here clears its nominal prediction: emergency stop", out);
+        return finish();
+      }
+      clearance_.moving_margin = 0.0;
+      clearance_.moving_margin_rate = 0.0;
+      best = sampleAndScore(win.v_min, std::max(win.v_min, std::min(win.v_max, p.max_vel_x)), p.vx_samples,
+                            win.w_min, win.w_max, p.vth_samples, 0, out);
+      if (best < 0)
+        best = sampleAndScore(win.v_max, win.v_max, 1, win.w_min, win.w_max, p.vth_samples, 2, out);
+      clearance_.moving_margin = p.obstacle_margin;
+      clearance_.moving_margin_rate = p.prediction_margin_rate;
+      if (best >= 0) reason = "no command keeps the margin of a moving obstacle: clearing its nominal prediction";
     }
   }
 

@@ -204,8 +204,9 @@ class ImprovedDWA {
   /// Eq. 2 rollout from the current pose; the speed starts at v and ramps at `accel` up to v_end.
   void rollout(double v, double w, TrajPose* poses, double v_end, double accel) const;
   void updateThreat(double T, DWAResult& out);
-  /// False when the robot, braked to a stop, would still be in the obstacle's swept path.
-  bool stopIsSafe(const Pose2D& pose, double v, const Obstacle& o) const;
+  /// False when the robot, braked to a stop, would still be in the obstacle's swept path
+  /// (with the moving-track margins unless `nominal`).
+  bool stopIsSafe(const Pose2D& pose, double v, const Obstacle& o, bool nominal = false) const;
 
   DWAParams params_;
   std::string param_error_;

@@ -95,6 +95,23 @@ TEST(DWAMovingObstacles, PassesAheadAboveTheOperatingSpeedWhenStoppingIsInTheWay
   EXPECT_NEAR(step(r.trajectory.size() - 2), p.max_vel_x * p.sim_granularity, 1e-9);
 }
 
+TEST(DWAMovingObstacles, NominalPredictionWhenNoCommandKeepsTheMargins) {
+  // Margins so wide that nothing keeps them: the planner still separates commands that clear the
+  // crosser's nominal (margin-free) prediction from those that do not, instead of standing in
+  // its lane.
+  const auto obs = crosser(0.5, 1.2);
+  DWAParams p = improvedNoThreat();
+  p.obstacle_margin = 1.0;
+  const DWAResult r = once(p, obs);
+  ASSERT_NE(r.mode, DWAMode::kNoValidCommand) << r.reason;
+  EXPECT_NE(r.reason.find("nominal"), std::string::npos) << r.reason;
+  EXPECT_GT(r.v, 0.0);  // it keeps moving out of the way rather than standing in the lane
+  // Where stopping clears the nominal prediction (lane 0.7 m ahead), that wins: a stop.
+  const DWAResult s = once(p, crosser(0.7, 1.2));
+  EXPECT_EQ(s.mode, DWAMode::kStop) << s.reason;
+  EXPECT_NE(s.reason.find("nominal"), std::string::npos) << s.reason;
+}
+
 TEST(DWAMovingObstacles, NoRotationOnTheSpotNextToAMovingTrack) {
   Scene s;
   // Heading error 1.4 rad to the path (above rotate_heading_threshold).
