@@ -26,6 +26,8 @@
   <depend>tf2_ros</depend>
   <depend>tf2_geometry_msgs</depend>
   <depend>move_base_msgs</depend>
+  <!-- cfg/*.cfg: generated where found (cmake/ros.cmake); the move_base plugins serve them. -->
+  <depend>dynamic_reconfigure</depend>
   <exec_depend>rospy</exec_depend>
   <exec_depend>actionlib</exec_depend>
   <exec_depend>actionlib_msgs</exec_depend>

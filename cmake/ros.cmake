@@ -50,7 +50,25 @@ else()
                  " found: the move_base plugins are not built")
 endif()
 
+# --- dynamic_reconfigure (Debian 12 ships it: python3-dynamic-reconfigure,
+# libdynamic-reconfigure-config-init-mutex-dev) ----------------------------------------------
+# cfg/*.cfg: every field of AStarParams / DWAParams with the structs' defaults
+# (test/python/test_config_dynreconf.py). Generated wherever dynamic_reconfigure is found, so the
+# Debian build (no navigation stack) still proves the configs generate; the plugins serve them.
+# catkin_python_setup() must come first (dynamic_reconfigure checks the order).
+catkin_python_setup()
+find_package(dynamic_reconfigure QUIET)
+set(ORCHARD_WITH_DYNRECONF OFF)
+if(dynamic_reconfigure_FOUND)
+  set(ORCHARD_WITH_DYNRECONF ON)
+  generate_dynamic_reconfigure_options(cfg/ImprovedAStarPlanner.cfg cfg/ImprovedDWAPlanner.cfg)
+endif()
+message(STATUS "orchard_plugins: dynamic_reconfigure configs: ${ORCHARD_WITH_DYNRECONF}")
+
 set(ORCHARD_CATKIN_DEPENDS ${ORCHARD_ROS_COMPONENTS})
+if(ORCHARD_WITH_DYNRECONF)
+  list(APPEND ORCHARD_CATKIN_DEPENDS dynamic_reconfigure)
+endif()
 set(ORCHARD_NAV_INCLUDE_DIRS "")
 set(ORCHARD_NAV_LIBRARIES "")
 if(ORCHARD_WITH_NAV)
@@ -66,7 +84,6 @@ if(ORCHARD_WITH_NAV)
   endif()
 endif()
 
-catkin_python_setup()
 set(ORCHARD_CATKIN_LIBRARIES orchard_core)
 if(ORCHARD_WITH_NAV)
   list(APPEND ORCHARD_CATKIN_LIBRARIES orchard_global_planner orchard_local_planner)
@@ -88,6 +105,14 @@ if(ORCHARD_WITH_NAV)
     ${catkin_INCLUDE_DIRS} ${ORCHARD_NAV_INCLUDE_DIRS})
   target_link_libraries(orchard_ros_utils PUBLIC orchard_core ${catkin_LIBRARIES}
     ${ORCHARD_NAV_LIBRARIES})
+  if(ORCHARD_WITH_DYNRECONF)
+    # The generated <orchard_plugins/*Config.h> live in the devel space's include directory.
+    target_include_directories(orchard_ros_utils SYSTEM PUBLIC
+      ${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_INCLUDE_DESTINATION} ${dynamic_reconfigure_INCLUDE_DIRS})
+    target_link_libraries(orchard_ros_utils PUBLIC ${dynamic_reconfigure_LIBRARIES})
+    target_compile_definitions(orchard_ros_utils PUBLIC ORCHARD_WITH_DYNRECONF=1)
+    add_dependencies(orchard_ros_utils ${PROJECT_NAME}_gencfg)
+  endif()
 
   add_library(orchard_global_planner SHARED
     ${CMAKE_CURRENT_SOURCE_DIR}/src/ros/improved_astar_planner.cpp)
@@ -109,6 +134,26 @@ if(ORCHARD_WITH_NAV)
   install(TARGETS orchard_global_planner orchard_local_planner
     ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
     LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
+
+  # gtests of the plugins themselves (test/ros_cpp/): a Costmap2DROS, a tf2 buffer and a ROS
+  # node, so they run under rostest (it brings the master): `catkin_make run_tests` or
+  # `rostest orchard_plugins plugins.test`. Only here, where the navigation stack was found.
+  if(CATKIN_ENABLE_TESTING)
+    find_package(rostest QUIET)
+    if(rostest_FOUND)
+      file(GLOB ORCHARD_ROS_TEST_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test/ros_cpp/test_*.cpp)
+      add_rostest_gtest(orchard_ros_plugins_gtest test/ros_cpp/plugins.test ${ORCHARD_ROS_TEST_SOURCES})
+      if(TARGET orchard_ros_plugins_gtest)
+        target_link_libraries(orchard_ros_plugins_gtest orchard_global_planner orchard_local_planner
+          orchard_ros_utils)
+        target_include_directories(orchard_ros_plugins_gtest PRIVATE
+          ${CMAKE_CURRENT_SOURCE_DIR}/test/ros_cpp)
+        if(ORCHARD_WITH_MBF)
+          target_compile_definitions(orchard_ros_plugins_gtest PRIVATE ORCHARD_WITH_MBF=1)
+        endif()
+      endif()
+    endif()
+  endif()
 endif()
 
 # --- installed files -------------------------------------------------------------------------

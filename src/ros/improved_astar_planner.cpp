@@ -10,6 +10,7 @@
 #include <mbf_msgs/GetPathResult.h>
 #endif
 
+#include "ros_params.h"
 #include "ros_utils.h"
 
 PLUGINLIB_EXPORT_CLASS(orchard_plugins::ImprovedAStarPlanner, nav_core::BaseGlobalPlanner)
@@ -21,23 +22,6 @@ namespace orchard_plugins {
 
 namespace {
 
-bool parseHeuristic(const std::string& s, Heuristic& out) {
-  if (s == "octile") out = Heuristic::kOctile;
-  else if (s == "euclidean") out = Heuristic::kEuclidean;
-  else if (s == "zero" || s == "dijkstra") out = Heuristic::kZero;
-  else return false;
-  return true;
-}
-
-const char* heuristicName(Heuristic h) {
-  switch (h) {
-    case Heuristic::kOctile: return "octile";
-    case Heuristic::kEuclidean: return "euclidean";
-    case Heuristic::kZero: return "zero";
-  }
-  return "octile";
-}
-
 /// AStarParams from ~<name>/: the preset first, then every field that is set.
 AStarParams loadParams(const ros::NodeHandle& nh) {
   std::string preset = "improved";
@@ -48,6 +32,8 @@ AStarParams loadParams(const ros::NodeHandle& nh) {
   } catch (const std::exception& e) {
     ROS_ERROR("%s/preset: %s; using \"improved\"", nh.getNamespace().c_str(), e.what());
   }
+  using ros_params::heuristicName;
+  using ros_params::parseHeuristic;
   using ros_utils::loadParam;
   loadParam(nh, "l1", p.l1);
   loadParam(nh, "l2", p.l2);
@@ -98,11 +84,44 @@ void ImprovedAStarPlanner::initialize(std::string name, costmap_2d::Costmap2DROS
   planner_.reset(new ImprovedAStar(params_));
   plan_pub_ = nh.advertise<nav_msgs::Path>("plan", 1);
   clearance_pub_ = nh.advertise<nav_msgs::OccupancyGrid>("clearance", 1, true);
+#ifdef ORCHARD_WITH_DYNRECONF
+  // The server starts from the parameters just loaded (preset and YAML applied), not from the
+  // .cfg defaults, and writes them back to the parameter server.
+  dyn_server_.reset(new dynamic_reconfigure::Server<ImprovedAStarPlannerConfig>(dyn_mutex_, nh));
+  {
+    boost::recursive_mutex::scoped_lock lock(dyn_mutex_);
+    dyn_server_->updateConfig(ros_params::toConfig(params_));
+  }
+  dyn_server_->setCallback(boost::bind(&ImprovedAStarPlanner::reconfigure, this, _1, _2));
+#endif
   initialized_ = true;
   ROS_INFO("ImprovedAStarPlanner %s: frame %s, r_safe %.2f m, l3 %.2f, alpha %.1f /m, "
            "default_tolerance %.2f m, smooth %s", name.c_str(), frame_.c_str(), params_.r_safe,
            params_.l3, params_.alpha, params_.default_tolerance, params_.smooth ? "on" : "off");
 }
+
+#ifdef ORCHARD_WITH_DYNRECONF
+void ImprovedAStarPlanner::reconfigure(ImprovedAStarPlannerConfig& config, uint32_t level) {
+  std::lock_guard<std::mutex> guard(mutex_);
+  AStarParams p = params_;
+  std::string problems;
+  if (ros_params::fromConfig(config, p, problems)) problems = p.validate();
+  if (!problems.empty()) {
+    ROS_WARN("ImprovedAStarPlanner %s: dynamic_reconfigure rejected (%s); keeping the previous "
+             "parameters", name_.c_str(), problems.c_str());
+    config = ros_params::toConfig(params_);  // the server then reports the values in force
+    return;
+  }
+  if (level != ~0u) {  // ~0: the server's first call, with the parameters just loaded
+    ROS_INFO("ImprovedAStarPlanner %s: reconfigured: r_safe %.2f m, l3 %.2f, alpha %.1f /m, "
+             "default_tolerance %.2f m, heuristic %s, smooth %s", name_.c_str(), p.r_safe, p.l3,
+             p.alpha, p.default_tolerance, ros_params::heuristicName(p.heuristic),
+             p.smooth ? "on" : "off");
+  }
+  params_ = p;
+  planner_->setParams(params_);
+}
+#endif
 
 bool ImprovedAStarPlanner::makePlan(const geometry_msgs::PoseStamped& start,
                                     const geometry_msgs::PoseStamped& goal,
@@ -126,18 +145,24 @@ uint32_t ImprovedAStarPlanner::makePlan(const geometry_msgs::PoseStamped& start,
   const PlanResult r = compute(start, goal, tolerance, plan);
   cost = r.ok() ? r.length : 0.0;
   message = r.message;
+  // Codes of mbf_msgs 0.4 (Melodic / Noetic releases); the later BLOCKED_START / BLOCKED_GOAL
+  // are not used so that both compile.
   switch (r.status) {
     case PlanStatus::kOk: return mbf_msgs::GetPathResult::SUCCESS;
-    case PlanStatus::kStartOffMap: return mbf_msgs::GetPathResult::OUT_OF_MAP;
+    case PlanStatus::kStartOffMap:
     case PlanStatus::kGoalOffMap: return mbf_msgs::GetPathResult::OUT_OF_MAP;
-    case PlanStatus::kStartOccupied: return mbf_msgs::GetPathResult::BLOCKED_START;
-    case PlanStatus::kGoalOccupied: return mbf_msgs::GetPathResult::BLOCKED_GOAL;
+    case PlanStatus::kNonFiniteStart:
+    case PlanStatus::kStartOccupied: return mbf_msgs::GetPathResult::INVALID_START;
+    case PlanStatus::kNonFiniteGoal:
+    case PlanStatus::kGoalOccupied: return mbf_msgs::GetPathResult::INVALID_GOAL;
     case PlanStatus::kNoPath: return mbf_msgs::GetPathResult::NO_PATH_FOUND;
     case PlanStatus::kExpansionLimit: return mbf_msgs::GetPathResult::PAT_EXCEEDED;
-    case PlanStatus::kNonFiniteStart:
-    case PlanStatus::kNonFiniteGoal: return mbf_msgs::GetPathResult::INVALID_START;
-    default: return mbf_msgs::GetPathResult::INTERNAL_ERROR;
+    case PlanStatus::kInvalidMap:
+    case PlanStatus::kEmptyMap:
+    case PlanStatus::kInvalidResolution: return mbf_msgs::GetPathResult::MAP_ERROR;
+    case PlanStatus::kInvalidParams: return mbf_msgs::GetPathResult::INTERNAL_ERROR;
   }
+  return mbf_msgs::GetPathResult::INTERNAL_ERROR;
 }
 #endif
 

@@ -12,6 +12,11 @@
 #include <geometry_msgs/PoseStamped.h>
 #include <nav_core/base_global_planner.h>
 #include <ros/ros.h>
+#ifdef ORCHARD_WITH_DYNRECONF
+#include <boost/thread/recursive_mutex.hpp>
+#include <dynamic_reconfigure/server.h>
+#include <orchard_plugins/ImprovedAStarPlannerConfig.h>
+#endif
 #ifdef ORCHARD_WITH_MBF
 #include <mbf_costmap_core/costmap_planner.h>
 #endif
@@ -30,6 +35,10 @@ namespace orchard_plugins {
 ///
 /// Publishes `~<name>/plan` (nav_msgs/Path) and `~<name>/clearance` (nav_msgs/OccupancyGrid:
 /// 100 * P(d) / P(0) of eq. 6 per cell, 0 outside r_safe) when someone listens.
+///
+/// dynamic_reconfigure (cfg/ImprovedAStarPlanner.cfg, where dynamic_reconfigure is found): every
+/// AStarParams field; a change that fails AStarParams::validate() is refused with a ROS_WARN and
+/// the previous parameters stay (and are reported back). Changes apply from the next makePlan().
 class ImprovedAStarPlanner : public nav_core::BaseGlobalPlanner
 #ifdef ORCHARD_WITH_MBF
     , public mbf_costmap_core::CostmapPlanner
@@ -61,12 +70,21 @@ class ImprovedAStarPlanner : public nav_core::BaseGlobalPlanner
 
   /// Status, reason, counts and timings of the last plan.
   const PlanResult& lastResult() const { return last_; }
+  /// The parameters in force.
+  AStarParams params() {
+    std::lock_guard<std::mutex> guard(mutex_);
+    return params_;
+  }
 
  private:
   /// Shared body of the makePlan overloads.
   PlanResult compute(const geometry_msgs::PoseStamped& start, const geometry_msgs::PoseStamped& goal,
                      double tolerance, std::vector<geometry_msgs::PoseStamped>& plan);
   void publishClearance(const std::string& frame, const ros::Time& stamp);
+#ifdef ORCHARD_WITH_DYNRECONF
+  /// dynamic_reconfigure callback: validates, then swaps the parameters under mutex_.
+  void reconfigure(ImprovedAStarPlannerConfig& config, uint32_t level);
+#endif
 
   bool initialized_ = false;
   std::string name_;
@@ -79,6 +97,10 @@ class ImprovedAStarPlanner : public nav_core::BaseGlobalPlanner
   ros::Publisher clearance_pub_;
   std::mutex mutex_;  // makePlan may be called from move_base's planner thread and a service
   PlanResult last_;
+#ifdef ORCHARD_WITH_DYNRECONF
+  boost::recursive_mutex dyn_mutex_;
+  std::unique_ptr<dynamic_reconfigure::Server<ImprovedAStarPlannerConfig>> dyn_server_;
+#endif
 };
 
 }  // namespace orchard_plugins

@@ -78,6 +78,16 @@ void ImprovedDWAPlanner::initialize(std::string name, tf2_ros::Buffer* tf,
   global_plan_pub_ = nh.advertise<nav_msgs::Path>("global_plan", 1);
   obstacles_pub_ = nh.advertise<visualization_msgs::MarkerArray>("obstacles", 1);
   mode_pub_ = nh.advertise<visualization_msgs::Marker>("mode", 1);
+#ifdef ORCHARD_WITH_DYNRECONF
+  // The server starts from the parameters just loaded (preset and YAML applied), not from the
+  // .cfg defaults, and writes them back to the parameter server.
+  dyn_server_.reset(new dynamic_reconfigure::Server<ImprovedDWAPlannerConfig>(dyn_mutex_, nh));
+  {
+    boost::recursive_mutex::scoped_lock lock(dyn_mutex_);
+    dyn_server_->updateConfig(ros_params::toConfig(params_));
+  }
+  dyn_server_->setCallback(boost::bind(&ImprovedDWAPlanner::reconfigure, this, _1, _2));
+#endif
   initialized_ = true;
   ROS_INFO("ImprovedDWAPlanner %s: frame %s, target %.2f m/s, lookahead %.2f m, re-plan at %.2f m "
            "lateral error, %zu laser topic(s), odom %s", name.c_str(), local_frame_.c_str(),
@@ -85,12 +95,34 @@ void ImprovedDWAPlanner::initialize(std::string name, tf2_ros::Buffer* tf,
            odom_topic.c_str());
 }
 
+#ifdef ORCHARD_WITH_DYNRECONF
+void ImprovedDWAPlanner::reconfigure(ImprovedDWAPlannerConfig& config, uint32_t level) {
+  if (level == ~0u) return;  // the server's first call: the parameters just loaded, in force
+  const DWAParams p = ros_params::fromConfig(config);
+  std::string problems = p.validate();
+  while (!problems.empty() && (problems.back() == ' ' || problems.back() == ';')) problems.pop_back();
+  std::lock_guard<std::mutex> guard(dwa_mutex_);
+  if (!problems.empty()) {
+    ROS_WARN("ImprovedDWAPlanner %s: dynamic_reconfigure rejected (%s); keeping the previous "
+             "parameters", name_.c_str(), problems.c_str());
+    config = ros_params::toConfig(params_);  // the server then reports the values in force
+    return;
+  }
+  params_ = p;
+  dwa_->setParams(params_);
+  ROS_INFO("ImprovedDWAPlanner %s: reconfigured: target_vel_x %.2f m/s, max_vel_x %.2f m/s, "
+           "lookahead %.2f m, replan_lateral_error %.2f m, conflict_angle %.3f rad", name_.c_str(),
+           p.target_vel_x, p.max_vel_x, p.lookahead, p.replan_lateral_error, p.conflict_angle);
+}
+#endif
+
 bool ImprovedDWAPlanner::setPlan(const std::vector<geometry_msgs::PoseStamped>& plan) {
   if (!initialized_) {
     ROS_ERROR("ImprovedDWAPlanner: setPlan before initialize");
     return false;
   }
   goal_reached_ = false;
+  cancelled_ = false;
   if (plan.empty()) {
     plan_.clear();
     plan_local_valid_ = false;
@@ -232,6 +264,7 @@ bool ImprovedDWAPlanner::cycle(const geometry_msgs::PoseStamped& pose, double v,
                                double& v_cmd, double& w_cmd) {
   v_cmd = 0.0;
   w_cmd = 0.0;
+  if (cancelled_) return false;
   if (plan_.empty()) {
     ROS_WARN_THROTTLE(1.0, "ImprovedDWAPlanner %s: no plan", name_.c_str());
     return false;
@@ -239,6 +272,7 @@ bool ImprovedDWAPlanner::cycle(const geometry_msgs::PoseStamped& pose, double v,
   if (!updatePlanInLocalFrame()) return false;
   const std::vector<Obstacle> obstacles = obstaclesInLocalFrame();
   const Pose2D p = ru::pose2DOf(pose.pose);
+  std::lock_guard<std::mutex> guard(dwa_mutex_);
   {
     costmap_2d::Costmap2D* costmap = costmap_ros_->getCostmap();
     boost::unique_lock<costmap_2d::Costmap2D::mutex_t> lock(*costmap->getMutex());
@@ -297,17 +331,21 @@ uint32_t ImprovedDWAPlanner::computeVelocityCommands(const geometry_msgs::PoseSt
                                                      geometry_msgs::TwistStamped& cmd_vel,
                                                      std::string& message) {
   cmd_vel = geometry_msgs::TwistStamped();
-  cmd_vel.header.stamp = ros::Time::now();
-  cmd_vel.header.frame_id = costmap_ros_->getBaseFrameID();
   if (!initialized_) {
     message = "planner not initialized";
     return mbf_msgs::ExePathResult::NOT_INITIALIZED;
   }
+  cmd_vel.header.stamp = ros::Time::now();
+  cmd_vel.header.frame_id = costmap_ros_->getBaseFrameID();
   double v_cmd = 0.0, w_cmd = 0.0;
   const bool ok = cycle(pose, velocity.twist.linear.x, velocity.twist.angular.z, v_cmd, w_cmd);
   cmd_vel.twist.linear.x = v_cmd;
   cmd_vel.twist.angular.z = w_cmd;
   message = result_.reason;
+  if (cancelled_) {
+    message = "cancelled";
+    return mbf_msgs::ExePathResult::CANCELED;
+  }
   if (ok) return mbf_msgs::ExePathResult::SUCCESS;
   if (plan_.empty()) return mbf_msgs::ExePathResult::INVALID_PATH;
   if (result_.mode == DWAMode::kReplan) return mbf_msgs::ExePathResult::MISSED_PATH;
@@ -319,8 +357,9 @@ bool ImprovedDWAPlanner::isGoalReached(double /*xy_tolerance*/, double /*yaw_tol
 }
 
 bool ImprovedDWAPlanner::cancel() {
-  plan_.clear();
-  plan_local_valid_ = false;
+  // Called from move_base_flex's action thread while the controller thread may be in a cycle:
+  // only a flag here; cycles stop the robot until the next setPlan().
+  cancelled_ = true;
   return true;
 }
 #endif

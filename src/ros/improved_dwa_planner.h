@@ -4,6 +4,7 @@
 // feeds laser scans to the tracker, maps the planner's mode to nav_core's return values.
 #pragma once
 
+#include <atomic>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -18,6 +19,11 @@
 #include <ros/ros.h>
 #include <sensor_msgs/LaserScan.h>
 #include <tf2_ros/buffer.h>
+#ifdef ORCHARD_WITH_DYNRECONF
+#include <boost/thread/recursive_mutex.hpp>
+#include <dynamic_reconfigure/server.h>
+#include <orchard_plugins/ImprovedDWAPlannerConfig.h>
+#endif
 #ifdef ORCHARD_WITH_MBF
 #include <mbf_costmap_core/costmap_controller.h>
 #endif
@@ -41,6 +47,12 @@ namespace orchard_plugins {
 /// computeVelocityCommands() returns false when the lateral error passes replan_lateral_error
 /// (mode "replan": move_base then asks the global planner for a new plan, the paper's feedback
 /// re-planning) and when no admissible command exists.
+///
+/// dynamic_reconfigure (cfg/ImprovedDWAPlanner.cfg, where dynamic_reconfigure is found): every
+/// DWAParams field; a change that fails DWAParams::validate() is refused with a ROS_WARN and the
+/// previous parameters stay (and are reported back). An accepted change applies from the next
+/// cycle and resets the planner's state (threat hysteresis, progress, sub-goal), as
+/// ImprovedDWA::setParams() does.
 class ImprovedDWAPlanner : public nav_core::BaseLocalPlanner
 #ifdef ORCHARD_WITH_MBF
     , public mbf_costmap_core::CostmapController
@@ -70,6 +82,11 @@ class ImprovedDWAPlanner : public nav_core::BaseLocalPlanner
 
   /// The last cycle's result (mode, reason, scores, timings).
   const DWAResult& lastResult() const { return result_; }
+  /// The parameters in force.
+  DWAParams params() {
+    std::lock_guard<std::mutex> guard(dwa_mutex_);
+    return params_;
+  }
 
  private:
   /// The shared body: pose in the local costmap frame, velocity in base_link.
@@ -80,6 +97,10 @@ class ImprovedDWAPlanner : public nav_core::BaseLocalPlanner
   void scanCallback(const sensor_msgs::LaserScan::ConstPtr& scan, std::size_t source);
   void mapCallback(const nav_msgs::OccupancyGrid::ConstPtr& map);
   void publish(const geometry_msgs::PoseStamped& pose, const std::vector<Obstacle>& obstacles);
+#ifdef ORCHARD_WITH_DYNRECONF
+  /// dynamic_reconfigure callback: validates, then swaps the parameters under dwa_mutex_.
+  void reconfigure(ImprovedDWAPlannerConfig& config, uint32_t level);
+#endif
 
   bool initialized_ = false;
   std::string name_;
@@ -87,10 +108,12 @@ class ImprovedDWAPlanner : public nav_core::BaseLocalPlanner
   costmap_2d::Costmap2DROS* costmap_ros_ = nullptr;
   std::string local_frame_;  // the local costmap's global frame (odom)
 
+  std::mutex dwa_mutex_;  // params_, dwa_, result_: the controller thread vs dynamic_reconfigure
   DWAParams params_;
   std::unique_ptr<ImprovedDWA> dwa_;
   DWAResult result_;
   bool goal_reached_ = false;
+  std::atomic<bool> cancelled_{false};  // move_base_flex cancel(): stop until the next setPlan()
 
   // Plan in its own frame, and cached in the local frame.
   std::vector<geometry_msgs::PoseStamped> plan_;
@@ -121,6 +144,10 @@ class ImprovedDWAPlanner : public nav_core::BaseLocalPlanner
   base_local_planner::OdometryHelperRos odom_helper_;
   bool publish_markers_ = true;
   ros::Publisher local_plan_pub_, global_plan_pub_, obstacles_pub_, mode_pub_;
+#ifdef ORCHARD_WITH_DYNRECONF
+  boost::recursive_mutex dyn_mutex_;
+  std::unique_ptr<dynamic_reconfigure::Server<ImprovedDWAPlannerConfig>> dyn_server_;
+#endif
 };
 
 }  // namespace orchard_plugins

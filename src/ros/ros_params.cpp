@@ -1,5 +1,9 @@
 #include "ros_params.h"
 
+#include <algorithm>
+#include <cstdint>
+#include <limits>
+
 #include <ros/console.h>
 
 #include "ros_utils.h"
@@ -101,6 +105,87 @@ ObstacleTrackerParams loadTrackerParams(const ros::NodeHandle& nh) {
   ORCHARD_LOAD(p, max_dt);
   return p;
 }
+
+bool parseHeuristic(const std::string& name, Heuristic& out) {
+  if (name == "octile") out = Heuristic::kOctile;
+  else if (name == "euclidean") out = Heuristic::kEuclidean;
+  else if (name == "zero" || name == "dijkstra") out = Heuristic::kZero;
+  else return false;
+  return true;
+}
+
+const char* heuristicName(Heuristic h) {
+  switch (h) {
+    case Heuristic::kOctile: return "octile";
+    case Heuristic::kEuclidean: return "euclidean";
+    case Heuristic::kZero: return "zero";
+  }
+  return "octile";
+}
+
+#ifdef ORCHARD_WITH_DYNRECONF
+// The fields of cfg/ImprovedAStarPlanner.cfg and cfg/ImprovedDWAPlanner.cfg (heuristic, a
+// string there and an enum here, is converted apart). test_config_dynreconf.py checks that these
+// lists name every Params field.
+#define ORCHARD_ASTAR_CONFIG_FIELDS(X)                                                          \
+  X(l1) X(l2) X(l3) X(alpha) X(r_safe) X(inscribed_radius) X(allow_unknown) X(default_tolerance) \
+  X(escape_start) X(lethal_cost) X(max_expansions) X(smooth) X(resample_step)                   \
+  X(corner_fraction) X(max_corner_cut)
+#define ORCHARD_DWA_CONFIG_FIELDS(X)                                                            \
+  X(max_vel_x) X(min_vel_x) X(max_vel_theta) X(acc_lim_x) X(acc_lim_theta) X(target_vel_x)      \
+  X(footprint_length) X(footprint_width) X(footprint_padding) X(footprint_circle_spacing)       \
+  X(vx_samples) X(vth_samples) X(sim_time) X(sim_granularity) X(controller_period)              \
+  X(publish_samples) X(xy_goal_tolerance) X(yaw_goal_tolerance) X(heading_weight)               \
+  X(clearance_weight) X(velocity_weight) X(path_distance_weight) X(path_alignment_weight)       \
+  X(escape_heading_weight) X(clearance_cap) X(conflict_angle) X(forward_clearance)              \
+  X(closing_gain) X(lateral_clearance) X(path_distance_scale) X(lookahead)                      \
+  X(replan_lateral_error) X(local_goal_margin) X(threat_alpha) X(threat_warn_on)                \
+  X(threat_warn_off) X(threat_stop_on) X(threat_stop_off) X(threat_hold_time) X(threat_range)   \
+  X(threat_horizon) X(threat_min_lateral) X(warn_speed_ratio) X(emergency_decel)                \
+  X(escape_no_progress_time) X(escape_progress_distance) X(escape_braking_distance)             \
+  X(escape_min_vel) X(escape_hold_time) X(rotate_heading_threshold) X(rotate_exit_threshold)    \
+  X(use_rolling_subgoal) X(use_path_alignment) X(use_conflict_cone) X(use_lateral_braking)      \
+  X(use_window_expansion) X(use_rotate_in_place) X(use_replan_trigger)
+
+// dynamic_reconfigure's int_t is a 32-bit int: max_expansions (int64) is clamped into it.
+#define ORCHARD_TO_CONFIG(field) c.field = static_cast<decltype(c.field)>(p.field);
+#define ORCHARD_FROM_CONFIG(field) p.field = static_cast<decltype(p.field)>(c.field);
+
+ImprovedAStarPlannerConfig toConfig(const AStarParams& p_in) {
+  AStarParams p = p_in;
+  p.max_expansions = std::min<std::int64_t>(p.max_expansions, std::numeric_limits<int>::max());
+  ImprovedAStarPlannerConfig c = ImprovedAStarPlannerConfig::__getDefault__();
+  ORCHARD_ASTAR_CONFIG_FIELDS(ORCHARD_TO_CONFIG)
+  c.heuristic = heuristicName(p.heuristic);
+  return c;
+}
+
+bool fromConfig(const ImprovedAStarPlannerConfig& c, AStarParams& out, std::string& error) {
+  AStarParams p = out;
+  ORCHARD_ASTAR_CONFIG_FIELDS(ORCHARD_FROM_CONFIG)
+  if (!parseHeuristic(c.heuristic, p.heuristic)) {
+    error = "heuristic \"" + c.heuristic + "\" is not octile, euclidean or zero";
+    return false;
+  }
+  out = p;
+  return true;
+}
+
+ImprovedDWAPlannerConfig toConfig(const DWAParams& p) {
+  ImprovedDWAPlannerConfig c = ImprovedDWAPlannerConfig::__getDefault__();
+  ORCHARD_DWA_CONFIG_FIELDS(ORCHARD_TO_CONFIG)
+  return c;
+}
+
+DWAParams fromConfig(const ImprovedDWAPlannerConfig& c) {
+  DWAParams p;
+  ORCHARD_DWA_CONFIG_FIELDS(ORCHARD_FROM_CONFIG)
+  return p;
+}
+
+#undef ORCHARD_TO_CONFIG
+#undef ORCHARD_FROM_CONFIG
+#endif  // ORCHARD_WITH_DYNRECONF
 
 }  // namespace ros_params
 }  // namespace orchard_plugins

@@ -6,8 +6,13 @@
 
 #include <ros/node_handle.h>
 
+#include "orchard_plugins/improved_astar.h"
 #include "orchard_plugins/improved_dwa.h"
 #include "orchard_plugins/obstacle_tracker.h"
+#ifdef ORCHARD_WITH_DYNRECONF
+#include <orchard_plugins/ImprovedAStarPlannerConfig.h>
+#include <orchard_plugins/ImprovedDWAPlannerConfig.h>
+#endif
 
 namespace orchard_plugins {
 namespace ros_params {
@@ -16,6 +21,21 @@ namespace ros_params {
 DWAParams loadDWAParams(const ros::NodeHandle& nh);
 /// ObstacleTrackerParams from `nh` (the local planner passes its `tracker/` namespace).
 ObstacleTrackerParams loadTrackerParams(const ros::NodeHandle& nh);
+
+/// A* heuristic from its ROS / dynamic_reconfigure name ("octile", "euclidean", "zero" or
+/// "dijkstra"); false (and `out` unchanged) for another name.
+bool parseHeuristic(const std::string& name, Heuristic& out);
+/// The ROS name of a heuristic.
+const char* heuristicName(Heuristic h);
+
+#ifdef ORCHARD_WITH_DYNRECONF
+/// dynamic_reconfigure config <-> Params: every field under its own name (cfg/*.cfg).
+ImprovedAStarPlannerConfig toConfig(const AStarParams& p);
+/// False (with `error`) when the config's heuristic name is unknown; `out` is then unchanged.
+bool fromConfig(const ImprovedAStarPlannerConfig& c, AStarParams& out, std::string& error);
+ImprovedDWAPlannerConfig toConfig(const DWAParams& p);
+DWAParams fromConfig(const ImprovedDWAPlannerConfig& c);
+#endif
 
 }  // namespace ros_params
 }  // namespace orchard_plugins
