@@ -147,10 +147,12 @@ const char* heuristicName(Heuristic h) {
   X(replan_lateral_error) X(local_goal_margin) X(threat_alpha) X(threat_warn_on)                \
   X(threat_warn_off) X(threat_stop_on) X(threat_stop_off) X(threat_hold_time) X(threat_range)   \
   X(threat_horizon) X(threat_min_lateral) X(warn_speed_ratio) X(emergency_decel)                \
+  X(obstacle_margin) X(moving_speed_min) X(prediction_margin_rate)                              \
   X(escape_no_progress_time) X(escape_progress_distance) X(escape_braking_distance)             \
   X(escape_min_vel) X(escape_hold_time) X(rotate_heading_threshold) X(rotate_exit_threshold)    \
   X(use_rolling_subgoal) X(use_path_alignment) X(use_conflict_cone) X(use_lateral_braking)      \
-  X(use_window_expansion) X(use_rotate_in_place) X(use_replan_trigger)
+  X(use_window_expansion) X(use_rotate_in_place) X(use_replan_trigger) X(use_terminal_check)    \
+  X(use_pass_ahead)
 
 // dynamic_reconfigure's int_t is a 32-bit int: max_expansions (int64) is clamped into it.
 #define ORCHARD_TO_CONFIG(field) c.field = static_cast<decltype(c.field)>(p.field);
