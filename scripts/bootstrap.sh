@@ -18,6 +18,7 @@ APT_PACKAGES=(
   python3-diagnostic-msgs python3-genpy python3-genmsg
   libtf2-dev libtf2-geometry-msgs-dev libgeometry-msgs-dev libnav-msgs-dev libsensor-msgs-dev
   libvisualization-msgs-dev libmove-base-msgs-dev                   # the catkin build's C++ deps
+  python3-dynamic-reconfigure libdynamic-reconfigure-config-init-mutex-dev  # the plugins' cfg/
 )
 
 missing=()
