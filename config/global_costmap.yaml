@@ -1,5 +1,5 @@
 # Global costmap (move_base: global_costmap/): the map from map_server (or the simulator's
-# latched /map), what the laser sees on top of it, inflation. Common keys: costmap_common.yaml.
+# latched /map), what the laser sees on top of it, inflation. Common keys: costmap.yaml.
 global_costmap:
   global_frame: map
   robot_base_frame: base_link

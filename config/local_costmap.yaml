@@ -1,5 +1,5 @@
 # Local costmap (move_base: local_costmap/): a rolling 5 m x 5 m window in odom around the robot,
-# laser obstacles and inflation only. Common keys: costmap_common.yaml.
+# laser obstacles and inflation only. Common keys: costmap.yaml.
 local_costmap:
   global_frame: odom
   robot_base_frame: base_link

@@ -9,8 +9,8 @@
   <arg name="odom_topic" default="odom"/>
 
   <node pkg="move_base" type="move_base" name="move_base" output="screen">
-    <rosparam file="$(find orchard_plugins)/config/costmap_common.yaml" command="load" ns="global_costmap"/>
-    <rosparam file="$(find orchard_plugins)/config/costmap_common.yaml" command="load" ns="local_costmap"/>
+    <rosparam file="$(find orchard_plugins)/config/costmap.yaml" command="load" ns="global_costmap"/>
+    <rosparam file="$(find orchard_plugins)/config/costmap.yaml" command="load" ns="local_costmap"/>
     <rosparam file="$(find orchard_plugins)/config/global_costmap.yaml" command="load"/>
     <rosparam file="$(find orchard_plugins)/config/local_costmap.yaml" command="load"/>
     <rosparam file="$(find orchard_plugins)/config/move_base.yaml" command="load"/>

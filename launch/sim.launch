@@ -32,8 +32,8 @@
   </node>
 
   <node pkg="orchard_plugins" type="orchard_nav_node" name="move_base" output="screen">
-    <rosparam file="$(find orchard_plugins)/config/costmap_common.yaml" command="load" ns="global_costmap"/>
-    <rosparam file="$(find orchard_plugins)/config/costmap_common.yaml" command="load" ns="local_costmap"/>
+    <rosparam file="$(find orchard_plugins)/config/costmap.yaml" command="load" ns="global_costmap"/>
+    <rosparam file="$(find orchard_plugins)/config/costmap.yaml" command="load" ns="local_costmap"/>
     <rosparam file="$(find orchard_plugins)/config/global_costmap.yaml" command="load"/>
     <rosparam file="$(find orchard_plugins)/config/local_costmap.yaml" command="load"/>
     <rosparam file="$(find orchard_plugins)/config/move_base.yaml" command="load"/>

@@ -11,8 +11,8 @@ def cfg(name):
     return yaml.safe_load((ROOT / "config" / name).read_text())
 
 
-def test_costmap_common_resolution_footprint_and_layers():
-    c = cfg("costmap_common.yaml")
+def test_common_costmap_resolution_footprint_and_layers():
+    c = cfg("costmap.yaml")
     assert c["resolution"] == 0.05
     xs = [p[0] for p in c["footprint"]]
     ys = [p[1] for p in c["footprint"]]
@@ -25,7 +25,7 @@ def test_costmap_common_resolution_footprint_and_layers():
 
 
 def test_inflation_consistent_with_r_safe_and_footprint():
-    c = cfg("costmap_common.yaml")
+    c = cfg("costmap.yaml")
     r_safe = cfg("improved_astar.yaml")["ImprovedAStarPlanner"]["r_safe"]
     inscribed = cfg("improved_astar.yaml")["ImprovedAStarPlanner"]["inscribed_radius"]
     circumscribed = max(math.hypot(x, y) for x, y in c["footprint"])

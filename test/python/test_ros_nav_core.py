@@ -26,23 +26,23 @@ def sim_and_nav():
     sim = SimCore({**WORLD, "noise": False})
     w = sim.world
     nav = NavCore(w.static_costs(), w.resolution, (0.0, 0.0),
-                  costmap_spec_from_params(cfg("costmap_common.yaml"),
+                  costmap_spec_from_params(cfg("costmap.yaml"),
                                            cfg("local_costmap.yaml", "local_costmap")),
-                  footprint_half_sizes(cfg("costmap_common.yaml")["footprint"]),
+                  footprint_half_sizes(cfg("costmap.yaml")["footprint"]),
                   cfg("improved_astar.yaml", "ImprovedAStarPlanner"),
                   cfg("improved_dwa.yaml", "ImprovedDWAPlanner"))
     return sim, nav
 
 
 def test_costmap_spec_follows_the_costmap_yaml():
-    spec = costmap_spec_from_params(cfg("costmap_common.yaml"), cfg("local_costmap.yaml", "local_costmap"))
+    spec = costmap_spec_from_params(cfg("costmap.yaml"), cfg("local_costmap.yaml", "local_costmap"))
     assert (spec.resolution, spec.local_width, spec.local_height) == (0.05, 5.0, 5.0)
     assert (spec.obstacle_range, spec.raytrace_range, spec.inf_is_valid) == (5.0, 6.0, True)
     assert (spec.inflation_radius, spec.cost_scaling_factor) == (0.55, 10.0)
 
 
 def test_footprint_half_sizes():
-    assert footprint_half_sizes(cfg("costmap_common.yaml")["footprint"]) == (0.30, 0.25)
+    assert footprint_half_sizes(cfg("costmap.yaml")["footprint"]) == (0.30, 0.25)
     for bad in ([[0, 0], [1, 1]], [[0, 0], [1, 1], [float("nan"), 0]], "square"):
         with pytest.raises(ValueError):
             footprint_half_sizes(bad)

@@ -60,7 +60,7 @@ def footprint_half_sizes(footprint) -> Tuple[float, float]:
 
 
 def costmap_spec_from_params(common: dict, local: dict) -> CostmapSpec:
-    """CostmapSpec from costmap_2d-style parameters: ``common`` as config/costmap_common.yaml,
+    """CostmapSpec from costmap_2d-style parameters: ``common`` as config/costmap.yaml,
     ``local`` as the local_costmap namespace (width, height)."""
     obs = dict(common.get("obstacle_layer") or {})
     infl = dict(common.get("inflation_layer") or {})

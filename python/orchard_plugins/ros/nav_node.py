@@ -11,7 +11,7 @@ Interface (as move_base): the ``move_base`` action (move_base_msgs/MoveBaseActio
 
 Parameters: the planners' own under ``~ImprovedAStarPlanner/`` and ``~ImprovedDWAPlanner/``
 (config/improved_astar.yaml, improved_dwa.yaml, the move_base plugins' files), costmaps under
-``~global_costmap/`` and ``~local_costmap/`` (config/costmap_common.yaml, local_costmap.yaml),
+``~global_costmap/`` and ``~local_costmap/`` (config/costmap.yaml, local_costmap.yaml),
 and the node's: ``NavParams`` fields plus ``~global_frame`` (map) and ``~robot_base_frame``
 (base_link). A goal is aborted with a status text saying why: it is off the map or in an
 obstacle, no plan within planner_patience, no valid command within controller_patience, too
