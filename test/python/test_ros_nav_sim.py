@@ -70,6 +70,7 @@ class Robot:
         self.truth = None
         self.cmds = []        # (wall time, v, w)
         self.plans = 0
+        self.plan_poses = []  # true (x, y) of the robot when each plan arrived
         self.collisions = 0
         self.subs = [
             rospy.Subscriber("/orchard_sim/ground_truth", Odometry, self._on_truth),
@@ -105,6 +106,8 @@ class Robot:
     def _on_plan(self, m):
         with self.lock:
             self.plans += 1
+            if self.truth is not None:
+                self.plan_poses.append(self.pose())
 
     def _on_coll(self, m):
         self.collisions = m.data
@@ -153,7 +156,7 @@ class Robot:
 
 
 @pytest.fixture(scope="module")
-def sim(roscore, rospy_node, tmp_path_factory):
+def sim_launch(roscore, rospy_node, tmp_path_factory):
     launch = Launch(tmp_path_factory.mktemp("sim"), "sensor_timeout:=1.0")
     try:
         robot = Robot(rospy_node, launch)
@@ -163,26 +166,48 @@ def sim(roscore, rospy_node, tmp_path_factory):
         launch.stop()
 
 
+@pytest.fixture
+def sim(sim_launch):
+    """The shared bring-up, reset for each test (so any test runs alone or in any order): no goal
+    active, sensors unmuted, the robot standing."""
+    from std_msgs.msg import String
+    sim_launch.mute_pub.publish(String(""))
+    sim_launch.client.cancel_all_goals()
+    time.sleep(0.5)  # fresh scan and odom reach the navigation node after an unmute
+    sim_launch.wait_stopped()
+    yield sim_launch
+    sim_launch.mute_pub.publish(String(""))
+    sim_launch.client.cancel_all_goals()
+
+
+def ahead(sim, distance):
+    """A goal x `distance` m along alley 0 from the robot, turning back near its end."""
+    x = sim.pose()[0]
+    return x + distance if x + distance < 36.0 else x - distance
+
+
 def test_simple_goal_topic_drives_the_robot(sim):
-    # First in this module: the node stamps this goal with sim time, the test's action client
-    # (a node on wall time) stamps its goals with wall time, and a simple action server drops a
-    # goal older than the last one it got.
+    # The node stamps this goal with sim time, the test's action client (a node on wall time)
+    # stamps its goals with wall time: the goal must still supersede the client's last one.
     from geometry_msgs.msg import PoseStamped
-    sim.wait_stopped()
+    sim.goal(4.0, 3.0)  # an action goal first (rejected: in a trunk), stamped with wall time
+    state, text, GoalStatus = sim.wait(10.0)
+    assert state == GoalStatus.ABORTED
     pub = sim.rospy.Publisher("/move_base_simple/goal", PoseStamped, queue_size=1, latch=True)
-    deadline = time.monotonic() + 10
-    while pub.get_num_connections() == 0:
-        assert time.monotonic() < deadline, "nobody subscribes to /move_base_simple/goal"
-        time.sleep(0.05)
-    start = sim.pose()
-    g = PoseStamped()
-    g.header.frame_id = "map"
-    g.pose.position.x, g.pose.position.y = start[0] + 3.0, 2.0
-    g.pose.orientation.w = 1.0
-    pub.publish(g)
-    sim.wait_moving()
-    sim.client.cancel_all_goals()
-    pub.unregister()
+    try:
+        deadline = time.monotonic() + 10
+        while pub.get_num_connections() == 0:
+            assert time.monotonic() < deadline, "nobody subscribes to /move_base_simple/goal"
+            time.sleep(0.05)
+        g = PoseStamped()
+        g.header.frame_id = "map"
+        g.pose.position.x, g.pose.position.y = ahead(sim, 3.0), 2.0
+        g.pose.orientation.w = 1.0
+        pub.publish(g)
+        sim.wait_moving()
+    finally:
+        sim.client.cancel_all_goals()
+        pub.unregister()
     sim.wait_stopped()
 
 
@@ -202,19 +227,19 @@ def test_goal_off_the_map_is_rejected(sim):
 
 def test_move_base_action_goal_is_reached(sim):
     plans = sim.plans
-    sim.goal(7.0, 2.0)
+    gx = ahead(sim, 5.0)
+    sim.goal(gx, 2.0)
     state, text, GoalStatus = sim.wait(40.0)
     assert state == GoalStatus.SUCCEEDED, text
     x, y = sim.pose()
-    assert math.hypot(x - 7.0, y - 2.0) < 0.25
+    assert math.hypot(x - gx, y - 2.0) < 0.25
     assert sim.collisions == 0
     assert sim.plans > plans  # the plan was published
     sim.wait_zero_cmd()  # stopped at the goal
 
 
 def test_cancel_stops_the_robot(sim):
-    sim.wait_stopped()
-    sim.goal(20.0, 2.0)
+    sim.goal(ahead(sim, 10.0), 2.0)
     sim.wait_moving()
     sim.client.cancel_goal()
     state, text, GoalStatus = sim.wait(10.0)
@@ -227,8 +252,7 @@ def test_cancel_stops_the_robot(sim):
 @pytest.mark.parametrize("sensor", ["scan", "odom"])
 def test_silent_sensor_stops_and_reports(sim, sensor):
     from std_msgs.msg import String
-    sim.wait_stopped()
-    sim.goal(sim.pose()[0] + 6.0, 2.0)
+    sim.goal(ahead(sim, 6.0), 2.0)
     sim.wait_moving()
     sim.mute_pub.publish(String(sensor))
     try:

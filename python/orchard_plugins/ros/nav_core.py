@@ -20,7 +20,7 @@ from .. import global_planner as gp
 from .. import local_planner as lp
 from ..sim.costmaps import INSCRIBED, CostmapSpec, OrchardCostmaps
 
-__all__ = ["NavParams", "GoalCheck", "NavCore", "footprint_half_sizes", "costmap_spec_from_params",
+__all__ = ["NavParams", "GoalCheck", "NavCore", "PlanningGate", "footprint_half_sizes", "costmap_spec_from_params",
            "split_planner_params"]
 
 #: ROS-only keys of ~ImprovedDWAPlanner/ (adapter settings, not DWAParams fields).
@@ -32,14 +32,17 @@ ASTAR_ADAPTER_KEYS = ("publish_clearance",)
 
 @dataclass
 class NavParams:
-    """The standalone node's own parameters (move_base's names where it has them)."""
+    """The standalone node's own parameters (move_base's names and defaults where it has them,
+    except controller_patience: move_base's is 15 s, config/move_base.yaml sets 5 s)."""
 
     controller_frequency: float = 10.0  #: [Hz] control cycles
+    planner_frequency: float = 0.0      #: [Hz] planning rate; 0: on a new goal and when asked
     planner_patience: float = 5.0       #: [s] failing plans before the goal is aborted
+    max_planning_retries: int = -1      #: failed plans in a row before the goal is aborted (-1: no limit)
     controller_patience: float = 5.0    #: [s] without a valid command before the goal is aborted
     sensor_timeout: float = 1.0         #: [s] a /scan or /odom older than this stops the robot
     blocked_check_distance: float = 3.0  #: [m] of the remaining path checked for new obstacles
-    max_replans: int = 50               #: re-plans of one goal before it is aborted
+    max_replans: int = 50               #: re-plans of one goal (asked ones) before it is aborted
 
     def validate(self):
         for n in ("controller_frequency", "planner_patience", "controller_patience",
@@ -47,8 +50,121 @@ class NavParams:
             v = getattr(self, n)
             if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
                 raise ValueError(f"~{n} must be finite and > 0, got {v!r}")
-        if int(self.max_replans) < 0:
-            raise ValueError(f"~max_replans must be >= 0, got {self.max_replans!r}")
+        f = self.planner_frequency
+        if not (isinstance(f, (int, float)) and math.isfinite(f) and f >= 0):
+            raise ValueError(f"~planner_frequency must be finite and >= 0, got {f!r}")
+        for n, lo in (("max_replans", 0), ("max_planning_retries", -1)):
+            v = getattr(self, n)
+            if isinstance(v, bool) or not isinstance(v, int) or v < lo:
+                raise ValueError(f"~{n} must be an integer >= {lo}, got {v!r}")
+
+
+#: Causes of a re-plan asked for during a goal (counted against max_replans).
+REPLAN_CAUSES = ("lateral error", "blocked", "no valid command")
+
+
+class PlanningGate:
+    """When the global planner runs during one goal, and when failing plans abort it: move_base's
+    rules, without its recovery behaviours (the goal is aborted where move_base would recover).
+
+    - A new goal is planned at once.
+    - ``planner_frequency`` > 0: the plan is renewed every 1 / planner_frequency s ("periodic",
+      not a re-plan), and no plan runs sooner than that after the previous one: a re-plan asked
+      for in between waits for the next period, retries of a failed plan as well.
+    - ``planner_frequency`` 0 (move_base: plan only on a new goal or when the local planner
+      reports a problem): an asked re-plan runs at once, but only one per plan: once a plan has
+      been made, the next asked re-plan waits until a valid command has been driven on it (the
+      same report from the same spot would give the same plan every control cycle). A failed
+      plan is retried every control cycle.
+    - Failing plans abort the goal after ``planner_patience`` s since the first failure, or
+      after more than ``max_planning_retries`` failures in a row (-1: no limit).
+    - More than ``max_replans`` asked re-plans abort the goal.
+    """
+
+    def __init__(self, params: NavParams, now: float):
+        self.p = params
+        self.replans = {c: 0 for c in REPLAN_CAUSES}
+        self.periodic = 0
+        self.pending: Optional[str] = "new goal"
+        self.last_plan: Optional[float] = None  # [s] time of the last successful plan
+        self.acted = True                       # a valid command was driven on the current plan
+        self.fail_since: Optional[float] = None
+        self.retries = 0
+        self._last_try: Optional[float] = None
+
+    @property
+    def period(self) -> float:
+        f = self.p.planner_frequency
+        return 1.0 / f if f > 0 else 0.0
+
+    def request(self, cause: str):
+        """Ask for a re-plan (one of REPLAN_CAUSES); a pending request is not replaced."""
+        if cause not in REPLAN_CAUSES:
+            raise ValueError(f"unknown re-plan cause {cause!r}")
+        if self.pending is None:
+            self.pending = cause
+
+    def drove(self):
+        """A valid command was sent on the current plan."""
+        self.acted = True
+
+    def due(self, now: float) -> Optional[str]:
+        """The cause of the plan to run now, or None. An asked cause returned here is counted."""
+        if self.pending == "new goal" or (self.fail_since is not None and self.pending is None):
+            cause = self.pending or "retry"
+        elif self.pending is not None:
+            cause = self.pending
+        elif self.period > 0 and self.last_plan is not None and now - self.last_plan >= self.period:
+            cause = "periodic"
+        else:
+            return None
+        ref = self._last_try if self.fail_since is not None else self.last_plan
+        if cause != "new goal" and ref is not None:
+            if self.period > 0 and now - ref < self.period:
+                return None
+            if self.period == 0 and self.fail_since is None and not self.acted:
+                return None
+        self._last_try = now
+        if cause in self.replans:
+            self.replans[cause] += 1
+        elif cause == "periodic":
+            self.periodic += 1
+        self.pending = None
+        return cause
+
+    def too_many_replans(self) -> Optional[str]:
+        n = sum(self.replans.values())
+        if n > self.p.max_replans:
+            return f"too many re-plans ({n} > max_replans {self.p.max_replans}: {self.summary()})"
+        return None
+
+    def planned(self, now: float):
+        """The plan asked for by due() succeeded."""
+        self.last_plan = now
+        self.acted = False
+        self.fail_since = None
+        self.retries = 0
+
+    def failed(self, now: float, error: str) -> Optional[str]:
+        """The plan asked for by due() failed: the abort text, or None to retry."""
+        if self.fail_since is None:
+            self.fail_since = now
+        self.retries += 1
+        waited = now - self.fail_since
+        if waited > self.p.planner_patience:
+            return f"no plan for {waited:.1f} s (planner_patience {self.p.planner_patience:.1f} s): {error}"
+        if 0 <= self.p.max_planning_retries < self.retries:
+            return (f"no plan after {self.retries} attempts (max_planning_retries "
+                    f"{self.p.max_planning_retries}): {error}")
+        return None
+
+    @property
+    def planning(self) -> bool:
+        """True while the last plan failed and no plan is being followed."""
+        return self.fail_since is not None
+
+    def summary(self) -> str:
+        return ", ".join(f"{k}: {v}" for k, v in self.replans.items()) + f", periodic: {self.periodic}"
 
 
 def footprint_half_sizes(footprint) -> Tuple[float, float]:
@@ -148,14 +264,34 @@ class NavCore:
 
     def path_blocked(self, pose, distance: float) -> bool:
         """True when the next ``distance`` metres of the plan (from the pose nearest to the
-        robot) cross a lethal cell: an obstacle the map did not have."""
+        robot, beyond the robot's own footprint) pass a cell the robot cannot be on in the
+        inflated global costmap (cost >= INSCRIBED: within the inscribed radius of a lethal
+        cell): an obstacle the map did not have, or seen only after the plan was made.
+
+        The plan is sampled every quarter cell, so a one-cell obstacle line (the face of an
+        object the laser sees) between two plan poses is not stepped over."""
         if self.path is None or len(self.path) == 0:
             return False
-        p = self.path
+        p = self.path[:, :2]
         i = int(np.argmin((p[:, 0] - pose[0]) ** 2 + (p[:, 1] - pose[1]) ** 2))
-        seg = np.hypot(np.diff(p[i:, 0]), np.diff(p[i:, 1]))
-        n = int(np.searchsorted(np.cumsum(seg), distance)) + 2
-        return bool(self.costmaps.lethal_along(p[i:i + n, :2]).any())
+        p = p[i:]
+        seg = np.hypot(np.diff(p[:, 0]), np.diff(p[:, 1]))
+        s = np.concatenate([[0.0], np.cumsum(seg)])
+        if s[-1] <= 0.0:
+            return False
+        cm = self.costmaps
+        skip = math.hypot(*cm.footprint_half)  # the robot's own cells (cleared by the footprint)
+        if skip >= min(distance, s[-1]):
+            return False
+        q = np.arange(skip, min(distance, s[-1]), 0.25 * cm.res)
+        xy = np.column_stack([np.interp(q, s, p[:, 0]), np.interp(q, s, p[:, 1])])
+        ix = np.floor((xy[:, 0] - cm.origin[0]) / cm.res).astype(np.int64)
+        iy = np.floor((xy[:, 1] - cm.origin[1]) / cm.res).astype(np.int64)
+        h, w = cm.shape
+        ok = (ix >= 0) & (iy >= 0) & (ix < w) & (iy < h)  # off the map: not blocked
+        if not ok.any():
+            return False
+        return bool(cm.global_costs()[iy[ok], ix[ok]].max() >= INSCRIBED)
 
     def control(self, pose, velocity):
         """One DWA cycle on the rolling local costmap; returns the core's DWAResult."""

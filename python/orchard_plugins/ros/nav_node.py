@@ -30,7 +30,8 @@ from typing import Optional
 import numpy as np
 
 from ..global_planner import PlanningError
-from .nav_core import NavCore, NavParams, costmap_spec_from_params, footprint_half_sizes
+from .nav_core import (REPLAN_CAUSES, NavCore, NavParams, PlanningGate, costmap_spec_from_params,
+                       footprint_half_sizes)
 
 __all__ = ["NavNode", "main"]
 
@@ -141,16 +142,28 @@ class NavNode:
         self.velocity = (msg.twist.twist.linear.x, msg.twist.twist.angular.z)
 
     def _on_simple_goal(self, msg):
-        # As move_base: wrap the pose into an action goal on the server's own goal topic.
+        # As move_base: wrap the pose into an action goal on the server's own goal topic. A
+        # simple action server drops a goal stamped before its current or pending goal; action
+        # clients may stamp with another clock (a client on wall time, this node on /clock), so
+        # the goal id is stamped no earlier than the newest goal the server holds: a goal on
+        # move_base_simple/goal always supersedes the current one, as move_base intends.
         from move_base_msgs.msg import MoveBaseActionGoal
         self._simple_goals += 1
         g = MoveBaseActionGoal()
         g.header.stamp = self.rospy.get_rostime()
-        g.goal_id.stamp = g.header.stamp
+        g.goal_id.stamp = max(g.header.stamp, self._newest_goal_stamp())
         g.goal_id.id = "move_base_simple/goal-%d-%.3f" % (self._simple_goals, g.header.stamp.to_sec())
         g.goal.target_pose = msg
         self.rospy.loginfo("orchard_nav: goal on move_base_simple/goal")
         self.action_goal_pub.publish(g)
+
+    def _newest_goal_stamp(self):
+        newest = self.rospy.Time()
+        with self.server.action_server.lock, self.server.lock:  # actionlib's lock order
+            for handle in (self.server.current_goal, self.server.next_goal):
+                if handle.get_goal() is not None:
+                    newest = max(newest, handle.get_goal_id().stamp)
+        return newest
 
     def _lookup(self, frame, stamp=None):
         """Planar pose of `frame` in the global frame (at `stamp`, else the latest)."""
@@ -238,9 +251,9 @@ class NavNode:
         rospy.loginfo("orchard_nav: new goal (%.2f, %.2f, %.2f)", *goal)
 
         rate = rospy.Rate(self.params.controller_frequency)
-        need_plan, cause = True, "new goal"
-        replans = {"lateral error": 0, "blocked": 0, "no valid command": 0}
-        plan_fail_since = None
+        gate = PlanningGate(self.params, self._goal_start.to_sec())
+        cause_reason = ""
+        blocked_at_plan = False   # the plan was already blocked when made: do not ask again
         last_valid = rospy.get_rostime()
         while True:
             if rospy.is_shutdown():
@@ -268,59 +281,73 @@ class NavNode:
                     return
                 rate.sleep()
                 continue
+            t = now.to_sec()
             with self.lock:
                 core = self.core
-                if not need_plan and core.path_blocked(pose, self.params.blocked_check_distance):
-                    need_plan, cause = True, "blocked"
-                if need_plan:
-                    if cause in replans:
-                        replans[cause] += 1
-                        if sum(replans.values()) > self.params.max_replans:
-                            self._stop()
-                            self.server.set_aborted(result, f"too many re-plans ({replans})")
-                            return
-                        rospy.loginfo("orchard_nav: re-planning (%s)", cause)
+                if (not gate.planning and not blocked_at_plan
+                        and core.path_blocked(pose, self.params.blocked_check_distance)):
+                    gate.request("blocked")
+                    cause_reason = ""
+                cause = gate.due(t)
+                if cause is not None:
+                    too_many = gate.too_many_replans()
+                    if too_many:
+                        self._stop()
+                        rospy.logwarn("orchard_nav: %s", too_many)
+                        self.server.set_aborted(result, too_many)
+                        return
+                    if cause in REPLAN_CAUSES:
+                        rospy.loginfo("orchard_nav: re-planning (%s) at (%.2f, %.2f, %.2f)%s", cause,
+                                      pose[0], pose[1], pose[2], (": " + cause_reason) if cause_reason else "")
                     try:
                         res = core.plan(pose, goal)
                     except PlanningError as e:
                         self._stop()
-                        plan_fail_since = plan_fail_since or now
-                        waited = (now - plan_fail_since).to_sec()
                         rospy.logwarn_throttle(1.0, "orchard_nav: no plan: %s", e)
-                        if waited > self.params.planner_patience:
-                            self.server.set_aborted(result, f"no plan for {waited:.1f} s: {e.status}: {e.message}")
+                        abort = gate.failed(t, f"{e.status}: {e.message}")
+                        if abort:
+                            self.server.set_aborted(result, abort)
                             return
                         rate.sleep()
                         continue
-                    plan_fail_since = None
-                    need_plan = False
+                    gate.planned(t)
+                    blocked_at_plan = core.path_blocked(pose, self.params.blocked_check_distance)
                     path = self._path_msg(res.poses)
                     for pub in self.plan_pubs:
                         pub.publish(path)
+                if gate.planning:  # no plan to follow: wait for the next attempt, stopped
+                    self._stop()
+                    rate.sleep()
+                    continue
                 cmd = core.control(pose, self.velocity)
             mode = _name(cmd.mode)
             if mode == "goal_reached":
                 self._stop()
-                n = sum(replans.values())
-                text = f"goal reached; {n} re-plan(s) " + ", ".join(f"{k}: {v}" for k, v in replans.items())
+                n = sum(gate.replans.values())
+                text = f"goal reached; {n} re-plan(s) " + gate.summary()
                 rospy.loginfo("orchard_nav: %s", text)
                 self.server.set_succeeded(result, text)
                 return
             if mode == "replan":
-                need_plan, cause = True, "lateral error"
+                gate.request("lateral error")
+                cause_reason = cmd.reason
                 self._stop()
             elif mode == "no_valid_command":
                 self._stop()
                 if (now - last_valid).to_sec() > self.params.controller_patience:
                     self.server.set_aborted(result, f"no valid command for {self.params.controller_patience:.1f} s: {cmd.reason}")
                     return
-                need_plan, cause = True, "no valid command"
+                gate.request("no valid command")
+                cause_reason = cmd.reason
+                rospy.logwarn_throttle(1.0, "orchard_nav: no valid command at (%.2f, %.2f, %.2f): %s",
+                                       pose[0], pose[1], pose[2], cmd.reason)
             else:
                 from geometry_msgs.msg import Twist
                 tw = Twist()
                 tw.linear.x, tw.angular.z = float(cmd.v), float(cmd.w)
                 self.cmd_pub.publish(tw)
                 last_valid = now
+                gate.drove()
             if self.local_plan_pub.get_num_connections() > 0 and len(cmd.trajectory):
                 self.local_plan_pub.publish(self._path_msg(np.asarray(cmd.trajectory)[:, :3]))
             fb = MoveBaseFeedback()
