@@ -61,6 +61,9 @@ def test_planner_params_split_drops_adapter_keys_and_rejects_unknown():
 
 def test_nav_params_validate():
     NavParams().validate()
+    p = NavParams(max_planning_retries=-1.0, max_replans=3.0)
+    p.validate()
+    assert (p.max_planning_retries, p.max_replans) == (-1, 3)
     for bad in ({"sensor_timeout": 0.0}, {"controller_frequency": float("nan")}, {"max_replans": -1},
                 {"planner_frequency": -1.0}, {"planner_frequency": float("inf")},
                 {"max_planning_retries": -2}, {"max_planning_retries": 1.5}):

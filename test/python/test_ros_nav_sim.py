@@ -211,6 +211,74 @@ def test_simple_goal_topic_drives_the_robot(sim):
     sim.wait_stopped()
 
 
+def test_simulator_node_interface(sim):
+    """/clock runs, /map is latched (a late subscriber gets it), /scan and /odom in their frames,
+    tf map -> odom -> base_link -> laser."""
+    import rospy
+    import tf2_ros
+    from nav_msgs.msg import OccupancyGrid, Odometry
+    from rosgraph_msgs.msg import Clock
+    from sensor_msgs.msg import LaserScan
+    c0 = rospy.wait_for_message("/clock", Clock, timeout=5.0).clock
+    c1 = rospy.wait_for_message("/clock", Clock, timeout=5.0).clock
+    assert c1 > c0
+    m = rospy.wait_for_message("/map", OccupancyGrid, timeout=5.0)
+    assert m.header.frame_id == "map" and abs(m.info.resolution - 0.05) < 1e-6
+    assert (m.info.width, m.info.height) == (800, 400) and len(m.data) == 800 * 400
+    assert 100 in m.data and 0 in m.data
+    scan = rospy.wait_for_message("/scan", LaserScan, timeout=5.0)
+    assert scan.header.frame_id == "laser" and len(scan.ranges) > 100
+    odom = rospy.wait_for_message("/odom", Odometry, timeout=5.0)
+    assert (odom.header.frame_id, odom.child_frame_id) == ("odom", "base_link")
+    buf = tf2_ros.Buffer()
+    listener = tf2_ros.TransformListener(buf)
+    try:
+        for parent, child in (("map", "odom"), ("odom", "base_link"), ("base_link", "laser"),
+                              ("map", "laser")):
+            assert buf.can_transform(parent, child, rospy.Time(0), rospy.Duration(5.0)), (parent, child)
+        t = buf.lookup_transform("map", "base_link", rospy.Time(0)).transform.translation
+        x, y = sim.pose()
+        assert math.hypot(t.x - x, t.y - y) < 0.05  # noise off: the estimate is the truth
+    finally:
+        listener.unregister()
+
+
+def test_navigation_node_outputs(sim):
+    """~current_goal, ~plan and the planners' topics, move_base/feedback, cmd_vel."""
+    from geometry_msgs.msg import PoseStamped
+    from move_base_msgs.msg import MoveBaseActionFeedback
+    from nav_msgs.msg import Path
+    got = {}
+
+    def keep(name):
+        def cb(m):
+            got[name] = m  # the latest (latched topics give the previous goal first)
+        return cb
+    subs = [sim.rospy.Subscriber("/move_base/" + n, t, keep(n)) for n, t in (
+        ("current_goal", PoseStamped), ("plan", Path), ("ImprovedAStarPlanner/plan", Path),
+        ("ImprovedDWAPlanner/global_plan", Path), ("ImprovedDWAPlanner/local_plan", Path),
+        ("feedback", MoveBaseActionFeedback))]
+    try:
+        time.sleep(1.0)  # the subscriptions connect
+        n_cmds = len(sim.cmds)
+        gx = ahead(sim, 2.0)
+        sim.goal(gx, 2.0)
+        state, text, GoalStatus = sim.wait(30.0)
+        assert state == GoalStatus.SUCCEEDED, text
+        assert len(sim.cmds) > n_cmds
+        assert abs(got["current_goal"].pose.position.x - gx) < 1e-6
+        for n in ("plan", "ImprovedAStarPlanner/plan", "ImprovedDWAPlanner/global_plan"):
+            p = got[n]
+            assert p.header.frame_id == "map" and len(p.poses) > 10, n
+            end = p.poses[-1].pose.position
+            assert math.hypot(end.x - gx, end.y - 2.0) < 0.1, n
+        assert len(got["ImprovedDWAPlanner/local_plan"].poses) > 1
+        assert got["feedback"].feedback.base_position.header.frame_id == "map"
+    finally:
+        for s in subs:
+            s.unregister()
+
+
 def test_goal_inside_a_trunk_is_rejected(sim):
     sim.goal(4.0, 3.0)  # the trunk of row 1, tree 1
     state, text, GoalStatus = sim.wait(10.0)

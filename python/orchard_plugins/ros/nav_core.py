@@ -55,8 +55,11 @@ class NavParams:
             raise ValueError(f"~planner_frequency must be finite and >= 0, got {f!r}")
         for n, lo in (("max_replans", 0), ("max_planning_retries", -1)):
             v = getattr(self, n)
-            if isinstance(v, bool) or not isinstance(v, int) or v < lo:
+            # move_base documents max_planning_retries as "-1.0": an integral float is accepted
+            if (isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v)
+                    or v != int(v) or v < lo):
                 raise ValueError(f"~{n} must be an integer >= {lo}, got {v!r}")
+            setattr(self, n, int(v))
 
 
 #: Causes of a re-plan asked for during a goal (counted against max_replans).

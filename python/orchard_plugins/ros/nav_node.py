@@ -89,7 +89,8 @@ class NavNode:
         self.plan_pubs = [rospy.Publisher("~plan", Path, queue_size=1, latch=True),
                           rospy.Publisher("~ImprovedAStarPlanner/plan", Path, queue_size=1, latch=True)]
         self.local_plan_pub = rospy.Publisher("~ImprovedDWAPlanner/local_plan", Path, queue_size=1)
-        self.dwa_global_pub = rospy.Publisher("~ImprovedDWAPlanner/global_plan", Path, queue_size=1)
+        self.dwa_global_pub = rospy.Publisher("~ImprovedDWAPlanner/global_plan", Path, queue_size=1,
+                                              latch=True)
         rospy.Subscriber("map", OccupancyGrid, self._on_map, queue_size=1)
         rospy.Subscriber("scan", LaserScan, self._on_scan, queue_size=2)
         rospy.Subscriber("odom", Odometry, self._on_odom, queue_size=5)
@@ -315,6 +316,7 @@ class NavNode:
                     path = self._path_msg(res.poses)
                     for pub in self.plan_pubs:
                         pub.publish(path)
+                    self.dwa_global_pub.publish(path)  # the plan the local planner follows
                 if gate.planning:  # no plan to follow: wait for the next attempt, stopped
                     self._stop()
                     rate.sleep()
