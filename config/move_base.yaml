@@ -2,6 +2,9 @@
 # improved_dwa.yaml). planner_frequency 0 plans once per goal: a new global plan comes when the
 # local planner returns false, which ImprovedDWAPlanner does when the lateral error exceeds
 # replan_lateral_error (the paper's feedback re-planning) or when it cannot find a command.
+# sim.launch loads this file into the standalone orchard_nav_node too, which reads
+# controller_frequency, controller_patience, planner_frequency, planner_patience and
+# max_planning_retries with move_base's meaning (it aborts the goal where move_base recovers).
 base_global_planner: orchard_plugins/ImprovedAStarPlanner
 base_local_planner: orchard_plugins/ImprovedDWAPlanner
 controller_frequency: 10.0      # [Hz] the paper's control rate

@@ -89,6 +89,13 @@ def test_sim_launch_wires_the_nodes():
     assert p["/orchard_sim/world/trees_per_row"].value == 19
     assert p["/move_base/ImprovedDWAPlanner/preset"].value == "traditional"
     assert p["/move_base/local_costmap/inflation_layer/inflation_radius"].value == 0.55
+    # the nav node's own parameters as it reads them (NavParams, move_base's names) are valid
+    from orchard_plugins.ros.nav_core import NavParams
+    names = NavParams.__dataclass_fields__
+    nav = NavParams(**{k: p["/move_base/" + k].value for k in names if "/move_base/" + k in p})
+    nav.validate()
+    assert (nav.planner_frequency, nav.planner_patience, nav.max_planning_retries) == (0.0, 5.0, 3)
+    assert nav.sensor_timeout == 1.0
 
 
 def test_bad_argument_value_is_an_error():

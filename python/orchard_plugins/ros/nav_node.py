@@ -12,13 +12,16 @@ Interface (as move_base): the ``move_base`` action (move_base_msgs/MoveBaseActio
 Parameters: the planners' own under ``~ImprovedAStarPlanner/`` and ``~ImprovedDWAPlanner/``
 (config/improved_astar.yaml, improved_dwa.yaml, the move_base plugins' files), costmaps under
 ``~global_costmap/`` and ``~local_costmap/`` (config/costmap.yaml, local_costmap.yaml),
-and the node's: ``NavParams`` fields plus ``~global_frame`` (map) and ``~robot_base_frame``
+and the node's: ``NavParams`` fields (move_base's controller_frequency, planner_frequency,
+planner_patience, max_planning_retries, controller_patience, plus sensor_timeout,
+blocked_check_distance, max_replans) and ``~global_frame`` (map), ``~robot_base_frame``
 (base_link). A goal is aborted with a status text saying why: it is off the map or in an
-obstacle, no plan within planner_patience, no valid command within controller_patience, too
-many re-plans, or a silent ``scan`` / ``odom`` (older than sensor_timeout: the robot is stopped
-first). Cancelling stops the robot. The node re-plans when the DWA reports ``replan`` (lateral
-error above replan_lateral_error), when it has no valid command, and when the next
-blocked_check_distance metres of the plan cross a new lethal cell.
+obstacle, no plan within planner_patience / max_planning_retries, no valid command within
+controller_patience, too many re-plans, or a silent ``scan`` / ``odom`` (older than
+sensor_timeout: the robot is stopped first). Cancelling stops the robot. When it plans and
+re-plans (a new goal; the DWA's ``replan``; no valid command; the next blocked_check_distance
+metres of the plan blocked; periodically at planner_frequency) is ``nav_core.PlanningGate``'s
+decision (docs/ros.md).
 """
 from __future__ import annotations
 
