@@ -334,9 +334,16 @@ class NavNode:
                 self.server.set_succeeded(result, text)
                 return
             if mode == "replan":
-                gate.request("lateral error")
-                cause_reason = cmd.reason
+                # the DWA's trigger: lateral error above replan_lateral_error, or no progress
+                # after an escape (its "blocked")
                 self._stop()
+                if (now - last_valid).to_sec() > self.params.controller_patience:
+                    self.server.set_aborted(result, f"no valid command for {self.params.controller_patience:.1f} s "
+                                                    f"(the local planner asks for a re-plan): {cmd.reason}")
+                    return
+                lateral = abs(cmd.lateral_error) > core.dwa.params.replan_lateral_error
+                gate.request("lateral error" if lateral else "blocked")
+                cause_reason = cmd.reason
             elif mode == "no_valid_command":
                 self._stop()
                 if (now - last_valid).to_sec() > self.params.controller_patience:
