@@ -180,6 +180,15 @@ def test_gate_frequency_throttles_and_renews_the_plan():
     assert g.periodic == 1 and sum(g.replans.values()) == 1
 
 
+def test_gate_new_map_plans_at_once_and_is_not_a_replan():
+    g = _gate(planner_frequency=0.5)
+    assert g.due(0.0) == "new goal"
+    g.planned(0.0)
+    g.new_map()
+    assert g.due(0.1) == "new map"                 # not throttled, not counted
+    assert sum(g.replans.values()) == 0 and g.periodic == 0
+
+
 def test_gate_max_replans():
     g = _gate(max_replans=2)
     g.due(0.0)

@@ -70,7 +70,7 @@ class PlanningGate:
     """When the global planner runs during one goal, and when failing plans abort it: move_base's
     rules, without its recovery behaviours (the goal is aborted where move_base would recover).
 
-    - A new goal is planned at once.
+    - A new goal is planned at once, and so is the goal again on a new map.
     - ``planner_frequency`` > 0: the plan is renewed every 1 / planner_frequency s ("periodic",
       not a re-plan), and no plan runs sooner than that after the previous one: a re-plan asked
       for in between waits for the next period, retries of a failed plan as well.
@@ -107,13 +107,18 @@ class PlanningGate:
         if self.pending is None:
             self.pending = cause
 
+    def new_map(self):
+        """The costmaps were rebuilt (a new /map): plan again at once, as for a new goal."""
+        self.pending = "new map"
+
     def drove(self):
         """A valid command was sent on the current plan."""
         self.acted = True
 
     def due(self, now: float) -> Optional[str]:
         """The cause of the plan to run now, or None. An asked cause returned here is counted."""
-        if self.pending == "new goal" or (self.fail_since is not None and self.pending is None):
+        immediate = ("new goal", "new map")
+        if self.pending in immediate or (self.fail_since is not None and self.pending is None):
             cause = self.pending or "retry"
         elif self.pending is not None:
             cause = self.pending
@@ -122,7 +127,7 @@ class PlanningGate:
         else:
             return None
         ref = self._last_try if self.fail_since is not None else self.last_plan
-        if cause != "new goal" and ref is not None:
+        if cause not in immediate and ref is not None:
             if self.period > 0 and now - ref < self.period:
                 return None
             if self.period == 0 and self.fail_since is None and not self.acted:

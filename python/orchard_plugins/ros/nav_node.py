@@ -258,6 +258,7 @@ class NavNode:
         gate = PlanningGate(self.params, self._goal_start.to_sec())
         cause_reason = ""
         blocked_at_plan = False   # the plan was already blocked when made: do not ask again
+        plan_core = None          # the NavCore the plan was made on
         last_valid = rospy.get_rostime()
         while True:
             if rospy.is_shutdown():
@@ -288,6 +289,10 @@ class NavNode:
             t = now.to_sec()
             with self.lock:
                 core = self.core
+                if core is not plan_core:  # a new /map rebuilt the costmaps: the plan is gone
+                    if plan_core is not None:
+                        gate.new_map()
+                    plan_core = core
                 if (not gate.planning and not blocked_at_plan
                         and core.path_blocked(pose, self.params.blocked_check_distance)):
                     gate.request("blocked")
@@ -300,7 +305,7 @@ class NavNode:
                         rospy.logwarn("orchard_nav: %s", too_many)
                         self.server.set_aborted(result, too_many)
                         return
-                    if cause in REPLAN_CAUSES:
+                    if cause in REPLAN_CAUSES or cause == "new map":
                         rospy.loginfo("orchard_nav: re-planning (%s) at (%.2f, %.2f, %.2f)%s", cause,
                                       pose[0], pose[1], pose[2], (": " + cause_reason) if cause_reason else "")
                     try:
