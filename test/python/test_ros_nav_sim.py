@@ -66,6 +66,7 @@ class Robot:
         from std_msgs.msg import String, UInt32
 
         self.rospy = rospy
+        self.launch = launch
         self.lock = threading.Lock()
         self.truth = None
         self.cmds = []        # (wall time, v, w)
@@ -298,9 +299,9 @@ def test_move_base_action_goal_is_reached(sim):
     gx = ahead(sim, 5.0)
     sim.goal(gx, 2.0)
     state, text, GoalStatus = sim.wait(40.0)
-    assert state == GoalStatus.SUCCEEDED, text
+    assert state == GoalStatus.SUCCEEDED, "state %d: %s\n%s" % (state, text, sim.launch.tail())
     x, y = sim.pose()
-    assert math.hypot(x - gx, y - 2.0) < 0.25
+    assert math.hypot(x - gx, y - 2.0) < 0.25, ((x, y), gx, sim.launch.tail())
     assert sim.collisions == 0
     assert sim.plans > plans  # the plan was published
     sim.wait_zero_cmd()  # stopped at the goal
