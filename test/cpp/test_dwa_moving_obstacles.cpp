@@ -8,24 +8,12 @@
 
 #include "orchard_plugins/improved_dwa.h"
 
+#include "dwa_test_scene.h"
+
 using namespace orchard_plugins;
+using orchard_plugins::test_support::Scene;
 
 namespace {
-// An empty 4 x 4 m window around the robot at the origin, a straight path along +x.
-struct Scene {
-  std::vector<std::uint8_t> cells = std::vector<std::uint8_t>(80 * 80, 0);
-  GridView grid;
-  std::vector<double> path;
-  Scene() {
-    grid = GridView(cells.data(), 80, 80, 0.05, -2.0, -2.0);
-    for (int i = 0; i <= 200; ++i) {
-      path.push_back(0.05 * i);
-      path.push_back(0.0);
-      path.push_back(0.0);
-    }
-  }
-  std::size_t n() const { return path.size() / 3; }
-};
 
 DWAParams improvedNoThreat() {
   DWAParams p;

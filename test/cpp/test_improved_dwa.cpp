@@ -8,25 +8,11 @@
 
 #include "orchard_plugins/improved_dwa.h"
 
-using namespace orchard_plugins;
+#include "dwa_test_scene.h"
 
-namespace {
-struct Scene {
-  std::vector<std::uint8_t> cells = std::vector<std::uint8_t>(80 * 80, 0);
-  GridView grid;
-  std::vector<double> path;
-  std::vector<Obstacle> none;
-  Scene() {
-    grid = GridView(cells.data(), 80, 80, 0.05, -2.0, -2.0);
-    for (int i = 0; i <= 200; ++i) {
-      path.push_back(0.05 * i);
-      path.push_back(0.0);
-      path.push_back(0.0);
-    }
-  }
-  std::size_t n() const { return path.size() / 3; }
-};
-}  // namespace
+using namespace orchard_plugins;
+using orchard_plugins::test_support::Scene;
+
 
 TEST(ImprovedDWA, CommandStaysInsideTheDynamicWindowAndSpeedLimits) {
   Scene s;
