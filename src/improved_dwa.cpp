@@ -302,6 +302,17 @@ bool ImprovedDWA::stopIsSafe(const Pose2D& pose, double v, const Obstacle& o, bo
   return true;
 }
 
+bool ImprovedDWA::isMoving(const Obstacle& o) const {
+  return o.finite() && std::hypot(o.vx, o.vy) >= params_.moving_speed_min;
+}
+
+bool ImprovedDWA::stopClearOfMovingTracks(const Pose2D& pose, double v, const std::vector<Obstacle>& obstacles,
+                                          bool nominal) const {
+  for (const Obstacle& o : obstacles)
+    if (isMoving(o) && !stopIsSafe(pose, v, o, nominal)) return false;
+  return true;
+}
+
 void ImprovedDWA::updateThreat(double T, DWAResult& out) {
   const DWAParams& p = params_;
   threat_timer_ += p.controller_period;
@@ -642,8 +653,7 @@ void ImprovedDWA::compute(const DistanceField& field, const GridView& grid, cons
       for (std::size_t i = 0; i < obstacles.size(); ++i) {
         const Obstacle& o = obstacles[i];
         if (!o.finite()) continue;
-        const bool relevant = static_cast<int>(i) == out.threat_obstacle ||
-                              (p.use_terminal_check && std::hypot(o.vx, o.vy) >= p.moving_speed_min);
+        const bool relevant = static_cast<int>(i) == out.threat_obstacle || (p.use_terminal_check && isMoving(o));
         if (!relevant) continue;
         if (!stopIsSafe(pose, v, o)) stop_unsafe = true;
         else if (!stopIsSafe(next, v_next, o)) next_unsafe = true;
@@ -667,8 +677,7 @@ void ImprovedDWA::compute(const DistanceField& field, const GridView& grid, cons
   bool moving_near = false;
   if (p.use_terminal_check) {
     for (const Obstacle& o : obstacles)
-      moving_near = moving_near || (o.finite() && std::hypot(o.vx, o.vy) >= p.moving_speed_min &&
-                                    std::hypot(o.x - pose.x, o.y - pose.y) <= p.threat_range);
+      moving_near = moving_near || (isMoving(o) && std::hypot(o.x - pose.x, o.y - pose.y) <= p.threat_range);
   }
   if (p.use_rotate_in_place && (threat_level_ != ThreatLevel::kNone || moving_near)) rotating_ = false;
   else if (p.use_rotate_in_place) {
@@ -709,13 +718,9 @@ void ImprovedDWA::compute(const DistanceField& field, const GridView& grid, cons
   // the robot stops (the window's gentler braking was not enough); only when it is not does it
   // try to pass ahead.
   if (best < 0 && p.use_pass_ahead && win.v_max > 0.0) {
-    bool any_moving = false, stop_safe = true;
-    for (const Obstacle& o : obstacles) {
-      if (!o.finite() || std::hypot(o.vx, o.vy) < p.moving_speed_min) continue;
-      any_moving = true;
-      stop_safe = stop_safe && stopIsSafe(pose, v, o);
-    }
-    if (any_moving && stop_safe) {
+    const bool any_moving = std::any_of(obstacles.begin(), obstacles.end(),
+                                        [this](const Obstacle& o) { return isMoving(o); });
+    if (any_moving && stopClearOfMovingTracks(pose, v, obstacles, false)) {
       stop_latched_ = threat_level_ != ThreatLevel::kNone;
       stopWith(DWAMode::kStop, "a moving obstacle blocks every sample, stopping here is clear of it: emergency stop", out);
       return finish();
@@ -731,11 +736,7 @@ void ImprovedDWA::compute(const DistanceField& field, const GridView& grid, cons
     // off) still separates a command that clears the track from one that does not, and any
     // motion that keeps clear beats standing in its way.
     if (best < 0 && any_moving && (p.obstacle_margin > 0.0 || p.prediction_margin_rate > 0.0)) {
-      bool nominal_stop_safe = true;
-      for (const Obstacle& o : obstacles)
-        if (o.finite() && std::hypot(o.vx, o.vy) >= p.moving_speed_min)
-          nominal_stop_safe = nominal_stop_safe && stopIsSafe(pose, v, o, true);
-      if (nominal_stop_safe) {
+      if (stopClearOfMovingTracks(pose, v, obstacles, true)) {
         stop_latched_ = threat_level_ != ThreatLevel::kNone;
         stopWith(DWAMode::kStop, "no command keeps the margin of a moving obstacle, stopping here clears its nominal prediction: emergency stop", out);
         return finish();

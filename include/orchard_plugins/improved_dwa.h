@@ -207,6 +207,11 @@ class ImprovedDWA {
   /// False when the robot, braked to a stop, would still be in the obstacle's swept path
   /// (with the moving-track margins unless `nominal`).
   bool stopIsSafe(const Pose2D& pose, double v, const Obstacle& o, bool nominal = false) const;
+  /// A finite track at least moving_speed_min fast (the terminal check's "moving").
+  bool isMoving(const Obstacle& o) const;
+  /// True when no track is moving, or an emergency stop from here is clear of every moving one.
+  bool stopClearOfMovingTracks(const Pose2D& pose, double v, const std::vector<Obstacle>& obstacles,
+                               bool nominal) const;
 
   DWAParams params_;
   std::string param_error_;
