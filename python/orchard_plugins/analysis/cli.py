@@ -93,6 +93,7 @@ def register(subparsers):
 
 def run(args):
     from ..bagio import BagError
+    from ..outdir import prepare_output_dir
     from .analyze import AnalysisOptions, analyze_bag
     from .mapio import MapError
     from .report import write_report
@@ -106,14 +107,15 @@ def run(args):
         max_latency=args.max_latency, cmd_timeout=args.cmd_timeout,
         stop_speed=args.stop_speed, stop_min_duration=args.stop_min_duration,
         oscillation_threshold=args.oscillation_threshold, progress=args.progress)
+    bag = Path(args.bag)
+    out = Path(args.out) if args.out else bag.with_name(bag.stem + "_analysis")
     try:
         opt.validate()
+        prepare_output_dir(out)  # a bad --out is found before the bag is read
         result = analyze_bag(args.bag, opt)
     except (BagError, MapError, ValueError) as err:
         print(f"orchard-nav analyze: {err}", file=sys.stderr)
         return 2
-    bag = Path(args.bag)
-    out = Path(args.out) if args.out else bag.with_name(bag.stem + "_analysis")
     write_report(result, out, plots=args.plots)
     for p in result.problems:
         print(f"warning: {p}", file=sys.stderr)

@@ -1,8 +1,11 @@
 """``orchard-nav bench`` and ``orchard-nav demo``.
 
 ``bench SCENARIO.yaml``: every configuration of the scenario over the same seeds, in parallel
-worker processes, then results.json, report.md, plots and (``--bags K``) ROS 1 bags of the first
-K seeds into ``--out`` (default ``reports/<scenario>/``).
+worker processes (or on a Ray cluster, ``--ray``), then results.json, report.md, plots and
+(``--bags K``) ROS 1 bags of the first K seeds into ``--out`` (default ``reports/<scenario>/``).
+Every finished episode is appended to ``OUT/episodes.jsonl`` at once; Ctrl-C writes a partial
+report and ``--resume OUT`` runs only the missing episodes. ``bench SUITE.yaml``: every scenario
+of a suite, one combined report (:mod:`.suite`).
 
 ``demo``: the paper's multi-point orchard run with a lateral cut-in (``scenarios/demo.yaml``),
 both configurations; prints the comparison table, writes the picture of the run and a bag per
@@ -68,29 +71,42 @@ def _print_table(doc, figures, file=None):
     print(format_table(doc, figures), file=file or sys.stdout)
 
 
-def _run(scenario_path, *, episodes, jobs, out, configs, bags, plots, progress, command,
-         figures=None) -> int:
-    from .report import _timing, check_goals, write_all
-    from .runner import run_benchmark
-    from .scenario import ScenarioError, load_scenario
+INTERRUPTED = 130  # exit status after Ctrl-C (128 + SIGINT), with the partial report written
 
-    try:
-        scenario = load_scenario(scenario_path)
-    except ScenarioError as exc:
-        print(f"orchard-nav: {exc}", file=sys.stderr)
-        return 2
-    out_dir = pathlib.Path(out) if out else pathlib.Path("reports") / scenario.name
-    names = [c.strip() for c in configs.split(",") if c.strip()] if configs else None
-    try:
-        bench = run_benchmark(scenario, episodes=episodes, jobs=jobs, configs=names, bags=bags,
-                              bag_dir=str(out_dir / "bags"), traces=1, progress=progress)
-    except ValueError as exc:
-        print(f"orchard-nav: {exc}", file=sys.stderr)
-        return 2
-    doc = write_all(bench, out_dir, plots=plots, command=command, goals=scenario.goals)
+
+def _fail(message) -> int:
+    print(f"orchard-nav: {message}", file=sys.stderr)
+    return 2
+
+
+def _out_and_store(out, resume, default):
+    """The checked output folder and its episode store (before any episode runs)."""
+    from ..outdir import prepare_output_dir
+    from .store import EpisodeStore
+
+    if resume and out and pathlib.Path(out) != pathlib.Path(resume):
+        raise ValueError(f"--resume {resume} and --out {out}: a resumed run writes into the "
+                         f"folder it resumes; give one of them")
+    option = "--resume" if resume else "--out"
+    if resume and not pathlib.Path(resume).is_dir():
+        raise ValueError(f"--resume {resume}: no such folder (resume the --out of an earlier run)")
+    out_dir = prepare_output_dir(resume or out or default, option)
+    return out_dir, EpisodeStore(out_dir, resume=bool(resume))
+
+
+def _engine(jobs, ray):
+    from .engines import make_engine
+
+    return make_engine(jobs, ray)
+
+
+def _print_scenario(bench, doc, out_dir, figures, plots):
+    from .report import _timing, check_goals
+
+    scenario = bench.scenario
     n = len(bench.seeds)
     print(f"{scenario.name}: {n} episode(s) x {len(bench.results)} configuration(s) in "
-          f"{bench.wall_s:.1f} s with {bench.jobs} job(s) ({_timing(bench)})")
+          f"{bench.wall_s:.1f} s on {bench.engine} ({_timing(bench)})")
     _print_table(doc, figures if figures is not None else scenario.figures)
     for name, cfg in doc["configs"].items():
         fails = cfg["summary"]["failures"]
@@ -98,17 +114,124 @@ def _run(scenario_path, *, episodes, jobs, out, configs, bags, plots, progress, 
             shown = ", ".join(f"seed {f['seed']}: {f['cause']}" for f in fails[:5])
             more = f" (+{len(fails) - 5} more)" if len(fails) > 5 else ""
             print(f"{name}: {len(fails)} failed: {shown}{more}")
-    if scenario.goals:
+    if scenario.goals and not bench.partial:
         for fig, goal, value, met, _ in check_goals(doc, scenario.goals):
             shown = "-" if value is None else f"{value:.4g}"
             verdict = "-" if met is None else ("met" if met else "MISSED")
             print(f"goal {fig} {goal}: {shown} {verdict}")
-    bags_written = [r.bag for res in bench.results.values() for r in res if r.bag]
     print(f"report: {out_dir / 'report.md'}  results: {out_dir / 'results.json'}")
     if plots:
         print(f"plots: {out_dir}/*.png")
-    for b in bags_written:
+    for b in [r.bag for res in bench.results.values() for r in res if r.bag]:
         print(f"bag: {b}")
+
+
+def _run(scenario_path, *, episodes, jobs, out, configs, bags, plots, progress, command,
+         figures=None, resume=None, ray=None) -> int:
+    from .engines import EngineError
+    from .report import write_all
+    from .runner import run_benchmark
+    from .scenario import ScenarioError
+    from .store import StoreError
+    from .suite import load_any
+
+    try:
+        suite, scenario = load_any(scenario_path)
+    except ScenarioError as exc:
+        return _fail(exc)
+    if suite is not None:
+        return _run_suite(suite, episodes=episodes, jobs=jobs, out=out, configs=configs,
+                          plots=plots, progress=progress, command=command, resume=resume,
+                          ray=ray, bags=bags)
+    names = [c.strip() for c in configs.split(",") if c.strip()] if configs else None
+    try:
+        out_dir, store = _out_and_store(out, resume, pathlib.Path("reports") / scenario.name)
+        with store, _engine(jobs, ray) as engine:
+            bench = run_benchmark(scenario, episodes=episodes, configs=names, bags=bags,
+                                  bag_dir=str(out_dir / "bags"), traces=1, progress=progress,
+                                  store=store, engine=engine)
+    except (ValueError, EngineError, StoreError) as exc:
+        return _fail(exc)
+    doc = write_all(bench, out_dir, plots=plots, command=command, goals=scenario.goals)
+    _print_scenario(bench, doc, out_dir, figures, plots)
+    if bench.partial:
+        print(f"PARTIAL: interrupted; {out_dir / 'episodes.jsonl'} keeps every finished episode; "
+              f"continue with: {command} --resume {out_dir}", file=sys.stderr)
+        return INTERRUPTED
+    return 0
+
+
+def _run_suite(suite, *, episodes, jobs, out, configs, plots, progress, command, resume, ray,
+               bags) -> int:
+    """Every scenario of a suite in one run: per-scenario reports in OUT/<scenario>/, the
+    combined report.md and results.json in OUT/."""
+    import time
+
+    from .engines import EngineError
+    from .report import write_all
+    from .runner import collect, run_tasks, scenario_tasks, select_configs
+    from .store import StoreError, clean
+    from .report import write_results
+    from .suite import combined_for, combined_markdown
+
+    names = [c.strip() for c in configs.split(",") if c.strip()] if configs else None
+    try:
+        plan = []
+        for e in suite.entries:
+            sel = select_configs(e.scenario, names)
+            plan.append((e, sel, e.scenario.seeds(episodes or e.episodes)))
+        out_dir, store = _out_and_store(out, resume, pathlib.Path("reports") / suite.name)
+        tasks = []
+        for e, sel, seeds in plan:
+            tasks += scenario_tasks(e.scenario, seeds=seeds, configs=sel, bags=bags,
+                                    bag_dir=str(out_dir / e.scenario.name / "bags"))
+        start = time.perf_counter()
+        with store, _engine(jobs, ray) as engine:
+            results, interrupted = run_tasks(tasks, engine=engine, store=store,
+                                             progress=progress, desc=suite.name)
+    except (ValueError, EngineError, StoreError) as exc:
+        return _fail(exc)
+    wall = time.perf_counter() - start
+    docs, partial = {}, interrupted
+    for e, sel, seeds in plan:
+        bench = collect(e.scenario, seeds, sel, tasks, results, interrupted=interrupted,
+                        wall_s=wall, engine=engine)
+        partial = partial or bench.partial
+        sub = out_dir / e.scenario.name
+        docs[e.scenario.name] = write_all(bench, sub, plots=plots, command=command,
+                                          goals=e.scenario.goals)
+        _print_scenario(bench, docs[e.scenario.name], sub, None, plots)
+    all_configs = list(dict.fromkeys(c for _, sel, _ in plan for c in sel))
+    table = combined_markdown(suite, docs, all_configs)
+    doc = {"suite": suite.name, "source": suite.source,
+           "scenarios": {e.scenario.name: {"file": e.scenario.source, "weight": e.weight,
+                                           "episodes": len(seeds), "results": f"{e.scenario.name}/results.json"}
+                         for e, _, seeds in plan},
+           "combined": {c: combined_for(suite, docs, c) for c in all_configs}}
+    if partial:
+        doc["partial"] = True
+    write_results(clean(doc), out_dir / "results.json")
+    done = sum(r is not None for r in results)
+    lines = [f"# suite {suite.name}", ""]
+    if partial:
+        lines += [f"**PARTIAL: interrupted, {done} of {len(tasks)} episodes finished**; "
+                  f"`--resume` with the same --out runs the missing ones.", ""]
+    lines += ([suite.description, ""] if suite.description else []) + [
+        f"- suite file: `{suite.source}`", f"- wall time {wall:.1f} s on {engine.name}",
+        f"- command: `{command}`", "",
+        "Per scenario and weighted over the suite (weights from the suite file); time to goal "
+        "over successful episodes, divided by the scenario's nominal time. Each scenario's full "
+        "report is in its folder.", "", table, ""]
+    lines += [f"- [{e.scenario.name}]({e.scenario.name}/report.md)" for e in suite.entries]
+    (out_dir / "report.md").write_text("\n".join(lines) + "\n")
+    print(f"suite {suite.name}: {done} of {len(tasks)} episode(s) in {wall:.1f} s on "
+          f"{engine.name}")
+    print(table)
+    print(f"report: {out_dir / 'report.md'}  results: {out_dir / 'results.json'}")
+    if partial:
+        print(f"PARTIAL: interrupted; continue with: {command} --resume {out_dir}",
+              file=sys.stderr)
+        return INTERRUPTED
     return 0
 
 
@@ -117,7 +240,7 @@ def _command_line(name: str, args) -> str:
     parts = ["orchard-nav", name]
     if name == "bench":
         parts.append(str(args.scenario))
-    for opt in ("episodes", "jobs", "out", "configs", "bags"):
+    for opt in ("episodes", "jobs", "out", "configs", "bags", "ray"):
         value = getattr(args, opt, None)
         if value is not None and not (opt == "bags" and value == 0):
             parts += [f"--{opt}", str(value)]
@@ -130,7 +253,7 @@ def cmd_bench(args) -> int:
     command = _command_line("bench", args)
     return _run(args.scenario, episodes=args.episodes, jobs=args.jobs, out=args.out,
                 configs=args.configs, bags=args.bags, plots=not args.no_plots,
-                progress=not args.quiet, command=command)
+                progress=not args.quiet, command=command, resume=args.resume, ray=args.ray)
 
 
 def cmd_demo(args) -> int:
@@ -141,8 +264,20 @@ def cmd_demo(args) -> int:
         return 2
     command = _command_line("demo", args)
     return _run(path, episodes=args.episodes, jobs=args.jobs,
-                out=args.out or "reports/demo", configs=None, bags=1, plots=not args.no_plots,
-                progress=not args.quiet, command=command)
+                out=None if args.resume else (args.out or "reports/demo"), configs=None, bags=1,
+                plots=not args.no_plots, progress=not args.quiet, command=command,
+                resume=args.resume)
+
+
+def add_run_options(parser, ray: bool = True) -> None:
+    """``--resume DIR`` and ``--ray ADDRESS`` (bench and sweep)."""
+    parser.add_argument("--resume", default=None, metavar="DIR",
+                        help="continue an interrupted run in DIR: its episodes.jsonl is kept and "
+                             "only the missing episodes run")
+    if ray:
+        parser.add_argument("--ray", default=None, metavar="ADDRESS",
+                            help="run the episodes on the Ray cluster at ADDRESS (HOST:PORT of "
+                                 "'ray start --head', or 'auto'); needs the [cluster] extra")
 
 
 def register(subparsers) -> None:
@@ -151,7 +286,7 @@ def register(subparsers) -> None:
         "bench", help="run a scenario benchmark (every configuration, same seeds)",
         description="Run every planner configuration of a scenario over the same seed list "
                     "and write report.md, results.json, plots and bags.")
-    bench.add_argument("scenario", help="scenario YAML file (see docs/benchmarks.md)")
+    bench.add_argument("scenario", help="scenario or suite YAML file (see docs/benchmarks.md)")
     bench.add_argument("--episodes", type=_positive_int, default=None,
                        help="episodes per configuration (default: the file's)")
     bench.add_argument("--jobs", type=_positive_int, default=2,
@@ -163,6 +298,7 @@ def register(subparsers) -> None:
                        help="record ROS 1 bags of the first K seeds of every configuration")
     bench.add_argument("--no-plots", action="store_true", help="skip the plots")
     bench.add_argument("--quiet", action="store_true", help="no progress bar")
+    add_run_options(bench)
     bench.set_defaults(func=cmd_bench)
 
     demo = subparsers.add_parser(
@@ -176,6 +312,8 @@ def register(subparsers) -> None:
     demo.add_argument("--jobs", type=_positive_int, default=2, help="worker processes (default 2)")
     demo.add_argument("--no-plots", action="store_true", help="skip the plots")
     demo.add_argument("--quiet", action="store_true", help="no progress bar")
+    demo.add_argument("--resume", default=None, metavar="DIR",
+                      help="continue an interrupted run in DIR (runs only the missing episodes)")
     demo.set_defaults(func=cmd_demo)
 
 

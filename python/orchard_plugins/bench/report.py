@@ -1,14 +1,13 @@
 """Reports of a benchmark run: results.json, report.md, plots and the console table.
 
 ``results.json`` is exactly ``{"scenario": NAME, "configs": {CONFIG: {"summary": {...},
-"episodes": [{...}, ...]}}}``: every figure of :data:`~.metrics.FIGURES` per episode (with its
+"episodes": [{...}, ...]}}}``, plus ``"partial": true`` when the run was interrupted: every figure of :data:`~.metrics.FIGURES` per episode (with its
 seed, outcome and cause) and, in the summary, each figure's mean with ``<figure>_ci95`` beside it
 (``None`` where no episode has the figure; JSON has no NaN).
 """
 from __future__ import annotations
 
 import json
-import math
 import pathlib
 from typing import Any, Dict, List, Optional, Sequence
 
@@ -16,6 +15,7 @@ import numpy as np
 
 from .metrics import FIGURES, RATE_FIGURES, WORST_FIGURES, summarize
 from .runner import BenchResult
+from .store import clean
 
 __all__ = ["FIGURE_LABELS", "build_results", "write_results", "write_report", "write_plots",
            "format_table", "table_markdown", "check_goals", "goals_markdown", "failures_markdown",
@@ -43,28 +43,16 @@ FIGURE_LABELS = {
 }
 
 
-def _clean(value: Any) -> Any:
-    """JSON-safe: NaN/inf -> None, numpy scalars and arrays -> Python."""
-    if isinstance(value, dict):
-        return {str(k): _clean(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [_clean(v) for v in value]
-    if isinstance(value, np.ndarray):
-        return _clean(value.tolist())
-    if isinstance(value, np.generic):
-        value = value.item()
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    return value
-
-
 def build_results(bench: BenchResult) -> Dict[str, Any]:
     """The results.json document of a run."""
     configs = {}
     for name, episodes in bench.results.items():
         eps = [dict(r.figures) for r in episodes]
         configs[name] = {"summary": summarize(eps), "episodes": eps}
-    return _clean({"scenario": bench.scenario.name, "configs": configs})
+    doc = {"scenario": bench.scenario.name, "configs": configs}
+    if bench.partial:  # interrupted: some episodes missing (an uninterrupted run has no key)
+        doc["partial"] = True
+    return clean(doc)
 
 
 def write_results(doc: Dict[str, Any], path) -> pathlib.Path:
@@ -247,11 +235,19 @@ def results_section(doc: Dict[str, Any], scenario, command: str, note: str = "")
     return "\n".join(parts)
 
 
+def partial_note(bench: BenchResult) -> List[str]:
+    """The banner of an interrupted run's report."""
+    done = sum(len(v) for v in bench.results.values())
+    return [f"**PARTIAL: interrupted, {done} of {bench.expected} episodes finished**; "
+            f"`--resume` with the same --out runs the missing ones.", ""]
+
+
 def write_report(bench: BenchResult, doc: Dict[str, Any], path, *, command: str = "",
                  goals: Optional[Dict[str, str]] = None, plots: Sequence[str] = ()) -> pathlib.Path:
     sc = bench.scenario
     n = len(bench.seeds)
-    lines = [f"# {sc.name}", ""] + ([sc.description, ""] if sc.description else []) + [
+    lines = [f"# {sc.name}", ""] + (partial_note(bench) if bench.partial else []) + \
+        ([sc.description, ""] if sc.description else []) + [
              f"- scenario file: `{sc.source}`",
              f"- episodes: {n} per configuration, seeds {bench.seeds[0]}..{bench.seeds[-1]} "
              f"(the same for every configuration)" if n else "- episodes: 0",

@@ -1,24 +1,29 @@
-"""Parallel episode runner: every configuration of a scenario over the same seed list.
+"""Episode runner: every configuration of a scenario (or of every scenario of a suite) over the
+same seed list.
 
-Episodes run in worker processes started with the ``spawn`` method (safe with threads, the same on
-every platform); each worker loads the scenario once and runs (configuration, seed) tasks through
-:func:`orchard_plugins.bench.sim_adapter.run_one`. An episode that raises is kept as an
-``error`` outcome with the exception as its cause, so no episode is ever dropped from a report.
+The unit of work is a :class:`Task` (scenario, configuration, seed); an engine
+(:mod:`.engines`: the local process pool by default, or a Ray cluster) runs
+:func:`run_task` on each and hands back an :class:`EpisodeResult` as it finishes. An episode that
+raises is kept as an ``error`` outcome with the exception as its cause, so no episode is ever
+dropped from a report.
+
+With an :class:`~.store.EpisodeStore`, every finished episode is appended to ``episodes.jsonl``
+at once, episodes already there are not run again (``--resume``), and a Ctrl-C returns what has
+finished with ``partial=True`` instead of losing it.
 """
 from __future__ import annotations
 
-import multiprocessing as mp
 import time
 import traceback
-from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass, field
-from typing import Any, Dict, List, Optional, Sequence
+from typing import Any, Callable, Dict, List, Optional, Sequence
 
 from tqdm import tqdm
 
 from .scenario import Scenario
 
-__all__ = ["EpisodeResult", "BenchResult", "run_benchmark", "select_configs"]
+__all__ = ["Task", "EpisodeResult", "BenchResult", "run_task", "run_tasks", "run_benchmark",
+           "scenario_tasks", "collect", "select_configs"]
 
 
 @dataclass
@@ -37,15 +42,33 @@ class EpisodeResult:
     cpu_s: float = 0.0
 
 
+@dataclass(frozen=True)
+class Task:
+    """One episode to run: configuration ``config`` of ``scenario`` with ``seed``."""
+
+    scenario: Scenario
+    config: str
+    seed: int
+    bag: Optional[str] = None
+    keep_trace: bool = False
+    planners: Optional[Callable] = None
+
+
 @dataclass
 class BenchResult:
-    """Every episode of a run, by configuration (each list in seed order)."""
+    """Every episode of a run of one scenario, by configuration (each list in seed order).
+
+    ``partial``: the run was interrupted and some episodes are missing (``expected`` is how
+    many the complete run has)."""
 
     scenario: Scenario
     seeds: List[int]
     results: Dict[str, List[EpisodeResult]] = field(default_factory=dict)
     wall_s: float = 0.0
     jobs: int = 1
+    partial: bool = False
+    expected: int = 0
+    engine: str = ""
 
 
 def select_configs(scenario: Scenario, names: Optional[Sequence[str]]) -> List[str]:
@@ -59,43 +82,125 @@ def select_configs(scenario: Scenario, names: Optional[Sequence[str]]) -> List[s
     return list(names)
 
 
-_WORKER: Dict[str, Any] = {}
-
-
-def _init_worker(scenario: Scenario, planners):
-    _WORKER["scenario"] = scenario
-    _WORKER["planners"] = planners
-
-
-def _run_task(config: str, seed: int, bag_path: Optional[str], keep_trace: bool,
-              scenario: Optional[Scenario] = None, planners=None) -> EpisodeResult:
+def run_task(task: Task) -> EpisodeResult:
+    """Run one episode (in whatever process the engine chose)."""
     from . import sim_adapter
 
-    if scenario is None:
-        scenario, planners = _WORKER["scenario"], _WORKER["planners"]
     start, cpu = time.perf_counter(), time.process_time()
     try:
         figures, trace, decision_ms, bag = sim_adapter.run_one(
-            scenario, config, seed, bag_path=bag_path, keep_trace=keep_trace, planners=planners)
+            task.scenario, task.config, task.seed, bag_path=task.bag, keep_trace=task.keep_trace,
+            planners=task.planners)
     except Exception as exc:  # the episode is reported with its cause, never dropped
         last = traceback.extract_tb(exc.__traceback__)[-1]
         figures = sim_adapter.error_figures(
             f"error:{type(exc).__name__}: {exc} ({last.filename.rsplit('/', 1)[-1]}:"
             f"{last.lineno})")
         trace, decision_ms, bag = None, None, None
-    figures = {"seed": int(seed), **figures}
-    return EpisodeResult(config, int(seed), figures, trace, decision_ms, bag,
+    figures = {"seed": int(task.seed), **figures}
+    return EpisodeResult(task.config, int(task.seed), figures, trace, decision_ms, bag,
                          time.perf_counter() - start, time.process_time() - cpu)
+
+
+def _worker_error(task: Task, exc: BaseException) -> EpisodeResult:
+    from . import sim_adapter
+
+    figures = {"seed": int(task.seed), **sim_adapter.error_figures(
+        f"error:worker:{type(exc).__name__}: {exc}")}
+    return EpisodeResult(task.config, int(task.seed), figures)
+
+
+def _from_record(rec: Dict[str, Any]) -> EpisodeResult:
+    return EpisodeResult(rec["config"], int(rec["seed"]), rec["figures"], None,
+                         rec.get("decision_ms"), rec.get("bag"), float(rec.get("wall_s", 0.0)),
+                         float(rec.get("cpu_s", 0.0)))
+
+
+def run_tasks(tasks: Sequence[Task], *, engine=None, store=None, progress: bool = True,
+              desc: str = "episodes", on_result: Optional[Callable] = None):
+    """Run ``tasks`` on ``engine`` (default: 2 local jobs); returns (results in task order with
+    None for an episode that did not finish, interrupted flag).
+
+    Episodes already in ``store`` are taken from it; every new one is appended to it as it
+    finishes (figures as stored, so a resumed run reports the same values). ``on_result(task,
+    result)`` is called for each finished episode (e.g. to update a progress bar's text).
+    """
+    from .engines import LocalEngine
+    from .store import roundtrip
+
+    if engine is None:
+        with LocalEngine(2) as engine:
+            return run_tasks(tasks, engine=engine, store=store, progress=progress, desc=desc,
+                             on_result=on_result)
+    out: List[Optional[EpisodeResult]] = [None] * len(tasks)
+    todo = []
+    for i, task in enumerate(tasks):
+        rec = store.get(task.scenario, task.config, task.seed) if store is not None else None
+        if rec is not None:
+            out[i] = _from_record(rec)
+        else:
+            todo.append(i)
+    bar = tqdm(total=len(tasks), initial=len(tasks) - len(todo), desc=desc, unit="ep",
+               disable=not progress, dynamic_ncols=True)
+    interrupted = False
+    runs = engine.run([tasks[i] for i in todo], _worker_error)
+    try:
+        for j, res in runs:
+            i = todo[j]
+            res.figures = roundtrip(res.figures)
+            worker_died = str(res.figures.get("cause", "")).startswith("error:worker:")
+            if store is not None and not worker_died:  # a dead worker's episode is run again
+                store.append(tasks[i].scenario, res)
+            out[i] = res
+            bar.update(1)
+            if on_result is not None:
+                on_result(tasks[i], res)
+    except KeyboardInterrupt:
+        interrupted = True
+    finally:
+        runs.close()
+        bar.close()
+    return out, interrupted
+
+
+def scenario_tasks(scenario: Scenario, *, seeds: Sequence[int], configs: Sequence[str],
+                   bags: int = 0, bag_dir: Optional[str] = None, traces: int = 1,
+                   planners=None) -> List[Task]:
+    """Every (configuration, seed) task of one scenario, seed by seed."""
+    if bags and not bag_dir:
+        raise ValueError("bags > 0 needs a bag_dir")
+    tasks = []
+    for i, seed in enumerate(seeds):
+        for name in configs:
+            bag = f"{bag_dir}/{name}_seed{seed}.bag" if i < bags else None
+            tasks.append(Task(scenario, name, int(seed), bag, i < traces, planners))
+    return tasks
+
+
+def collect(scenario: Scenario, seeds, configs, tasks, results, *, interrupted: bool, wall_s: float,
+            engine) -> BenchResult:
+    """The :class:`BenchResult` of one scenario from its tasks' results (missing ones left out)."""
+    out = BenchResult(scenario, list(seeds), {n: [] for n in configs},
+                      jobs=getattr(engine, "workers", 1), engine=getattr(engine, "name", ""))
+    for task, res in zip(tasks, results):
+        if task.scenario is scenario and res is not None:
+            out.results[task.config].append(res)
+    for name in configs:
+        out.results[name].sort(key=lambda r: r.seed)
+    out.expected = len(seeds) * len(configs)
+    out.partial = interrupted or sum(map(len, out.results.values())) < out.expected
+    out.wall_s = wall_s
+    return out
 
 
 def run_benchmark(scenario: Scenario, *, episodes: Optional[int] = None, jobs: int = 2,
                   configs: Optional[Sequence[str]] = None, bags: int = 0,
                   bag_dir: Optional[str] = None, traces: int = 1,
-                  progress: bool = True, planners=None) -> BenchResult:
+                  progress: bool = True, planners=None, store=None, engine=None) -> BenchResult:
     """Run ``episodes`` seeds (default: the scenario's) of every selected configuration.
 
     Args:
-        jobs: worker processes (1 runs in this process).
+        jobs: local worker processes (1 runs in this process); ignored when ``engine`` is given.
         bags: record ROS 1 bags of the first ``bags`` seeds of every configuration into
             ``bag_dir`` (``<config>_seed<seed>.bag``).
         traces: keep the time series of the first ``traces`` seeds per configuration for plots.
@@ -103,47 +208,24 @@ def run_benchmark(scenario: Scenario, *, episodes: Optional[int] = None, jobs: i
         planners: None (the project's planners) or a picklable top-level callable
             ``planner_params -> planners object`` handed to the simulator (see
             :func:`~.sim_adapter.run_one`).
+        store: an :class:`~.store.EpisodeStore`: finished episodes are appended to it, the ones
+            already in it are not run again.
+        engine: an engine of :mod:`.engines` (default: ``LocalEngine(jobs)``).
     """
+    from .engines import LocalEngine
+
     names = select_configs(scenario, configs)
     seeds = scenario.seeds(episodes)
-    if bags and not bag_dir:
-        raise ValueError("bags > 0 needs a bag_dir")
-    tasks = []
-    for i, seed in enumerate(seeds):
-        for name in names:
-            bag = f"{bag_dir}/{name}_seed{seed}.bag" if i < bags else None
-            tasks.append((name, seed, bag, i < traces))
-    out = BenchResult(scenario, seeds, {n: [] for n in names}, jobs=max(1, int(jobs)))
+    tasks = scenario_tasks(scenario, seeds=seeds, configs=names, bags=bags, bag_dir=bag_dir,
+                           traces=traces, planners=planners)
+    own = engine is None
+    engine = engine or LocalEngine(jobs)
     start = time.perf_counter()
-    bar = tqdm(total=len(tasks), desc=scenario.name, unit="ep", disable=not progress,
-               dynamic_ncols=True)
     try:
-        if out.jobs == 1:
-            for task in tasks:
-                out.results[task[0]].append(_run_task(*task, scenario=scenario,
-                                                      planners=planners))
-                bar.update(1)
-        else:
-            ctx = mp.get_context("spawn")
-            with ProcessPoolExecutor(max_workers=out.jobs, mp_context=ctx,
-                                     initializer=_init_worker,
-                                     initargs=(scenario, planners)) as pool:
-                futures = {pool.submit(_run_task, *task): task for task in tasks}
-                for fut in as_completed(futures):
-                    try:
-                        res = fut.result()
-                    except Exception as exc:  # the worker died (e.g. a crash in the core)
-                        name, seed = futures[fut][:2]
-                        from . import sim_adapter
-
-                        figures = {"seed": int(seed), **sim_adapter.error_figures(
-                            f"error:worker:{type(exc).__name__}: {exc}")}
-                        res = EpisodeResult(name, int(seed), figures)
-                    out.results[res.config].append(res)
-                    bar.update(1)
+        results, interrupted = run_tasks(tasks, engine=engine, store=store, progress=progress,
+                                         desc=scenario.name)
     finally:
-        bar.close()
-    for name in names:
-        out.results[name].sort(key=lambda r: r.seed)
-    out.wall_s = time.perf_counter() - start
-    return out
+        if own:
+            engine.close()
+    return collect(scenario, seeds, names, tasks, results, interrupted=interrupted,
+                   wall_s=time.perf_counter() - start, engine=engine)

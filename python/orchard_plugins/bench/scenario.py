@@ -486,7 +486,7 @@ def parse_scenario(data: Any, source: str = "<scenario>", *, geometry: bool = Tr
 
     top = _Section(data, "", source)
     stem = pathlib.Path(source).stem
-    name = top.string("name", stem)
+    name = plain_name(top, "name", stem)
     description = top.string("description", "")
     episodes = top.number("episodes", integer=True, minimum=1)
     seed = top.number("seed", integer=True, minimum=0)
@@ -568,12 +568,26 @@ def parse_scenario(data: Any, source: str = "<scenario>", *, geometry: bool = Tr
     return scenario
 
 
-def load_scenario(path, *, geometry: bool = True) -> Scenario:
-    """Read and check a scenario YAML file (see :func:`parse_scenario`)."""
+def plain_name(sec: "_Section", key: str, default: str) -> str:
+    """A ``name`` field that is used as a folder name under reports/: a plain file name (no
+    path separator, no ``..``, not absolute, not empty)."""
+    value = sec.string(key, default)
+    if (not value.strip() or "/" in value or "\\" in value or "\0" in value or ".." in value
+            or pathlib.PurePath(value).is_absolute() or value.startswith("~")):
+        sec.fail(key, f"expected a plain file name (it names the output folder reports/<name>), "
+                      f"got {value!r}")
+    return value
+
+
+def read_yaml(path) -> Any:
+    """The YAML document of ``path``; a file that cannot be read, is not UTF-8, is not YAML or
+    is empty raises :class:`ScenarioError` naming it."""
     path = pathlib.Path(path)
     source = str(path)
     try:
-        text = path.read_text()
+        text = path.read_text(encoding="utf-8")
+    except UnicodeDecodeError as exc:
+        raise ScenarioError(source, "", f"not a UTF-8 text file (byte {exc.start})") from None
     except OSError as exc:
         raise ScenarioError(source, "", f"cannot read the file ({exc.strerror})") from None
     try:
@@ -585,7 +599,12 @@ def load_scenario(path, *, geometry: bool = True) -> Scenario:
                                         f"{getattr(exc, 'problem', exc)}") from None
     if data is None:
         raise ScenarioError(source, "", "the file is empty")
-    return parse_scenario(data, source, geometry=geometry)
+    return data
+
+
+def load_scenario(path, *, geometry: bool = True) -> Scenario:
+    """Read and check a scenario YAML file (see :func:`parse_scenario`)."""
+    return parse_scenario(read_yaml(path), str(pathlib.Path(path)), geometry=geometry)
 
 
 # --------------------------------------------------------------------------------------------

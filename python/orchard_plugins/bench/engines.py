@@ -1,0 +1,180 @@
+"""Where episodes run: the local process pool (default) or a Ray cluster (``--ray ADDRESS``).
+
+An engine takes a list of :class:`~.runner.Task` and yields ``(index, EpisodeResult)`` as each
+episode finishes, in any order. Every engine runs the same function
+(:func:`~.runner.run_task`) on the same task, and an episode is deterministic for its seed, so
+the per-episode figures do not depend on the engine (only the wall-clock figures such as the
+decision time do).
+
+Ctrl-C: the local pool's workers ignore SIGINT; the main process cancels what has not started
+and terminates the workers at once (an episode that was running is lost and is run again by
+``--resume``). On Ray, the pending tasks are cancelled.
+"""
+from __future__ import annotations
+
+import multiprocessing as mp
+import os
+import signal
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from typing import Iterator, List, Optional, Sequence, Tuple
+
+__all__ = ["LocalEngine", "RayEngine", "make_engine", "EngineError"]
+
+
+class EngineError(RuntimeError):
+    """The engine cannot run (Ray missing or the cluster unreachable); one-line message."""
+
+
+def _ignore_sigint():
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+class LocalEngine:
+    """``jobs`` spawned worker processes on this machine (1: in this process)."""
+
+    def __init__(self, jobs: int = 2):
+        self.jobs = max(1, int(jobs))
+        self.workers = self.jobs
+        self.name = f"local ({self.jobs} job{'s' if self.jobs > 1 else ''})"
+        self._pool = None
+
+    def run(self, tasks: Sequence, worker_error) -> Iterator[Tuple[int, object]]:
+        from .runner import run_task
+
+        if self.jobs == 1:
+            for i, task in enumerate(tasks):
+                yield i, run_task(task)
+            return
+        if self._pool is None:
+            self._pool = ProcessPoolExecutor(max_workers=self.jobs,
+                                             mp_context=mp.get_context("spawn"),
+                                             initializer=_ignore_sigint)
+        pool = self._pool
+        clean_exit = False
+        try:
+            futures = {pool.submit(run_task, task): i for i, task in enumerate(tasks)}
+            pending = set(futures)
+            while pending:
+                done, pending = wait(pending, timeout=0.5, return_when=FIRST_COMPLETED)
+                for fut in done:
+                    i = futures[fut]
+                    try:
+                        res = fut.result()
+                    except Exception as exc:  # the worker died (e.g. a crash in the core)
+                        res = worker_error(tasks[i], exc)
+                    yield i, res
+            clean_exit = True
+        finally:
+            if not clean_exit or getattr(pool, "_broken", False):
+                self._terminate()
+
+    def _terminate(self) -> None:
+        """Stop the workers now (Ctrl-C, a broken pool): running episodes are abandoned."""
+        pool, self._pool = self._pool, None
+        if pool is None:
+            return
+        procs = list((getattr(pool, "_processes", None) or {}).values())
+        pool.shutdown(wait=False, cancel_futures=True)
+        for p in procs:
+            try:
+                p.terminate()
+            except Exception:
+                pass
+        for p in procs:
+            p.join(timeout=2.0)
+
+    def close(self) -> None:
+        """Shut the worker pool down (it is kept between runs, e.g. the candidates of a sweep)."""
+        pool, self._pool = self._pool, None
+        if pool is not None:
+            pool.shutdown(wait=True)
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+
+def _ray():
+    try:
+        import ray
+    except ImportError:
+        raise EngineError("--ray needs Ray: pip install 'orchard_plugins[cluster]' on every "
+                          "node") from None
+    return ray
+
+
+class RayEngine:
+    """The episodes as Ray tasks (one CPU each) on the cluster at ``address`` (``HOST:PORT`` of
+    a ``ray start --head``, or ``auto``). Every node needs the package installed in the Python
+    that runs its raylet. At most ``4 x`` the cluster's CPUs are in flight at once."""
+
+    def __init__(self, address: str):
+        self.address = address
+        ray = _ray()
+        os.environ.setdefault("RAY_USAGE_STATS_ENABLED", "0")
+        if not ray.is_initialized():
+            try:
+                host = address.rsplit(":", 1)[0]
+                local = {"_node_ip_address": "127.0.0.1"} if host in ("127.0.0.1",
+                                                                       "localhost") else {}
+                ray.init(address=address, logging_level="ERROR", log_to_driver=False, **local)
+            except Exception as exc:  # ConnectionError, ValueError, RuntimeError, ...
+                raise EngineError(f"--ray {address}: cannot connect to the cluster "
+                                  f"({type(exc).__name__}: {str(exc).splitlines()[0] if str(exc) else ''})"
+                                  ) from None
+        self.workers = max(1, int(ray.cluster_resources().get("CPU", 1)))
+        self.name = f"ray {address} ({self.workers} CPU)"
+        self._remote = ray.remote(num_cpus=1, max_retries=0)(_ray_task)
+
+    def run(self, tasks: Sequence, worker_error) -> Iterator[Tuple[int, object]]:
+        ray = _ray()
+        limit = 4 * self.workers
+        queue = list(enumerate(tasks))[::-1]
+        inflight = {}
+        clean_exit = False
+        try:
+            while queue or inflight:
+                while queue and len(inflight) < limit:
+                    i, task = queue.pop()
+                    inflight[self._remote.remote(task)] = i
+                done, _ = ray.wait(list(inflight), num_returns=1, timeout=0.5)
+                for ref in done:
+                    i = inflight.pop(ref)
+                    try:
+                        res = ray.get(ref)
+                    except Exception as exc:  # a worker node died
+                        res = worker_error(tasks[i], exc)
+                    yield i, res
+            clean_exit = True
+        finally:
+            if not clean_exit:
+                for ref in inflight:
+                    try:
+                        ray.cancel(ref, force=True)
+                    except Exception:
+                        pass
+
+    def close(self) -> None:
+        """Disconnect from the cluster (the cluster itself keeps running)."""
+        ray = _ray()
+        if ray.is_initialized():
+            ray.shutdown()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+
+def _ray_task(task):
+    from .runner import run_task
+
+    return run_task(task)
+
+
+def make_engine(jobs: int = 2, ray_address: Optional[str] = None):
+    """The engine of the ``--jobs`` / ``--ray`` options."""
+    return RayEngine(ray_address) if ray_address else LocalEngine(jobs)
