@@ -4,7 +4,8 @@ Each sub-command lives beside the code it drives and registers itself through a
 ``register(subparsers)`` function that sets ``func`` on its parser:
 
 - ``plan``    (orchard_plugins.plan_cli): plan once on a generated orchard and draw the path
-- ``demo``, ``bench`` (orchard_plugins.bench.cli): simulated runs and scenario benchmarks
+- ``demo``, ``bench`` (orchard_plugins.bench.cli): simulated runs and scenario/suite benchmarks
+- ``sweep``   (orchard_plugins.bench.sweep): parameter search over a suite
 - ``analyze`` (orchard_plugins.analysis.cli): the paper's tracking figures from a recorded bag
 """
 import argparse
@@ -14,6 +15,7 @@ import sys
 COMMAND_MODULES = (
     "orchard_plugins.plan_cli",
     "orchard_plugins.bench.cli",
+    "orchard_plugins.bench.sweep",
     "orchard_plugins.analysis.cli",
 )
 
