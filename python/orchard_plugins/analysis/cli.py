@@ -109,11 +109,14 @@ def run(args):
         oscillation_threshold=args.oscillation_threshold, progress=args.progress)
     bag = Path(args.bag)
     out = Path(args.out) if args.out else bag.with_name(bag.stem + "_analysis")
+    created = not out.exists()
     try:
         opt.validate()
         prepare_output_dir(out)  # a bad --out is found before the bag is read
         result = analyze_bag(args.bag, opt)
     except (BagError, MapError, ValueError) as err:
+        if created and out.is_dir() and not any(out.iterdir()):
+            out.rmdir()  # a bag that cannot be analysed leaves no empty report folder
         print(f"orchard-nav analyze: {err}", file=sys.stderr)
         return 2
     write_report(result, out, plots=args.plots)
