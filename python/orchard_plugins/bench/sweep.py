@@ -339,7 +339,7 @@ def run_sweep(suite: Suite, spec: SweepSpec, *, engine, store, out_dir, progress
                     holdout.append(base)
     finally:
         bar.close()
-    doc = write_outputs(suite, spec, rows, holdout, out_dir, ev.interrupted, command)
+    doc = write_outputs(suite, spec, rows, holdout, out_dir, ev.interrupted, command, episodes)
     return doc, ev.interrupted
 
 
@@ -356,7 +356,7 @@ def _row_md(rank, r, keys):
             f"{c['trunk_collisions_total']} | {vals} |")
 
 
-def write_outputs(suite, spec, rows, holdout, out_dir, interrupted, command):
+def write_outputs(suite, spec, rows, holdout, out_dir, interrupted, command, episodes=None):
     keys = [p.key for p in spec.params]
     head = ("| rank | candidate | score | success % | max lateral deviation m | time to goal / "
             "nominal | trunk collisions | " + " | ".join(keys) + " |")
@@ -366,10 +366,9 @@ def write_outputs(suite, spec, rows, holdout, out_dir, interrupted, command):
     if interrupted:
         lines += [f"**PARTIAL: interrupted after {len(rows)} of {spec.candidates} candidates**; "
                   f"`orchard-nav sweep ... --resume` with the same --out continues.", ""]
-    first = [e.scenario.seed for e in suite.entries]
     lines += [f"- suite `{suite.source}`: " + ", ".join(
         f"{e.scenario.name} (weight {e.weight:g}, tuning seeds {e.scenario.seed}.."
-        f"{e.scenario.seed + e.episodes - 1})" for e in suite.entries),
+        f"{e.scenario.seed + (episodes or e.episodes) - 1})" for e in suite.entries),
         f"- search: {spec.method}, {len(rows)} candidate(s), base configuration `{spec.base}`, "
         f"sampler seed {spec.sampler_seed}",
         f"- hold-out seeds {spec.holdout_seed}..{spec.holdout_seed + spec.holdout_episodes - 1} "
