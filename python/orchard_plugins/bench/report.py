@@ -253,7 +253,8 @@ def write_report(bench: BenchResult, doc: Dict[str, Any], path, *, command: str 
              f"(the same for every configuration)" if n else "- episodes: 0",
              f"- nominal time {sc.nominal_time():.1f} s, time limit {sc.time_limit():.1f} s "
              f"(goal {sc.goal_tolerance_xy} m / {sc.goal_tolerance_yaw} rad)",
-             f"- wall time {bench.wall_s:.1f} s with {bench.jobs} job(s); "
+             f"- wall time {bench.wall_s:.1f} s with {bench.jobs} job(s)"
+             f"{f' ({bench.engine})' if bench.engine.startswith('ray') else ''}; "
              f"{_timing(bench)}"]
     if command:
         lines.append(f"- command: `{command}`")
