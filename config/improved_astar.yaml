@@ -11,6 +11,7 @@ ImprovedAStarPlanner:
   r_safe: 0.4             # [m] safety distance (paper)
   inscribed_radius: 0.25  # [m] cells closer than this to an obstacle are never on a path
   allow_unknown: true     # unknown cells are traversable
+  allow_inscribed: false  # cells of cost INSCRIBED (253) may be on a path (search and smoothing)
   default_tolerance: 0.0  # [m] plan to the nearest free cell within this of a blocked goal
   escape_start: true      # a start inside the inflated (not lethal) zone is left outward
   heuristic: octile       # octile | euclidean | zero
@@ -21,4 +22,5 @@ ImprovedAStarPlanner:
   corner_fraction: 0.5    # [-] share of a segment a corner curve may use
   max_corner_cut: 1.0     # [m] farthest a curve may start before its corner
   # adapter only (not in AStarParams)
+  footprint_from_costmap: true  # inscribed_radius = the layered costmap's, read at every plan; false: the parameter
   publish_clearance: true # publish ~clearance (eq. 6 penalty as an OccupancyGrid) when listened to

@@ -10,35 +10,6 @@ constexpr double kPi = 3.141592653589793;
 }
 
 // ------------------------------------------------------------------------------------------
-void Footprint::build() {
-  const double L = length, W = width;  // padding is a margin on the clearance, not a bigger shape
-  const double pitch = circle_spacing > 0.0 ? circle_spacing : 0.25;
-  const int nx = std::max(1, static_cast<int>(std::ceil(L / pitch - 1e-9)));
-  const int ny = std::max(1, static_cast<int>(std::ceil(W / pitch - 1e-9)));
-  const double ax = L / nx, ay = W / ny;
-  circle_radius = 0.5 * std::hypot(ax, ay);
-  cx.clear();
-  cy.clear();
-  reach = 0.0;
-  for (int i = 0; i < nx; ++i) {
-    for (int j = 0; j < ny; ++j) {
-      cx.push_back(-0.5 * L + (i + 0.5) * ax);
-      cy.push_back(-0.5 * W + (j + 0.5) * ay);
-      reach = std::max(reach, std::hypot(cx.back(), cy.back()) + circle_radius);
-    }
-  }
-  circumradius = 0.5 * std::hypot(L, W);
-}
-
-double Footprint::distanceTo(const TrajPose& p, double px, double py) const {
-  const double dx = px - p.x, dy = py - p.y;
-  const double lx = p.c * dx + p.s * dy, ly = -p.s * dx + p.c * dy;
-  const double ex = std::max(std::fabs(lx) - 0.5 * length, 0.0);
-  const double ey = std::max(std::fabs(ly) - 0.5 * width, 0.0);
-  return std::hypot(ex, ey);
-}
-
-// ------------------------------------------------------------------------------------------
 const PathProjection& CriticContext::endProjection(const Trajectory& t) const {
   if (!t.projected) {
     const TrajPose& e = t.end();

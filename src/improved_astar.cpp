@@ -317,7 +317,10 @@ PlanResult ImprovedAStar::plan(const GridView& grid, const Pose2D& start, const 
 
   const auto ts = Clock::now();
   grid_ = grid;
-  block_ = static_cast<std::uint8_t>(std::min<int>(params_.lethal_cost, cost::kInscribed));
+  // costmap_2d's INSCRIBED (253): the robot's inscribed circle touches an obstacle there. Not on a
+  // path (search and smoothing) unless allow_inscribed; then only lethal_cost and the distance.
+  block_ = static_cast<std::uint8_t>(params_.allow_inscribed ? params_.lethal_cost
+                                                             : std::min<int>(params_.lethal_cost, cost::kInscribed));
   const std::size_t n = grid.size();
   if (cells_ != n) {
     // g is never read before it is written (the state byte says so); the state comes zeroed.
@@ -408,7 +411,10 @@ PlanResult ImprovedAStar::plan(const GridView& grid, const Pose2D& start, const 
 
   const auto tm = Clock::now();
   if (params_.smooth) {
-    r.poses = smoother_.smooth(pts, goal.yaw, df_, &r.smoothing);
+    CostLimit limit;
+    limit.grid = &grid_;
+    limit.block = block_;
+    r.poses = smoother_.smooth(pts, goal.yaw, df_, &r.smoothing, limit);
   } else {
     r.poses = PathSmoother::resample(pts, 0.0, goal.yaw);
   }

@@ -249,6 +249,17 @@ double ImprovedDWA::escapeVelocity(double remaining) const {
   return std::min(params_.max_vel_x, std::max(params_.escape_min_vel, v));
 }
 
+std::string ImprovedDWA::setFootprint(const std::vector<std::pair<double, double>>& polygon, double radius) {
+  Footprint f = footprint_;
+  f.polygon = polygon;
+  f.radius = radius;
+  const std::string err = f.validate();
+  if (!err.empty()) return err;
+  footprint_ = f;
+  footprint_.build();
+  return "";
+}
+
 double ImprovedDWA::lateralThreat(const Pose2D& pose, double v, const Obstacle& o) const {
   if (!o.finite() || !pose.finite()) return 0.0;
   const double c = std::cos(pose.yaw), s = std::sin(pose.yaw);

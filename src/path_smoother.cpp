@@ -14,15 +14,15 @@ using Clock = std::chrono::steady_clock;
 using Vec2 = PathSmoother::Vec2;
 
 // Visits every cell the segment a-b passes through (Amanatides & Woo grid traversal; at an
-// exact corner crossing both side cells too), calling visit(distance) until it returns false.
-// A cell outside the field counts as distance 0. Returns false when a visit returned false.
+// exact corner crossing both side cells too), calling visit(ix, iy) until it returns false.
+// Non-finite end points visit (-1, -1), outside the field. Returns false when a visit returned false.
 template <typename Visit>
 bool traverse(const Vec2& a, const Vec2& b, const DistanceField& df, Visit visit) {
   const double res = df.resolution();
   const double ax = (a.x() - df.originX()) / res, ay = (a.y() - df.originY()) / res;
   const double bx = (b.x() - df.originX()) / res, by = (b.y() - df.originY()) / res;
   if (!std::isfinite(ax) || !std::isfinite(ay) || !std::isfinite(bx) || !std::isfinite(by))
-    return visit(0.0f);
+    return visit(-1, -1);
   int ix = static_cast<int>(std::floor(ax)), iy = static_cast<int>(std::floor(ay));
   const int ex = static_cast<int>(std::floor(bx)), ey = static_cast<int>(std::floor(by));
   const double dx = bx - ax, dy = by - ay;
@@ -33,13 +33,13 @@ bool traverse(const Vec2& a, const Vec2& b, const DistanceField& df, Visit visit
   const double tdy = sy != 0 ? std::abs(1.0 / dy) : kBig;
   double tmx = sx > 0 ? (ix + 1 - ax) * tdx : (sx < 0 ? (ax - ix) * tdx : kBig);
   double tmy = sy > 0 ? (iy + 1 - ay) * tdy : (sy < 0 ? (ay - iy) * tdy : kBig);
-  if (!visit(df.distance(ix, iy))) return false;
+  if (!visit(ix, iy)) return false;
   const int max_steps = std::abs(ex - ix) + std::abs(ey - iy) + 2;
   for (int n = 0; n < max_steps && (ix != ex || iy != ey); ++n) {
     if (std::abs(tmx - tmy) < 1e-9) {
       // Through (or within rounding of) a cell corner: the side cells count too, so that a point
       // of the segment rounded into either of them is covered.
-      if (!visit(df.distance(ix + sx, iy)) || !visit(df.distance(ix, iy + sy))) return false;
+      if (!visit(ix + sx, iy) || !visit(ix, iy + sy)) return false;
       ix += sx;
       iy += sy;
       tmx += tdx;
@@ -53,7 +53,7 @@ bool traverse(const Vec2& a, const Vec2& b, const DistanceField& df, Visit visit
       iy += sy;
       tmy += tdy;
     }
-    if (!visit(df.distance(ix, iy))) return false;
+    if (!visit(ix, iy)) return false;
   }
   return true;
 }
@@ -88,18 +88,20 @@ double PathSmoother::required(double raw_min) const {
   return std::min(std::max(params_.r_safe, params_.inscribed_radius), raw_min);
 }
 
-bool PathSmoother::segmentClear(const Vec2& a, const Vec2& b, double req, const DistanceField& df) {
+bool PathSmoother::segmentClear(const Vec2& a, const Vec2& b, double req, const DistanceField& df,
+                                const CostLimit& limit) {
   const float r = static_cast<float>(req);
-  return traverse(a, b, df, [r](float d) { return d >= r; });
+  return traverse(a, b, df, [&](int ix, int iy) { return df.distance(ix, iy) >= r && !limit.blocks(ix, iy); });
 }
 
-std::vector<Vec2> PathSmoother::simplify(const std::vector<Vec2>& raw, const DistanceField& df) const {
+std::vector<Vec2> PathSmoother::simplify(const std::vector<Vec2>& raw, const DistanceField& df,
+                                         const CostLimit& limit) const {
   std::vector<double> req;
-  return simplifyImpl(raw, df, req);
+  return simplifyImpl(raw, df, limit, req);
 }
 
 std::vector<Vec2> PathSmoother::simplifyImpl(const std::vector<Vec2>& raw, const DistanceField& df,
-                                             std::vector<double>& seg_req) const {
+                                             const CostLimit& limit, std::vector<double>& seg_req) const {
   const int n = static_cast<int>(raw.size());
   seg_req.clear();
   if (n < 2 || df.width() == 0) {
@@ -113,7 +115,7 @@ std::vector<Vec2> PathSmoother::simplifyImpl(const std::vector<Vec2>& raw, const
     return raw;
   }
   auto ok = [&](int i, int j, float raw_min) {
-    return segmentClear(raw[i], raw[j], required(raw_min), df);
+    return segmentClear(raw[i], raw[j], required(raw_min), df, limit);
   };
   std::vector<Vec2> out{raw[0]};
   std::vector<double> req;
@@ -221,7 +223,8 @@ std::vector<Pose2D> PathSmoother::resample(const std::vector<Vec2>& in, double s
 }
 
 std::vector<Pose2D> PathSmoother::smooth(const std::vector<Vec2>& raw, double goal_yaw,
-                                         const DistanceField& df, SmoothStats* stats) const {
+                                         const DistanceField& df, SmoothStats* stats,
+                                         const CostLimit& limit) const {
   const auto t0 = Clock::now();
   SmoothStats st;
   st.input_points = static_cast<int>(raw.size());
@@ -235,7 +238,7 @@ std::vector<Pose2D> PathSmoother::smooth(const std::vector<Vec2>& raw, double go
     return out;
   }
   std::vector<double> seg_req;
-  const std::vector<Vec2> v = simplifyImpl(raw, df, seg_req);
+  const std::vector<Vec2> v = simplifyImpl(raw, df, limit, seg_req);
   st.vertices = static_cast<int>(v.size());
   std::vector<Vec2> dense{v[0]};
   std::vector<Vec2> curve;
@@ -261,7 +264,7 @@ std::vector<Pose2D> PathSmoother::smooth(const std::vector<Vec2>& raw, double go
       curve.clear();
       for (int k = 0; k <= m; ++k) curve.push_back(bezier(a, c1, c2, b, static_cast<double>(k) / m));
       bool clear = true;
-      for (int k = 0; k < m && clear; ++k) clear = segmentClear(curve[k], curve[k + 1], req, df);
+      for (int k = 0; k < m && clear; ++k) clear = segmentClear(curve[k], curve[k + 1], req, df, limit);
       if (clear) {
         dense.insert(dense.end(), curve.begin(), curve.end());
         (attempt == 0 ? st.corners_full : st.corners_reduced)++;

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "orchard_plugins/distance_field.h"
+#include "orchard_plugins/footprint.h"
 #include "orchard_plugins/fusion.h"
 #include "orchard_plugins/obstacle_tracker.h"
 #include "orchard_plugins/pose.h"
@@ -37,29 +38,6 @@ struct Trajectory {
   // Shared per-trajectory cache of the end pose's path projection (filled on first use).
   mutable bool projected = false;
   mutable PathProjection end_projection;
-};
-
-/// Rectangular footprint centred on base_link, covered by a grid of equal circles for the
-/// distance-field check (every point of the rectangle is inside some circle, so "every circle
-/// clear" implies "footprint clear"; a circle overhangs the rectangle by at most its radius minus
-/// half its grid pitch). A rollout must keep `padding` of clearance at every pose; the start pose
-/// is in collision only below 0, so one cycle's execution error does not stall the robot.
-struct Footprint {
-  double length = 0.60;           ///< [m] along x
-  double width = 0.50;            ///< [m] along y
-  double padding = 0.02;          ///< [m] clearance a rollout must keep (the start pose needs 0)
-  double circle_spacing = 0.25;   ///< [m] upper bound of the covering grid pitch
-
-  std::vector<double> cx, cy;     ///< circle centres in the robot frame [m]
-  double circle_radius = 0.0;     ///< [m]
-  double circumradius = 0.0;      ///< [m] farthest footprint point from base_link
-  double reach = 0.0;             ///< [m] max over circles of |centre| + radius
-  double halfLength() const { return 0.5 * length; }
-  double halfWidth() const { return 0.5 * width; }
-  /// Computes the covering circles; call after changing a dimension.
-  void build();
-  /// [m] distance from a world point to the footprint at `pose` (0 inside).
-  double distanceTo(const TrajPose& pose, double px, double py) const;
 };
 
 /// What every critic may read in one cycle.

@@ -37,6 +37,9 @@ struct AStarParams {
   double r_safe = 0.4;            ///< [m] safety distance of eq. 6 (paper default)
   double inscribed_radius = 0.25; ///< [m] hard constraint: cells with d < this are never on a path
   bool allow_unknown = true;      ///< unknown (255) cells are traversable (as move_base's global_planner)
+  bool allow_inscribed = false;   ///< cells of cost INSCRIBED (253) may be on a path (search and
+                                  ///< smoothing); false: no pose on a cell >= 253 (but a start there
+                                  ///< is left by the escape chain)
   double default_tolerance = 0.0; ///< [m] move_base's: plan to the nearest reachable free cell within it
   bool escape_start = true;       ///< a start cell that is not traversable but not lethal (inscribed,
                                   ///< d < inscribed_radius) is left along non-decreasing clearance

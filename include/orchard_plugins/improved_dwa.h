@@ -192,6 +192,14 @@ class ImprovedDWA {
   const GlobalPath& path() const { return path_; }
   const DistanceField& field() const { return field_; }
 
+  /// Robot outline instead of the parameters' footprint_length x footprint_width rectangle:
+  /// a polygon in base_link (convex or not, as costmap_2d's footprint) or, with radius > 0, a
+  /// circle; an empty polygon and radius 0 return to the rectangle. Kept across setParams()
+  /// (which still sets padding and circle spacing). Returns "" or the problem (then the
+  /// previous footprint stays).
+  std::string setFootprint(const std::vector<std::pair<double, double>>& polygon, double radius = 0.0);
+  const Footprint& footprint() const { return footprint_; }
+
  private:
   void configureCritics();
   void setPath(const double* path, std::size_t n);

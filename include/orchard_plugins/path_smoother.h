@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "orchard_plugins/distance_field.h"
+#include "orchard_plugins/grid.h"
 #include "orchard_plugins/pose.h"
 
 namespace orchard_plugins {
@@ -35,10 +36,26 @@ struct SmoothStats {
   double ms = 0.0;            ///< [ms] wall time
 };
 
+/// Cells a smoothed path must not cross whatever their distance: costs at or above `block`
+/// (unknown, 255, excepted) in `grid`, which has the distance field's geometry. The default
+/// (no grid) blocks nothing. ImprovedAStar passes the costmap with block = min(lethal_cost,
+/// INSCRIBED 253), so no smoothed pose lands where costmap_2d says the robot's inscribed circle
+/// touches an obstacle.
+struct CostLimit {
+  const GridView* grid = nullptr;
+  std::uint8_t block = cost::kUnknown;
+  bool blocks(int x, int y) const {
+    if (!grid || !grid->inBounds(x, y)) return false;
+    const std::uint8_t c = grid->at(x, y);
+    return c >= block && c != cost::kUnknown;
+  }
+};
+
 /// Turns a raw polyline (e.g. the cell centres of an A* path) into evenly spaced poses:
 /// 1. simplify: greedy line of sight over the raw points (galloping + bisection), a shortcut
 ///    being allowed only when every cell it crosses (exact grid traversal) keeps min(r_safe, the
-///    smallest clearance of the raw points it replaces), never less than inscribed_radius;
+///    smallest clearance of the raw points it replaces), never less than inscribed_radius, and
+///    no crossed cell blocked by the CostLimit;
 ///    collinear vertices are merged afterwards;
 /// 2. corners: at each interior vertex V between unit directions u_in and u_out, a cut s =
 ///    min(corner_fraction * segment lengths, max_corner_cut) gives A = V - s u_in, B = V + s u_out
@@ -46,7 +63,7 @@ struct SmoothStats {
 ///    control points on the adjacent segments, C1 = A + (2/3) s u_in, C2 = B - (2/3) s u_out;
 ///    when a cell the curve passes comes closer to an obstacle than the requirement of the two
 ///    segments it replaces (min(r_safe, the smallest clearance of the raw points each replaced),
-///    never below inscribed_radius), s is halved (shrink_steps times), then the raw corner stays;
+///    never below inscribed_radius) or crosses a cell the CostLimit blocks, s is halved (shrink_steps times), then the raw corner stays;
 /// 3. uniform resampling by arc length at resample_step, yaw from the tangent, `goal_yaw` on the
 ///    last pose.
 class PathSmoother {
@@ -57,21 +74,23 @@ class PathSmoother {
   void setParams(const SmootherParams& p) { params_ = p; }
 
   /// Step 1 only: the simplified vertices (first and last point kept).
-  std::vector<Vec2> simplify(const std::vector<Vec2>& raw, const DistanceField& df) const;
+  std::vector<Vec2> simplify(const std::vector<Vec2>& raw, const DistanceField& df,
+                             const CostLimit& limit = CostLimit()) const;
   /// Steps 1-3. Fewer than two points give the points with yaw = goal_yaw.
   std::vector<Pose2D> smooth(const std::vector<Vec2>& raw, double goal_yaw, const DistanceField& df,
-                             SmoothStats* stats = nullptr) const;
+                             SmoothStats* stats = nullptr, const CostLimit& limit = CostLimit()) const;
   /// Resample a polyline uniformly by arc length (first and last point kept), yaw from the
   /// tangent, goal_yaw on the last pose. Step <= 0 keeps the polyline's points.
   static std::vector<Pose2D> resample(const std::vector<Vec2>& pts, double step, double goal_yaw);
   /// True when every cell segment a-b passes through (exact grid traversal) has distance >= req
-  /// (a cell outside the field has distance 0).
-  static bool segmentClear(const Vec2& a, const Vec2& b, double req, const DistanceField& df);
+  /// (a cell outside the field has distance 0) and none is blocked by `limit`.
+  static bool segmentClear(const Vec2& a, const Vec2& b, double req, const DistanceField& df,
+                           const CostLimit& limit = CostLimit());
 
  private:
   double required(double raw_min) const;
   std::vector<Vec2> simplifyImpl(const std::vector<Vec2>& raw, const DistanceField& df,
-                                 std::vector<double>& seg_req) const;
+                                 const CostLimit& limit, std::vector<double>& seg_req) const;
   SmootherParams params_;
 };
 

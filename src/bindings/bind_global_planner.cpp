@@ -89,6 +89,8 @@ void defineGlobalPlanner(py::module& m) {
       .def_readwrite("r_safe", &AStarParams::r_safe, "[m] safety distance of eq. 6")
       .def_readwrite("inscribed_radius", &AStarParams::inscribed_radius, "[m] hard clearance floor")
       .def_readwrite("allow_unknown", &AStarParams::allow_unknown, "unknown cells are traversable")
+      .def_readwrite("allow_inscribed", &AStarParams::allow_inscribed,
+                     "cells of cost INSCRIBED (253) may be on a path (default False)")
       .def_readwrite("default_tolerance", &AStarParams::default_tolerance, "[m] goal tolerance")
       .def_readwrite("escape_start", &AStarParams::escape_start,
                      "leave a non-lethal blocked start cell along non-decreasing clearance")
@@ -107,6 +109,7 @@ void defineGlobalPlanner(py::module& m) {
         s << "AStarParams(l1=" << p.l1 << ", l2=" << p.l2 << ", l3=" << p.l3 << ", alpha=" << p.alpha
           << ", r_safe=" << p.r_safe << ", inscribed_radius=" << p.inscribed_radius
           << ", allow_unknown=" << (p.allow_unknown ? "True" : "False")
+          << ", allow_inscribed=" << (p.allow_inscribed ? "True" : "False")
           << ", default_tolerance=" << p.default_tolerance
           << ", smooth=" << (p.smooth ? "True" : "False") << ")";
         return s.str();

@@ -432,6 +432,16 @@ void defineLocalPlanner(py::module& m) {
           py::arg("params"))
       .def("reset", &ImprovedDWA::reset, "Clears hysteresis, progress, rotation and sub-goal state")
       .def(
+          "set_footprint",
+          [](ImprovedDWA& self, const std::vector<std::pair<double, double>>& polygon, double radius) {
+            const std::string err = self.setFootprint(polygon, radius);
+            if (!err.empty()) throw py::value_error("invalid footprint: " + err);
+          },
+          py::arg("polygon") = std::vector<std::pair<double, double>>(), py::arg("radius") = 0.0,
+          "Robot outline instead of the footprint_length x footprint_width rectangle (a polygon, "
+          "convex or not, or radius > 0: a circle; neither: the rectangle again)")
+      .def_property_readonly("footprint", &ImprovedDWA::footprint, "the Footprint the rollouts are checked with")
+      .def(
           "compute",
           [](ImprovedDWA& self, const py::array& costs, double resolution, Origin origin, Pose3 pose,
              std::pair<double, double> velocity, const py::object& global_path,

@@ -9,6 +9,7 @@ namespace orchard_plugins {
 namespace bindings {
 void defineGrid(py::module& m);            // bind_grid.cpp: Costmap views, distance field
 void defineGlobalPlanner(py::module& m);   // bind_global_planner.cpp: improved A*, smoother
+void defineFootprint(py::module& m);       // bind_footprint.cpp: robot footprint and its collision test
 void defineLocalPlanner(py::module& m);    // bind_local_planner.cpp: DWA, tracker, fusion, kinematics
 void defineProtocols(py::module& m);       // bind_protocols.cpp: RPLIDAR A1 and STM32 codecs
 }  // namespace bindings
@@ -19,6 +20,7 @@ PYBIND11_MODULE(_core, m) {
   m.attr("__version__") = orchard_plugins::version();
   orchard_plugins::bindings::defineGrid(m);
   orchard_plugins::bindings::defineGlobalPlanner(m);
+  orchard_plugins::bindings::defineFootprint(m);
   orchard_plugins::bindings::defineLocalPlanner(m);
   orchard_plugins::bindings::defineProtocols(m);
 }

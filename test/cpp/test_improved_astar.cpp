@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "orchard_plugins/improved_astar.h"
+#include "orchard_plugins/inflation.h"
 
 using namespace orchard_plugins;
 
@@ -239,4 +240,88 @@ TEST(ImprovedAStar, SameCellAndMemory) {
   EXPECT_DOUBLE_EQ(r.poses.back().y, 0.3);
   EXPECT_DOUBLE_EQ(r.poses.back().yaw, 2.0);
   EXPECT_GE(a.memoryBytes(), 16u * ImprovedAStar::kBytesPerCell);
+}
+
+namespace {
+// A 10 x 6 m orchard lattice at 0.05 m: trunks of radius 0.1 m at x = 2, 4, 6, 8 and y = 1, 3,
+// 5, inflated as costmap_2d does for a round robot of radius 0.46 m (INSCRIBED 253 up to 0.46 m).
+struct InscribedLattice {
+  std::vector<std::uint8_t> raw, cells;
+  GridView grid;
+  InscribedLattice() : raw(200 * 120, 0), cells(200 * 120, 0) {
+    for (int y = 0; y < 120; ++y)
+      for (int x = 0; x < 200; ++x) {
+        const double wx = (x + 0.5) * 0.05, wy = (y + 0.5) * 0.05;
+        for (double tx = 2.0; tx <= 8.0; tx += 2.0)
+          for (double ty = 1.0; ty <= 5.0; ty += 2.0)
+            if (std::hypot(wx - tx, wy - ty) <= 0.1) raw[static_cast<std::size_t>(y) * 200 + x] = cost::kLethal;
+      }
+    const GridView in(raw.data(), 200, 120, 0.05, 0.0, 0.0);
+    DistanceField df;
+    df.update(in);
+    InflationParams ip;
+    ip.inscribed_radius = 0.46;
+    ip.inflation_radius = 0.55;
+    inflateCosts(in, df, ip, cells.data());
+    grid = GridView(cells.data(), 200, 120, 0.05, 0.0, 0.0);
+  }
+  int posesAtOrAbove(const std::vector<Pose2D>& poses, int c) const {
+    int n = 0;
+    for (const Pose2D& p : poses) {
+      Cell k;
+      if (grid.worldToCell(p.x, p.y, k) && grid.at(k.x, k.y) >= c && grid.at(k.x, k.y) != cost::kUnknown) ++n;
+    }
+    return n;
+  }
+};
+}  // namespace
+
+TEST(ImprovedAStar, NoPoseOnInscribedCellsUnlessAllowed) {
+  InscribedLattice m;
+  const Pose2D start(0.5, 2.0, 0.0), goal(9.5, 4.0, 0.0);
+  // The raw search keeps off 253; smoothing it with only the distance requirement (r_safe 0.4 <
+  // the 0.46 m inscribed zone) cuts into it; with the cost limit it does not.
+  AStarParams raw_p;
+  raw_p.smooth = false;
+  ImprovedAStar raw(raw_p);
+  const PlanResult rr = raw.plan(m.grid, start, goal);
+  ASSERT_TRUE(rr.ok()) << rr.message;
+  EXPECT_EQ(m.posesAtOrAbove(rr.poses, cost::kInscribed), 0);
+  std::vector<PathSmoother::Vec2> pts;
+  for (const Pose2D& p : rr.poses) pts.emplace_back(p.x, p.y);
+  PathSmoother sm(AStarParams().smootherParams());
+  const int unlimited = m.posesAtOrAbove(sm.smooth(pts, 0.0, raw.distanceField()), cost::kInscribed);
+  EXPECT_GT(unlimited, 0);
+  CostLimit lim;
+  lim.grid = &m.grid;
+  lim.block = cost::kInscribed;
+  EXPECT_EQ(m.posesAtOrAbove(sm.smooth(pts, 0.0, raw.distanceField(), nullptr, lim), cost::kInscribed), 0);
+  EXPECT_FALSE(PathSmoother::segmentClear({1.0, 3.0}, {3.0, 3.0}, 0.0, raw.distanceField(), lim));
+  EXPECT_TRUE(PathSmoother::segmentClear({1.0, 3.0}, {3.0, 3.0}, 0.0, raw.distanceField()));
+
+  // The planner, default: no pose on 253 (smoothed) ...
+  ImprovedAStar a;
+  const PlanResult r = a.plan(m.grid, start, goal);
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_EQ(m.posesAtOrAbove(r.poses, cost::kInscribed), 0);
+  // ... and with allow_inscribed the distance alone decides (inscribed_radius 0.25 m): the
+  // path is shorter and goes through 253 cells.
+  AStarParams ap;
+  ap.allow_inscribed = true;
+  ImprovedAStar b(ap);
+  const PlanResult rb = b.plan(m.grid, start, goal);
+  ASSERT_TRUE(rb.ok()) << rb.message;
+  EXPECT_GT(m.posesAtOrAbove(rb.poses, cost::kInscribed), 0);
+  EXPECT_EQ(m.posesAtOrAbove(rb.poses, cost::kLethal), 0);
+  // A goal on a 253 cell is refused (goal_occupied) unless allowed.
+  EXPECT_EQ(a.plan(m.grid, start, Pose2D(2.0, 3.4, 0.0)).status, PlanStatus::kGoalOccupied);
+  EXPECT_TRUE(b.plan(m.grid, start, Pose2D(2.0, 3.4, 0.0)).ok());
+  // A start on a 253 cell is left by the escape chain; after it, no pose is on 253 again.
+  const PlanResult re = a.plan(m.grid, Pose2D(2.0, 2.6, 0.0), goal);
+  ASSERT_TRUE(re.ok()) << re.message;
+  EXPECT_TRUE(re.start_escaped);
+  std::size_t k = 0;
+  while (k < re.poses.size() && m.posesAtOrAbove({re.poses[k]}, cost::kInscribed) > 0) ++k;
+  EXPECT_GT(k, 0u);
+  EXPECT_EQ(m.posesAtOrAbove(std::vector<Pose2D>(re.poses.begin() + static_cast<long>(k), re.poses.end()), cost::kInscribed), 0);
 }

@@ -8,7 +8,7 @@ import numpy.typing
 import typing
 from . import rplidar
 from . import base
-__all__: list[str] = ['AStarParams', 'COST_FREE', 'COST_INSCRIBED', 'COST_LETHAL', 'COST_UNKNOWN', 'DWAParams', 'DWAResult', 'DistanceField', 'DynamicWindow', 'FusionParams', 'GlobalPath', 'Heuristic', 'ImprovedAStar', 'ImprovedDWA', 'InflationParams', 'KinematicLimits', 'Obstacle', 'ObstacleTracker', 'ObstacleTrackerParams', 'PathPoint', 'PathProjection', 'PlanResult', 'PlanStatus', 'RollingSubGoal', 'SmoothStats', 'SmootherParams', 'TrackerResult', 'WheelCommandStatus', 'WheelSpeeds', 'base', 'braking_distance', 'dynamic_window', 'goal_reached', 'inflate_costs', 'integrate_arc', 'integrate_wheel_travel', 'plan_status_name', 'propagate', 'replan_needed', 'rplidar', 'simplify_path', 'smooth_path', 'twist_from_wheel_speeds', 'wheel_speeds_from_twist']
+__all__: list[str] = ['AStarParams', 'COST_FREE', 'COST_INSCRIBED', 'COST_LETHAL', 'COST_UNKNOWN', 'DWAParams', 'DWAResult', 'DistanceField', 'DynamicWindow', 'Footprint', 'FusionParams', 'GlobalPath', 'Heuristic', 'ImprovedAStar', 'ImprovedDWA', 'InflationParams', 'KinematicLimits', 'Obstacle', 'ObstacleTracker', 'ObstacleTrackerParams', 'PathPoint', 'PathProjection', 'PlanResult', 'PlanStatus', 'RollingSubGoal', 'SmoothStats', 'SmootherParams', 'TrackerResult', 'WheelCommandStatus', 'WheelSpeeds', 'base', 'braking_distance', 'dynamic_window', 'goal_reached', 'inflate_costs', 'integrate_arc', 'integrate_wheel_travel', 'plan_status_name', 'polygon_radii', 'propagate', 'replan_needed', 'rplidar', 'simplify_path', 'smooth_path', 'twist_from_wheel_speeds', 'wheel_speeds_from_twist']
 class DistanceField:
     """
     Exact Euclidean distance [m] of every cell centre to the nearest obstacle cell centre (Felzenszwalb-Huttenlocher), cached by content.
@@ -252,6 +252,14 @@ class AStarParams:
         """
         Empty string when usable, else the problems.
         """
+    @property
+    def allow_inscribed(self) -> bool:
+        """
+        cells of cost INSCRIBED (253) may be on a path (default False)
+        """
+    @allow_inscribed.setter
+    def allow_inscribed(self, arg0: bool) -> None:
+        ...
     @property
     def allow_unknown(self) -> bool:
         """
@@ -631,6 +639,61 @@ class DynamicWindow:
     @w_min.setter
     def w_min(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
+class Footprint:
+    """
+    Robot outline in base_link: a polygon (convex or not), a circle (radius > 0) or the length x width rectangle, with its covering circles
+    """
+    def __init__(self, polygon: collections.abc.Sequence[tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex]] = [], radius: typing.SupportsFloat | typing.SupportsIndex = 0.0, length: typing.SupportsFloat | typing.SupportsIndex = 0.6, width: typing.SupportsFloat | typing.SupportsIndex = 0.5, padding: typing.SupportsFloat | typing.SupportsIndex = 0.02, circle_spacing: typing.SupportsFloat | typing.SupportsIndex = 0.25) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def clearance(self, field: DistanceField, pose: tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex]) -> float:
+        """
+        [m] min over the covering circles of field distance - radius (negative = collision)
+        """
+    def collides(self, field: DistanceField, pose: tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex], margin: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> bool:
+        """
+        clearance() < margin
+        """
+    def distance_to(self, pose: tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex], point: tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex]) -> float:
+        """
+        [m] distance of a world point to the footprint at pose (0 inside)
+        """
+    @property
+    def circle_radius(self) -> float:
+        """
+        [m] radius of the covering circles
+        """
+    @property
+    def circles(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        (n, 2) covering circle centres in base_link [m]
+        """
+    @property
+    def circular(self) -> bool:
+        """
+        the shape is one circle
+        """
+    @property
+    def circumscribed_radius(self) -> float:
+        """
+        [m] farthest outline point
+        """
+    @property
+    def inscribed_radius(self) -> float:
+        """
+        [m] nearest outline edge to base_link
+        """
+    @property
+    def padding(self) -> float:
+        """
+        [m] clearance a rollout must keep
+        """
+    @property
+    def vertices(self) -> list[tuple[float, float]]:
+        """
+        outline polygon [m] (empty for a circle)
+        """
 class FusionParams:
     """
     Closed-loop parameters (sub-goal, re-plan, goal)
@@ -1701,8 +1764,17 @@ class ImprovedDWA:
         """
         Clears hysteresis, progress, rotation and sub-goal state
         """
+    def set_footprint(self, polygon: collections.abc.Sequence[tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex]] = [], radius: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> None:
+        """
+        Robot outline instead of the footprint_length x footprint_width rectangle (a polygon, convex or not, or radius > 0: a circle; neither: the rectangle again)
+        """
     def set_params(self, params: DWAParams) -> None:
         ...
+    @property
+    def footprint(self) -> Footprint:
+        """
+        the Footprint the rollouts are checked with
+        """
     @property
     def params(self) -> DWAParams:
         ...
@@ -1798,6 +1870,10 @@ def integrate_wheel_travel(x: typing.SupportsFloat | typing.SupportsIndex, y: ty
     """
 def plan_status_name(status: PlanStatus) -> str:
     ...
+def polygon_radii(polygon: collections.abc.Sequence[tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex]]) -> tuple[float, float]:
+    """
+    costmap_2d's calculateMinAndMaxDistances: (inscribed, circumscribed) radius [m]
+    """
 def propagate(pose: tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex], v: typing.SupportsFloat | typing.SupportsIndex, w: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex) -> tuple[float, float, float]:
     """
     Eq. 2 pose update (one Euler step)
