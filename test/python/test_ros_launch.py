@@ -98,6 +98,32 @@ def test_sim_launch_wires_the_nodes():
     assert nav.sensor_timeout == 1.0
 
 
+def test_move_base_sim_equal_terms_arguments():
+    """Both stacks get the same robot, limits and planning rate from the arguments; the failing
+    stock configuration of docs/ros.md comes from arguments alone."""
+    cfg = load("move_base_sim.launch")
+    p = cfg.params
+    assert p["/move_base/local_costmap/footprint"].value == [[0.3, 0.25], [0.3, -0.25], [-0.3, -0.25], [-0.3, 0.25]]
+    assert p["/move_base/planner_frequency"].value == 0.0
+    assert "/move_base/DWAPlannerROS/max_vel_x" not in p
+    stock = ["global_planner:=global_planner/GlobalPlanner", "local_planner:=dwa_local_planner/DWAPlannerROS"]
+    cfg = load("move_base_sim.launch", stock + ["footprint:=[]", "robot_radius:=0.46", "planner_frequency:=1.0",
+                                                "max_vel_x:=0.4", "max_vel_theta:=0.8", "acc_lim_x:=0.5",
+                                                "acc_lim_theta:=1.5"])
+    p = cfg.params
+    assert p["/move_base/base_local_planner"].value == "dwa_local_planner/DWAPlannerROS"
+    for cm in ("global_costmap", "local_costmap"):
+        assert p["/move_base/%s/footprint" % cm].value == "[]"  # costmap_2d: none, use robot_radius
+        assert p["/move_base/%s/robot_radius" % cm].value == 0.46
+    assert p["/move_base/planner_frequency"].value == 1.0
+    for planner in ("ImprovedDWAPlanner", "DWAPlannerROS"):
+        assert p["/move_base/%s/max_vel_x" % planner].value == 0.4
+        assert p["/move_base/%s/max_vel_theta" % planner].value == 0.8
+        assert p["/move_base/%s/acc_lim_x" % planner].value == 0.5
+        assert p["/move_base/%s/acc_lim_theta" % planner].value == 1.5
+    assert p["/move_base/DWAPlannerROS/max_vel_trans"].value == 0.4
+
+
 def test_bad_argument_value_is_an_error():
     import roslaunch.core
     with pytest.raises((roslaunch.core.RLException, ValueError), match="maybe"):
