@@ -43,6 +43,7 @@
   <depend condition="$ROS_DISTRO == melodic or $ROS_DISTRO == noetic">costmap_2d</depend>
   <depend condition="$ROS_DISTRO == melodic or $ROS_DISTRO == noetic">base_local_planner</depend>
   <depend condition="$ROS_DISTRO == melodic or $ROS_DISTRO == noetic">pluginlib</depend>
+  <depend condition="$ROS_DISTRO == melodic or $ROS_DISTRO == noetic">diagnostic_msgs</depend>
   <depend condition="$ROS_DISTRO == melodic or $ROS_DISTRO == noetic">mbf_costmap_core</depend>
   <depend condition="$ROS_DISTRO == melodic or $ROS_DISTRO == noetic">mbf_msgs</depend>
 

@@ -33,7 +33,8 @@ find_package(costmap_2d QUIET)
 if(nav_core_FOUND AND costmap_2d_FOUND)
   find_package(pluginlib QUIET)
   find_package(base_local_planner QUIET)
-  if(pluginlib_FOUND AND base_local_planner_FOUND)
+  find_package(diagnostic_msgs QUIET)  # the local planner's re-plan cause counts
+  if(pluginlib_FOUND AND base_local_planner_FOUND AND diagnostic_msgs_FOUND)
     set(ORCHARD_WITH_NAV ON)
     find_package(mbf_costmap_core QUIET)
     find_package(mbf_msgs QUIET)
@@ -46,7 +47,7 @@ if(ORCHARD_WITH_NAV)
   message(STATUS "orchard_plugins: navigation stack found, building the move_base plugins"
                  " (move_base_flex interface: ${ORCHARD_WITH_MBF})")
 else()
-  message(STATUS "orchard_plugins: nav_core / costmap_2d / base_local_planner / pluginlib not all"
+  message(STATUS "orchard_plugins: nav_core / costmap_2d / base_local_planner / pluginlib / diagnostic_msgs not all"
                  " found: the move_base plugins are not built")
 endif()
 
@@ -72,9 +73,9 @@ endif()
 set(ORCHARD_NAV_INCLUDE_DIRS "")
 set(ORCHARD_NAV_LIBRARIES "")
 if(ORCHARD_WITH_NAV)
-  list(APPEND ORCHARD_CATKIN_DEPENDS nav_core costmap_2d base_local_planner pluginlib)
+  list(APPEND ORCHARD_CATKIN_DEPENDS nav_core costmap_2d base_local_planner pluginlib diagnostic_msgs)
   list(APPEND ORCHARD_NAV_INCLUDE_DIRS ${nav_core_INCLUDE_DIRS} ${costmap_2d_INCLUDE_DIRS}
-       ${pluginlib_INCLUDE_DIRS} ${base_local_planner_INCLUDE_DIRS})
+       ${pluginlib_INCLUDE_DIRS} ${base_local_planner_INCLUDE_DIRS} ${diagnostic_msgs_INCLUDE_DIRS})
   list(APPEND ORCHARD_NAV_LIBRARIES ${nav_core_LIBRARIES} ${costmap_2d_LIBRARIES}
        ${pluginlib_LIBRARIES} ${base_local_planner_LIBRARIES})
   if(ORCHARD_WITH_MBF)

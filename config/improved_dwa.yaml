@@ -10,7 +10,7 @@ ImprovedDWAPlanner:
   acc_lim_x: 0.5                    # [m/s^2]
   acc_lim_theta: 1.5                # [rad/s^2]
   target_vel_x: 0.3                 # [m/s] operating speed: normal samples are capped to it
-  footprint_length: 0.60            # [m] rectangle along x, centred on base_link
+  footprint_length: 0.60            # [m] rectangle along x, centred on base_link (footprint_from_costmap: false only)
   footprint_width: 0.50             # [m] rectangle along y
   footprint_padding: 0.02           # [m] added on every side
   footprint_circle_spacing: 0.25    # [m] pitch of the covering circles
@@ -84,6 +84,8 @@ ImprovedDWAPlanner:
   plan_retransform_distance: 0.02   # [m] map->odom change that re-transforms the plan
   plan_retransform_angle: 0.01      # [rad]
   publish_markers: true             # ~obstacles and ~mode markers
+  footprint_from_costmap: true      # the local costmap's footprint (polygon or robot_radius, padded), followed at
+                                    # run time; false: footprint_length x footprint_width overrides it
   tracker:                          # ObstacleTrackerParams
     range_min: 0.15                 # [m] shorter returns are ignored (RPLIDAR A1)
     range_max: 12.0                 # [m] longer returns are ignored

@@ -42,6 +42,7 @@ AStarParams loadParams(const ros::NodeHandle& nh) {
   loadParam(nh, "r_safe", p.r_safe);
   loadParam(nh, "inscribed_radius", p.inscribed_radius);
   loadParam(nh, "allow_unknown", p.allow_unknown);
+  loadParam(nh, "allow_inscribed", p.allow_inscribed);
   loadParam(nh, "default_tolerance", p.default_tolerance);
   loadParam(nh, "escape_start", p.escape_start);
   std::string h = heuristicName(p.heuristic);
@@ -81,6 +82,15 @@ void ImprovedAStarPlanner::initialize(std::string name, costmap_2d::Costmap2DROS
               name.c_str(), problems.c_str());
   }
   nh.param("publish_clearance", publish_clearance_, publish_clearance_);
+  nh.param("footprint_from_costmap", footprint_from_costmap_, footprint_from_costmap_);
+  if (!footprint_from_costmap_) {
+    const double costmap_r = costmap_ros->getLayeredCostmap()->getInscribedRadius();
+    if (std::fabs(costmap_r - params_.inscribed_radius) > 1e-3) {
+      ROS_WARN("ImprovedAStarPlanner %s: inscribed_radius %.3f m (footprint_from_costmap false) "
+               "differs from the costmap's inscribed radius %.3f m", name.c_str(),
+               params_.inscribed_radius, costmap_r);
+    }
+  }
   planner_.reset(new ImprovedAStar(params_));
   plan_pub_ = nh.advertise<nav_msgs::Path>("plan", 1);
   clearance_pub_ = nh.advertise<nav_msgs::OccupancyGrid>("clearance", 1, true);
@@ -187,12 +197,22 @@ PlanResult ImprovedAStarPlanner::compute(const geometry_msgs::PoseStamped& start
     last_ = r;
     return r;
   }
-  if (tolerance > 0.0 && tolerance != planner_->params().default_tolerance) {
-    AStarParams p = params_;
-    p.default_tolerance = tolerance;
+  // The parameters of this call: the request's tolerance, and (by default) the robot the
+  // costmap describes now (its inscribed radius follows footprint changes at run time).
+  AStarParams p = params_;
+  if (tolerance > 0.0) p.default_tolerance = tolerance;
+  if (footprint_from_costmap_) {
+    const double r = costmap_ros_->getLayeredCostmap()->getInscribedRadius();
+    if (std::isfinite(r) && r >= 0.0) p.inscribed_radius = r;
+  }
+  if (p.default_tolerance != planner_->params().default_tolerance ||
+      p.inscribed_radius != planner_->params().inscribed_radius ||
+      !planner_->params().validate().empty()) {
+    if (p.inscribed_radius != planner_->params().inscribed_radius) {
+      ROS_INFO("ImprovedAStarPlanner %s: inscribed radius %.3f m (%s)", name_.c_str(), p.inscribed_radius,
+               footprint_from_costmap_ ? "costmap footprint" : "parameter");
+    }
     planner_->setParams(p);
-  } else if (planner_->params().default_tolerance != params_.default_tolerance) {
-    planner_->setParams(params_);
   }
 
   const Pose2D s = ros_utils::pose2DOf(start.pose);

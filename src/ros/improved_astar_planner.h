@@ -30,8 +30,10 @@ namespace orchard_plugins {
 /// Parameters (private namespace `~<name>/`, names as AStarParams' fields, defaults from
 /// AStarParams; see docs/ros.md): preset, l1, l2, l3, alpha, r_safe, inscribed_radius,
 /// allow_unknown, default_tolerance, heuristic ("octile", "euclidean", "zero"), lethal_cost,
-/// max_expansions, smooth, resample_step, corner_fraction, max_corner_cut, and
-/// publish_clearance (bool, true).
+/// max_expansions, smooth, resample_step, corner_fraction, max_corner_cut, allow_inscribed, and
+/// publish_clearance (bool, true), footprint_from_costmap (bool, true: inscribed_radius is the
+/// layered costmap's inscribed radius, read at every plan; false: the parameter, and a mismatch
+/// with the costmap is warned once at start).
 ///
 /// Publishes `~<name>/plan` (nav_msgs/Path) and `~<name>/clearance` (nav_msgs/OccupancyGrid:
 /// 100 * P(d) / P(0) of eq. 6 per cell, 0 outside r_safe) when someone listens.
@@ -93,6 +95,7 @@ class ImprovedAStarPlanner : public nav_core::BaseGlobalPlanner
   std::unique_ptr<ImprovedAStar> planner_;
   AStarParams params_;
   bool publish_clearance_ = true;
+  bool footprint_from_costmap_ = true;  // inscribed_radius from the layered costmap at each plan
   ros::Publisher plan_pub_;
   ros::Publisher clearance_pub_;
   std::mutex mutex_;  // makePlan may be called from move_base's planner thread and a service

@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include <costmap_2d/footprint.h>
+#include <costmap_2d/layered_costmap.h>
+#include <diagnostic_msgs/DiagnosticArray.h>
 #include <nav_msgs/Path.h>
 #include <pluginlib/class_list_macros.hpp>
 #include <visualization_msgs/Marker.h>
@@ -46,6 +49,8 @@ void ImprovedDWAPlanner::initialize(std::string name, tf2_ros::Buffer* tf,
   nh.param("plan_retransform_angle", retransform_angle_, retransform_angle_);
   nh.param("scan_timeout", scan_timeout_, scan_timeout_);
   nh.param("publish_markers", publish_markers_, publish_markers_);
+  nh.param("footprint_from_costmap", footprint_from_costmap_, footprint_from_costmap_);
+  syncFootprint();
 
   std::string odom_topic = "odom";
   nh.param("odom_topic", odom_topic, odom_topic);
@@ -78,6 +83,7 @@ void ImprovedDWAPlanner::initialize(std::string name, tf2_ros::Buffer* tf,
   global_plan_pub_ = nh.advertise<nav_msgs::Path>("global_plan", 1);
   obstacles_pub_ = nh.advertise<visualization_msgs::MarkerArray>("obstacles", 1);
   mode_pub_ = nh.advertise<visualization_msgs::Marker>("mode", 1);
+  diag_pub_ = gnh.advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 10);
 #ifdef ORCHARD_WITH_DYNRECONF
   // The server starts from the parameters just loaded (preset and YAML applied), not from the
   // .cfg defaults, and writes them back to the parameter server.
@@ -115,6 +121,68 @@ void ImprovedDWAPlanner::reconfigure(ImprovedDWAPlannerConfig& config, uint32_t 
            p.target_vel_x, p.max_vel_x, p.lookahead, p.replan_lateral_error, p.conflict_angle);
 }
 #endif
+
+void ImprovedDWAPlanner::syncFootprint() {
+  const std::vector<std::pair<double, double>> fp = ru::polygonOf(costmap_ros_->getRobotFootprint());
+  if (fp == costmap_footprint_) return;
+  costmap_footprint_ = fp;
+  costmap_2d::LayeredCostmap* layered = costmap_ros_->getLayeredCostmap();
+  const double inscribed = layered->getInscribedRadius(), circumscribed = layered->getCircumscribedRadius();
+  if (!footprint_from_costmap_) {
+    // The parameters' rectangle is an explicit override: say once if it is another robot.
+    const Footprint& own = dwa_->footprint();
+    if (!mismatch_warned_ && (std::fabs(own.inscribed - inscribed) > 0.01 ||
+                              std::fabs(own.circumradius - circumscribed) > 0.01)) {
+      mismatch_warned_ = true;
+      ROS_WARN("ImprovedDWAPlanner %s: footprint %.2f x %.2f m (footprint_from_costmap false: "
+               "inscribed %.3f m, circumscribed %.3f m) differs from the costmap's (inscribed %.3f m, "
+               "circumscribed %.3f m)", name_.c_str(), params_.footprint_length, params_.footprint_width,
+               own.inscribed, own.circumradius, inscribed, circumscribed);
+    }
+    return;
+  }
+  const std::string err = dwa_->setFootprint(fp);
+  if (!err.empty()) {
+    ROS_ERROR("ImprovedDWAPlanner %s: the costmap's footprint is not usable (%s); keeping the "
+              "previous one", name_.c_str(), err.c_str());
+    return;
+  }
+  const Footprint& f = dwa_->footprint();
+  ROS_INFO("ImprovedDWAPlanner %s: footprint from the costmap: %s, inscribed %.3f m, "
+           "circumscribed %.3f m (costmap: %.3f / %.3f m), %zu covering circles of %.3f m",
+           name_.c_str(), f.circular ? "circle" : (std::to_string(fp.size()) + "-vertex polygon").c_str(),
+           f.inscribed, f.circumradius, inscribed, circumscribed, f.cx.size(), f.circle_radius);
+}
+
+void ImprovedDWAPlanner::countCause(const DWAResult& r) {
+  ++causes_[ru::causeKey(r.reason)];
+  causes_dirty_ = true;
+  publishCauses();
+}
+
+void ImprovedDWAPlanner::publishCauses() {
+  const ros::Time now = ros::Time::now();
+  if (!causes_dirty_ || (now - causes_published_).toSec() < 1.0) return;
+  causes_published_ = now;
+  causes_dirty_ = false;
+  diagnostic_msgs::DiagnosticArray arr;
+  arr.header.stamp = now;
+  diagnostic_msgs::DiagnosticStatus st;
+  st.level = diagnostic_msgs::DiagnosticStatus::OK;
+  st.name = ros::this_node::getName() + ": " + name_ + " re-plan causes";
+  st.hardware_id = name_;
+  std::uint64_t total = 0;
+  for (const auto& c : causes_) {
+    diagnostic_msgs::KeyValue kv;
+    kv.key = c.first;
+    kv.value = std::to_string(c.second);
+    st.values.push_back(kv);
+    total += c.second;
+  }
+  st.message = std::to_string(total) + " cycles returned false";
+  arr.status.push_back(st);
+  diag_pub_.publish(arr);
+}
 
 bool ImprovedDWAPlanner::setPlan(const std::vector<geometry_msgs::PoseStamped>& plan) {
   if (!initialized_) {
@@ -273,6 +341,8 @@ bool ImprovedDWAPlanner::cycle(const geometry_msgs::PoseStamped& pose, double v,
   const std::vector<Obstacle> obstacles = obstaclesInLocalFrame();
   const Pose2D p = ru::pose2DOf(pose.pose);
   std::lock_guard<std::mutex> guard(dwa_mutex_);
+  syncFootprint();
+  publishCauses();  // counts left from an earlier cycle (at most 1 Hz)
   {
     costmap_2d::Costmap2D* costmap = costmap_ros_->getCostmap();
     boost::unique_lock<costmap_2d::Costmap2D::mutex_t> lock(*costmap->getMutex());
@@ -285,10 +355,13 @@ bool ImprovedDWAPlanner::cycle(const geometry_msgs::PoseStamped& pose, double v,
       goal_reached_ = true;
       return true;
     case DWAMode::kReplan:
-      ROS_INFO("ImprovedDWAPlanner %s: lateral error %.2f m > %.2f m: asking for a new plan",
-               name_.c_str(), result_.lateral_error, params_.replan_lateral_error);
+      // The core's own reason (lateral error, blocked after an escape, ...), not a guess.
+      countCause(result_);
+      ROS_INFO_THROTTLE(1.0, "ImprovedDWAPlanner %s: asking for a new plan: %s (lateral error %.2f m)",
+                        name_.c_str(), result_.reason.c_str(), result_.lateral_error);
       return false;
     case DWAMode::kNoValidCommand:
+      countCause(result_);
       ROS_WARN_THROTTLE(1.0, "ImprovedDWAPlanner %s: no valid command: %s", name_.c_str(),
                         result_.reason.c_str());
       return false;

@@ -5,6 +5,8 @@
 #pragma once
 
 #include <atomic>
+#include <cstdint>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -38,7 +40,19 @@ namespace orchard_plugins {
 /// Parameters (`~<name>/`): every DWAParams field under its own name, `preset`, the tracker's
 /// under `tracker/`, and the adapter's own: odom_topic ("odom"), laser_topics (["scan"]),
 /// map_topic ("map"; "" = no static-map filtering of the tracker), scan_timeout (0.5 s),
-/// plan_retransform_distance (0.02 m), plan_retransform_angle (0.01 rad), publish_markers (true).
+/// plan_retransform_distance (0.02 m), plan_retransform_angle (0.01 rad), publish_markers (true),
+/// footprint_from_costmap (true).
+///
+/// Footprint: by default the local costmap's (`getRobotFootprint()`: its `footprint` polygon or
+/// `robot_radius` circle, with its `footprint_padding`), re-read every cycle so that a footprint
+/// change at run time applies from the next cycle; footprint_from_costmap false makes the
+/// footprint_length x footprint_width rectangle an explicit override, and a mismatch between it
+/// and the costmap's inscribed / circumscribed radii is warned once.
+///
+/// Re-plan causes: every cycle that returns false is logged with the core's reason (throttled,
+/// 1 s) and counted per cause; the counts go out on `/diagnostics` (diagnostic_msgs/
+/// DiagnosticArray, one status "<name>: re-plan causes", a key per cause) at most once a second
+/// while they change.
 ///
 /// Publishes `~<name>/local_plan`, `~<name>/global_plan` (nav_msgs/Path), `~<name>/obstacles`
 /// (visualization_msgs/MarkerArray: tracked obstacles and their velocities) and `~<name>/mode`
@@ -80,6 +94,16 @@ class ImprovedDWAPlanner : public nav_core::BaseLocalPlanner
   bool cancel() override;
 #endif
 
+  /// Cycles that returned false, per cause (the core's reason without its numbers).
+  std::map<std::string, std::uint64_t> replanCauses() {
+    std::lock_guard<std::mutex> guard(dwa_mutex_);
+    return causes_;
+  }
+  /// The footprint the rollouts are checked with.
+  Footprint footprint() {
+    std::lock_guard<std::mutex> guard(dwa_mutex_);
+    return dwa_->footprint();
+  }
   /// The last cycle's result (mode, reason, scores, timings).
   const DWAResult& lastResult() const { return result_; }
   /// The parameters in force.
@@ -97,6 +121,12 @@ class ImprovedDWAPlanner : public nav_core::BaseLocalPlanner
   void scanCallback(const sensor_msgs::LaserScan::ConstPtr& scan, std::size_t source);
   void mapCallback(const nav_msgs::OccupancyGrid::ConstPtr& map);
   void publish(const geometry_msgs::PoseStamped& pose, const std::vector<Obstacle>& obstacles);
+  /// Follows the costmap's footprint (under dwa_mutex_); warns once about a mismatch.
+  void syncFootprint();
+  /// Counts a false cycle's cause and publishes the counts (under dwa_mutex_).
+  void countCause(const DWAResult& r);
+  /// Publishes the counts on /diagnostics when they changed, at most once a second.
+  void publishCauses();
 #ifdef ORCHARD_WITH_DYNRECONF
   /// dynamic_reconfigure callback: validates, then swaps the parameters under dwa_mutex_.
   void reconfigure(ImprovedDWAPlannerConfig& config, uint32_t level);
@@ -113,6 +143,13 @@ class ImprovedDWAPlanner : public nav_core::BaseLocalPlanner
   std::unique_ptr<ImprovedDWA> dwa_;
   DWAResult result_;
   bool goal_reached_ = false;
+  bool footprint_from_costmap_ = true;
+  std::vector<std::pair<double, double>> costmap_footprint_;  // last applied / compared
+  bool mismatch_warned_ = false;
+  std::map<std::string, std::uint64_t> causes_;
+  ros::Time causes_published_;
+  bool causes_dirty_ = false;
+  ros::Publisher diag_pub_;
   std::atomic<bool> cancelled_{false};  // move_base_flex cancel(): stop until the next setPlan()
 
   // Plan in its own frame, and cached in the local frame.

@@ -167,5 +167,21 @@ void loadParam(const ros::NodeHandle& nh, const std::string& name, std::int64_t&
   value = v;
 }
 
+std::string causeKey(const std::string& reason) {
+  std::size_t end = reason.find_first_of("(0123456789");
+  std::string k = reason.substr(0, end);
+  while (!k.empty() && (k.back() == ' ' || k.back() == ':' || k.back() == ',' || k.back() == '-' ||
+                        k.back() == '.' || k.back() == ';'))
+    k.pop_back();
+  return k.empty() ? std::string("unknown") : k;
+}
+
+std::vector<std::pair<double, double>> polygonOf(const std::vector<geometry_msgs::Point>& footprint) {
+  std::vector<std::pair<double, double>> out;
+  out.reserve(footprint.size());
+  for (const geometry_msgs::Point& p : footprint) out.emplace_back(p.x, p.y);
+  return out;
+}
+
 }  // namespace ros_utils
 }  // namespace orchard_plugins

@@ -5,9 +5,11 @@
 
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <costmap_2d/costmap_2d.h>
+#include <geometry_msgs/Point.h>
 #include <geometry_msgs/PoseStamped.h>
 #include <geometry_msgs/Quaternion.h>
 #include <geometry_msgs/TransformStamped.h>
@@ -70,6 +72,14 @@ std::vector<double> prunePlan(const std::vector<double>& xyyaw, double robot_x, 
 
 /// Transform changed enough (translation [m] or rotation [rad]) to re-transform a cached plan.
 bool planarChanged(const Pose2D& a, const Pose2D& b, double max_translation, double max_rotation);
+
+/// The cause of a planner result for counting: its reason up to the first digit or '(' (so
+/// "no admissible trajectory (41 of 820 samples collide)" counts as "no admissible
+/// trajectory"), without trailing blanks and punctuation; "unknown" when empty.
+std::string causeKey(const std::string& reason);
+
+/// costmap_2d footprint points -> (x, y) pairs.
+std::vector<std::pair<double, double>> polygonOf(const std::vector<geometry_msgs::Point>& footprint);
 
 /// Parameter loading: `value` keeps its (C++ default) value when the parameter is not set.
 /// The integer overload accepts any integer type; booleans and doubles are read as such.

@@ -12,9 +12,10 @@ from orchard_plugins import _core
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 
 #: Keys that belong to the ROS adapters, not to a core Params struct.
-ASTAR_ADAPTER = {"preset", "publish_clearance"}
+ASTAR_ADAPTER = {"preset", "publish_clearance", "footprint_from_costmap"}
 DWA_ADAPTER = {"preset", "odom_topic", "laser_topics", "map_topic", "scan_timeout",
-               "plan_retransform_distance", "plan_retransform_angle", "publish_markers", "tracker"}
+               "plan_retransform_distance", "plan_retransform_angle", "publish_markers", "tracker",
+               "footprint_from_costmap"}
 
 
 def fields(obj):

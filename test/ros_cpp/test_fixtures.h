@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cmath>
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -54,11 +55,12 @@ inline void setTransform(tf2_ros::Buffer& tf, const std::string& parent, const s
 
 /// A Costmap2DROS `name` in `frame` without layers and without update thread (the test writes
 /// the cells): width x height [m] at 0.05 m, origin (0, 0). Needs `frame -> base_link` in tf.
-inline std::unique_ptr<costmap_2d::Costmap2DROS> bareCostmap(const std::string& name,
-                                                             const std::string& frame,
-                                                             double width, double height,
-                                                             tf2_ros::Buffer& tf) {
+/// `extra` sets more of its parameters (e.g. `footprint` or `robot_radius`) before it starts.
+inline std::unique_ptr<costmap_2d::Costmap2DROS> bareCostmap(
+    const std::string& name, const std::string& frame, double width, double height, tf2_ros::Buffer& tf,
+    const std::function<void(ros::NodeHandle&)>& extra = std::function<void(ros::NodeHandle&)>()) {
   ros::NodeHandle nh("~/" + name);
+  if (extra) extra(nh);
   XmlRpc::XmlRpcValue no_plugins;
   no_plugins.setSize(0);
   nh.setParam("plugins", no_plugins);
