@@ -39,3 +39,5 @@ configs:
   traditional:
     preset: traditional
   improved: {}
+  improved_gt:            # improved with perfect perception (true obstacle states and geometry):
+    perception: ground_truth   # its gap to `improved` is the perception's share of the failures

@@ -16,7 +16,8 @@ SCENARIOS = sorted((ROOT / "scenarios").glob("s*.yaml"))
 
 def _check_results(path, episodes=1):
     doc = json.loads(path.read_text())
-    assert set(doc["configs"]) == {"traditional", "improved"}
+    assert {"traditional", "improved"} <= set(doc["configs"]) <= {"traditional", "improved",
+                                                                  "improved_gt"}
     for name, cfg in doc["configs"].items():
         assert len(cfg["episodes"]) == episodes
         for e in cfg["episodes"]:

@@ -68,8 +68,18 @@ def _print_table(doc, figures, file=None):
     print(format_table(doc, figures), file=file or sys.stdout)
 
 
+def _classify(bench, out_dir, *, classify: bool, failure_plots: int, plots: bool, progress: bool):
+    """The failure classes (bench/classify.py) and the worst failures' pictures."""
+    if not classify:
+        return []
+    from .classify import classify_failures, write_failure_plots
+
+    kept = classify_failures(bench, progress=progress, keep_logs=failure_plots if plots else 0)
+    return write_failure_plots(kept, bench.scenario, out_dir) if kept else []
+
+
 def _run(scenario_path, *, episodes, jobs, out, configs, bags, plots, progress, command,
-         figures=None) -> int:
+         figures=None, classify=True, failure_plots=3) -> int:
     from .report import _timing, check_goals, write_all
     from .runner import run_benchmark
     from .scenario import ScenarioError, load_scenario
@@ -87,7 +97,10 @@ def _run(scenario_path, *, episodes, jobs, out, configs, bags, plots, progress, 
     except ValueError as exc:
         print(f"orchard-nav: {exc}", file=sys.stderr)
         return 2
-    doc = write_all(bench, out_dir, plots=plots, command=command, goals=scenario.goals)
+    fplots = _classify(bench, out_dir, classify=classify, failure_plots=failure_plots,
+                       plots=plots, progress=progress)
+    doc = write_all(bench, out_dir, plots=plots, command=command, goals=scenario.goals,
+                    failure_plots=fplots)
     n = len(bench.seeds)
     print(f"{scenario.name}: {n} episode(s) x {len(bench.results)} configuration(s) in "
           f"{bench.wall_s:.1f} s with {bench.jobs} job(s) ({_timing(bench)})")
@@ -98,6 +111,9 @@ def _run(scenario_path, *, episodes, jobs, out, configs, bags, plots, progress, 
             shown = ", ".join(f"seed {f['seed']}: {f['cause']}" for f in fails[:5])
             more = f" (+{len(fails) - 5} more)" if len(fails) > 5 else ""
             print(f"{name}: {len(fails)} failed: {shown}{more}")
+            if cfg["summary"].get("failure_classes"):
+                print(f"{name}: failure classes: " + ", ".join(
+                    f"{k} {v}" for k, v in sorted(cfg["summary"]["failure_classes"].items())))
     if scenario.goals:
         for fig, goal, value, met, _ in check_goals(doc, scenario.goals):
             shown = "-" if value is None else f"{value:.4g}"
@@ -123,6 +139,10 @@ def _command_line(name: str, args) -> str:
             parts += [f"--{opt}", str(value)]
     if getattr(args, "no_plots", False):
         parts.append("--no-plots")
+    if getattr(args, "no_classify", False):
+        parts.append("--no-classify")
+    if getattr(args, "failure_plots", 3) != 3:
+        parts += ["--failure-plots", str(args.failure_plots)]
     return " ".join(shlex.quote(p) for p in parts)
 
 
@@ -130,7 +150,8 @@ def cmd_bench(args) -> int:
     command = _command_line("bench", args)
     return _run(args.scenario, episodes=args.episodes, jobs=args.jobs, out=args.out,
                 configs=args.configs, bags=args.bags, plots=not args.no_plots,
-                progress=not args.quiet, command=command)
+                progress=not args.quiet, command=command, classify=not args.no_classify,
+                failure_plots=args.failure_plots)
 
 
 def cmd_demo(args) -> int:
@@ -163,6 +184,12 @@ def register(subparsers) -> None:
                        help="record ROS 1 bags of the first K seeds of every configuration")
     bench.add_argument("--no-plots", action="store_true", help="skip the plots")
     bench.add_argument("--quiet", action="store_true", help="no progress bar")
+    bench.add_argument("--no-classify", action="store_true",
+                       help="skip the failure classes (the oracle re-runs every failed episode "
+                            "of the configurations with a ground-truth twin)")
+    bench.add_argument("--failure-plots", type=_count, default=3,
+                       help="pictures of the N worst failures per classified configuration "
+                            "(default 3)")
     bench.set_defaults(func=cmd_bench)
 
     demo = subparsers.add_parser(

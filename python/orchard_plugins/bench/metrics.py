@@ -234,10 +234,17 @@ def summarize(episodes: Sequence[Dict[str, Any]]) -> Dict[str, Any]:
         out[f"{name}_worst"] = None if worst is None else float(worst)
     out["trunk_collisions_total"] = int(sum(e.get("trunk_collisions") or 0 for e in episodes))
     failures: List[Dict[str, Any]] = [
-        {"seed": e.get("seed"), "outcome": e.get("outcome"), "cause": e.get("cause")}
+        {"seed": e.get("seed"), "outcome": e.get("outcome"), "cause": e.get("cause"),
+         **({"class": e["failure_class"]} if e.get("failure_class") else {})}
         for e in episodes if not e.get("success_rate")]
     out["failures"] = failures
     out["failed"] = len(failures)
+    classes: Dict[str, int] = {}
+    for f in failures:
+        if "class" in f:
+            classes[f["class"]] = classes.get(f["class"], 0) + 1
+    if classes:
+        out["failure_classes"] = classes
     causes: Dict[str, int] = {}
     for f in failures:
         causes[str(f["cause"])] = causes.get(str(f["cause"]), 0) + 1

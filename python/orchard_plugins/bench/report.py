@@ -248,7 +248,8 @@ def results_section(doc: Dict[str, Any], scenario, command: str, note: str = "")
 
 
 def write_report(bench: BenchResult, doc: Dict[str, Any], path, *, command: str = "",
-                 goals: Optional[Dict[str, str]] = None, plots: Sequence[str] = ()) -> pathlib.Path:
+                 goals: Optional[Dict[str, str]] = None, plots: Sequence[str] = (),
+                 failure_plots: Sequence[str] = ()) -> pathlib.Path:
     sc = bench.scenario
     n = len(bench.seeds)
     lines = [f"# {sc.name}", ""] + ([sc.description, ""] if sc.description else []) + [
@@ -274,6 +275,7 @@ def write_report(bench: BenchResult, doc: Dict[str, Any], path, *, command: str 
     if goals:
         lines += ["", goals_markdown(doc, goals)]
     lines += ["", "## Failed episodes", "", failures_markdown(doc), ""]
+    lines += _classes_section(doc, failure_plots)
     any_failed = False
     for name, cfg in doc["configs"].items():
         fails = cfg["summary"]["failures"]
@@ -283,7 +285,8 @@ def write_report(bench: BenchResult, doc: Dict[str, Any], path, *, command: str 
         lines.append(f"**{name}**: {len(fails)} of {cfg['summary']['episodes']}")
         lines.append("")
         for f in fails:
-            lines.append(f"- seed {f['seed']}: {f['outcome']} ({f['cause']})")
+            lines.append(f"- seed {f['seed']}: {f['outcome']} ({f['cause']})"
+                         + (f", class {f['class']}" if f.get("class") else ""))
         lines.append("")
     if not any_failed:
         lines.append("None.")
@@ -292,6 +295,21 @@ def write_report(bench: BenchResult, doc: Dict[str, Any], path, *, command: str 
     path = pathlib.Path(path)
     path.write_text("\n".join(lines) + "\n")
     return path
+
+
+def _classes_section(doc: Dict[str, Any], failure_plots: Sequence[str]) -> List[str]:
+    """report.md's failure classes (bench/classify.py) and the worst failures' pictures."""
+    from .classify import classes_markdown
+
+    text = classes_markdown(doc)
+    if not text:
+        return []
+    out = ["## Failure classes", "", "unavoidable: the clairvoyant oracle found no way; "
+           "perception: the ground-truth twin succeeded on the seed; planner: the rest "
+           "(docs/benchmarks.md).", "", text, ""]
+    if failure_plots:
+        out += [f"![{p}]({p})" for p in failure_plots] + [""]
+    return out
 
 
 # ------------------------------------------------------------------------------------ plots
@@ -428,12 +446,14 @@ def write_plots(bench: BenchResult, out_dir) -> List[str]:
 
 
 def write_all(bench: BenchResult, out_dir, *, plots: bool = True, command: str = "",
-              goals: Optional[Dict[str, str]] = None) -> Dict[str, Any]:
+              goals: Optional[Dict[str, str]] = None,
+              failure_plots: Sequence[str] = ()) -> Dict[str, Any]:
     """results.json, report.md and (unless ``plots`` is False) the plots into ``out_dir``."""
     out_dir = pathlib.Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     doc = build_results(bench)
     write_results(doc, out_dir / "results.json")
     written = write_plots(bench, out_dir) if plots else []
-    write_report(bench, doc, out_dir / "report.md", command=command, goals=goals, plots=written)
+    write_report(bench, doc, out_dir / "report.md", command=command, goals=goals, plots=written,
+                 failure_plots=failure_plots)
     return doc

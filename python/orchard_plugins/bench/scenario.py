@@ -364,6 +364,7 @@ class PlannerConfig:
     global_params: Dict[str, Any]
     local_params: Dict[str, Any]
     tracker_params: Dict[str, Any] = field(default_factory=dict)
+    perception: Optional[str] = None   #: "sensor" | "ground_truth" (None: the sim section's)
 
     def planner_params(self) -> Dict[str, Any]:
         """The ``planner_params`` argument of ``run_episode``: ``{"global": {...}, "local":
@@ -463,6 +464,7 @@ def _parse_config(name: str, sec: _Section) -> PlannerConfig:
     g = sec.mapping("global", {})
     lo = sec.mapping("local", {})
     tr = sec.mapping("tracker", {})
+    perception = sec.string("perception", None, choices=("sensor", "ground_truth"))
     for part, params in (("global", g), ("local", lo), ("tracker", tr)):
         for key, value in params.items():
             if isinstance(value, (dict, list)) or value is None:
@@ -471,7 +473,7 @@ def _parse_config(name: str, sec: _Section) -> PlannerConfig:
             if isinstance(value, float) and not math.isfinite(value):
                 sec.fail(f"{part}.{key}", f"expected a finite number, got {value!r}")
     sec.finish()
-    return PlannerConfig(name, preset, g, lo, tr)
+    return PlannerConfig(name, preset, g, lo, tr, perception)
 
 
 def parse_scenario(data: Any, source: str = "<scenario>", *, geometry: bool = True) -> Scenario:

@@ -12,7 +12,7 @@ from typing import Any, Dict, List, Optional, Tuple
 import numpy as np
 
 __all__ = ["section_targets", "check_planner_config", "obstacle_kinds", "world_geometry", "episode_config", "run_one",
-           "error_figures", "reference_polyline"]
+           "error_figures", "reference_polyline", "config_of", "episode_log"]
 
 
 def _sim():
@@ -183,6 +183,25 @@ def trace_from_log(log) -> Dict[str, Any]:
             "trunks": np.asarray(log.trunks), "boxes": boxes, "bounds": (0.0, 0.0, w, h)}
 
 
+def config_of(scenario, config: str):
+    """The EpisodeConfig of one configuration (the scenario's, with its ``perception``)."""
+    cfg = episode_config(scenario)
+    if scenario.configs[config].perception is not None:
+        cfg.perception = scenario.configs[config].perception
+    return cfg
+
+
+def episode_log(scenario, config: str, seed: int, *, record: bool = False, planners=None):
+    """(EpisodeConfig, EpisodeLog) of one episode of configuration ``config`` (``planners`` as
+    in :func:`run_one`); the same seed gives the same log every time."""
+    from orchard_plugins.sim import run_episode
+
+    cfg = config_of(scenario, config)
+    params = scenario.configs[config].planner_params()
+    driver = None if planners is None else planners(params)
+    return cfg, run_episode(cfg, int(seed), params, record=record, planners=driver)
+
+
 def run_one(scenario, config: str, seed: int, *, bag_path: Optional[str] = None,
             keep_trace: bool = False, planners=None):
     """One episode of configuration ``config`` with ``seed``.
@@ -193,12 +212,7 @@ def run_one(scenario, config: str, seed: int, *, bag_path: Optional[str] = None,
     None); the bag is written with ``EpisodeLog.write_bag`` when ``bag_path`` is given (the
     episode is then recorded).
     """
-    from orchard_plugins.sim import run_episode
-
-    cfg = episode_config(scenario)
-    params = scenario.configs[config].planner_params()
-    driver = None if planners is None else planners(params)
-    log = run_episode(cfg, int(seed), params, record=bag_path is not None, planners=driver)
+    _, log = episode_log(scenario, config, seed, record=bag_path is not None, planners=planners)
     figures = figures_from_log(log)
     bag = None
     if bag_path is not None:

@@ -118,6 +118,11 @@ def inflate(costs: np.ndarray, resolution: float, origin, params, distance_field
 
 
 # --------------------------------------------------------------------------- planners
+def tracker_param_default(name: str):
+    """The default of one ObstacleTrackerParams field (e.g. ``max_cluster_radius`` [m])."""
+    return getattr(_core.ObstacleTrackerParams(), name)
+
+
 class PlanFailed(RuntimeError):
     """A global plan could not be made; ``status`` names why (the planner's PlanningError)."""
 
@@ -192,12 +197,19 @@ class DefaultPlanners:
     def tracks_array(self, tracks) -> np.ndarray:
         return _tracks_array(tracks)
 
+    def _as_obstacle(self, t):
+        """A core Obstacle from any object with x, y, vx, vy, radius (and, when it has them,
+        id, age, hits and covariance: the ground-truth tracks)."""
+        o = self._Obstacle(float(t.x), float(t.y), float(t.vx), float(t.vy), float(t.radius))
+        for name in ("id", "age", "hits", "covariance"):
+            if hasattr(t, name):
+                setattr(o, name, getattr(t, name))
+        return o
+
     def compute(self, local_costmap, pose, velocity, path, tracks) -> LocalCommand:
         obs = tracks
         if self._Obstacle is not None:
-            obs = [t if isinstance(t, self._Obstacle) else
-                   self._Obstacle(float(t.x), float(t.y), float(t.vx), float(t.vy), float(t.radius))
-                   for t in tracks]
+            obs = [t if isinstance(t, self._Obstacle) else self._as_obstacle(t) for t in tracks]
         cmd = self.local_planner.compute(local_costmap, tuple(map(float, pose)), tuple(map(float, velocity)),
                                          path, obstacles=obs)
         traj = getattr(cmd, "trajectory", None)

@@ -8,6 +8,7 @@ from typing import Any, Dict, List, Optional, Sequence, Tuple
 import numpy as np
 
 from .costmaps import CostmapSpec
+from .ground_truth import PERCEPTIONS
 from .lidar import LidarSpec
 from .obstacles import ObstacleSpec
 from .robot import RobotSpec
@@ -47,6 +48,8 @@ class EpisodeConfig:
     planner_patience_s: float = 5.0     #: [s] failing re-plans for this long -> "no_plan"
     plan_name: str = "ImprovedAStarPlanner"  #: bag topic /move_base/<plan_name>/plan
     lookahead_check_m: Optional[float] = None  #: [m] blocked-path test length (None: rest of path)
+    perception: str = "sensor"          #: "sensor" (scans -> obstacle layer + tracker) or
+                                        #: "ground_truth" (true obstacle states, sim/ground_truth.py)
 
     def validate(self):
         for s in (self.world, self.robot, self.lidar, self.costmap):
@@ -63,6 +66,9 @@ class EpisodeConfig:
             v = getattr(self, n)
             if not (np.isfinite(v) and v > 0):
                 raise ValueError(f"EpisodeConfig.{n} must be finite and > 0, got {v!r}")
+        if self.perception not in PERCEPTIONS:
+            raise ValueError(f"EpisodeConfig.perception must be one of {PERCEPTIONS}, "
+                             f"got {self.perception!r}")
         ratio = self.physics_hz / self.controller_hz
         if abs(ratio - round(ratio)) > 1e-9 or round(ratio) < 1:
             raise ValueError("EpisodeConfig.physics_hz must be an integer multiple of controller_hz")

@@ -2,7 +2,8 @@
 
 Per control cycle (``controller_hz``, 10 Hz): localisation estimate -> every scan completed since
 the last cycle goes into the obstacle layer and the obstacle tracker (sensor data only: the
-planners never see the true obstacle states) -> waypoint / goal check -> re-plan when the DWA asks
+planners never see the true obstacle states, unless ``perception`` is "ground_truth", see
+:mod:`.ground_truth`) -> waypoint / goal check -> re-plan when the DWA asks
 for it (mode 'replan'), when it has no valid command, or when the remaining global path crosses a
 lethal cell of the global costmap -> local planner on the rolling local costmap -> cmd_vel with
 command latency. Physics and collision checks run at ``physics_hz`` (50 Hz) in between; the
@@ -20,9 +21,10 @@ from typing import List, Optional
 
 import numpy as np
 
-from ._deps import DefaultPlanners, LocalCommand, PlanFailed
+from ._deps import DefaultPlanners, LocalCommand, PlanFailed, tracker_param_default
 from .costmaps import OrchardCostmaps
 from .episode import EpisodeConfig, EpisodeLog
+from .ground_truth import GroundTruthPerception
 from .collision import step_clearances
 from .lidar import Lidar
 from .obstacles import MovingObstacle, draw_obstacles
@@ -193,6 +195,12 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
         global_plans.append((t, new.copy()))
         return True
 
+    truth = None
+    if config.perception == "ground_truth":
+        truth = GroundTruthPerception(world, obstacles, cms, config.costmap.obstacle_range,
+                                      config.lidar.range_max, _max_track_radius(planner_params))
+    lidar_mount = np.array([config.lidar.mount_x, config.lidar.mount_y, config.lidar.mount_yaw])
+
     k = 0
     t = 0.0
     est = robot.estimate()
@@ -203,8 +211,11 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
             break
         est = robot.localize(dt_c) if k > 0 else est
         start_state = (robot.pose.copy(), (robot.enc_v, robot.enc_w), (robot.true_v, robot.true_w))
-        # ---- sensing: scans completed since the last cycle
-        for sc in pending_scans:
+        # ---- sensing: scans completed since the last cycle (perception "ground_truth": the
+        # true obstacle states instead, every cycle; the scans are still cast and recorded)
+        if truth is not None:
+            tracks = truth.update(t, _compose(robot.pose[None, :], lidar_mount[None, :])[0])
+        for sc in ([] if truth is not None else pending_scans):
             sp = est_at(sc.stamp)
             lm = config.lidar
             mount = np.array([lm.mount_x, lm.mount_y, lm.mount_yaw])
@@ -219,7 +230,9 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
             tracks = P.track(sc, laser, cms.static_costmap)
             if record:
                 scans_log.append((sc.stamp, sc.ranges.copy()))
-        sensed = bool(pending_scans)
+        if truth is not None and record:
+            scans_log.extend((sc.stamp, sc.ranges.copy()) for sc in pending_scans)
+        sensed = bool(pending_scans) or truth is not None
         if sensed and record:
             tracks_log.append((t, P.tracks_array(tracks)))
         pending_scans = []
@@ -338,6 +351,14 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
         laser_mount=(config.lidar.mount_x, config.lidar.mount_y, config.lidar.mount_yaw),
         plan_name=config.plan_name)
     return log
+
+
+def _max_track_radius(planner_params: Optional[dict]) -> float:
+    """[m] the tracker's max_cluster_radius (objects wider are not tracked)."""
+    tr = dict((planner_params or {}).get("tracker") or {})
+    if "max_cluster_radius" in tr:
+        return float(tr["max_cluster_radius"])
+    return float(tracker_param_default("max_cluster_radius"))
 
 
 def _compose(a: np.ndarray, b: np.ndarray) -> np.ndarray:

@@ -98,6 +98,7 @@ class MovingObstacle:
         self.release_time = start_time if meet_time is None else None
         self.stop_distance = stop_distance
         self.paused = 0.0          # [s] time spent yielding to the robot since release
+        self.yielding = False      # the last yield_to call paused the motion
 
     @property
     def is_box(self) -> bool:
@@ -142,6 +143,7 @@ class MovingObstacle:
         """With ``stop_distance``: pauses the motion for ``dt`` while the robot's TRUE footprint
         is closer than stop_distance (a pedestrian who waits for the robot). Returns True while
         yielding."""
+        self.yielding = False
         if self.stop_distance is None or self.release_time is None or t < self.release_time:
             return False
         g = self.geometry(t)
@@ -152,6 +154,7 @@ class MovingObstacle:
                                           g[0:1], g[1:2], g[2:3])[0])
         if c < self.stop_distance:
             self.paused += dt
+            self.yielding = True
             return True
         return False
 
@@ -181,6 +184,7 @@ class MovingObstacle:
         if self.meet_time is not None:
             self.release_time = None
         self.paused = 0.0
+        self.yielding = False
 
 
 def _line(t0: float, p0, p1, speed: float) -> List[Tuple[float, float, float]]:

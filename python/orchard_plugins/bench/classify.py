@@ -1,0 +1,215 @@
+"""Where each failure comes from: a post-pass over a finished benchmark run.
+
+Every failed episode of a classified configuration is run again (the same seed gives the same
+log), the clairvoyant oracle (:mod:`.oracle`) searches it, and the episode gets a class:
+
+* ``unavoidable``: the oracle's search was exhausted (no command sequence within the robot's
+  limits avoids the failure under the oracle's rules);
+* ``perception``: otherwise, when the configuration's ground-truth twin (the configuration with
+  the same preset and parameters and ``perception: ground_truth``) succeeded on the same seed;
+* ``planner``: otherwise (also every avoidable failure of a ground-truth configuration).
+
+The class goes into the episode's figures as ``failure_class`` and the oracle's result as
+``oracle`` (status, nodes, seconds, ...), so results.json carries both and report.md counts them.
+"""
+from __future__ import annotations
+
+import time
+from typing import Dict, List, Optional, Sequence
+
+from .oracle import OracleParams, explain_failure
+from .runner import BenchResult
+
+__all__ = ["CLASSES", "ground_truth_twins", "classified_configs", "classify_failures",
+           "classes_markdown", "badness"]
+
+#: Failure classes, in report order.
+CLASSES = ("unavoidable", "perception", "planner")
+
+
+def _key(cfg):
+    return (cfg.preset, tuple(sorted(cfg.global_params.items())),
+            tuple(sorted(cfg.local_params.items())), tuple(sorted(cfg.tracker_params.items())))
+
+
+def ground_truth_twins(scenario) -> Dict[str, str]:
+    """Sensor configuration -> its ground-truth twin (same preset and parameters, perception
+    ground_truth), for every configuration that has one."""
+    gts = [c for c in scenario.configs.values() if c.perception == "ground_truth"]
+    out = {}
+    for c in scenario.configs.values():
+        if c.perception == "ground_truth":
+            continue
+        twin = next((g.name for g in gts if _key(g) == _key(c)), None)
+        if twin is not None:
+            out[c.name] = twin
+    return out
+
+
+def classified_configs(scenario, names: Optional[Sequence[str]] = None) -> List[str]:
+    """The configurations whose failures are classified: ``names``, or by default every
+    configuration with a ground-truth twin and the twins themselves."""
+    if names is not None:
+        unknown = [n for n in names if n not in scenario.configs]
+        if unknown:
+            raise ValueError(f"classify: no configuration named {', '.join(unknown)}")
+        return list(names)
+    twins = ground_truth_twins(scenario)
+    return [n for n in scenario.configs if n in twins or n in twins.values()]
+
+
+def classify_failures(bench: BenchResult, *, configs: Optional[Sequence[str]] = None,
+                      params: Optional[OracleParams] = None, planners=None, progress: bool = False,
+                      keep_logs: int = 0) -> Dict[str, list]:
+    """Classifies the failed episodes of ``bench`` in place (figures ``failure_class`` and
+    ``oracle``). Returns {config: [(EpisodeResult, EpisodeLog, OracleResult), ...]} of the
+    ``keep_logs`` worst failures per configuration (:func:`badness`), for the failure plots."""
+    from tqdm import tqdm
+
+    from . import sim_adapter
+
+    scenario = bench.scenario
+    names = [n for n in classified_configs(scenario, configs) if n in bench.results]
+    twins = ground_truth_twins(scenario)
+    success = {n: {r.seed: bool(r.figures.get("success_rate")) for r in res}
+               for n, res in bench.results.items()}
+    todo = [(n, r) for n in names for r in bench.results[n]
+            if not r.figures.get("success_rate") and r.figures.get("outcome") != "error"]
+    kept: Dict[str, list] = {}
+    for name, res in tqdm(todo, desc=f"{scenario.name} oracle", unit="ep", disable=not progress,
+                          dynamic_ncols=True):
+        start = time.perf_counter()
+        cfg, log = sim_adapter.episode_log(scenario, name, res.seed, planners=planners)
+        oracle = explain_failure(cfg, res.seed, log, params)
+        twin = twins.get(name)
+        if oracle.unavoidable:
+            cls = "unavoidable"
+        elif twin is not None and success.get(twin, {}).get(res.seed):
+            cls = "perception"
+        else:
+            cls = "planner"
+        info = oracle.as_dict()
+        info["rerun_outcome"] = str(log.outcome)
+        info["total_seconds"] = round(time.perf_counter() - start, 3)
+        res.figures["failure_class"] = cls
+        res.figures["oracle"] = info
+        if keep_logs > 0:
+            worst = sorted(kept.get(name, []) + [(res, log, oracle)], key=lambda x: badness(x[1]))
+            kept[name] = worst[:keep_logs]
+    return kept
+
+
+def badness(log):
+    """Sort key of a failed episode, worst first: collisions by speed at impact (fastest first),
+    then the other failures by how far from the goal they ended (farthest first)."""
+    import math
+
+    import numpy as np
+
+    if str(log.outcome) == "collision":
+        v = float(log.collision_speed)
+        return (0, -(v if math.isfinite(v) else 0.0), int(log.seed))
+    p = np.asarray(log.pose_true, dtype=float)
+    p = p[np.isfinite(p).all(axis=1)]
+    goal = np.asarray(log.route, dtype=float)[-1]
+    d = float(np.hypot(*(p[-1, :2] - goal[:2]))) if len(p) else 0.0
+    return (1, -d, int(log.seed))
+
+
+def classes_markdown(doc) -> str:
+    """Per classified configuration: its failures by class, the oracle's statuses and its cost."""
+    lines = []
+    for name, cfg in doc["configs"].items():
+        eps = [e for e in cfg["episodes"] if e.get("failure_class")]
+        if not eps:
+            continue
+        counts = {c: sum(e["failure_class"] == c for e in eps) for c in CLASSES}
+        status: Dict[str, int] = {}
+        for e in eps:
+            st = (e.get("oracle") or {}).get("status", "?")
+            status[st] = status.get(st, 0) + 1
+        secs = [float((e.get("oracle") or {}).get("seconds") or 0.0) for e in eps]
+        lines.append(f"- {name}: " + ", ".join(f"{c} {counts[c]}" for c in CLASSES)
+                     + f" (oracle: " + ", ".join(f"{k} {v}" for k, v in sorted(status.items()))
+                     + f"; {sum(secs) / len(secs):.1f} s per failed episode, max {max(secs):.1f} s)")
+    return "\n".join(lines)
+
+
+def write_failure_plots(kept: Dict[str, list], scenario, out_dir) -> List[str]:
+    """One picture per kept failure (``failure_<config>_seed<seed>.png``): trunks and static
+    objects, the robot's true trajectory, every obstacle's path (its position at the failure
+    marked), the robot's footprint and a cross at the collision / stall point, and the
+    oracle's escape when it found one. Returns the file names written."""
+    import pathlib
+
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+    from matplotlib.patches import Circle, Polygon
+
+    from orchard_plugins.sim.geometry import box_corners
+
+    from . import sim_adapter
+    from .oracle import escape_trajectory
+
+    out_dir = pathlib.Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    written = []
+    for name, items in kept.items():
+        for res, log, oracle in items:
+            p = np.asarray(log.pose_true, dtype=float)
+            ok = np.isfinite(p).all(axis=1)
+            p = p[ok]
+            t_fail = oracle.failure_t
+            k = int(np.clip(np.searchsorted(log.t, t_fail), 0, len(log.t) - 1))
+            fx, fy = log.pose_true[k, 0], log.pose_true[k, 1]
+            xs = np.concatenate([p[:, 0], np.asarray(log.obstacle_xy)[..., 0].ravel()])
+            ys = np.concatenate([p[:, 1], np.asarray(log.obstacle_xy)[..., 1].ravel()])
+            xs, ys = xs[np.isfinite(xs)], ys[np.isfinite(ys)]
+            x0, x1 = max(fx - 6.0, xs.min() - 1), min(fx + 6.0, xs.max() + 1)
+            y0, y1 = max(fy - 3.0, ys.min() - 1), min(fy + 3.0, ys.max() + 1)
+            fig, ax = plt.subplots(figsize=(9, 9 * max(y1 - y0, 1) / max(x1 - x0, 1) + 1.2))
+            for x, y, r in np.asarray(log.trunks):
+                if x0 - 1 <= x <= x1 + 1 and y0 - 1 <= y <= y1 + 1:
+                    ax.add_patch(Circle((x, y), r, color="saddlebrown"))
+            for o in log.static_objects or []:
+                if o.is_box:
+                    c = box_corners(np.array([[o.x, o.y, o.length / 2, o.width / 2, o.yaw]]))[0]
+                    ax.add_patch(Polygon(c, color="dimgray" if o.known else "orange"))
+                else:
+                    ax.add_patch(Circle((o.x, o.y), o.radius, color="dimgray" if o.known else "orange"))
+            ax.plot(p[:, 0], p[:, 1], "-", color="tab:blue", lw=1.5, label=f"robot ({name})")
+            oxy = np.asarray(log.obstacle_xy)
+            radii = list(log.obstacle_radii if log.obstacle_radii is not None else [])
+            for j, oname in enumerate(log.obstacle_names):
+                ax.plot(oxy[:, j, 0], oxy[:, j, 1], "--", color="tab:red", lw=1,
+                        label="obstacle paths" if j == 0 else None)
+                ax.add_patch(Circle(tuple(oxy[k, j]), radii[j] if j < len(radii) else 0.2,
+                                    fill=False, color="tab:red"))
+                ax.annotate(oname, tuple(oxy[k, j]), fontsize=7, color="tab:red")
+            hl = scenario.robot.get("length", 0.6) / 2
+            hw = scenario.robot.get("width", 0.5) / 2
+            fp = box_corners(np.array([[fx, fy, hl, hw, log.pose_true[k, 2]]]))[0]
+            ax.add_patch(Polygon(fp, fill=False, color="tab:blue"))
+            ax.plot([fx], [fy], "x", color="k", ms=10, mew=2,
+                    label=f"{log.outcome} at t = {t_fail:.1f} s")
+            if oracle.status == "escaped":
+                cfg = sim_adapter.config_of(scenario, name)
+                esc = escape_trajectory(cfg, res.seed, log, oracle)
+                ax.plot(esc[:, 0], esc[:, 1], "-", color="tab:green", lw=1.5, label="oracle's escape")
+            ax.set_xlim(x0, x1)
+            ax.set_ylim(y0, y1)
+            ax.set_aspect("equal")
+            ax.set_xlabel("x [m]")
+            ax.set_ylabel("y [m]")
+            ax.set_title(f"{scenario.name} {name} seed {res.seed}: {log.cause}; class "
+                         f"{res.figures.get('failure_class')} (oracle {oracle.status})", fontsize=9)
+            ax.legend(fontsize=7, loc="upper left")
+            fname = f"failure_{name}_seed{res.seed}.png"
+            fig.tight_layout()
+            fig.savefig(out_dir / fname, dpi=110)
+            plt.close(fig)
+            written.append(fname)
+    return written

@@ -1,0 +1,430 @@
+"""Clairvoyant oracle: could ANY command sequence within the robot's limits have avoided a
+failed episode? (the physical limit, docs/benchmarks.md "Where failures come from").
+
+The oracle replays the failed episode exactly (same seed, the logged commands) up to a start
+time shortly before the failure, then searches command sequences from the true state there,
+knowing every obstacle's future motion:
+
+* **Start:** the logged true state ``back_s`` seconds before the failure (for a collision the
+  collision time; for a timeout or no_plan the time the robot's progress along its path
+  stopped, i.e. first came within 0.1 m of its final maximum). Each start of ``backs`` (4 s, then
+  8 s) is tried in turn until one escapes.
+* **Robot:** the simulator's own :class:`~orchard_plugins.sim.robot.Robot` (speed, acceleration
+  and yaw-rate limits, wheel-speed limit, emergency braking, the 0.1 s command latency with the
+  commands already sent still in the queue), without wheel slip. Commands are piecewise
+  constant over ``segment_s`` (sent every control cycle): v in ``speeds`` x v_max (plus v_min
+  when the robot can reverse), w in ``yaw_rates`` x w_max; v = 0 brakes.
+* **Obstacles:** the episode's own draws (same seed), stepped against the oracle's candidate
+  trajectory at the physics rate (``maybe_trigger`` and ``yield_to`` see the oracle's robot, not
+  the logged one), so a reacting obstacle reacts to what the oracle does.
+* **Contact:** :func:`orchard_plugins.sim.collision.step_clearances`, the closed loop's own check,
+  per control cycle; a clearance <= ``clearance_m`` ends the branch.
+* **Escape:** the robot's progress along the global path in use at the start exceeds the
+  conflict point by ``pass_m`` (the conflict point: the collision pose, or for a timeout the far
+  side of the non-map objects within 3 m of where the robot stalled), and from there a
+  pure-pursuit continuation along the path for ``continue_s`` is contact-free.
+* **Search:** best-first over (time, progress still needed / v_max), one node per command
+  segment, pruned by bins of (segment index, x, y, yaw, v); at most ``node_budget`` segments
+  simulated per start; at most ``horizon_s`` after the start (and never past the time limit).
+  Deterministic: no random draws, ties broken by insertion order.
+* **Timeouts:** a branch search that finds no way is followed by a route check: with every
+  object frozen where it stands at the end of the episode, does a disc of the robot's
+  circumscribed radius (+ 0.02 m) fit along some way from the stall pose to the goal, short
+  enough to drive at v_max in the time left? If so, the episode was avoidable by re-routing.
+
+Results: ``escaped`` (a way was found), ``route`` (timeout, a way around exists),
+``exhausted`` (every branch ended in contact or at the horizon: physically unavoidable under
+these rules) or ``budget`` (the node budget ran out first: undecided, not counted unavoidable).
+"""
+from __future__ import annotations
+
+import copy
+import dataclasses
+import heapq
+import math
+import time
+from dataclasses import dataclass
+from typing import Any, Dict, List, Optional, Sequence, Tuple
+
+import numpy as np
+
+__all__ = ["OracleParams", "OracleResult", "replay", "explain_failure", "failure_time",
+           "escape_trajectory"]
+
+
+@dataclass
+class OracleParams:
+    """Bounds and rules of the oracle's search (see the module docstring)."""
+
+    backs: Tuple[float, ...] = (4.0, 8.0)   #: [s] starts tried, before the failure
+    segment_s: float = 0.5                  #: [s] length of a constant-command segment
+    horizon_s: float = 12.0                 #: [s] search at most this long after the start
+    speeds: Tuple[float, ...] = (0.0, 0.5, 1.0)          #: x v_max (v_min added if < 0)
+    yaw_rates: Tuple[float, ...] = (-1.0, -0.5, 0.0, 0.5, 1.0)  #: x w_max
+    pass_m: float = 1.0                     #: [m] past the conflict point along the path
+    continue_s: float = 3.0                 #: [s] contact-free path following after that
+    lookahead_m: float = 1.0                #: [m] pure-pursuit look-ahead of the continuation
+    clearance_m: float = 0.0                #: [m] a clearance at or below this is contact
+    node_budget: int = 3000                 #: segments simulated per start at most
+    bin_xy: float = 0.1                     #: [m] pruning bins
+    bin_yaw: float = math.radians(15.0)     #: [rad]
+    bin_v: float = 0.1                      #: [m/s]
+    route_margin: float = 0.02              #: [m] added to the circumscribed radius (route check)
+
+    def validate(self):
+        for n in ("segment_s", "horizon_s", "continue_s", "lookahead_m", "bin_xy", "bin_yaw",
+                  "bin_v"):
+            v = getattr(self, n)
+            if not (math.isfinite(v) and v > 0):
+                raise ValueError(f"OracleParams.{n} must be finite and > 0, got {v!r}")
+        if not self.backs or not all(math.isfinite(b) and b > 0 for b in self.backs):
+            raise ValueError("OracleParams.backs must be a non-empty list of seconds > 0")
+        if int(self.node_budget) < 1:
+            raise ValueError("OracleParams.node_budget must be >= 1")
+        if not self.speeds or not self.yaw_rates:
+            raise ValueError("OracleParams.speeds and yaw_rates must not be empty")
+
+
+@dataclass
+class OracleResult:
+    """status: escaped | route | exhausted | budget (see the module docstring); nodes: segments
+    simulated in all; start_t: [s] start of the last search; escape_t: [s] when the escape was
+    reached (escaped); commands: the escaping (t, v, w) segments; seconds: wall time."""
+
+    status: str
+    nodes: int = 0
+    start_t: float = math.nan
+    failure_t: float = math.nan
+    escape_t: float = math.nan
+    commands: List[Tuple[float, float, float]] = dataclasses.field(default_factory=list)
+    seconds: float = 0.0
+    replay_error_m: float = math.nan
+    segment_cycles: int = 5
+
+    @property
+    def unavoidable(self) -> bool:
+        return self.status == "exhausted"
+
+    def as_dict(self) -> Dict[str, Any]:
+        return {"status": self.status, "nodes": int(self.nodes), "start_t": self.start_t,
+                "failure_t": self.failure_t, "escape_t": self.escape_t,
+                "seconds": round(self.seconds, 3), "replay_error_m": self.replay_error_m}
+
+
+# ------------------------------------------------------------------------------ the episode
+class _Episode:
+    """The static parts of an episode as run_episode builds them (same seed, same draws)."""
+
+    def __init__(self, config, seed: int):
+        from orchard_plugins.sim import loop
+        from orchard_plugins.sim.obstacles import draw_obstacles
+        from orchard_plugins.sim.robot import Robot
+        from orchard_plugins.sim.world import OrchardWorld
+
+        config.validate()
+        self.config = config
+        rw, ro, _, rr = loop._streams(seed)
+        self.world = OrchardWorld(config.world, rw)
+        route = np.asarray(config.route, dtype=float)
+        self.route = route
+        self.obstacles = draw_obstacles(config.obstacles, self.world, ro,
+                                        (float(route[:, 0].min()), float(route[:, 0].max())))
+        self.robot = Robot(config.robot, tuple(route[0]), rr)
+        rs = config.robot
+        self.hl, self.hw = rs.half_length, rs.half_width
+        discs, ids = self.world.discs()
+        n = len(self.world.trunks)
+        self.obj_discs, self.obj_ids = discs[n:], ids[n:]
+        self.boxes, self.box_ids = self.world.boxes()
+        self.dt_c = 1.0 / config.controller_hz
+        self.n_sub = int(round(config.physics_hz / config.controller_hz))
+        self.dt_p = self.dt_c / self.n_sub
+        self.t_limit = config.time_limit()
+
+    def cycle(self, robot, obstacles, t: float, v: float, w: float, brake: bool, margin: float):
+        """One control cycle from time t with command (v, w) as the closed loop runs it;
+        returns True when the footprint touched something."""
+        from orchard_plugins.sim.collision import step_clearances
+
+        robot.command(t, v, w, brake)
+        steps = np.empty((self.n_sub, 3))
+        for j in range(self.n_sub):
+            tp = t + j * self.dt_p
+            for o in obstacles:
+                o.maybe_trigger(tp, robot.pose[0], robot.pose[1], robot.pose[2], robot.true_v)
+                o.yield_to(tp, self.dt_p, robot.pose, self.hl, self.hw)
+            robot.step(tp, self.dt_p)
+            steps[j] = robot.pose
+        times = t + self.dt_p * np.arange(1, self.n_sub + 1)
+        ct, co, _ = step_clearances(steps, times, self.world.trunks, self.obj_discs, self.obj_ids,
+                                    self.boxes, self.box_ids, obstacles, self.hl, self.hw)
+        return bool((ct <= margin).any() or (co <= margin).any())
+
+
+def replay(config, seed: int, log, t_stop: float):
+    """The episode replayed with its logged commands up to the cycle at ``t_stop``: (episode,
+    robot, obstacles, k, largest distance [m] between the replayed and the logged true poses)."""
+    ep = _Episode(config, seed)
+    robot, obstacles = ep.robot, ep.obstacles
+    k_stop = int(math.floor(t_stop / ep.dt_c + 1e-9))
+    k_stop = max(0, min(k_stop, len(log.t) - 1))
+    err = 0.0
+    for k in range(k_stop):
+        t = k * ep.dt_c
+        if k > 0:
+            robot.localize(ep.dt_c)
+        err = max(err, float(np.hypot(*(robot.pose[:2] - log.pose_true[k, :2]))))
+        v, w = (float(c) for c in log.cmd[k])
+        if not (math.isfinite(v) and math.isfinite(w)):
+            v, w = 0.0, 0.0
+        brake = str(log.mode[k]) in ("stop", "no_valid_command", "no_plan")
+        ep.cycle(robot, obstacles, t, v, w, brake, -math.inf)
+    err = max(err, float(np.hypot(*(robot.pose[:2] - log.pose_true[k_stop, :2]))))
+    return ep, robot, obstacles, k_stop, err
+
+
+# ------------------------------------------------------------------------------ geometry helpers
+class _Path:
+    """Arc-length projection onto a polyline (N, 2)."""
+
+    def __init__(self, xy: np.ndarray):
+        xy = np.asarray(xy, dtype=float)[:, :2]
+        keep = np.concatenate([[True], np.hypot(*np.diff(xy, axis=0).T) > 1e-9])
+        self.xy = xy[keep]
+        if len(self.xy) < 2:
+            self.xy = np.vstack([self.xy, self.xy[-1] + [1e-3, 0.0]])
+        self.seg = np.diff(self.xy, axis=0)
+        self.len = np.hypot(self.seg[:, 0], self.seg[:, 1])
+        self.cum = np.concatenate([[0.0], np.cumsum(self.len)])
+
+    def progress(self, p) -> float:
+        d = np.asarray(p, dtype=float)[:2] - self.xy[:-1]
+        u = np.clip((d * self.seg).sum(axis=1) / self.len ** 2, 0.0, 1.0)
+        q = self.xy[:-1] + u[:, None] * self.seg
+        i = int(np.argmin(np.hypot(*(q - p[:2]).T)))
+        return float(self.cum[i] + u[i] * self.len[i])
+
+    def point(self, s: float) -> np.ndarray:
+        s = min(max(s, 0.0), self.cum[-1])
+        return np.array([np.interp(s, self.cum, self.xy[:, 0]), np.interp(s, self.cum, self.xy[:, 1])])
+
+
+def _path_at(log, t: float) -> np.ndarray:
+    """The global plan in use at time t (the last one made by then), else the route."""
+    plans = [p for tp, p in log.global_plans if tp <= t + 1e-9]
+    if plans:
+        return np.asarray(plans[-1])[:, :2]
+    if log.global_plans:
+        return np.asarray(log.global_plans[0][1])[:, :2]
+    return np.asarray(log.route)[:, :2]
+
+
+def failure_time(log) -> float:
+    """[s] when an episode failed: the collision time, else the time its progress along the
+    last global path first came within 0.1 m of its final maximum (where it stalled)."""
+    if str(log.outcome) == "collision" and math.isfinite(float(log.collision_time)):
+        return float(log.collision_time)
+    p = np.asarray(log.pose_true, dtype=float)
+    ok = np.isfinite(p).all(axis=1)
+    if not ok.any():
+        return 0.0
+    path = _Path(_path_at(log, float(log.t[-1])))
+    s = np.array([path.progress(q) if g else -np.inf for q, g in zip(p, ok)])
+    k = int(np.argmax(s >= s.max() - 0.1))
+    return float(log.t[k])
+
+
+def _conflict_progress(ep: _Episode, log, path: _Path, t_fail: float, obstacles) -> float:
+    """Progress [m] along the path of the conflict point (module docstring)."""
+    k = min(int(round(t_fail / ep.dt_c)), len(log.t) - 1)
+    pose = log.pose_true[k]
+    s = path.progress(pose)
+    if str(log.outcome) == "collision":
+        return s
+    far = s
+    things = [(o.x, o.y, o.radius if not o.is_box else math.hypot(o.length, o.width) / 2)
+              for o in ep.world.objects if not o.known]
+    for o in obstacles:
+        q = o.position(float(log.t[-1]))
+        things.append((float(q[0]), float(q[1]), o.bounding_radius))
+    for x, y, r in things:
+        if math.hypot(x - pose[0], y - pose[1]) - r <= 3.0:
+            far = max(far, path.progress(np.array([x, y])) + r)
+    return far
+
+
+# ------------------------------------------------------------------------------ the search
+def _clone(robot, obstacles):
+    r = copy.copy(robot)
+    r.pose, r.odom, r._slip = robot.pose.copy(), robot.odom.copy(), robot._slip.copy()
+    r._queue = copy.copy(robot._queue)
+    return r, [copy.copy(o) for o in obstacles]
+
+
+def _actions(spec, params: OracleParams) -> List[Tuple[float, float]]:
+    vs = [f * spec.v_max for f in params.speeds] + ([spec.v_min] if spec.v_min < 0 else [])
+    ws = [f * spec.w_max for f in params.yaw_rates]
+    return [(v, w) for v in vs for w in ws]
+
+
+def _continuation_clear(ep: _Episode, robot, obstacles, t: float, path: _Path, v: float,
+                        params: OracleParams) -> bool:
+    """Pure pursuit along the path for continue_s from this state without contact."""
+    robot, obstacles = _clone(robot, obstacles)
+    spec = robot.spec
+    v = v if v > 0 else 0.5 * spec.v_max
+    for c in range(int(round(params.continue_s / ep.dt_c))):
+        tc = t + c * ep.dt_c
+        p = robot.pose
+        target = path.point(path.progress(p) + params.lookahead_m)
+        alpha = math.atan2(target[1] - p[1], target[0] - p[0]) - p[2]
+        alpha = math.atan2(math.sin(alpha), math.cos(alpha))
+        w = max(-spec.w_max, min(spec.w_max, 2.0 * v * math.sin(alpha) / params.lookahead_m))
+        if ep.cycle(robot, obstacles, tc, v, w, False, params.clearance_m):
+            return False
+    return True
+
+
+def _search(ep: _Episode, robot, obstacles, t0: float, path: _Path, s_escape: float,
+            params: OracleParams) -> OracleResult:
+    spec = robot.spec
+    n_cyc = max(1, int(round(params.segment_s / ep.dt_c)))
+    seg_t = n_cyc * ep.dt_c
+    t_end = min(t0 + params.horizon_s, ep.t_limit)
+    actions = _actions(spec, params)
+    counter = 0
+    heap = [(0.0, counter, t0, robot, obstacles, ())]
+    seen = set()
+    nodes = 0
+    budget = int(params.node_budget)
+    while heap:
+        _, _, t, rb, obs, cmds = heapq.heappop(heap)
+        if t + seg_t > t_end + 1e-9:
+            continue
+        for v, w in actions:
+            if nodes >= budget:
+                return OracleResult("budget", nodes, t0)
+            nodes += 1
+            r2, o2 = _clone(rb, obs)
+            hit = False
+            for c in range(n_cyc):
+                if ep.cycle(r2, o2, t + c * ep.dt_c, v, w, v == 0.0, params.clearance_m):
+                    hit = True
+                    break
+            if hit:
+                continue
+            tn = t + seg_t
+            p = r2.pose
+            key = (int(round((tn - t0) / seg_t)), int(math.floor(p[0] / params.bin_xy)),
+                   int(math.floor(p[1] / params.bin_xy)),
+                   int(math.floor((p[2] % (2 * math.pi)) / params.bin_yaw)),
+                   int(math.floor(r2.v / params.bin_v)))
+            if key in seen:
+                continue
+            seen.add(key)
+            s = path.progress(p)
+            new_cmds = cmds + ((t, v, w),)
+            if s >= s_escape and _continuation_clear(ep, r2, o2, tn, path, v, params):
+                return OracleResult("escaped", nodes, t0, escape_t=tn, commands=list(new_cmds),
+                                    segment_cycles=n_cyc)
+            counter += 1
+            f = (tn - t0) + max(0.0, s_escape - s) / spec.v_max
+            heapq.heappush(heap, (f, counter, tn, r2, o2, new_cmds))
+    return OracleResult("exhausted", nodes, t0)
+
+
+def _route_exists(ep: _Episode, log, t_fail: float, obstacles, params: OracleParams) -> bool:
+    """Timeout route check (module docstring) on the map grid with scipy."""
+    from scipy import ndimage
+    from scipy.sparse import csgraph, csr_matrix
+    from orchard_plugins.sim._deps import rasterize_static
+
+    world = ep.world
+    res = world.resolution
+    discs, _ = world.discs()
+    boxes, _ = world.boxes()
+    t_last = float(log.t[-1])
+    mov = [o.geometry(t_last) for o in obstacles]
+    discs = np.vstack([discs] + [g[None, :] for g in mov if g.size == 3])
+    boxes = np.vstack([boxes.reshape(-1, 5)] + [g[None, :] for g in mov if g.size == 5])
+    occ = rasterize_static(discs, boxes, world.width, world.height, res, (0.0, 0.0))
+    occ[0, :] = occ[-1, :] = True
+    occ[:, 0] = occ[:, -1] = True
+    r_c = math.hypot(ep.hl, ep.hw) + params.route_margin
+    free = ndimage.distance_transform_edt(~occ) * res > r_c
+    k = min(int(round(t_fail / ep.dt_c)), len(log.t) - 1)
+    start, goal = log.pose_true[k], ep.route[-1]
+    h, w = free.shape
+
+    def cell(p):
+        return int(min(max(p[1] // res, 0), h - 1)), int(min(max(p[0] // res, 0), w - 1))
+
+    (sj, si), (gj, gi) = cell(start), cell(goal)
+    if not free[gj, gi]:
+        return False
+    ids = np.arange(h * w).reshape(h, w)
+    src, dst, wts = [], [], []
+    for dj, di in ((0, 1), (1, 0), (1, 1), (1, -1)):
+        i0, i1 = max(0, -di), w - max(0, di)
+        a = free[:h - dj, i0:i1] & free[dj:, i0 + di:i1 + di]
+        src.append(ids[:h - dj, i0:i1][a])
+        dst.append(ids[dj:, i0 + di:i1 + di][a])
+        wts.append(np.full(int(a.sum()), math.hypot(dj, di) * res))
+    g = csr_matrix((np.concatenate(wts), (np.concatenate(src), np.concatenate(dst))),
+                   shape=(h * w, h * w))
+    # the robot stalled close to something: any free cell within 0.5 m of it is a start
+    win = ids[max(sj - 10, 0):sj + 11, max(si - 10, 0):si + 11][
+        free[max(sj - 10, 0):sj + 11, max(si - 10, 0):si + 11]]
+    if win.size == 0:
+        return False
+    dist = csgraph.dijkstra(g, directed=False, indices=win, min_only=True)
+    d_goal = float(dist[gj * w + gi])
+    return math.isfinite(d_goal) and t_fail + d_goal / ep.config.robot.v_max <= ep.t_limit
+
+
+def explain_failure(config, seed: int, log, params: Optional[OracleParams] = None) -> OracleResult:
+    """Runs the oracle on one failed episode (its EpisodeConfig, seed and EpisodeLog)."""
+    params = params or OracleParams()
+    params.validate()
+    wall = time.perf_counter()
+    config = dataclasses.replace(config, robot=dataclasses.replace(config.robot, slip_sigma=0.0))
+    t_fail = failure_time(log)
+    nodes = 0
+    result = None
+    err = math.nan
+    for back in params.backs:
+        t0 = max(0.0, t_fail - back)
+        ep, robot, obstacles, k0, err = replay(config, seed, log, t0)
+        robot._slip[:] = 0.0
+        t0 = k0 * ep.dt_c
+        path = _Path(_path_at(log, t0))
+        s_escape = _conflict_progress(ep, log, path, t_fail, obstacles) + params.pass_m
+        result = _search(ep, robot, obstacles, t0, path, s_escape, params)
+        nodes += result.nodes
+        if result.status == "escaped" or t0 == 0.0:
+            break
+    if result.status != "escaped" and str(log.outcome) != "collision":
+        ep, _, obstacles, _, _ = replay(config, seed, log, float(log.t[-1]))
+        if _route_exists(ep, log, t_fail, obstacles, params):
+            result = dataclasses.replace(result, status="route")
+    result.nodes = nodes
+    result.failure_t = t_fail
+    result.replay_error_m = err
+    result.seconds = time.perf_counter() - wall
+    return result
+
+
+def escape_trajectory(config, seed: int, log, result: OracleResult) -> np.ndarray:
+    """(S, 2) positions of the oracle's escaping command sequence (empty when none)."""
+    if result.status != "escaped" or not result.commands:
+        return np.zeros((0, 2))
+    config = dataclasses.replace(config, robot=dataclasses.replace(config.robot, slip_sigma=0.0))
+    ep, robot, obstacles, _, _ = replay(config, seed, log, result.start_t)
+    robot._slip[:] = 0.0
+    n_cyc = result.segment_cycles
+    out = [robot.pose[:2].copy()]
+    for t, v, w in result.commands:
+        for c in range(n_cyc):
+            ep.cycle(robot, obstacles, t + c * ep.dt_c, v, w, v == 0.0, -math.inf)
+            out.append(robot.pose[:2].copy())
+    return np.array(out)

@@ -1,0 +1,179 @@
+"""The clairvoyant oracle (bench/oracle.py) and the failure classes (bench/classify.py): an
+exact replay of the episode, a way found where one exists, none where the robot is trapped, and
+the classes written into results.json and counted in report.md."""
+import json
+import math
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+
+from orchard_plugins.bench import classify, oracle
+from orchard_plugins.bench.runner import run_benchmark
+from orchard_plugins.bench.scenario import ScenarioError, parse_scenario
+from orchard_plugins.sim import EpisodeConfig, ObstacleSpec, OrchardSpec, OrchardWorld, run_episode
+
+
+class BlindPlanners:
+    """Drives the straight global path at ``speed``; with ``careful`` it stops while a track is
+    within 1.6 m ahead of the robot's centre and 0.8 m of the path (it only sees tracks, so it
+    is blind with the sensor path of this test double, which returns no tracks)."""
+
+    def __init__(self, speed=0.5, careful=False):
+        self.speed, self.careful = speed, careful
+
+    def reset(self):
+        pass
+
+    def plan(self, costmap, start, goal):
+        n = max(2, int(math.hypot(goal[0] - start[0], goal[1] - start[1]) / 0.05))
+        yaw = math.atan2(goal[1] - start[1], goal[0] - start[0])
+        return np.column_stack([np.linspace(start[0], goal[0], n),
+                                np.linspace(start[1], goal[1], n), np.full(n, yaw)])
+
+    def track(self, scan, pose, static_costmap):
+        return []
+
+    def tracks_array(self, tracks):
+        return np.zeros((0, 5))
+
+    def compute(self, local_costmap, pose, vel, path, tracks):
+        v = self.speed
+        if self.careful:
+            for t in tracks:
+                ahead = (t.x - pose[0]) * math.cos(pose[2]) + (t.y - pose[1]) * math.sin(pose[2])
+                side = -(t.x - pose[0]) * math.sin(pose[2]) + (t.y - pose[1]) * math.cos(pose[2])
+                if 0.0 < ahead < 1.6 and abs(side) < 0.8:
+                    v = 0.0
+        return SimpleNamespace(v=v, w=0.0, mode="stop" if v == 0.0 else "normal", trajectory=None,
+                               compute_ms=0.0, lateral_error=float("nan"))
+
+
+def _crosser_cfg(**kw):
+    world = OrchardSpec(rows=3, trees_per_row=8)
+    y = OrchardWorld(world).alley_y(0)
+    base = dict(world=world, route=[(3.0, y, 0.0), (15.0, y, 0.0)],
+                obstacles=[ObstacleSpec(kind="crosser", name="picker", x=9.0, radius=0.2,
+                                        speed=0.2, side=1, meet_time=3.0)],
+                time_limit_s=40.0)
+    base.update(kw)
+    return EpisodeConfig(**base)
+
+
+def test_replay_is_exact():
+    cfg = _crosser_cfg()
+    log = run_episode(cfg, 3, planners=BlindPlanners())
+    assert log.outcome == "collision" and log.cause == "collision:obstacle:picker"
+    _, robot, obstacles, k, err = oracle.replay(cfg, 3, log, float(log.t[-1]))
+    assert err == 0.0 and k == len(log.t) - 1
+    assert np.array_equal(obstacles[0].position(float(log.t[k])), log.obstacle_xy[k, 0])
+
+
+def test_oracle_finds_the_way_past_a_crosser():
+    cfg = _crosser_cfg()
+    log = run_episode(cfg, 3, planners=BlindPlanners())
+    assert log.outcome == "collision"
+    res = oracle.explain_failure(cfg, 3, log)
+    assert res.status == "escaped" and not res.unavoidable
+    assert res.failure_t == pytest.approx(log.collision_time)
+    assert res.start_t == pytest.approx(res.failure_t - 4.0, abs=0.1)
+    assert res.replay_error_m == 0.0
+    # the escape really is contact-free against the obstacles stepped along it
+    path = oracle.escape_trajectory(cfg, 3, log, res)
+    assert path.shape[0] > 5 and path[-1, 0] > log.pose_true[-1, 0] + 1.0
+    # deterministic
+    again = oracle.explain_failure(cfg, 3, log)
+    assert (again.status, again.nodes, again.commands) == (res.status, res.nodes, res.commands)
+
+
+def test_oracle_finds_no_way_when_the_robot_is_trapped():
+    # a box as wide as the alley (dense rows: no gap to leave by) runs head-on at 1.5 m/s and
+    # the robot cannot reverse: from 1 s before the impact nothing brakes or swerves in time
+    world = OrchardSpec(rows=3, trees_per_row=24, plant_spacing=0.5, trunk_diameter=0.3)
+    y = OrchardWorld(world).alley_y(0)
+    cfg = EpisodeConfig(world=world, route=[(3.0, y, 0.0), (12.0, y, 0.0)], time_limit_s=40.0,
+                        obstacles=[ObstacleSpec(kind="walker", name="cart", x=8.0, length=0.6,
+                                                width=1.5, speed=1.5, meet_time=None,
+                                                start_time=4.0)])
+    log = run_episode(cfg, 1, planners=BlindPlanners())
+    assert log.outcome == "collision" and log.cause == "collision:obstacle:cart"
+    res = oracle.explain_failure(cfg, 1, log, oracle.OracleParams(backs=(1.0,)))
+    assert res.status == "exhausted" and res.unavoidable
+    assert 0 < res.nodes < oracle.OracleParams().node_budget
+    # a budget too small to decide says so rather than calling it unavoidable
+    res = oracle.explain_failure(cfg, 1, log, oracle.OracleParams(backs=(1.0,), node_budget=3))
+    assert res.status == "budget" and not res.unavoidable
+
+
+def test_bad_oracle_params():
+    with pytest.raises(ValueError, match="segment_s"):
+        oracle.OracleParams(segment_s=0.0).validate()
+    with pytest.raises(ValueError, match="backs"):
+        oracle.OracleParams(backs=()).validate()
+
+
+# ------------------------------------------------------------------------------ classes
+def make_planners(params):
+    return BlindPlanners(careful=bool(params["local"].get("use_lateral_braking", False)))
+
+
+def _scenario(configs):
+    return parse_scenario({
+        "name": "cut", "episodes": 2, "seed": 3,
+        "world": {"rows": 3, "trees_per_row": 8},
+        "route": {"start": [3.0, 3.0, 0.0], "waypoints": [[15.0, 3.0, 0.0]]},
+        "reference": {"kind": "alley", "alley": 0},
+        "sim": {"time_limit_s": 40.0},
+        "obstacles": [{"kind": "crosser", "name": "picker", "x": 9.0, "radius": 0.2,
+                       "speed": 0.2, "side": 1, "meet_time": 3.0}],
+        "configs": configs}, "cut.yaml")
+
+
+def test_perception_key_and_twins():
+    sc = _scenario({"traditional": {"preset": "traditional"}, "improved": {},
+                    "improved_gt": {"perception": "ground_truth"}})
+    assert sc.configs["improved_gt"].perception == "ground_truth"
+    assert sc.configs["improved"].perception is None
+    assert classify.ground_truth_twins(sc) == {"improved": "improved_gt"}
+    assert classify.classified_configs(sc) == ["improved", "improved_gt"]
+    with pytest.raises(ScenarioError, match="perception"):
+        _scenario({"traditional": {}, "improved": {"perception": "telepathy"}})
+
+
+@pytest.mark.slow
+def test_classes_written_and_counted(tmp_path):
+    from orchard_plugins.bench import report
+
+    # "careful" stops for tracks: blind with the sensor path (no tracks), it succeeds with
+    # ground truth -> the sensor configuration's failures are "perception"; the blind one's
+    # ground-truth twin fails too -> "planner"
+    sc = _scenario({"traditional": {"local": {"use_lateral_braking": False}},
+                    "improved": {"local": {"use_lateral_braking": True}},
+                    "improved_gt": {"local": {"use_lateral_braking": True},
+                                    "perception": "ground_truth"},
+                    "blind_gt": {"local": {"use_lateral_braking": False},
+                                 "perception": "ground_truth"}})
+    bench = run_benchmark(sc, jobs=1, progress=False, planners=make_planners)
+    for r in bench.results["improved_gt"]:
+        assert r.figures["outcome"] == "success"
+    kept = classify.classify_failures(bench, planners=make_planners, keep_logs=1)
+    imp = [r.figures for r in bench.results["improved"]]
+    trad = [r.figures for r in bench.results["traditional"]]
+    assert all(f["outcome"] == "collision" for f in imp + trad)
+    assert [f["failure_class"] for f in imp] == ["perception", "perception"]
+    assert [f["failure_class"] for f in trad] == ["planner", "planner"]   # twin blind_gt fails
+    assert all(f["oracle"]["status"] == "escaped" for f in imp + trad)
+    assert all(f["oracle"]["seconds"] > 0 for f in imp)
+    names = classify.write_failure_plots(kept, sc, tmp_path)
+    assert sorted(names)[0].startswith("failure_blind_gt_seed") and len(names) == 3
+    assert all((tmp_path / n).stat().st_size > 5000 for n in names)
+    doc = report.write_all(bench, tmp_path, plots=False, failure_plots=names)
+    saved = json.loads((tmp_path / "results.json").read_text())
+    assert saved["configs"]["improved"]["summary"]["failure_classes"] == {"perception": 2}
+    assert saved["configs"]["improved"]["episodes"][0]["failure_class"] == "perception"
+    text = (tmp_path / "report.md").read_text()
+    assert "## Failure classes" in text
+    assert "- improved: unavoidable 0, perception 2, planner 0" in text
+    assert "seed 3: collision (collision:obstacle:picker), class perception" in text
+    assert f"![{names[0]}]({names[0]})" in text
+    assert doc["configs"]["improved_gt"]["summary"]["failed"] == 0
