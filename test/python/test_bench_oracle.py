@@ -15,7 +15,7 @@ from orchard_plugins.sim import EpisodeConfig, ObstacleSpec, OrchardSpec, Orchar
 
 
 class BlindPlanners:
-    """Drives the straight global path at ``speed``; with ``careful`` it stops while a track is
+    """Follows the straight global path at ``speed``; with ``careful`` it stops while a track is
     within 1.6 m ahead of the robot's centre and 0.8 m of the path (it only sees tracks, so it
     is blind with the sensor path of this test double, which returns no tracks)."""
 
@@ -38,14 +38,19 @@ class BlindPlanners:
         return np.zeros((0, 5))
 
     def compute(self, local_costmap, pose, vel, path, tracks):
-        v = self.speed
+        i = int(np.argmin(np.hypot(path[:, 0] - pose[0], path[:, 1] - pose[1])))
+        j = min(i + 10, len(path) - 1)
+        a = math.atan2(path[j, 1] - pose[1], path[j, 0] - pose[0]) - pose[2]
+        a = math.atan2(math.sin(a), math.cos(a))
+        v = min(self.speed, math.hypot(path[-1, 0] - pose[0], path[-1, 1] - pose[1]))
         if self.careful:
             for t in tracks:
                 ahead = (t.x - pose[0]) * math.cos(pose[2]) + (t.y - pose[1]) * math.sin(pose[2])
                 side = -(t.x - pose[0]) * math.sin(pose[2]) + (t.y - pose[1]) * math.cos(pose[2])
                 if 0.0 < ahead < 1.6 and abs(side) < 0.8:
                     v = 0.0
-        return SimpleNamespace(v=v, w=0.0, mode="stop" if v == 0.0 else "normal", trajectory=None,
+        return SimpleNamespace(v=v, w=max(-1.0, min(1.0, 2.0 * a)),
+                               mode="stop" if v == 0.0 else "normal", trajectory=None,
                                compute_ms=0.0, lateral_error=float("nan"))
 
 

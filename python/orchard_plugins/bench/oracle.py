@@ -60,7 +60,8 @@ class OracleParams:
     segment_s: float = 0.5                  #: [s] length of a constant-command segment
     horizon_s: float = 12.0                 #: [s] search at most this long after the start
     speeds: Tuple[float, ...] = (0.0, 0.5, 1.0)          #: x v_max (v_min added if < 0)
-    yaw_rates: Tuple[float, ...] = (-1.0, -0.5, 0.0, 0.5, 1.0)  #: x w_max
+    yaw_rates: Tuple[float, ...] = (-1.0, 0.0, 1.0)   #: x w_max
+    weight: float = 2.0                     #: weight of the progress term (1: A*; > 1 greedier)
     pass_m: float = 1.0                     #: [m] past the conflict point along the path
     continue_s: float = 3.0                 #: [s] contact-free path following after that
     lookahead_m: float = 1.0                #: [m] pure-pursuit look-ahead of the continuation
@@ -73,7 +74,7 @@ class OracleParams:
 
     def validate(self):
         for n in ("segment_s", "horizon_s", "continue_s", "lookahead_m", "bin_xy", "bin_yaw",
-                  "bin_v"):
+                  "bin_v", "weight"):
             v = getattr(self, n)
             if not (math.isfinite(v) and v > 0):
                 raise ValueError(f"OracleParams.{n} must be finite and > 0, got {v!r}")
@@ -144,18 +145,48 @@ class _Episode:
     def cycle(self, robot, obstacles, t: float, v: float, w: float, brake: bool, margin: float):
         """One control cycle from time t with command (v, w) as the closed loop runs it;
         returns True when the footprint touched something."""
+        return self.cycles(robot, obstacles, t, v, w, brake, margin, 1)
+
+    def cycles(self, robot, obstacles, t: float, v: float, w: float, brake: bool, margin: float,
+               n: int) -> bool:
+        """``n`` control cycles with the same command; True on contact. The contact check is
+        the closed loop's: step_clearances over a cycle's physics steps with the obstacles'
+        state at the cycle's end; cycles in which no obstacle paused (so their positions do not
+        depend on which of those ends) are checked in one batch."""
+        ns = self.n_sub
+        steps = np.empty((n * ns, 3))
+        times = np.empty(n * ns)
+        first = 0
+        before = [o.paused for o in obstacles]
+        for c in range(n):
+            tc = t + c * self.dt_c
+            robot.command(tc, v, w, brake)
+            for j in range(ns):
+                tp = tc + j * self.dt_p
+                for o in obstacles:
+                    o.maybe_trigger(tp, robot.pose[0], robot.pose[1], robot.pose[2], robot.true_v)
+                    o.yield_to(tp, self.dt_p, robot.pose, self.hl, self.hw)
+                robot.step(tp, self.dt_p)
+                steps[c * ns + j] = robot.pose
+                times[c * ns + j] = tp + self.dt_p
+            now = [o.paused for o in obstacles]
+            if now != before and c * ns > first:
+                # an obstacle paused in this cycle: the pending cycles are checked with the
+                # state they ended in, then this one with its own
+                for o, p in zip(obstacles, before):
+                    o.paused = p
+                hit = self._contact(steps[first:c * ns], times[first:c * ns], obstacles, margin)
+                for o, p in zip(obstacles, now):
+                    o.paused = p
+                if hit:
+                    return True
+                first = c * ns
+            before = now
+        return self._contact(steps[first:], times[first:], obstacles, margin)
+
+    def _contact(self, steps, times, obstacles, margin) -> bool:
         from orchard_plugins.sim.collision import step_clearances
 
-        robot.command(t, v, w, brake)
-        steps = np.empty((self.n_sub, 3))
-        for j in range(self.n_sub):
-            tp = t + j * self.dt_p
-            for o in obstacles:
-                o.maybe_trigger(tp, robot.pose[0], robot.pose[1], robot.pose[2], robot.true_v)
-                o.yield_to(tp, self.dt_p, robot.pose, self.hl, self.hw)
-            robot.step(tp, self.dt_p)
-            steps[j] = robot.pose
-        times = t + self.dt_p * np.arange(1, self.n_sub + 1)
         ct, co, _ = step_clearances(steps, times, self.world.trunks, self.obj_discs, self.obj_ids,
                                     self.boxes, self.box_ids, obstacles, self.hl, self.hw)
         return bool((ct <= margin).any() or (co <= margin).any())
@@ -254,6 +285,12 @@ def _conflict_progress(ep: _Episode, log, path: _Path, t_fail: float, obstacles)
 
 
 # ------------------------------------------------------------------------------ the search
+def _no_slip(robot):
+    """From here on the robot's wheels do not slip (the replay before used the episode's slip)."""
+    robot.spec = dataclasses.replace(robot.spec, slip_sigma=0.0)
+    robot._slip[:] = 0.0
+
+
 def _clone(robot, obstacles):
     r = copy.copy(robot)
     r.pose, r.odom, r._slip = robot.pose.copy(), robot.odom.copy(), robot._slip.copy()
@@ -306,12 +343,7 @@ def _search(ep: _Episode, robot, obstacles, t0: float, path: _Path, s_escape: fl
                 return OracleResult("budget", nodes, t0)
             nodes += 1
             r2, o2 = _clone(rb, obs)
-            hit = False
-            for c in range(n_cyc):
-                if ep.cycle(r2, o2, t + c * ep.dt_c, v, w, v == 0.0, params.clearance_m):
-                    hit = True
-                    break
-            if hit:
+            if ep.cycles(r2, o2, t, v, w, v == 0.0, params.clearance_m, n_cyc):
                 continue
             tn = t + seg_t
             p = r2.pose
@@ -328,7 +360,7 @@ def _search(ep: _Episode, robot, obstacles, t0: float, path: _Path, s_escape: fl
                 return OracleResult("escaped", nodes, t0, escape_t=tn, commands=list(new_cmds),
                                     segment_cycles=n_cyc)
             counter += 1
-            f = (tn - t0) + max(0.0, s_escape - s) / spec.v_max
+            f = (tn - t0) + params.weight * max(0.0, s_escape - s) / spec.v_max
             heapq.heappush(heap, (f, counter, tn, r2, o2, new_cmds))
     return OracleResult("exhausted", nodes, t0)
 
@@ -387,7 +419,6 @@ def explain_failure(config, seed: int, log, params: Optional[OracleParams] = Non
     params = params or OracleParams()
     params.validate()
     wall = time.perf_counter()
-    config = dataclasses.replace(config, robot=dataclasses.replace(config.robot, slip_sigma=0.0))
     t_fail = failure_time(log)
     nodes = 0
     result = None
@@ -395,7 +426,7 @@ def explain_failure(config, seed: int, log, params: Optional[OracleParams] = Non
     for back in params.backs:
         t0 = max(0.0, t_fail - back)
         ep, robot, obstacles, k0, err = replay(config, seed, log, t0)
-        robot._slip[:] = 0.0
+        _no_slip(robot)
         t0 = k0 * ep.dt_c
         path = _Path(_path_at(log, t0))
         s_escape = _conflict_progress(ep, log, path, t_fail, obstacles) + params.pass_m
@@ -418,9 +449,8 @@ def escape_trajectory(config, seed: int, log, result: OracleResult) -> np.ndarra
     """(S, 2) positions of the oracle's escaping command sequence (empty when none)."""
     if result.status != "escaped" or not result.commands:
         return np.zeros((0, 2))
-    config = dataclasses.replace(config, robot=dataclasses.replace(config.robot, slip_sigma=0.0))
     ep, robot, obstacles, _, _ = replay(config, seed, log, result.start_t)
-    robot._slip[:] = 0.0
+    _no_slip(robot)
     n_cyc = result.segment_cycles
     out = [robot.pose[:2].copy()]
     for t, v, w in result.commands:
