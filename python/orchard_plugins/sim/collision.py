@@ -7,9 +7,15 @@ from __future__ import annotations
 
 import numpy as np
 
-from .geometry import rect_box_clearance, rect_disc_clearance
+from .geometry import rect_box_pair_clearance, rect_disc_clearance
 
 __all__ = ["step_clearances", "world_clearances"]
+
+
+def _rects(poses, hl, hw):
+    """(S, 5) robot rectangles of poses (S, 3)."""
+    return np.column_stack([poses[:, 0], poses[:, 1], np.full(len(poses), hl),
+                            np.full(len(poses), hw), poses[:, 2]])
 
 
 def step_clearances(poses, times, trunks, obj_discs, obj_ids, boxes, box_ids, obstacles, hl, hw):
@@ -30,12 +36,16 @@ def step_clearances(poses, times, trunks, obj_discs, obj_ids, boxes, box_ids, ob
                                         obj_discs[None, :, 2]))
         ids += list(obj_ids)
     if boxes.shape[0]:
-        cols.append(np.array([rect_box_clearance(p[0], p[1], p[2], hl, hw, boxes) for p in poses]))
+        M = boxes.shape[0]
+        cols.append(rect_box_pair_clearance(np.repeat(_rects(poses, hl, hw), M, axis=0),
+                                            np.tile(boxes, (S, 1))).reshape(S, M))
         ids += list(box_ids)
     for o in obstacles:
         if o.is_box:
-            c = np.array([rect_box_clearance(p[0], p[1], p[2], hl, hw, o.geometry(ti)[None, :])[0]
-                          for p, ti in zip(poses, times)])
+            q = o.position(times)
+            g = np.column_stack([q, np.full(S, o.half_length), np.full(S, o.half_width),
+                                 np.full(S, o.heading(0.0))])
+            c = rect_box_pair_clearance(_rects(poses, hl, hw), g)
         else:
             q = o.position(times)
             c = rect_disc_clearance(poses[:, 0], poses[:, 1], poses[:, 2], hl, hw, q[:, 0], q[:, 1], o.radius)

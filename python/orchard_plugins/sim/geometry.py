@@ -8,7 +8,8 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["ray_discs", "ray_boxes", "rect_disc_clearance", "rect_box_clearance", "box_corners"]
+__all__ = ["ray_discs", "ray_boxes", "rect_disc_clearance", "rect_box_clearance", "rect_box_pair_clearance",
+           "box_corners"]
 
 
 def ray_discs(ox, oy, dx, dy, cx, cy, r):
@@ -136,9 +137,15 @@ def rect_box_clearance(x, y, yaw, half_length, half_width, boxes):
     boxes = np.asarray(boxes, dtype=float).reshape(-1, 5)
     if boxes.shape[0] == 0:
         return np.zeros(0)
-    robot = box_corners(np.array([[x, y, half_length, half_width, yaw]]))  # (1, 4, 2)
+    robot = np.array([[x, y, half_length, half_width, yaw]])
+    return rect_box_pair_clearance(np.broadcast_to(robot, boxes.shape), boxes)
+
+
+def rect_box_pair_clearance(rects, boxes):
+    """Exact distance [m] between each rectangle (M, 5: cx, cy, hl, hw, yaw) and the box of
+    the same row (M, 5); 0 when they touch or overlap (many robot poses at once)."""
+    rob = box_corners(rects)                                               # (M, 4, 2)
     other = box_corners(boxes)                                             # (M, 4, 2)
-    rob = np.broadcast_to(robot, other.shape)
     # corners of each polygon against edges of the other
     d1 = _point_segments_distance(rob[:, :, None, :], other[:, None, :, :],
                                   np.roll(other, -1, axis=1)[:, None, :, :]).min(axis=(1, 2))
