@@ -77,3 +77,17 @@ def test_world_clearances_names_the_nearest_object():
     assert np.allclose(ct, 0.175) and co[0] == pytest.approx(0.15) and ids[0] == "rock"
     # at t = 1 the walker stands on the rock's spot: inside the footprint's reach
     assert ids[1] == "bob" and co[1] == pytest.approx(0.5 - 0.25 - 0.2)
+
+
+def test_rect_box_pair_clearance_is_the_per_pose_clearance():
+    # the batched form the collision check uses gives exactly the one-robot form's values
+    from orchard_plugins.sim.geometry import rect_box_clearance, rect_box_pair_clearance
+    rng = np.random.default_rng(4)
+    rects = np.column_stack([rng.uniform(-2, 2, 200), rng.uniform(-2, 2, 200), np.full(200, 0.3),
+                             np.full(200, 0.25), rng.uniform(-3, 3, 200)])
+    boxes = np.column_stack([rng.uniform(-1, 1, 200), rng.uniform(-1, 1, 200),
+                             rng.uniform(0.1, 1, 200), rng.uniform(0.1, 1, 200),
+                             rng.uniform(-3, 3, 200)])
+    one = np.array([rect_box_clearance(*r, b[None, :])[0] for r, b in zip(rects, boxes)])
+    both = rect_box_pair_clearance(rects, boxes)
+    assert np.array_equal(one, both) and (both == 0).any() and (both > 0).any()

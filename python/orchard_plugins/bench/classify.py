@@ -58,12 +58,28 @@ def classified_configs(scenario, names: Optional[Sequence[str]] = None) -> List[
     return [n for n in scenario.configs if n in twins or n in twins.values()]
 
 
+def _explain(scenario, name: str, seed: int, params, planners):
+    """One failed episode run again and searched: (config, seed, OracleResult, the re-run's
+    outcome, its badness key, seconds). Top level so worker processes can run it."""
+    from . import sim_adapter
+
+    start = time.perf_counter()
+    cfg, log = sim_adapter.episode_log(scenario, name, seed, planners=planners)
+    oracle = explain_failure(cfg, seed, log, params)
+    return name, seed, oracle, str(log.outcome), badness(log), time.perf_counter() - start
+
+
 def classify_failures(bench: BenchResult, *, configs: Optional[Sequence[str]] = None,
                       params: Optional[OracleParams] = None, planners=None, progress: bool = False,
-                      keep_logs: int = 0) -> Dict[str, list]:
+                      keep_logs: int = 0, jobs: int = 1) -> Dict[str, list]:
     """Classifies the failed episodes of ``bench`` in place (figures ``failure_class`` and
-    ``oracle``). Returns {config: [(EpisodeResult, EpisodeLog, OracleResult), ...]} of the
-    ``keep_logs`` worst failures per configuration (:func:`badness`), for the failure plots."""
+    ``oracle``), in ``jobs`` worker processes (``spawn``; 1: in this process). Returns
+    {config: [(EpisodeResult, EpisodeLog, OracleResult), ...]} of the ``keep_logs`` worst
+    failures per configuration (:func:`badness`; their logs made again), for the failure
+    plots."""
+    import multiprocessing as mp
+    from concurrent.futures import ProcessPoolExecutor
+
     from tqdm import tqdm
 
     from . import sim_adapter
@@ -73,29 +89,45 @@ def classify_failures(bench: BenchResult, *, configs: Optional[Sequence[str]] = 
     twins = ground_truth_twins(scenario)
     success = {n: {r.seed: bool(r.figures.get("success_rate")) for r in res}
                for n, res in bench.results.items()}
-    todo = [(n, r) for n in names for r in bench.results[n]
-            if not r.figures.get("success_rate") and r.figures.get("outcome") != "error"]
-    kept: Dict[str, list] = {}
-    for name, res in tqdm(todo, desc=f"{scenario.name} oracle", unit="ep", disable=not progress,
-                          dynamic_ncols=True):
-        start = time.perf_counter()
-        cfg, log = sim_adapter.episode_log(scenario, name, res.seed, planners=planners)
-        oracle = explain_failure(cfg, res.seed, log, params)
+    by_key = {(n, r.seed): r for n in names for r in bench.results[n]
+              if not r.figures.get("success_rate") and r.figures.get("outcome") != "error"}
+    tasks = [(scenario, n, seed, params, planners) for n, seed in by_key]
+    bar = tqdm(total=len(tasks), desc=f"{scenario.name} oracle", unit="ep", disable=not progress,
+               dynamic_ncols=True)
+    done = []
+    try:
+        if jobs <= 1 or len(tasks) <= 1:
+            for task in tasks:
+                done.append(_explain(*task))
+                bar.update(1)
+        else:
+            with ProcessPoolExecutor(max_workers=int(jobs), mp_context=mp.get_context("spawn")) as pool:
+                for out in pool.map(_explain, *zip(*tasks)):
+                    done.append(out)
+                    bar.update(1)
+    finally:
+        bar.close()
+    ranked: Dict[str, list] = {}
+    for name, seed, oracle, rerun, bad, secs in done:
+        res = by_key[(name, seed)]
         twin = twins.get(name)
         if oracle.unavoidable:
             cls = "unavoidable"
-        elif twin is not None and success.get(twin, {}).get(res.seed):
+        elif twin is not None and success.get(twin, {}).get(seed):
             cls = "perception"
         else:
             cls = "planner"
         info = oracle.as_dict()
-        info["rerun_outcome"] = str(log.outcome)
-        info["total_seconds"] = round(time.perf_counter() - start, 3)
+        info["rerun_outcome"] = rerun
+        info["total_seconds"] = round(secs, 3)
         res.figures["failure_class"] = cls
         res.figures["oracle"] = info
-        if keep_logs > 0:
-            worst = sorted(kept.get(name, []) + [(res, log, oracle)], key=lambda x: badness(x[1]))
-            kept[name] = worst[:keep_logs]
+        ranked.setdefault(name, []).append((bad, res, oracle))
+    kept: Dict[str, list] = {}
+    for name, items in ranked.items():
+        for _, res, oracle in sorted(items, key=lambda x: x[0])[:max(0, int(keep_logs))]:
+            _, log = sim_adapter.episode_log(scenario, name, res.seed, planners=planners)
+            kept.setdefault(name, []).append((res, log, oracle))
     return kept
 
 

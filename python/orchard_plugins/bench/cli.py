@@ -68,13 +68,15 @@ def _print_table(doc, figures, file=None):
     print(format_table(doc, figures), file=file or sys.stdout)
 
 
-def _classify(bench, out_dir, *, classify: bool, failure_plots: int, plots: bool, progress: bool):
+def _classify(bench, out_dir, *, classify: bool, failure_plots: int, plots: bool, progress: bool,
+              jobs: int):
     """The failure classes (bench/classify.py) and the worst failures' pictures."""
     if not classify:
         return []
     from .classify import classify_failures, write_failure_plots
 
-    kept = classify_failures(bench, progress=progress, keep_logs=failure_plots if plots else 0)
+    kept = classify_failures(bench, progress=progress, keep_logs=failure_plots if plots else 0,
+                             jobs=jobs)
     return write_failure_plots(kept, bench.scenario, out_dir) if kept else []
 
 
@@ -98,7 +100,7 @@ def _run(scenario_path, *, episodes, jobs, out, configs, bags, plots, progress, 
         print(f"orchard-nav: {exc}", file=sys.stderr)
         return 2
     fplots = _classify(bench, out_dir, classify=classify, failure_plots=failure_plots,
-                       plots=plots, progress=progress)
+                       plots=plots, progress=progress, jobs=jobs)
     doc = write_all(bench, out_dir, plots=plots, command=command, goals=scenario.goals,
                     failure_plots=fplots)
     n = len(bench.seeds)
