@@ -88,6 +88,7 @@ def test_rect_box_pair_clearance_is_the_per_pose_clearance():
     boxes = np.column_stack([rng.uniform(-1, 1, 200), rng.uniform(-1, 1, 200),
                              rng.uniform(0.1, 1, 200), rng.uniform(0.1, 1, 200),
                              rng.uniform(-3, 3, 200)])
-    one = np.array([rect_box_clearance(*r, b[None, :])[0] for r, b in zip(rects, boxes)])
+    one = np.array([rect_box_clearance(r[0], r[1], r[4], r[2], r[3], b[None, :])[0]
+                    for r, b in zip(rects, boxes)])
     both = rect_box_pair_clearance(rects, boxes)
     assert np.array_equal(one, both) and (both == 0).any() and (both > 0).any()
