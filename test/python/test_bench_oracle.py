@@ -19,8 +19,8 @@ class BlindPlanners:
     within 1.6 m ahead of the robot's centre and 0.8 m of the path (it only sees tracks, so it
     is blind with the sensor path of this test double, which returns no tracks)."""
 
-    def __init__(self, speed=0.5, careful=False):
-        self.speed, self.careful = speed, careful
+    def __init__(self, speed=0.5, careful=False, stop_x=math.inf):
+        self.speed, self.careful, self.stop_x = speed, careful, stop_x
 
     def reset(self):
         pass
@@ -43,6 +43,8 @@ class BlindPlanners:
         a = math.atan2(path[j, 1] - pose[1], path[j, 0] - pose[0]) - pose[2]
         a = math.atan2(math.sin(a), math.cos(a))
         v = min(self.speed, math.hypot(path[-1, 0] - pose[0], path[-1, 1] - pose[1]))
+        if pose[0] >= self.stop_x:
+            v = 0.0
         if self.careful:
             for t in tracks:
                 ahead = (t.x - pose[0]) * math.cos(pose[2]) + (t.y - pose[1]) * math.sin(pose[2])
@@ -108,6 +110,26 @@ def test_oracle_finds_no_way_when_the_robot_is_trapped():
     # a budget too small to decide says so rather than calling it unavoidable
     res = oracle.explain_failure(cfg, 1, log, oracle.OracleParams(backs=(1.0,), node_budget=3))
     assert res.status == "budget" and not res.unavoidable
+
+
+def test_timeout_behind_a_blocked_alley_is_avoidable_through_another_alley():
+    # the robot stalls at x = 8 behind a box that closes alley 0: the route check finds the way
+    # through the next alley, without a branch search
+    world = OrchardSpec(rows=3, trees_per_row=8)
+    y = OrchardWorld(world).alley_y(0)
+    cfg = EpisodeConfig(world=world, route=[(3.0, y, 0.0), (15.0, y, 0.0)], time_limit_s=50.0,
+                        obstacles=[ObstacleSpec(kind="parked", name="bin", x=10.0, length=0.8,
+                                                width=1.6)])
+    log = run_episode(cfg, 2, planners=BlindPlanners(stop_x=8.0))
+    assert log.outcome == "timeout"
+    res = oracle.explain_failure(cfg, 2, log)
+    assert res.status == "route" and res.nodes == 0 and not res.unavoidable
+    assert res.failure_t < 30.0                          # where it stalled, not the time limit
+    # with too little time left for the detour the check does not pass it
+    short = EpisodeConfig(**{**cfg.__dict__, "time_limit_s": res.failure_t + 5.0})
+    log = run_episode(short, 2, planners=BlindPlanners(stop_x=8.0))
+    res = oracle.explain_failure(short, 2, log, oracle.OracleParams(node_budget=50))
+    assert res.status in ("exhausted", "budget")
 
 
 def test_bad_oracle_params():

@@ -27,10 +27,11 @@ knowing every obstacle's future motion:
   segment, pruned by bins of (segment index, x, y, yaw, v); at most ``node_budget`` segments
   simulated per start; at most ``horizon_s`` after the start (and never past the time limit).
   Deterministic: no random draws, ties broken by insertion order.
-* **Timeouts:** a branch search that finds no way is followed by a route check: with every
-  object frozen where it stands at the end of the episode, does a disc of the robot's
-  circumscribed radius (+ 0.02 m) fit along some way from the stall pose to the goal, short
-  enough to drive at v_max in the time left? If so, the episode was avoidable by re-routing.
+* **Timeouts** (and no_plan) are first given a route check: with every object frozen where it
+  stands at the end of the episode, does a disc of the robot's circumscribed radius (+ 0.02 m)
+  fit along some way from the stall pose to the goal, short enough to drive at v_max in the
+  time left? If so, the episode was avoidable by re-routing (or by passing with room to spare);
+  if not, the branch search above decides (a squeeze past with the real footprint).
 
 Results: ``escaped`` (a way was found), ``route`` (timeout, a way around exists),
 ``exhausted`` (every branch ended in contact or at the horizon: physically unavoidable under
@@ -375,8 +376,12 @@ def _route_exists(ep: _Episode, log, t_fail: float, obstacles, params: OraclePar
     res = world.resolution
     discs, _ = world.discs()
     boxes, _ = world.boxes()
-    t_last = float(log.t[-1])
-    mov = [o.geometry(t_last) for o in obstacles]
+    last = np.asarray(log.obstacle_xy)[-1]        # where each obstacle stands at the end
+    mov = []
+    for j, o in enumerate(obstacles):
+        g = o.geometry(0.0)
+        g[:2] = last[j]
+        mov.append(g)
     discs = np.vstack([discs] + [g[None, :] for g in mov if g.size == 3])
     boxes = np.vstack([boxes.reshape(-1, 5)] + [g[None, :] for g in mov if g.size == 5])
     occ = rasterize_static(discs, boxes, world.width, world.height, res, (0.0, 0.0))
@@ -423,6 +428,10 @@ def explain_failure(config, seed: int, log, params: Optional[OracleParams] = Non
     nodes = 0
     result = None
     err = math.nan
+    if str(log.outcome) != "collision":
+        ep = _Episode(config, seed)
+        if _route_exists(ep, log, t_fail, ep.obstacles, params):
+            return OracleResult("route", 0, math.nan, t_fail, seconds=time.perf_counter() - wall)
     for back in params.backs:
         t0 = max(0.0, t_fail - back)
         ep, robot, obstacles, k0, err = replay(config, seed, log, t0)
@@ -434,10 +443,6 @@ def explain_failure(config, seed: int, log, params: Optional[OracleParams] = Non
         nodes += result.nodes
         if result.status == "escaped" or t0 == 0.0:
             break
-    if result.status != "escaped" and str(log.outcome) != "collision":
-        ep, _, obstacles, _, _ = replay(config, seed, log, float(log.t[-1]))
-        if _route_exists(ep, log, t_fail, obstacles, params):
-            result = dataclasses.replace(result, status="route")
     result.nodes = nodes
     result.failure_t = t_fail
     result.replay_error_m = err
