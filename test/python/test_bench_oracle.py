@@ -204,3 +204,14 @@ def test_classes_written_and_counted(tmp_path):
     assert "seed 3: collision (collision:obstacle:picker), class perception" in text
     assert f"![{names[0]}]({names[0]})" in text
     assert doc["configs"]["improved_gt"]["summary"]["failed"] == 0
+
+
+def test_change_column_compares_improved_with_traditional():
+    from orchard_plugins.bench import metrics, report
+
+    eps = {"traditional": [{"success_rate": 0.0}], "improved": [{"success_rate": 1.0}],
+           "improved_gt": [{"success_rate": 0.0}]}
+    doc = {"configs": {n: {"summary": metrics.summarize(e), "episodes": e} for n, e in eps.items()}}
+    rows = report.table_rows(doc, ["success_rate"])
+    assert rows[0][-1] == "improved vs traditional"
+    assert rows[1][-1] == "+100.0 pt"

@@ -117,11 +117,13 @@ def table_rows(doc: Dict[str, Any], figures: Sequence[str] = ()) -> List[List[st
     names = list(doc["configs"])
     compare = "traditional" in names and len(names) > 1
     header = ["figure", "unit"] + names
+    # the column compares `improved` (else the last other configuration) with traditional
+    other = "improved" if "improved" in names else next(
+        (n for n in reversed(names) if n != "traditional"), None)
     if compare:
-        header.append(f"{names[-1] if names[-1] != 'traditional' else names[0]} vs traditional")
+        header.append(f"{other} vs traditional")
     rows = [header]
     sums = {n: doc["configs"][n]["summary"] for n in names}
-    other = next((n for n in reversed(names) if n != "traditional"), None)
     main = set(figures)
     for fig in _order(figures):
         label, unit = FIGURE_LABELS[fig]
