@@ -183,7 +183,7 @@ def test_classes_written_and_counted(tmp_path):
     bench = run_benchmark(sc, jobs=1, progress=False, planners=make_planners)
     for r in bench.results["improved_gt"]:
         assert r.figures["outcome"] == "success"
-    kept = classify.classify_failures(bench, planners=make_planners, keep_logs=1)
+    kept = classify.classify_failures(bench, planners=make_planners, keep_logs=1, jobs=2)
     imp = [r.figures for r in bench.results["improved"]]
     trad = [r.figures for r in bench.results["traditional"]]
     assert all(f["outcome"] == "collision" for f in imp + trad)
