@@ -163,6 +163,12 @@ def test_perception_key_and_twins():
     assert sc.configs["improved"].perception is None
     assert classify.ground_truth_twins(sc) == {"improved": "improved_gt"}
     assert classify.classified_configs(sc) == ["improved", "improved_gt"]
+    # a run without the twin: the sensor configuration is not classified
+    from orchard_plugins.bench.runner import BenchResult, EpisodeResult
+    alone = BenchResult(sc, [3], {"improved": [EpisodeResult("improved", 3, {"success_rate": 0.0,
+                                                                            "outcome": "collision"})]})
+    assert classify.classify_failures(alone) == {}
+    assert "failure_class" not in alone.results["improved"][0].figures
     with pytest.raises(ScenarioError, match="perception"):
         _scenario({"traditional": {}, "improved": {"perception": "telepathy"}})
 

@@ -85,8 +85,11 @@ def classify_failures(bench: BenchResult, *, configs: Optional[Sequence[str]] = 
     from . import sim_adapter
 
     scenario = bench.scenario
-    names = [n for n in classified_configs(scenario, configs) if n in bench.results]
     twins = ground_truth_twins(scenario)
+    # a sensor configuration is classified only when its twin ran (else perception and planner
+    # cannot be told apart)
+    names = [n for n in classified_configs(scenario, configs) if n in bench.results
+             and (n not in twins or twins[n] in bench.results)]
     success = {n: {r.seed: bool(r.figures.get("success_rate")) for r in res}
                for n, res in bench.results.items()}
     by_key = {(n, r.seed): r for n in names for r in bench.results[n]
