@@ -71,6 +71,18 @@ def _print_table(doc, figures, file=None):
     print(format_table(doc, figures), file=file or sys.stdout)
 
 
+def _classify(bench, out_dir, *, classify: bool, failure_plots: int, plots: bool, progress: bool,
+              jobs: int):
+    """The failure classes (bench/classify.py) and the worst failures' pictures."""
+    if not classify or bench.partial:
+        return []
+    from .classify import classify_failures, write_failure_plots
+
+    kept = classify_failures(bench, progress=progress, keep_logs=failure_plots if plots else 0,
+                             jobs=jobs)
+    return write_failure_plots(kept, bench.scenario, out_dir) if kept else []
+
+
 INTERRUPTED = 130  # exit status after Ctrl-C (128 + SIGINT), with the partial report written
 
 
@@ -114,6 +126,9 @@ def _print_scenario(bench, doc, out_dir, figures, plots):
             shown = ", ".join(f"seed {f['seed']}: {f['cause']}" for f in fails[:5])
             more = f" (+{len(fails) - 5} more)" if len(fails) > 5 else ""
             print(f"{name}: {len(fails)} failed: {shown}{more}")
+            if cfg["summary"].get("failure_classes"):
+                print(f"{name}: failure classes: " + ", ".join(
+                    f"{k} {v}" for k, v in sorted(cfg["summary"]["failure_classes"].items())))
     if scenario.goals and not bench.partial:
         for fig, goal, value, met, _ in check_goals(doc, scenario.goals):
             shown = "-" if value is None else f"{value:.4g}"
@@ -127,7 +142,7 @@ def _print_scenario(bench, doc, out_dir, figures, plots):
 
 
 def _run(scenario_path, *, episodes, jobs, out, configs, bags, plots, progress, command,
-         figures=None, resume=None, ray=None) -> int:
+         figures=None, resume=None, ray=None, classify=True, failure_plots=3) -> int:
     from .engines import EngineError
     from .report import write_all
     from .runner import run_benchmark
@@ -152,7 +167,10 @@ def _run(scenario_path, *, episodes, jobs, out, configs, bags, plots, progress, 
                                   store=store, engine=engine)
     except (ValueError, EngineError, StoreError) as exc:
         return _fail(exc)
-    doc = write_all(bench, out_dir, plots=plots, command=command, goals=scenario.goals)
+    fplots = _classify(bench, out_dir, classify=classify, failure_plots=failure_plots,
+                       plots=plots, progress=progress, jobs=jobs)
+    doc = write_all(bench, out_dir, plots=plots, command=command, goals=scenario.goals,
+                    failure_plots=fplots)
     _print_scenario(bench, doc, out_dir, figures, plots)
     if bench.partial:
         print(f"PARTIAL: interrupted; {out_dir / 'episodes.jsonl'} keeps every finished episode; "
@@ -246,6 +264,10 @@ def _command_line(name: str, args) -> str:
             parts += [f"--{opt}", str(value)]
     if getattr(args, "no_plots", False):
         parts.append("--no-plots")
+    if getattr(args, "no_classify", False):
+        parts.append("--no-classify")
+    if getattr(args, "failure_plots", 3) != 3:
+        parts += ["--failure-plots", str(args.failure_plots)]
     return " ".join(shlex.quote(p) for p in parts)
 
 
@@ -253,7 +275,8 @@ def cmd_bench(args) -> int:
     command = _command_line("bench", args)
     return _run(args.scenario, episodes=args.episodes, jobs=args.jobs, out=args.out,
                 configs=args.configs, bags=args.bags, plots=not args.no_plots,
-                progress=not args.quiet, command=command, resume=args.resume, ray=args.ray)
+                progress=not args.quiet, command=command, resume=args.resume, ray=args.ray,
+                classify=not args.no_classify, failure_plots=args.failure_plots)
 
 
 def cmd_demo(args) -> int:
@@ -299,6 +322,12 @@ def register(subparsers) -> None:
     bench.add_argument("--no-plots", action="store_true", help="skip the plots")
     bench.add_argument("--quiet", action="store_true", help="no progress bar")
     add_run_options(bench)
+    bench.add_argument("--no-classify", action="store_true",
+                       help="skip the failure classes (the oracle re-runs every failed episode "
+                            "of the configurations with a ground-truth twin)")
+    bench.add_argument("--failure-plots", type=_count, default=3,
+                       help="pictures of the N worst failures per classified configuration "
+                            "(default 3)")
     bench.set_defaults(func=cmd_bench)
 
     demo = subparsers.add_parser(

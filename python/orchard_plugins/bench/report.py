@@ -105,11 +105,13 @@ def table_rows(doc: Dict[str, Any], figures: Sequence[str] = ()) -> List[List[st
     names = list(doc["configs"])
     compare = "traditional" in names and len(names) > 1
     header = ["figure", "unit"] + names
+    # the column compares `improved` (else the last other configuration) with traditional
+    other = "improved" if "improved" in names else next(
+        (n for n in reversed(names) if n != "traditional"), None)
     if compare:
-        header.append(f"{names[-1] if names[-1] != 'traditional' else names[0]} vs traditional")
+        header.append(f"{other} vs traditional")
     rows = [header]
     sums = {n: doc["configs"][n]["summary"] for n in names}
-    other = next((n for n in reversed(names) if n != "traditional"), None)
     main = set(figures)
     for fig in _order(figures):
         label, unit = FIGURE_LABELS[fig]
@@ -243,7 +245,8 @@ def partial_note(bench: BenchResult) -> List[str]:
 
 
 def write_report(bench: BenchResult, doc: Dict[str, Any], path, *, command: str = "",
-                 goals: Optional[Dict[str, str]] = None, plots: Sequence[str] = ()) -> pathlib.Path:
+                 goals: Optional[Dict[str, str]] = None, plots: Sequence[str] = (),
+                 failure_plots: Sequence[str] = ()) -> pathlib.Path:
     sc = bench.scenario
     n = len(bench.seeds)
     lines = [f"# {sc.name}", ""] + (partial_note(bench) if bench.partial else []) + \
@@ -271,6 +274,7 @@ def write_report(bench: BenchResult, doc: Dict[str, Any], path, *, command: str 
     if goals:
         lines += ["", goals_markdown(doc, goals)]
     lines += ["", "## Failed episodes", "", failures_markdown(doc), ""]
+    lines += _classes_section(doc, failure_plots)
     any_failed = False
     for name, cfg in doc["configs"].items():
         fails = cfg["summary"]["failures"]
@@ -280,7 +284,8 @@ def write_report(bench: BenchResult, doc: Dict[str, Any], path, *, command: str 
         lines.append(f"**{name}**: {len(fails)} of {cfg['summary']['episodes']}")
         lines.append("")
         for f in fails:
-            lines.append(f"- seed {f['seed']}: {f['outcome']} ({f['cause']})")
+            lines.append(f"- seed {f['seed']}: {f['outcome']} ({f['cause']})"
+                         + (f", class {f['class']}" if f.get("class") else ""))
         lines.append("")
     if not any_failed:
         lines.append("None.")
@@ -289,6 +294,21 @@ def write_report(bench: BenchResult, doc: Dict[str, Any], path, *, command: str 
     path = pathlib.Path(path)
     path.write_text("\n".join(lines) + "\n")
     return path
+
+
+def _classes_section(doc: Dict[str, Any], failure_plots: Sequence[str]) -> List[str]:
+    """report.md's failure classes (bench/classify.py) and the worst failures' pictures."""
+    from .classify import classes_markdown
+
+    text = classes_markdown(doc)
+    if not text:
+        return []
+    out = ["## Failure classes", "", "unavoidable: the clairvoyant oracle found no way; "
+           "perception: the ground-truth twin succeeded on the seed; planner: the rest "
+           "(docs/benchmarks.md).", "", text, ""]
+    if failure_plots:
+        out += [f"![{p}]({p})" for p in failure_plots] + [""]
+    return out
 
 
 # ------------------------------------------------------------------------------------ plots
@@ -425,12 +445,14 @@ def write_plots(bench: BenchResult, out_dir) -> List[str]:
 
 
 def write_all(bench: BenchResult, out_dir, *, plots: bool = True, command: str = "",
-              goals: Optional[Dict[str, str]] = None) -> Dict[str, Any]:
+              goals: Optional[Dict[str, str]] = None,
+              failure_plots: Sequence[str] = ()) -> Dict[str, Any]:
     """results.json, report.md and (unless ``plots`` is False) the plots into ``out_dir``."""
     out_dir = pathlib.Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     doc = build_results(bench)
     write_results(doc, out_dir / "results.json")
     written = write_plots(bench, out_dir) if plots else []
-    write_report(bench, doc, out_dir / "report.md", command=command, goals=goals, plots=written)
+    write_report(bench, doc, out_dir / "report.md", command=command, goals=goals, plots=written,
+                 failure_plots=failure_plots)
     return doc
