@@ -149,7 +149,12 @@ bool ImprovedAStar::pickToleranceGoal(const Pose2D& goal, bool require_closed, s
   const double tol = params_.default_tolerance;
   if (!(tol > 0.0)) return false;
   const double res = grid_.resolution;
-  const int r = static_cast<int>(std::ceil(tol / res)) + 1;
+  // Search radius in cells, bounded by the grid's extent (width + height exceeds its diagonal):
+  // a larger tolerance reaches no further, and the int conversion of ceil(tol / res) would
+  // overflow (1.08e8 m at 5 cm) and leave an empty search square.
+  const double r_cells = std::ceil(tol / res) + 1.0;
+  const int r_max = grid_.width + grid_.height;
+  const int r = r_cells < r_max ? static_cast<int>(r_cells) : r_max;
   Cell gc;
   grid_.worldToCell(goal.x, goal.y, gc);
   double best = std::numeric_limits<double>::infinity();

@@ -171,6 +171,18 @@ TEST(ImprovedAStar, ToleranceNoPathAndLimits) {
   EXPECT_DOUBLE_EQ(tol.poses.back().x, 8.5);
   EXPECT_DOUBLE_EQ(tol.poses.back().y, 5.5);
   EXPECT_DOUBLE_EQ(tol.poses.back().yaw, 0.3);
+  // A huge tolerance behaves like any tolerance larger than the map (the search square is
+  // clamped to the grid; ceil(1.08e8 / 1) + 1 used to overflow int and find nothing).
+  for (double huge : {1.08e8, 1e300}) {
+    p.default_tolerance = huge;
+    a.setParams(p);
+    const auto big = a.plan(g, s, Pose2D(8.5, 8.5, 0.3));
+    ASSERT_TRUE(big.ok()) << huge << ": " << big.message;
+    EXPECT_DOUBLE_EQ(big.poses.back().x, 8.5);
+    EXPECT_DOUBLE_EQ(big.poses.back().y, 5.5);
+  }
+  p.default_tolerance = 3.2;
+  a.setParams(p);
   // An occupied goal within tolerance of a free cell.
   const auto occ = a.plan(g, s, Pose2D(6.5, 3.5, 0));
   ASSERT_TRUE(occ.ok());

@@ -301,6 +301,20 @@ def test_goal_inside_obstacle_within_tolerance_is_moved(small):
     assert 0.25 <= math.hypot(x - 1.05, y - 1.05) <= 0.5
 
 
+@pytest.mark.parametrize("tol", [10.0, 1.08e8, 1e300])
+def test_huge_goal_tolerance_is_a_large_finite_one(tol):
+    # At 0.05 m, ceil(1.08e8 / 0.05) overflowed the int search radius (issue 13): goal_occupied
+    # instead of the adjusted goal a 10 m tolerance gives.
+    costs = np.zeros((40, 40), np.uint8)
+    costs[20, 20] = 254
+    cm = Costmap(costs, resolution=0.05)
+    goal = (1.025, 1.025, 0.2)  # the centre of the lethal cell
+    r = ImprovedAStar(default_tolerance=tol).plan(cm, (0.3, 0.3), goal)
+    ref = ImprovedAStar(default_tolerance=10.0).plan(cm, (0.3, 0.3), goal)
+    assert r.goal_adjusted
+    np.testing.assert_array_equal(r.poses, ref.poses)
+
+
 def test_no_path_empty_map_and_limits():
     costs = np.zeros((20, 20), np.uint8)
     costs[:, 10] = 254  # a wall across the map
