@@ -1,4 +1,5 @@
 #include "orchard_plugins/improved_dwa.h"
+#include "orchard_plugins/obstacle_input.h"
 
 #include <algorithm>
 #include <chrono>
@@ -484,9 +485,12 @@ void ImprovedDWA::compute(const GridView& grid, const Pose2D& pose, double v, do
 
 void ImprovedDWA::compute(const DistanceField& field, const GridView& grid, const Pose2D& pose,
                           double v, double w, const double* path, std::size_t n_path,
-                          const std::vector<Obstacle>& obstacles, DWAResult& out) {
+                          const std::vector<Obstacle>& obstacles_in, DWAResult& out) {
   const auto t0 = std::chrono::steady_clock::now();
   const DWAParams& p = params_;
+  std::vector<Obstacle> conditioned;
+  ObstacleInputReport obstacle_report;
+  const std::vector<Obstacle>& obstacles = conditionObstacles(obstacles_in, conditioned, obstacle_report);
   out.v = 0.0;
   out.w = 0.0;
   out.mode = DWAMode::kNoValidCommand;
@@ -509,6 +513,8 @@ void ImprovedDWA::compute(const DistanceField& field, const GridView& grid, cons
   out.sample_costs.clear();
   out.steps = steps_;
   auto finish = [&]() {
+    if (!obstacle_report.clean())
+      out.reason += (out.reason.empty() ? "" : "; ") + obstacle_report.note();
     if (out.trajectory.empty() && pose.finite()) out.trajectory.push_back(makePose(pose));
     out.compute_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   };

@@ -166,3 +166,29 @@ def test_accepts_the_global_planners_costmap():
     assert tracker.update(np.full(360, np.inf, np.float32), -math.pi, math.radians(1.0),
                           (0.0, 0.0, 0.0), 0.0, costmap) == []
     assert tracker.last_result.status == "ok"
+
+
+@pytest.mark.parametrize("bad", [
+    dict(vx=math.nan), dict(vy=math.inf), dict(radius=math.nan), dict(radius=math.inf),
+    dict(radius=-0.3)])
+def test_malformed_obstacle_in_the_way_is_taken_as_a_static_disc_and_reported(bad):
+    # Issue 13: a finite position with a NaN / infinite velocity or a bad radius used to be
+    # dropped silently; now it is a static disc of the largest plausible radius (0.8 m).
+    dwa = dict(use_lateral_braking=False)
+    grid, path = free_grid(), straight_path()
+    fields = dict(x=1.7, y=0.0, vx=0.0, vy=0.0, radius=0.2)
+    fields.update(bad)
+    malformed = Obstacle(fields["x"], fields["y"], fields["vx"], fields["vy"], fields["radius"])
+    free = ImprovedDWA(**dwa).compute(grid, (0, 0, 0), (0.3, 0.0), path)
+    static = ImprovedDWA(**dwa).compute(grid, (0, 0, 0), (0.3, 0.0), path,
+                                        [Obstacle(1.7, 0.0, 0.0, 0.0, 0.8)])
+    r = ImprovedDWA(**dwa).compute(grid, (0, 0, 0), (0.3, 0.0), path, [malformed])
+    assert static.v < free.v
+    assert (r.v, r.w) == (static.v, static.w)
+    assert "1 malformed obstacle (non-finite velocity or bad radius) taken as static" in r.reason
+
+
+def test_obstacle_without_a_finite_position_is_dropped_and_reported():
+    r = ImprovedDWA().compute(free_grid(), (0, 0, 0), (0.3, 0.0), straight_path(),
+                              [Obstacle(math.nan, 0.0, 0.0, 0.0, 0.2)])
+    assert r.mode == "normal" and "1 obstacle without a finite position dropped" in r.reason
