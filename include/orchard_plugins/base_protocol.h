@@ -10,6 +10,7 @@
 // can count lost frames. Types 0x01..0x7F go host -> chassis, 0x81..0xFF chassis -> host.
 #pragma once
 
+#include "orchard_plugins/call_mutex.h"
 #include <cstddef>
 #include <cstdint>
 #include <optional>
@@ -140,6 +141,9 @@ struct DecoderStats {
 /// soon as its last CRC byte arrives.
 class FrameDecoder {
  public:
+  /// The per-object lock of a caller sharing this object between threads (see call_mutex.h);
+  /// the Python bindings hold it for every call. Separate objects never contend.
+  std::mutex& callMutex() const { return call_mutex_.m; }
   /// Feed bytes; appends completed frames to `out` (not cleared).
   void feed(const std::uint8_t* data, std::size_t size, std::vector<Frame>& out);
   /// Drop buffered bytes (after a reconnect); counters are kept.
@@ -155,6 +159,7 @@ class FrameDecoder {
   DecoderStats stats_;
   bool have_seq_ = false;
   std::uint8_t last_seq_ = 0;
+  CallMutex call_mutex_;
 };
 
 }  // namespace base

@@ -11,6 +11,7 @@
 #include <memory>
 #include <vector>
 
+#include "orchard_plugins/call_mutex.h"
 #include "orchard_plugins/grid.h"
 
 namespace orchard_plugins {
@@ -22,6 +23,9 @@ namespace orchard_plugins {
 /// every distance is +infinity.
 class DistanceField {
  public:
+  /// The per-object lock of a caller sharing this object between threads (see call_mutex.h);
+  /// the Python bindings hold it for every call. Separate objects never contend.
+  std::mutex& callMutex() const { return call_mutex_.m; }
   DistanceField();
 
   /// Recomputes only when size, resolution, origin, threshold or contents changed (a 64-bit
@@ -94,6 +98,7 @@ class DistanceField {
   double last_compute_ms_ = 0.0;
   double last_update_ms_ = 0.0;
   std::uint64_t compute_count_ = 0;
+  CallMutex call_mutex_;
 };
 
 }  // namespace orchard_plugins

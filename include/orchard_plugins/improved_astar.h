@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "orchard_plugins/call_mutex.h"
 #include "orchard_plugins/distance_field.h"
 #include "orchard_plugins/grid.h"
 #include "orchard_plugins/path_smoother.h"
@@ -104,6 +105,9 @@ struct PlanResult {
 /// The distance field is cached between calls while the map is unchanged.
 class ImprovedAStar {
  public:
+  /// The per-object lock of a caller sharing this object between threads (see call_mutex.h);
+  /// the Python bindings hold it for every call. Separate objects never contend.
+  std::mutex& callMutex() const { return call_mutex_.m; }
   explicit ImprovedAStar(const AStarParams& params = AStarParams());
   const AStarParams& params() const { return params_; }
   /// New parameters; the distance field is kept unless lethal_cost changes.
@@ -150,6 +154,7 @@ class ImprovedAStar {
   GridView grid_;
   int gx_ = 0, gy_ = 0;
   std::uint8_t block_ = cost::kInscribed;
+  CallMutex call_mutex_;
 };
 
 }  // namespace orchard_plugins

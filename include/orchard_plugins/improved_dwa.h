@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "orchard_plugins/call_mutex.h"
 #include "orchard_plugins/distance_field.h"
 #include "orchard_plugins/dwa_critics.h"
 #include "orchard_plugins/fusion.h"
@@ -160,9 +161,13 @@ struct DWAResult {
   int steps = 0;
 };
 
-/// The planner. Not thread-safe; one instance per robot.
+/// The planner. Not thread-safe by itself (one instance per robot); a caller sharing one
+/// instance between threads holds callMutex() for each call, as the Python bindings do.
 class ImprovedDWA {
  public:
+  /// The per-object lock of a caller sharing this object between threads (see call_mutex.h);
+  /// the Python bindings hold it for every call. Separate objects never contend.
+  std::mutex& callMutex() const { return call_mutex_.m; }
   explicit ImprovedDWA(const DWAParams& params = DWAParams());
 
   /// Replaces the parameters (and resets state); returns the validation error (empty = ok).
@@ -252,6 +257,7 @@ class ImprovedDWA {
   int escapes_since_progress_ = 0;     // escapes started since the last path progress
   bool have_projection_ = false;
   double last_s_ = 0.0;
+  CallMutex call_mutex_;
 };
 
 }  // namespace orchard_plugins

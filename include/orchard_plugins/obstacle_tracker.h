@@ -11,6 +11,7 @@
 #include <utility>
 #include <vector>
 
+#include "orchard_plugins/call_mutex.h"
 #include "orchard_plugins/distance_field.h"
 #include "orchard_plugins/grid.h"
 #include "orchard_plugins/pose.h"
@@ -83,6 +84,9 @@ struct TrackerResult {
 /// The tracker. Keeps its tracks between updates; reset() forgets them.
 class ObstacleTracker {
  public:
+  /// The per-object lock of a caller sharing this object between threads (see call_mutex.h);
+  /// the Python bindings hold it for every call. Separate objects never contend.
+  std::mutex& callMutex() const { return call_mutex_.m; }
   explicit ObstacleTracker(const ObstacleTrackerParams& params = ObstacleTrackerParams());
 
   const ObstacleTrackerParams& params() const { return params_; }
@@ -133,6 +137,7 @@ class ObstacleTracker {
   double last_stamp_ = 0.0;
   bool have_stamp_ = false;
   int next_id_ = 1;
+  CallMutex call_mutex_;
 };
 
 }  // namespace orchard_plugins

@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "orchard_plugins/call_mutex.h"
 #include "orchard_plugins/rplidar_express.h"
 
 namespace orchard_plugins {
@@ -198,6 +199,9 @@ struct DecodeOutput {
 /// as dropped.
 class Decoder {
  public:
+  /// The per-object lock of a caller sharing this object between threads (see call_mutex.h);
+  /// the Python bindings hold it for every call. Separate objects never contend.
+  std::mutex& callMutex() const { return call_mutex_.m; }
   /// Largest single response accepted from an unknown descriptor.
   static constexpr std::uint32_t kMaxSingleResponse = 256;  ///< [bytes]
 
@@ -233,6 +237,7 @@ class Decoder {
   std::vector<std::uint8_t> buffer_;
   std::size_t head_ = 0;  ///< first unconsumed byte of buffer_
   DecoderStats stats_;
+  CallMutex call_mutex_;
 };
 
 // ---------------------------------------------------------------------------------------------

@@ -4,10 +4,12 @@
 plan raises ``PlanningError`` whose ``.status`` names the cause (e.g. ``"goal_occupied"``).
 """
 import math
+import threading
 
 import numpy as np
 
 from . import _core
+from ._params import set_param
 
 __all__ = [
     "Costmap",
@@ -73,6 +75,7 @@ class Costmap:
         self.resolution = resolution
         self.origin = (ox, oy)
         self._df = None
+        self._df_lock = threading.Lock()  # the field is created once, even by racing threads
 
     @property
     def width(self):
@@ -107,11 +110,25 @@ class Costmap:
 
     def distance_field(self, obstacle_threshold=254):
         """The exact distance field [m] of this map (a cached ``_core.DistanceField``: recomputed
-        only when the array's contents change). Its ``.data`` is a (rows, cols) float32 view."""
-        if self._df is None:
-            self._df = _core.DistanceField()
-        self._df.update(self.costs, self.resolution, self.origin, obstacle_threshold)
-        return self._df
+        only when the array's contents change). Its ``.data`` is a (rows, cols) float32 view.
+
+        Thread-safe: threads calling this at once share one field, computed once (the core
+        serialises updates of one field; the later callers find it cached)."""
+        with self._df_lock:
+            if self._df is None:
+                self._df = _core.DistanceField()
+            df = self._df
+        df.update(self.costs, self.resolution, self.origin, obstacle_threshold)
+        return df
+
+    def __getstate__(self):  # pickle / deepcopy: the cached field and its lock stay behind
+        state = dict(self.__dict__)
+        state["_df"] = state["_df_lock"] = None
+        return state
+
+    def __setstate__(self, state):
+        self.__dict__.update(state)
+        self._df_lock = threading.Lock()
 
     def inflated(self, params=None, **kwargs):
         """A new Costmap inflated like costmap_2d's inflation layer. `params` is an

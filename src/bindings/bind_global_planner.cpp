@@ -6,6 +6,7 @@
 #include <sstream>
 #include <tuple>
 
+#include "call_lock.h"
 #include "grid_array.h"
 #include "orchard_plugins/improved_astar.h"
 #include "orchard_plugins/path_smoother.h"
@@ -154,11 +155,11 @@ void defineGlobalPlanner(py::module& m) {
   py::class_<ImprovedAStar>(m, "ImprovedAStar", "8-connected improved A* (eq. 5-6) + eq. 7 smoothing")
       .def(py::init<const AStarParams&>(), py::arg("params") = AStarParams())
       .def_property(
-          "params", [](const ImprovedAStar& self) { return AStarParams(self.params()); },
+          "params", lockedMethod(&ImprovedAStar::params),
           [](ImprovedAStar& self, const AStarParams& p) {
             const std::string err = p.validate();
             if (!err.empty()) throw py::value_error("invalid AStarParams: " + err);
-            self.setParams(p);
+            lockedNoGil(self, [&]() { self.setParams(p); });
           },
           "A copy of the parameters; assign a whole AStarParams to change them (validated).")
       .def(
@@ -169,13 +170,17 @@ void defineGlobalPlanner(py::module& m) {
             const Pose2D s(std::get<0>(start), std::get<1>(start), std::get<2>(start));
             const Pose2D e(std::get<0>(goal), std::get<1>(goal), std::get<2>(goal));
             py::gil_scoped_release nogil;
+            // The planner and its distance field (which `distance_field` exposes) together.
+            std::scoped_lock lock(self.callMutex(), self.distanceField().callMutex());
             return self.plan(g, s, e);
           },
           py::arg("costs"), py::arg("resolution"), py::arg("origin"), py::arg("start"), py::arg("goal"),
-          "Plans on a 2-D uint8 cost array (rows = y); never raises for a bad start/goal/map: see status.")
+          "Plans on a 2-D uint8 cost array (rows = y); never raises for a bad start/goal/map: see status. "
+          "Thread-safe: concurrent calls on one planner run one after the other (its buffers are "
+          "per object); separate planners run in parallel.")
       .def_property_readonly("distance_field", &ImprovedAStar::distanceField, py::return_value_policy::reference_internal)
-      .def_property_readonly("memory_bytes", &ImprovedAStar::memoryBytes)
-      .def_property_readonly("heap_peak", &ImprovedAStar::heapPeak)
+      .def_property_readonly("memory_bytes", lockedMethod(&ImprovedAStar::memoryBytes))
+      .def_property_readonly("heap_peak", lockedMethod(&ImprovedAStar::heapPeak))
       .def_property_readonly_static("bytes_per_cell", [](py::object) { return ImprovedAStar::kBytesPerCell; });
 
   m.def(
@@ -185,7 +190,7 @@ void defineGlobalPlanner(py::module& m) {
         if (!err.empty()) throw py::value_error("invalid SmootherParams: " + err);
         const auto pts = pointsFromArray(points);
         SmoothStats st;
-        const auto poses = PathSmoother(p).smooth(pts, goal_yaw, df, &st);
+        const auto poses = lockedNoGil(df, [&]() { return PathSmoother(p).smooth(pts, goal_yaw, df, &st); });
         return py::make_tuple(posesCopy(poses), st);
       },
       py::arg("points"), py::arg("goal_yaw"), py::arg("distance_field"), py::arg("params") = SmootherParams(),
@@ -193,7 +198,8 @@ void defineGlobalPlanner(py::module& m) {
   m.def(
       "simplify_path",
       [](const py::array& points, const DistanceField& df, const SmootherParams& p) {
-        const auto v = PathSmoother(p).simplify(pointsFromArray(points), df);
+        const auto pts = pointsFromArray(points);
+        const auto v = lockedNoGil(df, [&]() { return PathSmoother(p).simplify(pts, df); });
         py::array_t<double> a({static_cast<py::ssize_t>(v.size()), static_cast<py::ssize_t>(2)});
         auto mm = a.mutable_unchecked<2>();
         for (std::size_t i = 0; i < v.size(); ++i) {

@@ -6,6 +6,7 @@
 #include <memory>
 #include <sstream>
 
+#include "call_lock.h"
 #include "grid_array.h"
 #include "orchard_plugins/distance_field.h"
 #include "orchard_plugins/inflation.h"
@@ -54,31 +55,37 @@ void defineGrid(py::module& m) {
             const GridView g = gridFromArray(costs, resolution, origin);
             if (g.width > 0 && g.height > 0 && !g.valid())
               throw py::value_error("resolution must be finite and > 0 and origin finite");
-            py::gil_scoped_release nogil;
-            return self.update(g, static_cast<std::uint8_t>(obstacle_threshold));
+            return lockedNoGil(self, [&]() { return self.update(g, static_cast<std::uint8_t>(obstacle_threshold)); });
           },
           py::arg("costs"), py::arg("resolution") = 0.05, py::arg("origin") = Origin(0.0, 0.0),
           py::arg("obstacle_threshold") = static_cast<int>(cost::kLethal),
           "Recomputes from a 2-D uint8 array (rows = y, cols = x) unless size, resolution, origin, "
-          "threshold and contents are unchanged; returns True when it recomputed.")
-      .def("invalidate", &DistanceField::invalidate, "Forces the next update() to recompute.")
-      .def("distance", &DistanceField::distance, py::arg("x"), py::arg("y"),
+          "threshold and contents are unchanged; returns True when it recomputed. Thread-safe: "
+          "concurrent calls on one field run one after the other (the first computes, the others "
+          "find it cached).")
+      .def("invalidate", lockedMethod(&DistanceField::invalidate), "Forces the next update() to recompute.")
+      .def("distance", lockedMethod(&DistanceField::distance), py::arg("x"), py::arg("y"),
            "[m] at cell (x, y); 0 outside the field")
-      .def("distance_at", &DistanceField::distanceAt, py::arg("wx"), py::arg("wy"),
+      .def("distance_at", lockedMethod(&DistanceField::distanceAt), py::arg("wx"), py::arg("wy"),
            "[m] at the cell holding world point (wx, wy); 0 outside the grid")
-      .def_property_readonly("data", &fieldView,
+      .def_property_readonly("data",
+                             [](const DistanceField& df) {
+                               std::lock_guard<std::mutex> lock(df.callMutex());
+                               return fieldView(df);
+                             },
                              "(height, width) float32 read-only view of the distances [m] "
-                             "(no copy; refreshed in place by an update of the same size)")
-      .def_property_readonly("width", &DistanceField::width)
-      .def_property_readonly("height", &DistanceField::height)
-      .def_property_readonly("resolution", &DistanceField::resolution)
-      .def_property_readonly("origin_x", &DistanceField::originX)
-      .def_property_readonly("origin_y", &DistanceField::originY)
-      .def_property_readonly("threshold", &DistanceField::threshold)
-      .def_property_readonly("has_obstacles", &DistanceField::hasObstacles)
-      .def_property_readonly("last_compute_ms", &DistanceField::lastComputeMs)
-      .def_property_readonly("last_update_ms", &DistanceField::lastUpdateMs)
-      .def_property_readonly("compute_count", &DistanceField::computeCount)
+                             "(no copy; refreshed in place by an update of the same size, so "
+                             "read it while no other thread updates this field)")
+      .def_property_readonly("width", lockedMethod(&DistanceField::width))
+      .def_property_readonly("height", lockedMethod(&DistanceField::height))
+      .def_property_readonly("resolution", lockedMethod(&DistanceField::resolution))
+      .def_property_readonly("origin_x", lockedMethod(&DistanceField::originX))
+      .def_property_readonly("origin_y", lockedMethod(&DistanceField::originY))
+      .def_property_readonly("threshold", lockedMethod(&DistanceField::threshold))
+      .def_property_readonly("has_obstacles", lockedMethod(&DistanceField::hasObstacles))
+      .def_property_readonly("last_compute_ms", lockedMethod(&DistanceField::lastComputeMs))
+      .def_property_readonly("last_update_ms", lockedMethod(&DistanceField::lastUpdateMs))
+      .def_property_readonly("compute_count", lockedMethod(&DistanceField::computeCount))
       .def_property_readonly_static("bytes_per_cell",
                                     [](py::object) { return DistanceField::kBytesPerCell; });
 
@@ -112,6 +119,7 @@ void defineGrid(py::module& m) {
           py::gil_scoped_release nogil;
           DistanceField local;
           DistanceField& df = distance_field ? *distance_field : local;
+          std::lock_guard<std::mutex> lock(df.callMutex());
           df.update(g, static_cast<std::uint8_t>(obstacle_threshold));
           inflateCosts(g, df, params, o);
         }

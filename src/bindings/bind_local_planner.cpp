@@ -12,6 +12,7 @@
 #include <tuple>
 #include <vector>
 
+#include "call_lock.h"
 #include "grid_array.h"
 #include "orchard_plugins/fusion.h"
 #include "orchard_plugins/improved_dwa.h"
@@ -242,9 +243,9 @@ void defineLocalPlanner(py::module& m) {
       .def_readonly("compute_ms", &TrackerResult::compute_ms);
   py::class_<ObstacleTracker>(m, "ObstacleTracker", "Laser scan -> constant-velocity obstacle tracks")
       .def(py::init<const ObstacleTrackerParams&>(), py::arg("params") = ObstacleTrackerParams())
-      .def_property_readonly("params", &ObstacleTracker::params)
-      .def("set_params", &ObstacleTracker::setParams, py::arg("params"))
-      .def("reset", &ObstacleTracker::reset)
+      .def_property_readonly("params", lockedMethod(&ObstacleTracker::params))
+      .def("set_params", lockedMethod(&ObstacleTracker::setParams), py::arg("params"))
+      .def("reset", lockedMethod(&ObstacleTracker::reset))
       .def(
           "update",
           [](ObstacleTracker& self, const py::object& ranges_obj, double angle_min,
@@ -261,13 +262,16 @@ void defineLocalPlanner(py::module& m) {
               g = gridFromArray(costs, resolution, origin, "static_costmap.costs");
             }
             const Pose2D sp(std::get<0>(sensor_pose), std::get<1>(sensor_pose), std::get<2>(sensor_pose));
-            py::gil_scoped_release nogil;
-            return self.update(ranges.data(), static_cast<int>(ranges.shape(0)), angle_min,
-                               angle_increment, sp, stamp, g);
+            return lockedNoGil(self, [&]() {
+              return self.update(ranges.data(), static_cast<int>(ranges.shape(0)), angle_min,
+                                 angle_increment, sp, stamp, g);
+            });
           },
           py::arg("ranges"), py::arg("angle_min"), py::arg("angle_increment"), py::arg("sensor_pose"),
           py::arg("stamp"), py::arg("static_costs") = py::none(), py::arg("resolution") = 0.05,
-          py::arg("origin") = Origin(0.0, 0.0));
+          py::arg("origin") = Origin(0.0, 0.0),
+          "One scan. Thread-safe: concurrent updates of one tracker run one after the other (in "
+          "whatever order the threads get there); separate trackers run in parallel.");
 
   // ---------------------------------------------------------------- improved DWA
   py::class_<DWAParams>(m, "DWAParams", "Every parameter of the (improved) DWA")
@@ -421,16 +425,16 @@ void defineLocalPlanner(py::module& m) {
              return new ImprovedDWA(p);
            }),
            py::arg("params") = DWAParams())
-      .def_property_readonly("params", &ImprovedDWA::params)
+      .def_property_readonly("params", lockedMethod(&ImprovedDWA::params))
       .def(
           "set_params",
           [](ImprovedDWA& self, const DWAParams& p) {
             const std::string err = p.validate();
             if (!err.empty()) throw py::value_error("invalid DWA parameters: " + err);
-            self.setParams(p);
+            lockedNoGil(self, [&]() { self.setParams(p); });
           },
           py::arg("params"))
-      .def("reset", &ImprovedDWA::reset, "Clears hysteresis, progress, rotation and sub-goal state")
+      .def("reset", lockedMethod(&ImprovedDWA::reset), "Clears hysteresis, progress, rotation and sub-goal state")
       .def(
           "compute",
           [](ImprovedDWA& self, const py::array& costs, double resolution, Origin origin, Pose3 pose,
@@ -443,20 +447,25 @@ void defineLocalPlanner(py::module& m) {
             DWAResult out;
             {
               py::gil_scoped_release nogil;
+              std::lock_guard<std::mutex> lock(self.callMutex());
               self.compute(g, p, velocity.first, velocity.second, path.data(),
                            static_cast<std::size_t>(path.shape(0)), obs, out);
             }
             return out;
           },
           py::arg("costs"), py::arg("resolution"), py::arg("origin"), py::arg("pose"),
-          py::arg("velocity"), py::arg("global_path"), py::arg("obstacles") = py::none())
+          py::arg("velocity"), py::arg("global_path"), py::arg("obstacles") = py::none(),
+          "One control cycle. Thread-safe: concurrent calls on one planner run one after the "
+          "other, each a whole cycle (its state, e.g. the threat hysteresis, then follows the "
+          "order the threads get there); separate planners run in parallel.")
       .def(
           "lateral_threat",
           [](const ImprovedDWA& self, Pose3 pose, double v, const Obstacle& o) {
-            return self.lateralThreat(Pose2D(std::get<0>(pose), std::get<1>(pose), std::get<2>(pose)), v, o);
+            const Pose2D p(std::get<0>(pose), std::get<1>(pose), std::get<2>(pose));
+            return lockedNoGil(self, [&]() { return self.lateralThreat(p, v, o); });
           },
           py::arg("pose"), py::arg("v"), py::arg("obstacle"), "Eq. 10 T of one obstacle [1/s]")
-      .def("escape_velocity", &ImprovedDWA::escapeVelocity, py::arg("remaining_path"), "[m/s]");
+      .def("escape_velocity", lockedMethod(&ImprovedDWA::escapeVelocity), py::arg("remaining_path"), "[m/s]");
 }
 
 }  // namespace bindings

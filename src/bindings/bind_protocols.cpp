@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "call_lock.h"
 #include "orchard_plugins/base_protocol.h"
 #include "orchard_plugins/diff_drive.h"
 #include "orchard_plugins/rplidar_protocol.h"
@@ -388,6 +389,7 @@ void defineRplidar(py::module& parent) {
             DecodeOutput out;
             {
               py::gil_scoped_release release;
+              std::lock_guard<std::mutex> lock(d.callMutex());
               d.feed(v.data, v.size, out);
             }
             PyDecodeOutput r;
@@ -397,13 +399,13 @@ void defineRplidar(py::module& parent) {
             return r;
           },
           py::arg("data"))
-      .def("reset_stream", &Decoder::resetStream, "forget buffered bytes and state, keep counters")
-      .def("reset", &Decoder::reset)
-      .def("assume_scan_stream", &Decoder::assumeScanStream)
-      .def_property_readonly("stats", [](const Decoder& d) { return d.stats(); })
-      .def_property_readonly("in_scan_stream", &Decoder::inScanStream)
-      .def_property_readonly("in_express_stream", &Decoder::inExpressStream)
-      .def_property_readonly("pending", &Decoder::pending);
+      .def("reset_stream", lockedMethod(&Decoder::resetStream), "forget buffered bytes and state, keep counters")
+      .def("reset", lockedMethod(&Decoder::reset))
+      .def("assume_scan_stream", lockedMethod(&Decoder::assumeScanStream))
+      .def_property_readonly("stats", lockedMethod(&Decoder::stats))
+      .def_property_readonly("in_scan_stream", lockedMethod(&Decoder::inScanStream))
+      .def_property_readonly("in_express_stream", lockedMethod(&Decoder::inExpressStream))
+      .def_property_readonly("pending", lockedMethod(&Decoder::pending));
 
   py::class_<Request>(m, "Request")
       .def_readonly("command", &Request::command)
@@ -613,15 +615,16 @@ void defineBase(py::module& parent) {
             std::vector<Frame> out;
             {
               py::gil_scoped_release release;
+              std::lock_guard<std::mutex> lock(d.callMutex());
               d.feed(v.data, v.size, out);
             }
             return out;
           },
           py::arg("data"), "feed bytes, return the frames they completed")
-      .def("reset_stream", &FrameDecoder::resetStream)
-      .def("reset", &FrameDecoder::reset)
-      .def_property_readonly("stats", [](const FrameDecoder& d) { return d.stats(); })
-      .def_property_readonly("pending", &FrameDecoder::pending);
+      .def("reset_stream", lockedMethod(&FrameDecoder::resetStream))
+      .def("reset", lockedMethod(&FrameDecoder::reset))
+      .def_property_readonly("stats", lockedMethod(&FrameDecoder::stats))
+      .def_property_readonly("pending", lockedMethod(&FrameDecoder::pending));
 }
 
 void defineDiffDrive(py::module& m) {
