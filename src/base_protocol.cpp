@@ -76,7 +76,10 @@ std::optional<std::size_t> payloadSize(std::uint8_t type) {
 
 std::vector<std::uint8_t> encodeFrame(std::uint8_t type, std::uint8_t seq,
                                       const std::vector<std::uint8_t>& payload) {
-  if (payload.size() > 255) throw std::invalid_argument("base frame payload longer than 255 bytes");
+  if (payload.size() > kMaxPayload)
+    throw std::invalid_argument("base frame payload of " + std::to_string(payload.size()) +
+                                " bytes exceeds the protocol's maximum of " + std::to_string(kMaxPayload) +
+                                " bytes (MAX_PAYLOAD)");
   std::vector<std::uint8_t> out;
   out.reserve(kHeaderSize + payload.size() + kCrcSize);
   out.push_back(kSof1);

@@ -106,8 +106,9 @@ struct Frame {
 /// CRC-16/CCITT-FALSE (poly 0x1021, init 0xFFFF, refin/refout false, xorout 0).
 std::uint16_t crc16CcittFalse(const std::uint8_t* data, std::size_t size, std::uint16_t crc = 0xFFFF);
 
-/// Any frame (for fault injection the payload may have any size up to 255; receivers reject
-/// LEN > kMaxPayload).
+/// Any frame of type `type` (also unknown types, for fault injection). Throws
+/// std::invalid_argument for a payload longer than kMaxPayload, which no receiver accepts
+/// (a frame with a larger LEN, for a decoder test, is written byte by byte).
 std::vector<std::uint8_t> encodeFrame(std::uint8_t type, std::uint8_t seq,
                                       const std::vector<std::uint8_t>& payload);
 std::vector<std::uint8_t> encode(const WheelCommand& m, std::uint8_t seq);

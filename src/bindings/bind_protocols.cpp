@@ -557,7 +557,8 @@ void defineBase(py::module& parent) {
         const ByteView v = byteView(payload, "payload");
         return toBytes(encodeFrame(type, seq, std::vector<std::uint8_t>(v.data, v.data + v.size)));
       },
-      py::arg("type"), py::arg("seq"), py::arg("payload"), "any frame (fault injection)");
+      py::arg("type"), py::arg("seq"), py::arg("payload"),
+      "any frame (also unknown types, for fault injection); ValueError for a payload over MAX_PAYLOAD (64) bytes");
   m.def(
       "encode", [](const WheelCommand& x, std::uint8_t seq) { return toBytes(encode(x, seq)); }, py::arg("message"),
       py::arg("seq") = 0);

@@ -147,6 +147,12 @@ TEST(Decoder, OversizedLengthIsAFramingError) {
   EXPECT_EQ(d.stats().bytes_dropped, 5u);
 }
 
+TEST(Encode, PayloadOverTheProtocolMaximumIsRefused) {
+  EXPECT_EQ(encodeFrame(0x70, 0, Bytes(kMaxPayload, 1)).size(), kMaxPayload + 7);
+  EXPECT_THROW(encodeFrame(0x70, 0, Bytes(kMaxPayload + 1, 1)), std::invalid_argument);
+  EXPECT_THROW(encodeFrame(0x70, 0, Bytes(255, 1)), std::invalid_argument);
+}
+
 TEST(Decoder, UnknownTypeAndWrongPayloadSize) {
   const Bytes stream = cat({encodeFrame(0x70, 1, {1, 2, 3}), encodeFrame(msg::kWheelCommand, 2, {1, 2})});
   FrameDecoder d;

@@ -199,5 +199,7 @@ def test_persistent_health_error_never_scans(lidar, caplog):
 
 
 def test_params_validate():
+    with pytest.raises(TypeError, match="serial_baudrate must be an integer, got 'fast'"):
+        LidarParams(serial_baudrate="fast").validate()
     with pytest.raises(ValueError):
         LidarParams(scan_timeout=0).validate()

@@ -211,6 +211,23 @@ def test_chassis_watchdog_stops_wheels_when_host_goes_quiet(chassis):
     drv._close()
 
 
+def test_params_rate_is_bounded_by_what_the_link_carries():
+    # One 11-byte WHEEL_COMMAND a cycle at 10 bits a byte: 115200 baud carries 1047 Hz.
+    assert BaseParams().max_rate() == pytest.approx(115200 / 110)
+    BaseParams(rate=1000.0)
+    with pytest.raises(ValueError, match=r"rate 1e\+09 Hz is more than the link can carry at 115200 baud: at most 1047 Hz"):
+        BaseParams(rate=1e9)
+    with pytest.raises(ValueError, match="at most 87 Hz"):
+        BaseParams(baud=9600, rate=100.0)
+
+
+@pytest.mark.parametrize("field, value", [("baud", "fast"), ("baud", 115200.5), ("baud", True),
+                                          ("chassis_watchdog_ms", "300"), ("rate", "fast")])
+def test_params_of_the_wrong_type_name_the_field(field, value):
+    with pytest.raises(TypeError, match=f"^{field} must be an? (integer|number), got {value!r}$"):
+        BaseParams(**{field: value})
+
+
 def test_params_validate():
     with pytest.raises(ValueError):
         BaseParams(track_width=0.0).validate()

@@ -134,6 +134,12 @@ def test_every_message_roundtrips():
     assert frames[2].message.engaged is True
 
 
+def test_encode_frame_refuses_payloads_over_the_protocol_maximum():
+    assert len(_base.encode_frame(0x70, 0, bytes(_base.MAX_PAYLOAD))) == _base.MAX_PAYLOAD + 7
+    with pytest.raises(ValueError, match="65 bytes exceeds the protocol's maximum of 64"):
+        _base.encode_frame(0x70, 0, bytes(65))
+
+
 def test_unknown_and_malformed_frames():
     dec = _base.FrameDecoder()
     frames = dec.feed(_base.encode_frame(0x70, 0, b"abc") + _base.encode_frame(_base.MSG_BATTERY, 1, b"\x00"))

@@ -51,6 +51,8 @@ class LidarParams:
     scan_mode: str = "auto"  # "auto" (express when the firmware has it), "standard", "express"
 
     def validate(self):
+        if isinstance(self.serial_baudrate, bool) or not isinstance(self.serial_baudrate, int):
+            raise TypeError("serial_baudrate must be an integer, got %r" % (self.serial_baudrate,))
         if self.serial_baudrate <= 0:
             raise ValueError("serial_baudrate must be > 0")
         if self.scan_mode not in SCAN_MODES:

@@ -44,16 +44,41 @@ class BaseParams:
     reconnect_interval: float = 0.5  # [s]
     chassis_watchdog_ms: int = 300  # [ms] sent in CONFIG at connect
 
+    def __post_init__(self):
+        self.validate()
+
     def validate(self):
+        _check_int("baud", self.baud, 1, None)
+        _check_int("chassis_watchdog_ms", self.chassis_watchdog_ms, 0, 65535)
         for name in ("track_width", "max_wheel_speed", "cmd_timeout", "rate", "ticks_per_meter",
                      "link_timeout", "reconnect_interval"):
             v = getattr(self, name)
-            if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
+            if isinstance(v, bool) or not isinstance(v, (int, float)):
+                raise TypeError("%s must be a number, got %r" % (name, v))
+            if not (math.isfinite(v) and v > 0):
                 raise ValueError("%s must be finite and > 0, got %r" % (name, v))
-        if self.baud <= 0:
-            raise ValueError("baud must be > 0")
-        if not 0 <= self.chassis_watchdog_ms <= 65535:
-            raise ValueError("chassis_watchdog_ms must be in 0..65535")
+        limit = self.max_rate()
+        if self.rate > limit:
+            raise ValueError("rate %g Hz is more than the link can carry at %d baud: at most %.0f Hz "
+                             "(one %d-byte WHEEL_COMMAND frame of 10-bit bytes per cycle)"
+                             % (self.rate, self.baud, limit, COMMAND_FRAME_BYTES))
+
+    def max_rate(self):
+        """[Hz] Highest cycle rate the serial link carries: baud / (10 bits x the bytes of one
+        WHEEL_COMMAND frame), 1047 Hz at 115200 baud (8N1: 10 bits a byte)."""
+        return self.baud / (10.0 * COMMAND_FRAME_BYTES)
+
+
+#: [bytes] one WHEEL_COMMAND frame (header + 4-byte payload + CRC), sent every cycle.
+COMMAND_FRAME_BYTES = _base.HEADER_SIZE + _base.payload_size(_base.MSG_WHEEL_COMMAND) + _base.CRC_SIZE
+
+
+def _check_int(name, value, lo, hi):
+    """TypeError unless `value` is an int (not a bool), ValueError outside lo..hi."""
+    if isinstance(value, bool) or not isinstance(value, int):
+        raise TypeError("%s must be an integer, got %r" % (name, value))
+    if value < lo or (hi is not None and value > hi):
+        raise ValueError("%s must be %s, got %r" % (name, ">= %d" % lo if hi is None else "in %d..%d" % (lo, hi), value))
 
 
 @dataclasses.dataclass

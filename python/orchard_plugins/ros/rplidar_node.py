@@ -70,7 +70,7 @@ def main(argv=None):
     try:
         params = read_params(rospy)
         build = read_scan_params(rospy)
-    except ValueError as exc:
+    except (TypeError, ValueError) as exc:
         rospy.logfatal("rplidar_node: bad parameter: %s", exc)
         return 1
     frame_id = rospy.get_param("~frame_id", "laser")

@@ -68,7 +68,7 @@ def main(argv=None):
         params = read_params(rospy)
         pose_cov = _diag6(rospy.get_param("~pose_covariance_diagonal", DEFAULT_COVARIANCE))
         twist_cov = _diag6(rospy.get_param("~twist_covariance_diagonal", DEFAULT_COVARIANCE))
-    except ValueError as exc:
+    except (TypeError, ValueError) as exc:
         rospy.logfatal("stm32_base_node: bad parameter: %s", exc)
         return 1
     odom_frame = rospy.get_param("~odom_frame", "odom")
