@@ -14,6 +14,12 @@ and handed to ``on_scan(Revolution)``. No samples for ``scan_timeout`` restarts 
 serial error (unplugged device) closes the port, and the driver reopens it every
 ``reconnect_interval``. A port that refuses the DTR ioctl (a pty, some adapters) is logged once
 and otherwise ignored: the motor is then not under the driver's control.
+
+An exception raised by ``on_scan`` is logged and counted (``stats()["callback_errors"]``) and the
+scan goes on; an unexpected exception in the worker loop is counted (``["cycle_errors"]``) and
+handled like a serial error (close, reconnect). Should the worker thread die anyway, it stops
+the device, closes the port and says so: ``connected`` and ``scanning`` False, ``worker_error``
+and ``last_error`` "driver thread stopped: ...".
 """
 import dataclasses
 import logging
@@ -23,7 +29,7 @@ import numpy as np
 import serial
 
 from .. import _core
-from .worker import Worker
+from .worker import ErrorCounter, Worker, WorkerHealth
 
 _rp = _core.rplidar
 log = logging.getLogger(__name__)
@@ -71,7 +77,7 @@ class Revolution:
     scan_time: float  # [s] duration of the revolution
 
 
-class RplidarA1:
+class RplidarA1(WorkerHealth):
     """RPLIDAR A1 driver: health check, scanning thread, revolution callback, reconnect."""
 
     def __init__(self, params=None, on_scan=None, serial_class=serial.Serial, logger=None):
@@ -92,7 +98,8 @@ class RplidarA1:
         self.scan_mode_active = None  # "standard" or "express" while scanning
         self.last_error = ""
         self._ser = None
-        self._worker = Worker(self._run, "rplidar")
+        self.errors = ErrorCounter("rplidar", self.log)
+        self._worker = Worker(self._run, "rplidar", on_crash=self._on_crash, logger=self.log)
         self._dtr_warned = False
         self._express_refused_by = ()  # serial numbers (hex) of devices that refused EXPRESS_SCAN
         self._rev = []  # sample arrays of the revolution being built
@@ -112,8 +119,12 @@ class RplidarA1:
     def stats(self):
         d = self.decoder.stats.as_dict()
         d.update(reconnects=self.reconnects, scan_restarts=self.scan_restarts, revolutions=self.revolutions,
-                 express_fallbacks=self.express_fallbacks)
+                 express_fallbacks=self.express_fallbacks, **self.error_counts())
         return d
+
+    def _on_crash(self, exc):
+        self.last_error = self.worker_error or "driver thread stopped"
+        self._close(stop_device=True)
 
     # -- device requests -------------------------------------------------------------------
     def _open(self):
@@ -278,6 +289,11 @@ class RplidarA1:
                     self.log.warning("rplidar: start on %s failed: %s", self.params.serial_port, exc)
                     self._close()
                     self.reconnects += 1
+                except Exception as exc:  # unexpected: count it, and retry like a failed start
+                    self.errors.record("cycle", exc)
+                    self.last_error = str(exc)
+                    self._close(stop_device=True)
+                    self.reconnects += 1
                 continue
             try:
                 self._read_once()
@@ -292,6 +308,12 @@ class RplidarA1:
                 self.log.error("rplidar: %s; reconnecting", exc)
                 self._close()
                 self.reconnects += 1
+            except Exception as exc:  # unexpected: count it, and reconnect like a serial error
+                self.errors.record("cycle", exc)
+                self.last_error = str(exc)
+                self._close(stop_device=True)
+                self.reconnects += 1
+                next_try = time.monotonic() + self.params.reconnect_interval
 
     def _read_once(self):
         data = self._ser.read(self.params.read_size)
@@ -348,5 +370,5 @@ class RplidarA1:
         self.revolutions += 1
         if self.on_scan is not None and len(samples) > 1:
             stamp = time.time() - (time.monotonic() - self._rev_t0)
-            self.on_scan(Revolution(samples=samples, stamp=stamp, scan_time=self._period))
+            self.errors.call("callback", self.on_scan, Revolution(samples=samples, stamp=stamp, scan_time=self._period))
 

@@ -13,6 +13,12 @@ A serial error closes the port and drops the pending command; the port is reopen
 ``reconnect_interval`` and the first frame sent after a reconnect is a zero command, so a stale
 command never resumes. The chassis' own watchdog (CONFIG ``chassis_watchdog_ms``) stops the
 wheels if this host goes away entirely.
+
+An exception raised by a callback (``on_odom``, ``on_battery``, ``on_status``) or by one cycle is
+logged, counted (``stats()["callback_errors"]``, ``["cycle_errors"]``, ``last_callback_error``) and
+the worker goes on; a failed cycle also sends zero speed. Should the worker thread die anyway, it
+sends zero speed, closes the port and says so: ``connected`` and ``link_ok`` False,
+``zero_reason`` and ``worker_error`` "driver thread stopped: ...".
 """
 import dataclasses
 import logging
@@ -23,7 +29,7 @@ import time
 import serial
 
 from .. import _core
-from .worker import Worker
+from .worker import ErrorCounter, Worker, WorkerHealth
 
 _base = _core.base
 log = logging.getLogger(__name__)
@@ -97,7 +103,7 @@ def _delta32(a, b):
     return d - (1 << 32) if d >= (1 << 31) else d
 
 
-class Stm32Base:
+class Stm32Base(WorkerHealth):
     """Chassis driver: command watchdog, e-stop, odometry, battery and status, reconnect."""
 
     def __init__(self, params=None, on_odom=None, on_battery=None, on_status=None, serial_class=serial.Serial,
@@ -128,7 +134,8 @@ class Stm32Base:
         self._last_rx = None
         self._prev_ticks = None
         self._prev_time_ms = None
-        self._worker = Worker(self._run, "stm32_base")
+        self.errors = ErrorCounter("stm32_base", self.log)
+        self._worker = Worker(self._run, "stm32_base", on_crash=self._on_crash, logger=self.log)
         self._next_try = 0.0
         self._sent_estop = None
 
@@ -158,7 +165,7 @@ class Stm32Base:
 
     def stats(self):
         d = self.decoder.stats.as_dict()
-        d.update(reconnects=self.reconnects, commands_sent=self.commands_sent)
+        d.update(reconnects=self.reconnects, commands_sent=self.commands_sent, **self.error_counts())
         return d
 
     # -- cycle -----------------------------------------------------------------------------
@@ -167,7 +174,11 @@ class Stm32Base:
         next_cycle = time.monotonic()
         stopping = self._worker.stopping
         while not stopping.is_set():
-            self.step()
+            try:
+                self.step()
+            except Exception as exc:  # a bug or an unexpected message: count it, stop the wheels, go on
+                self.errors.record("cycle", exc)
+                self._send_zero("cycle error: %s" % exc)
             next_cycle += period
             delay = next_cycle - time.monotonic()
             if delay < -period:  # fell behind (loaded machine): do not try to catch up
@@ -207,6 +218,24 @@ class Stm32Base:
                            self.params.port, exc)
             self._close()
             self.reconnects += 1
+
+    def _send_zero(self, reason):
+        """Best effort zero wheel command (after a failed cycle, or from the dying thread)."""
+        self.zero_reason = reason
+        if self._ser is None:
+            return
+        try:
+            self._write(_base.WheelCommand(0, 0))
+            self.last_wheel_command = (0, 0)
+        except (serial.SerialException, OSError):
+            pass
+
+    def _on_crash(self, exc):
+        reason = self.worker_error or "driver thread stopped"
+        self._send_zero(reason)
+        self._close()
+        self.zero_reason = reason
+        self.last_error = reason
 
     def _connect(self):
         p = self.params
@@ -285,14 +314,14 @@ class Stm32Base:
             elif isinstance(m, _base.Battery):
                 self.battery = m
                 if self.on_battery is not None:
-                    self.on_battery(m)
+                    self.errors.call("callback", self.on_battery, m)
             elif isinstance(m, _base.StatusReport):
                 if self.status is None or m.fault_flags != self.status.fault_flags:
                     if m.fault_flags:
                         self.log.warning("stm32_base: chassis faults 0x%04X", m.fault_flags)
                 self.status = m
                 if self.on_status is not None:
-                    self.on_status(m)
+                    self.errors.call("callback", self.on_status, m)
 
     def _odometry(self, m):
         p = self.params
@@ -308,7 +337,7 @@ class Stm32Base:
         o.v, o.w = _core.twist_from_wheel_speeds(m.left_mm_s / 1000.0, m.right_mm_s / 1000.0, p.track_width)
         o.stamp = time.time()
         if self.on_odom is not None:
-            self.on_odom(dataclasses.replace(o))
+            self.errors.call("callback", self.on_odom, dataclasses.replace(o))
 
 
 def _mm_s(v):

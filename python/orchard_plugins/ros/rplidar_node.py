@@ -1,4 +1,6 @@
-"""rospy node for the RPLIDAR A1: publishes ``scan`` (sensor_msgs/LaserScan) per revolution.
+"""rospy node for the RPLIDAR A1: publishes ``scan`` (sensor_msgs/LaserScan) per revolution,
+and ``diagnostics`` (diagnostic_msgs/DiagnosticArray, 1 Hz: ERROR when the driver thread died
+or the device is not scanning, WARN after callback errors).
 
 Conventions of the common ROS rplidar driver (rplidar_ros): frame ``laser``, ROS angle
 = pi - device angle, range_min 0.15 m, range_max 12 m, ``~inverted``, ``~angle_compensate``
@@ -16,6 +18,7 @@ import sys
 from .. import _core
 from ..drivers.logging_adapter import CallableLogger
 from ..drivers.rplidar import LidarParams, RplidarA1
+from .diagnostics import start_diagnostics
 
 _rp = _core.rplidar
 
@@ -37,6 +40,27 @@ def make_scan_message(rev, data, frame_id):
     msg.ranges = data.ranges.tolist()
     msg.intensities = data.intensities.tolist()
     return msg
+
+
+def diagnostic_summary(driver, errors_before=0):
+    """(level, message, values) of the driver's diagnostics: "error" when the worker thread died
+    or the device is not scanning, "warn" for callback / loop errors since `errors_before` (a
+    count of stats()), else "ok"."""
+    stats = driver.stats()
+    errors = stats["callback_errors"] + stats["cycle_errors"]
+    if driver.worker_error:
+        level, message = "error", driver.worker_error
+    elif not driver.scanning:
+        level, message = "error", "not scanning" + (": " + driver.last_error if driver.last_error else "")
+    elif errors > errors_before:
+        level, message = "warn", "%d callback/loop errors, last: %s" % (errors, driver.last_callback_error)
+    else:
+        level, message = "ok", "scanning (%s)" % driver.scan_mode_active
+    values = {"connected": driver.connected, "scanning": driver.scanning,
+              "scan_mode": driver.scan_mode_active or "-", "worker_error": driver.worker_error or "-",
+              "last_error": driver.last_error or "-", "last_callback_error": driver.last_callback_error or "-"}
+    values.update(stats)
+    return level, message, values
 
 
 def read_params(rospy):
@@ -87,6 +111,7 @@ def main(argv=None):
 
     logger = CallableLogger(rospy.logdebug, rospy.loginfo, rospy.logwarn, rospy.logerr)
     driver = RplidarA1(params, on_scan=on_scan, logger=logger)
+    start_diagnostics(rospy, "rplidar", params.serial_port, lambda before: diagnostic_summary(driver, before))
     rospy.loginfo("rplidar_node: opening %s at %d baud, scan_mode %s", params.serial_port,
                   params.serial_baudrate, params.scan_mode)
     driver.start()

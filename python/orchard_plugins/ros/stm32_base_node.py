@@ -19,6 +19,7 @@ import sys
 from .. import _core
 from ..drivers.logging_adapter import CallableLogger
 from ..drivers.stm32_base import BaseParams, Stm32Base
+from .diagnostics import start_diagnostics
 
 _base = _core.base
 DEFAULT_COVARIANCE = [0.001, 0.001, 1e6, 1e6, 1e6, 0.03]
@@ -54,6 +55,31 @@ def fault_text(flags):
     return ", ".join(name for bit, name in FAULT_NAMES.items() if flags & bit) or "none"
 
 
+def diagnostic_summary(driver, callback_errors_before=0):
+    """(level, message, values) of the driver's diagnostics: level "error" when the worker
+    thread died or the link is down, "warn" for chassis faults or for callback / cycle errors
+    since `callback_errors_before` (a count of stats()), else "ok"."""
+    flags = driver.status.fault_flags if driver.status is not None else 0
+    stats = driver.stats()
+    errors = stats["callback_errors"] + stats["cycle_errors"]
+    if driver.worker_error:
+        level, message = "error", driver.worker_error
+    elif not driver.link_ok:
+        level, message = "error", "no link to the chassis"
+    elif flags:
+        level, message = "warn", "faults: " + fault_text(flags)
+    elif errors > callback_errors_before:
+        level, message = "warn", "%d callback/cycle errors, last: %s" % (errors, driver.last_callback_error)
+    else:
+        level, message = "ok", "ok"
+    values = {"connected": driver.connected, "link_ok": driver.link_ok, "e_stop": driver.estop,
+              "fault_flags": "0x%04X" % flags, "zero_reason": driver.zero_reason or "-",
+              "wheel_command_mm_s": "%d %d" % driver.last_wheel_command,
+              "worker_error": driver.worker_error or "-", "last_callback_error": driver.last_callback_error or "-"}
+    values.update(stats)
+    return level, message, values
+
+
 def main(argv=None):
     import rospy
     import tf2_ros
@@ -77,12 +103,6 @@ def main(argv=None):
 
     odom_pub = rospy.Publisher("odom", Odometry, queue_size=20)
     battery_pub = rospy.Publisher("battery", BatteryState, queue_size=2)
-    try:  # Debian package python3-diagnostic-msgs
-        from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-    except ImportError:
-        DiagnosticArray = None
-        rospy.logwarn("stm32_base_node: diagnostic_msgs is not installed: no diagnostics topic")
-    diag_pub = rospy.Publisher("diagnostics", DiagnosticArray, queue_size=2) if DiagnosticArray else None
     tf_pub = tf2_ros.TransformBroadcaster() if publish_tf else None
 
     def on_odom(o):
@@ -131,28 +151,9 @@ def main(argv=None):
             rospy.logwarn("stm32_base_node: e-stop %s", "ENGAGED" if msg.data else "released")
         driver.set_estop(msg.data)
 
-    def publish_diagnostics(_event):
-        st = DiagnosticStatus(name="stm32_base", hardware_id=params.port)
-        flags = driver.status.fault_flags if driver.status is not None else 0
-        if not driver.link_ok:
-            st.level, st.message = DiagnosticStatus.ERROR, "no link to the chassis"
-        elif flags:
-            st.level, st.message = DiagnosticStatus.WARN, "faults: " + fault_text(flags)
-        else:
-            st.level, st.message = DiagnosticStatus.OK, "ok"
-        values = {"connected": driver.connected, "link_ok": driver.link_ok, "e_stop": driver.estop,
-                  "fault_flags": "0x%04X" % flags, "zero_reason": driver.zero_reason or "-",
-                  "wheel_command_mm_s": "%d %d" % driver.last_wheel_command}
-        values.update(driver.stats())
-        st.values = [KeyValue(key=k, value=str(v)) for k, v in values.items()]
-        arr = DiagnosticArray(status=[st])
-        arr.header.stamp = rospy.Time.now()
-        diag_pub.publish(arr)
-
     rospy.Subscriber("cmd_vel", Twist, on_cmd, queue_size=1)
     rospy.Subscriber("e_stop", Bool, on_estop, queue_size=1)
-    if diag_pub is not None:
-        rospy.Timer(rospy.Duration(1.0), publish_diagnostics)
+    start_diagnostics(rospy, "stm32_base", params.port, lambda before: diagnostic_summary(driver, before))
     rospy.loginfo("stm32_base_node: %s at %d baud, track width %.3f m", params.port, params.baud, params.track_width)
     driver.start()
     rospy.on_shutdown(driver.stop)
