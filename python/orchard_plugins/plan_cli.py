@@ -5,11 +5,20 @@ same lattice, prints a summary per planner and writes a two-panel picture (matpl
 the map with both paths, and the clearance along each path against r_safe.
 """
 import argparse
+import math
 import sys
+from pathlib import Path
 
 import numpy as np
 
-__all__ = ["register", "main", "run"]
+__all__ = ["register", "main", "run", "MAX_PLAN_BYTES"]
+
+#: [bytes] Memory a plan may take (map, distance field, both planners' buffers, the picture):
+#: larger --size / finer --resolution are refused before anything is allocated.
+MAX_PLAN_BYTES = 2 * 1024 ** 3
+#: [bytes/cell] The estimate: costs 1 + distance field 4 + 13 per planner (two with the
+#: comparison) + about 24 for the picture (float32 shading, mask, RGBA resampling).
+PLOT_BYTES_PER_CELL = 24
 
 
 def register(subparsers):
@@ -40,10 +49,56 @@ def add_arguments(p):
     p.add_argument("--r-safe", type=float, default=None, help="[m] override r_safe")
 
 
+def _bytes_per_cell(args):
+    from . import _core
+
+    planners = 1 if (args.traditional or args.no_compare) else 2
+    return (1 + _core.DistanceField.bytes_per_cell + planners * _core.ImprovedAStar.bytes_per_cell
+            + (0 if args.no_plot else PLOT_BYTES_PER_CELL))
+
+
+def picture_path(out):
+    """The file matplotlib writes for --out: a name without a suffix gets .png."""
+    p = Path(out)
+    return p if p.suffix else p.with_name(p.name + ".png")
+
+
+def check_args(args):
+    """One-line message of the first unusable option, or None."""
+    w, h = args.size
+    if not all(math.isfinite(v) and v > 0 for v in (w, h)):
+        return f"--size must be two finite numbers > 0 [m], got {w:g} {h:g}"
+    for name in ("resolution", "row_spacing", "plant_spacing", "trunk_diameter"):
+        v = getattr(args, name)
+        if not (math.isfinite(v) and v > 0):
+            return f"--{name.replace('_', '-')} must be a finite number > 0, got {v:g}"
+    if args.r_safe is not None and not (math.isfinite(args.r_safe) and args.r_safe >= 0):
+        return f"--r-safe must be a finite number >= 0, got {args.r_safe:g}"
+    cells = math.ceil(w / args.resolution) * math.ceil(h / args.resolution)
+    need = cells * _bytes_per_cell(args)
+    if need > MAX_PLAN_BYTES:
+        return (f"--size {w:g} {h:g} at --resolution {args.resolution:g} is {cells:.3g} cells, "
+                f"about {need / 1024 ** 3:.3g} GiB; the limit is {MAX_PLAN_BYTES / 1024 ** 3:g} GiB "
+                f"(a smaller map or a coarser resolution)")
+    if not args.no_plot:
+        from matplotlib.backend_bases import FigureCanvasBase
+
+        kinds = FigureCanvasBase.get_supported_filetypes()
+        suffix = picture_path(args.out).suffix.lower().lstrip(".")
+        if suffix not in kinds:
+            return (f"--out {args.out}: unknown picture format '.{suffix}' "
+                    f"(known: {', '.join('.' + k for k in sorted(kinds))})")
+    return None
+
+
 def run(args):
     from .global_planner import ImprovedAStar, PlanningError
     from .maps import orchard_lattice
 
+    problem = check_args(args)
+    if problem:
+        print(f"orchard-nav plan: {problem}", file=sys.stderr)
+        return 2
     w, h = args.size
     goal = tuple(args.goal) if args.goal is not None else (w - 1.0, h - 2.0)
     cm = orchard_lattice(w, h, args.resolution, args.row_spacing, args.plant_spacing,
@@ -65,8 +120,13 @@ def run(args):
               f"(distance field {r.distance_field_ms:.3f}, search {r.search_ms:.3f}, "
               f"smoothing {r.smooth_ms:.3f})")
     if not args.no_plot:
-        plot(cm, results, args.out)
-        print(f"wrote {args.out}")
+        out = picture_path(args.out)
+        try:
+            plot(cm, results, out)
+        except OSError as exc:
+            print(f"orchard-nav plan: cannot write {out}: {exc.strerror or exc}", file=sys.stderr)
+            return 2
+        print(f"wrote {out}")
     return 0
 
 

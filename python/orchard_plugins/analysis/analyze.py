@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass, field
-from typing import Dict, List, Optional, Sequence, Tuple
+from typing import ClassVar, Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 from scipy import signal
@@ -76,6 +76,12 @@ class AnalysisOptions:
     time_source: str = "auto"               #: 'auto', 'header' or 'record'
     progress: bool = True                   #: tqdm bars on long bags
 
+    #: Upper bounds of what a user can type (validate() refuses more, before reading the bag).
+    MAX_SAMPLE_RATE: ClassVar[float] = 1000.0   #: [Hz] odometry is rarely recorded faster
+    MAX_WAYPOINTS: ClassVar[int] = 10_000       #: key points
+    MAX_LATENCY_LAGS: ClassVar[int] = 100_000   #: max_latency / latency_step
+    MIN_LATENCY_STEP: ClassVar[float] = 1e-3    #: [s] the correlation grid spans the whole bag
+
     def validate(self) -> None:
         for name in ("sample_rate", "max_latency", "latency_step", "cmd_timeout", "gap",
                      "tf_tolerance", "stop_min_duration", "new_goal_distance"):
@@ -88,8 +94,18 @@ class AnalysisOptions:
                 raise ValueError(f"{name} must be a finite number >= 0, got {v!r}")
         if self.latency_step > self.max_latency:
             raise ValueError("latency_step must not exceed max_latency")
+        if self.sample_rate > self.MAX_SAMPLE_RATE:
+            raise ValueError(f"sample_rate must be <= {self.MAX_SAMPLE_RATE:g} Hz, got {self.sample_rate!r}")
+        if self.latency_step < self.MIN_LATENCY_STEP:
+            raise ValueError(f"latency_step must be >= {self.MIN_LATENCY_STEP:g} s, got {self.latency_step!r}")
+        if self.max_latency / self.latency_step > self.MAX_LATENCY_LAGS:
+            raise ValueError(f"max_latency must be <= {self.MAX_LATENCY_LAGS * self.latency_step:g} s "
+                             f"({self.MAX_LATENCY_LAGS} steps of latency_step {self.latency_step:g} s), "
+                             f"got {self.max_latency!r}")
         if int(self.n_waypoints) < 1:
             raise ValueError("n_waypoints must be >= 1")
+        if int(self.n_waypoints) > self.MAX_WAYPOINTS:
+            raise ValueError(f"n_waypoints must be <= {self.MAX_WAYPOINTS}, got {self.n_waypoints!r}")
         if self.time_source not in ("auto", "header", "record"):
             raise ValueError("time_source must be 'auto', 'header' or 'record'")
         if self.footprint is not None:

@@ -108,6 +108,12 @@ def run(args):
         oscillation_threshold=args.oscillation_threshold, progress=args.progress)
     try:
         opt.validate()
+    except ValueError as err:  # "sample_rate must be ..." -> "--sample-rate must be ..."
+        name = str(err).split(" ", 1)[0]
+        flag = "--" + name.replace("_", "-") if hasattr(args, name) else name
+        print(f"orchard-nav analyze: {flag}{str(err)[len(name):]}", file=sys.stderr)
+        return 2
+    try:
         result = analyze_bag(args.bag, opt)
     except (BagError, MapError, ValueError) as err:
         print(f"orchard-nav analyze: {err}", file=sys.stderr)

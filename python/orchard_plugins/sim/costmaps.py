@@ -52,6 +52,9 @@ class CostmapSpec:
             v = getattr(self, n)
             if not (np.isfinite(v) and v > 0):
                 raise ValueError(f"CostmapSpec.{n} must be finite and > 0, got {v!r}")
+        for n in ("local_width", "local_height"):
+            if getattr(self, n) > 100.0:
+                raise ValueError(f"CostmapSpec.{n} must be <= 100 m (a rolling window), got {getattr(self, n)!r}")
         if not (np.isfinite(self.inflation_radius) and self.inflation_radius >= 0):
             raise ValueError("CostmapSpec.inflation_radius must be >= 0")
         if not (np.isfinite(self.cost_scaling_factor) and self.cost_scaling_factor >= 0):

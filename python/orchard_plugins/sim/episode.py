@@ -63,6 +63,9 @@ class EpisodeConfig:
             v = getattr(self, n)
             if not (np.isfinite(v) and v > 0):
                 raise ValueError(f"EpisodeConfig.{n} must be finite and > 0, got {v!r}")
+        for n, limit in (("controller_hz", 100.0), ("physics_hz", 1000.0)):
+            if getattr(self, n) > limit:
+                raise ValueError(f"EpisodeConfig.{n} must be <= {limit:g} Hz, got {getattr(self, n)!r}")
         ratio = self.physics_hz / self.controller_hz
         if abs(ratio - round(ratio)) > 1e-9 or round(ratio) < 1:
             raise ValueError("EpisodeConfig.physics_hz must be an integer multiple of controller_hz")

@@ -38,6 +38,10 @@ class LidarSpec:
     def validate(self):
         if int(self.beams) < 1:
             raise ValueError("LidarSpec.beams must be >= 1")
+        if int(self.beams) > 100_000:
+            raise ValueError(f"LidarSpec.beams must be <= 100000, got {self.beams!r}")
+        if self.rate_hz > 100.0:
+            raise ValueError(f"LidarSpec.rate_hz must be <= 100 Hz, got {self.rate_hz!r}")
         for n in ("rate_hz", "range_max"):
             if not (np.isfinite(getattr(self, n)) and getattr(self, n) > 0):
                 raise ValueError(f"LidarSpec.{n} must be finite and > 0")

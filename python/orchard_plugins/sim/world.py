@@ -13,7 +13,7 @@ from __future__ import annotations
 import dataclasses
 import os
 from dataclasses import dataclass, field
-from typing import List, Optional, Tuple
+from typing import ClassVar, List, Optional, Tuple
 
 import numpy as np
 
@@ -78,7 +78,17 @@ class StaticObject:
 
 @dataclass
 class OrchardSpec:
-    """Parameters of an orchard. Units: metres, probabilities in [0, 1]."""
+    """Parameters of an orchard. Units: metres, probabilities in [0, 1].
+
+    Upper bounds (checked by validate(), so a scenario fails at load time, not in every
+    episode): at most MAX_ROWS rows, MAX_TREES_PER_ROW trees a row, and a map of at most
+    MAX_MAP_CELLS cells (the simulator holds the map, two costmaps, their distance fields and
+    the planners' buffers: about 40 bytes a cell, 0.8 GB at the limit).
+    """
+
+    MAX_ROWS: ClassVar[int] = 500
+    MAX_TREES_PER_ROW: ClassVar[int] = 5000
+    MAX_MAP_CELLS: ClassVar[int] = 20_000_000
 
     rows: int = 4                    #: number of tree rows (alleys = rows - 1)
     trees_per_row: int = 14          #: trunks per row
@@ -96,8 +106,13 @@ class OrchardSpec:
     def validate(self):
         if int(self.rows) < 2:
             raise ValueError("OrchardSpec.rows must be >= 2 (an alley needs two rows)")
+        if int(self.rows) > self.MAX_ROWS:
+            raise ValueError(f"OrchardSpec.rows must be <= {self.MAX_ROWS}, got {self.rows!r}")
         if int(self.trees_per_row) < 1:
             raise ValueError("OrchardSpec.trees_per_row must be >= 1")
+        if int(self.trees_per_row) > self.MAX_TREES_PER_ROW:
+            raise ValueError(f"OrchardSpec.trees_per_row must be <= {self.MAX_TREES_PER_ROW}, "
+                             f"got {self.trees_per_row!r}")
         for name in ("row_spacing", "plant_spacing", "trunk_diameter", "resolution"):
             v = getattr(self, name)
             if not (np.isfinite(v) and v > 0):
@@ -110,6 +125,14 @@ class OrchardSpec:
             raise ValueError("OrchardSpec.missing_probability must be in [0, 1]")
         if self.trunk_diameter >= min(self.row_spacing, self.plant_spacing):
             raise ValueError("OrchardSpec.trunk_diameter must be smaller than the row and plant spacing")
+        width = 2.0 * self.headland_x + (int(self.trees_per_row) - 1) * self.plant_spacing
+        height = 2.0 * self.headland_y + (int(self.rows) - 1) * self.row_spacing
+        cells = (width / self.resolution) * (height / self.resolution)
+        if cells > self.MAX_MAP_CELLS:
+            raise ValueError(f"OrchardSpec.resolution {self.resolution:g} m on a {width:g} x {height:g} m "
+                             f"orchard gives {cells:.3g} map cells, more than the limit "
+                             f"{self.MAX_MAP_CELLS:.3g} (use fewer or closer rows and trees, "
+                             f"narrower headlands or a coarser resolution)")
         for o in self.extra_objects:
             o.validate()
 
