@@ -202,6 +202,9 @@ class ImprovedAStar:
     """
 
     def __init__(self, preset=None, **params):
+        if preset is not None and not isinstance(preset, str):
+            raise TypeError(f"ImprovedAStar: preset must be a string ('improved' or 'traditional'), "
+                            f"got {preset!r}")
         p = _core.AStarParams.preset(preset) if preset is not None else _core.AStarParams()
         for name, value in params.items():
             if name not in PARAM_NAMES:
@@ -212,10 +215,7 @@ class ImprovedAStar:
                 except KeyError:
                     raise ValueError(f"heuristic must be one of {sorted(_core.Heuristic.__members__)}, "
                                      f"got {value!r}") from None
-            try:
-                setattr(p, name, value)
-            except TypeError as exc:
-                raise TypeError(f"parameter {name!r}: {exc}") from None
+            set_param(p, name, value, "ImprovedAStar")
         err = p.validate()
         if err:
             raise ValueError(f"invalid ImprovedAStar parameters: {err}")

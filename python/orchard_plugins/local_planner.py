@@ -10,6 +10,7 @@ C++; this module only converts arguments and checks parameter names.
     cmd.v, cmd.w, cmd.mode, cmd.trajectory, cmd.scores, cmd.compute_ms
 """
 from . import _core
+from ._params import set_param
 
 __all__ = [
     "ImprovedDWA",
@@ -68,10 +69,7 @@ def _fill(params, names, kwargs, owner):
     for key, value in kwargs.items():
         if key not in names:
             raise TypeError(f"{owner}() got an unexpected keyword argument '{key}'")
-        try:
-            setattr(params, key, value)
-        except TypeError as exc:
-            raise TypeError(f"{owner}(): bad type for '{key}': {exc}") from None
+        set_param(params, key, value, owner)
     return params
 
 

@@ -1,17 +1,21 @@
 """Issue 13, items 8 and 9: upper bounds on every size and rate a user can type, and one-line
 errors (naming the option, file or parameter) where a traceback or a pybind11 dump came out."""
+import copy
 import pathlib
 
 import pytest
 import yaml
 
+from orchard_plugins import ImprovedAStar, ImprovedDWA
 from orchard_plugins.analysis import AnalysisOptions
+from orchard_plugins.analysis.mapio import MapError, load_map
 from orchard_plugins.analysis.synthetic import make_synthetic_run, write_synthetic_bag
-from orchard_plugins.bench.scenario import ScenarioError, parse_scenario
+from orchard_plugins.bench.scenario import ScenarioError, load_scenario, parse_scenario
 from orchard_plugins.cli import main as cli_main
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 S3 = ROOT / "scenarios" / "s3_lateral_cut_in.yaml"
+NOT_UTF8 = b"name: x\nepisodes: 1\n\xff\xfe\x00garbage\n"
 
 
 def one_line_error(capsys):
@@ -66,6 +70,23 @@ def test_analysis_options_bounds():
         AnalysisOptions(latency_step=1e-9).validate()
 
 
+def test_analyze_out_on_a_file_is_one_line(bag, tmp_path, capsys):
+    target = tmp_path / "taken"
+    target.write_text("a file\n")
+    assert cli_main(["analyze", str(bag), "--out", str(target), "--no-progress", "--no-plots"]) == 2
+    assert f"cannot write the report into {target}" in one_line_error(capsys)
+
+
+def test_map_file_not_utf8_names_the_file(tmp_path, bag, capsys):
+    m = tmp_path / "map.yaml"
+    m.write_bytes(b"P5\n10 10\n255\n" + bytes(range(256)))
+    with pytest.raises(MapError, match=r"map.yaml: not UTF-8 text \(byte 0x80 at offset 141\)"):
+        load_map(m)
+    assert cli_main(["analyze", str(bag), "--map", str(m), "--out", str(tmp_path / "o"),
+                     "--no-progress"]) == 2
+    assert "map.yaml: not UTF-8 text" in one_line_error(capsys)
+
+
 # -------------------------------------------------------------------- scenarios
 def _scenario(mutate):
     data = yaml.safe_load(S3.read_text())
@@ -99,3 +120,33 @@ def test_scenario_sensor_costmap_and_sim_rates_are_bounded(section, key, value, 
     with pytest.raises(ScenarioError) as info:
         parse_scenario(_scenario(mutate), "s.yaml", geometry=False)
     assert message in str(info.value)
+
+
+def test_scenario_file_not_utf8_is_one_line(tmp_path):
+    p = tmp_path / "bin.yaml"
+    p.write_bytes(NOT_UTF8)
+    with pytest.raises(ScenarioError) as info:
+        load_scenario(p)
+    assert str(info.value) == f"{p}: not UTF-8 text (byte 0xff at offset 20)"
+
+
+def test_scenario_planner_parameter_of_the_wrong_type_is_one_line():
+    data = _scenario(lambda d: d["configs"]["improved"].__setitem__("global", {"r_safe": "far"}))
+    with pytest.raises(ScenarioError) as info:
+        parse_scenario(copy.deepcopy(data), "s.yaml", geometry=False)
+    assert str(info.value) == ("s.yaml: configs.improved.global: ImprovedAStar: parameter 'r_safe' "
+                               "must be a number, got 'far'")
+
+
+# -------------------------------------------------------------------- Python API
+@pytest.mark.parametrize("make, message", [
+    (lambda: ImprovedAStar(r_safe="far"), "ImprovedAStar: parameter 'r_safe' must be a number, got 'far'"),
+    (lambda: ImprovedAStar(smooth="yes"), "ImprovedAStar: parameter 'smooth' must be true or false, got 'yes'"),
+    (lambda: ImprovedAStar(max_expansions=1.5), "ImprovedAStar: parameter 'max_expansions' must be an integer, got 1.5"),
+    (lambda: ImprovedAStar(preset=3), "ImprovedAStar: preset must be a string ('improved' or 'traditional'), got 3"),
+    (lambda: ImprovedDWA(max_vel_x="fast"), "ImprovedDWA: parameter 'max_vel_x' must be a number, got 'fast'"),
+])
+def test_parameter_of_the_wrong_type_is_a_one_line_type_error(make, message):
+    with pytest.raises(TypeError) as info:
+        make()
+    assert str(info.value) == message

@@ -9,13 +9,19 @@ from pathlib import Path
 
 import numpy as np
 
+from ..textio import NotUtf8Error, read_utf8
+
 
 def _waypoints(text):
     """'x1,y1;x2,y2;...' or a file of 'x y' / 'x,y' lines (# comments)."""
     p = Path(text)
     if p.is_file():
         rows = []
-        for line in p.read_text().splitlines():
+        try:
+            lines = read_utf8(p).splitlines()
+        except (OSError, NotUtf8Error) as exc:
+            raise argparse.ArgumentTypeError(f"{text}: {exc}") from None
+        for line in lines:
             line = line.split("#", 1)[0].strip()
             if line:
                 rows.append(line.replace(",", " ").split()[:2])
@@ -120,7 +126,12 @@ def run(args):
         return 2
     bag = Path(args.bag)
     out = Path(args.out) if args.out else bag.with_name(bag.stem + "_analysis")
-    write_report(result, out, plots=args.plots)
+    try:
+        write_report(result, out, plots=args.plots)
+    except OSError as err:
+        print(f"orchard-nav analyze: cannot write the report into {out}: "
+              f"{err.strerror or err}", file=sys.stderr)
+        return 2
     for p in result.problems:
         print(f"warning: {p}", file=sys.stderr)
     f = result.figures

@@ -14,6 +14,8 @@ from typing import Optional, Tuple
 import numpy as np
 import yaml
 
+from ..textio import NotUtf8Error, read_utf8
+
 __all__ = ["MapError", "OccupancyMap", "load_map", "footprint_outline"]
 
 
@@ -73,7 +75,11 @@ def load_map(yaml_path) -> OccupancyMap:
     if not p.is_file():
         raise MapError(f"{p}: map file not found")
     try:
-        meta = yaml.safe_load(p.read_text())
+        meta = yaml.safe_load(read_utf8(p))
+    except NotUtf8Error as err:
+        raise MapError(f"{p}: {err}: is this the map YAML (not its image)?") from None
+    except OSError as err:
+        raise MapError(f"{p}: cannot read the file ({err.strerror})") from None
     except yaml.YAMLError as err:
         raise MapError(f"{p}: not valid YAML: {err}") from None
     if not isinstance(meta, dict):

@@ -28,6 +28,8 @@ from typing import Any, Dict, List, Optional, Sequence, Tuple
 import numpy as np
 import yaml
 
+from ..textio import NotUtf8Error, read_utf8
+
 __all__ = [
     "ScenarioError",
     "PlannerConfig",
@@ -573,9 +575,11 @@ def load_scenario(path, *, geometry: bool = True) -> Scenario:
     path = pathlib.Path(path)
     source = str(path)
     try:
-        text = path.read_text()
+        text = read_utf8(path)
     except OSError as exc:
         raise ScenarioError(source, "", f"cannot read the file ({exc.strerror})") from None
+    except NotUtf8Error as exc:
+        raise ScenarioError(source, "", str(exc)) from None
     try:
         data = yaml.safe_load(text)
     except yaml.YAMLError as exc:
