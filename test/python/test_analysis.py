@@ -169,7 +169,7 @@ def test_cli_waypoint_file_and_bad_values(synthetic, tmp_path, capsys):
         cli_main(["analyze", str(path), "--waypoints", "a,b"])
     assert "waypoints must be" in capsys.readouterr().err
     assert cli_main(["analyze", str(path), "--sample-rate", "0", "--no-plots"]) == 2
-    assert "sample_rate must be" in capsys.readouterr().err
+    assert "--sample-rate must be" in capsys.readouterr().err  # the option, as typed
 
 
 def test_ros2_bag(tmp_path):
