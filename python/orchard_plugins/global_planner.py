@@ -199,6 +199,9 @@ class ImprovedAStar:
     ("improved", "traditional": the paper's baseline, l3 = 0 and no smoothing), then set every
     given parameter by name (see PARAM_NAMES; an unknown name raises TypeError). ``heuristic``
     takes "octile", "euclidean" or "zero".
+
+    Thread-safe: plan() releases the GIL, and concurrent calls on one planner run one after the
+    other (a per-planner lock); separate planners run in parallel, so use one per thread.
     """
 
     def __init__(self, preset=None, **params):

@@ -100,6 +100,10 @@ class ImprovedDWA:
 
     Keyword arguments are DWAParams fields (``DWA_PARAM_NAMES``); they override the preset. An
     unknown name raises TypeError, an inconsistent set ValueError.
+
+    Thread-safe: compute() releases the GIL, and concurrent calls on one planner run one after
+    the other, each a whole cycle (the state then follows the order the threads came in); use
+    one planner per robot and thread, separate planners run in parallel.
     """
 
     def __init__(self, preset=None, **params):
@@ -156,6 +160,7 @@ class ObstacleTracker:
     """Laser scans -> constant-velocity obstacle tracks (``Obstacle`` objects, map frame).
 
     Keyword arguments are ObstacleTrackerParams fields (``TRACKER_PARAM_NAMES``).
+    Thread-safe like ImprovedDWA (one lock per tracker; separate trackers run in parallel).
     """
 
     def __init__(self, **params):

@@ -30,7 +30,7 @@ class DistanceField:
         """
     def update(self, costs: numpy.ndarray, resolution: typing.SupportsFloat | typing.SupportsIndex = 0.05, origin: tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex] = (0.0, 0.0), obstacle_threshold: typing.SupportsInt | typing.SupportsIndex = 254) -> bool:
         """
-        Recomputes from a 2-D uint8 array (rows = y, cols = x) unless size, resolution, origin, threshold and contents are unchanged; returns True when it recomputed.
+        Recomputes from a 2-D uint8 array (rows = y, cols = x) unless size, resolution, origin, threshold and contents are unchanged; returns True when it recomputed. Thread-safe: concurrent calls on one field run one after the other (the first computes, the others find it cached).
         """
     @property
     def compute_count(self) -> int:
@@ -38,7 +38,7 @@ class DistanceField:
     @property
     def data(self) -> numpy.typing.NDArray[numpy.float32]:
         """
-        (height, width) float32 read-only view of the distances [m] (no copy; refreshed in place by an update of the same size)
+        (height, width) float32 read-only view of the distances [m] (no copy; refreshed in place by an update of the same size, so read it while no other thread updates this field)
         """
     @property
     def has_obstacles(self) -> bool:
@@ -522,7 +522,7 @@ class ImprovedAStar:
         ...
     def plan(self, costs: numpy.ndarray, resolution: typing.SupportsFloat | typing.SupportsIndex, origin: tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex], start: tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex], goal: tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex]) -> PlanResult:
         """
-        Plans on a 2-D uint8 cost array (rows = y); never raises for a bad start/goal/map: see status.
+        Plans on a 2-D uint8 cost array (rows = y); never raises for a bad start/goal/map: see status. Thread-safe: concurrent calls on one planner run one after the other (its buffers are per object); separate planners run in parallel.
         """
     @property
     def distance_field(self) -> DistanceField:
@@ -1055,7 +1055,9 @@ class ObstacleTracker:
     def set_params(self, params: ObstacleTrackerParams) -> str:
         ...
     def update(self, ranges: typing.Any, angle_min: typing.SupportsFloat | typing.SupportsIndex, angle_increment: typing.SupportsFloat | typing.SupportsIndex, sensor_pose: tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex], stamp: typing.SupportsFloat | typing.SupportsIndex, static_costs: typing.Any = None, resolution: typing.SupportsFloat | typing.SupportsIndex = 0.05, origin: tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex] = (0.0, 0.0)) -> TrackerResult:
-        ...
+        """
+        One scan. Thread-safe: concurrent updates of one tracker run one after the other (in whatever order the threads get there); separate trackers run in parallel.
+        """
     @property
     def params(self) -> ObstacleTrackerParams:
         ...
@@ -1688,7 +1690,9 @@ class ImprovedDWA:
     def __init__(self, params: DWAParams = ...) -> None:
         ...
     def compute(self, costs: numpy.ndarray, resolution: typing.SupportsFloat | typing.SupportsIndex, origin: tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex], pose: tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex], velocity: tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex], global_path: typing.Any, obstacles: typing.Any = None) -> DWAResult:
-        ...
+        """
+        One control cycle. Thread-safe: concurrent calls on one planner run one after the other, each a whole cycle (its state, e.g. the threat hysteresis, then follows the order the threads get there); separate planners run in parallel.
+        """
     def escape_velocity(self, remaining_path: typing.SupportsFloat | typing.SupportsIndex) -> float:
         """
         [m/s]

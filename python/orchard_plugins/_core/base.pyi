@@ -266,7 +266,7 @@ def encode(message: StatusReport, seq: typing.SupportsInt | typing.SupportsIndex
     ...
 def encode_frame(type: typing.SupportsInt | typing.SupportsIndex, seq: typing.SupportsInt | typing.SupportsIndex, payload: typing_extensions.Buffer) -> bytes:
     """
-    any frame (fault injection)
+    any frame (also unknown types, for fault injection); ValueError for a payload over MAX_PAYLOAD (64) bytes
     """
 def parse_message(type: typing.SupportsInt | typing.SupportsIndex, payload: typing_extensions.Buffer) -> typing.Any:
     """
