@@ -10,6 +10,7 @@
 // can count lost frames. Types 0x01..0x7F go host -> chassis, 0x81..0xFF chassis -> host.
 #pragma once
 
+#include "orchard_plugins/call_mutex.h"
 #include <cstddef>
 #include <cstdint>
 #include <optional>
@@ -105,8 +106,9 @@ struct Frame {
 /// CRC-16/CCITT-FALSE (poly 0x1021, init 0xFFFF, refin/refout false, xorout 0).
 std::uint16_t crc16CcittFalse(const std::uint8_t* data, std::size_t size, std::uint16_t crc = 0xFFFF);
 
-/// Any frame (for fault injection the payload may have any size up to 255; receivers reject
-/// LEN > kMaxPayload).
+/// Any frame of type `type` (also unknown types, for fault injection). Throws
+/// std::invalid_argument for a payload longer than kMaxPayload, which no receiver accepts
+/// (a frame with a larger LEN, for a decoder test, is written byte by byte).
 std::vector<std::uint8_t> encodeFrame(std::uint8_t type, std::uint8_t seq,
                                       const std::vector<std::uint8_t>& payload);
 std::vector<std::uint8_t> encode(const WheelCommand& m, std::uint8_t seq);
@@ -140,6 +142,9 @@ struct DecoderStats {
 /// soon as its last CRC byte arrives.
 class FrameDecoder {
  public:
+  /// The per-object lock of a caller sharing this object between threads (see call_mutex.h);
+  /// the Python bindings hold it for every call. Separate objects never contend.
+  std::mutex& callMutex() const { return call_mutex_.m; }
   /// Feed bytes; appends completed frames to `out` (not cleared).
   void feed(const std::uint8_t* data, std::size_t size, std::vector<Frame>& out);
   /// Drop buffered bytes (after a reconnect); counters are kept.
@@ -155,6 +160,7 @@ class FrameDecoder {
   DecoderStats stats_;
   bool have_seq_ = false;
   std::uint8_t last_seq_ = 0;
+  CallMutex call_mutex_;
 };
 
 }  // namespace base

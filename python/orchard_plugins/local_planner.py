@@ -10,6 +10,7 @@ C++; this module only converts arguments and checks parameter names.
     cmd.v, cmd.w, cmd.mode, cmd.trajectory, cmd.scores, cmd.compute_ms
 """
 from . import _core
+from ._params import set_param
 
 __all__ = [
     "ImprovedDWA",
@@ -68,10 +69,7 @@ def _fill(params, names, kwargs, owner):
     for key, value in kwargs.items():
         if key not in names:
             raise TypeError(f"{owner}() got an unexpected keyword argument '{key}'")
-        try:
-            setattr(params, key, value)
-        except TypeError as exc:
-            raise TypeError(f"{owner}(): bad type for '{key}': {exc}") from None
+        set_param(params, key, value, owner)
     return params
 
 
@@ -102,6 +100,10 @@ class ImprovedDWA:
 
     Keyword arguments are DWAParams fields (``DWA_PARAM_NAMES``); they override the preset. An
     unknown name raises TypeError, an inconsistent set ValueError.
+
+    Thread-safe: compute() releases the GIL, and concurrent calls on one planner run one after
+    the other, each a whole cycle (the state then follows the order the threads came in); use
+    one planner per robot and thread, separate planners run in parallel.
     """
 
     def __init__(self, preset=None, **params):
@@ -158,6 +160,7 @@ class ObstacleTracker:
     """Laser scans -> constant-velocity obstacle tracks (``Obstacle`` objects, map frame).
 
     Keyword arguments are ObstacleTrackerParams fields (``TRACKER_PARAM_NAMES``).
+    Thread-safe like ImprovedDWA (one lock per tracker; separate trackers run in parallel).
     """
 
     def __init__(self, **params):

@@ -9,13 +9,19 @@ from pathlib import Path
 
 import numpy as np
 
+from ..textio import NotUtf8Error, read_utf8
+
 
 def _waypoints(text):
     """'x1,y1;x2,y2;...' or a file of 'x y' / 'x,y' lines (# comments)."""
     p = Path(text)
     if p.is_file():
         rows = []
-        for line in p.read_text().splitlines():
+        try:
+            lines = read_utf8(p).splitlines()
+        except (OSError, NotUtf8Error) as exc:
+            raise argparse.ArgumentTypeError(f"{text}: {exc}") from None
+        for line in lines:
             line = line.split("#", 1)[0].strip()
             if line:
                 rows.append(line.replace(",", " ").split()[:2])
@@ -109,9 +115,15 @@ def run(args):
         oscillation_threshold=args.oscillation_threshold, progress=args.progress)
     bag = Path(args.bag)
     out = Path(args.out) if args.out else bag.with_name(bag.stem + "_analysis")
-    created = not out.exists()
     try:
         opt.validate()
+    except ValueError as err:  # "sample_rate must be ..." -> "--sample-rate must be ..."
+        name = str(err).split(" ", 1)[0]
+        flag = "--" + name.replace("_", "-") if hasattr(args, name) else name
+        print(f"orchard-nav analyze: {flag}{str(err)[len(name):]}", file=sys.stderr)
+        return 2
+    created = not out.exists()
+    try:
         prepare_output_dir(out)  # a bad --out is found before the bag is read
         result = analyze_bag(args.bag, opt)
     except (BagError, MapError, ValueError) as err:
@@ -119,7 +131,12 @@ def run(args):
             out.rmdir()  # a bag that cannot be analysed leaves no empty report folder
         print(f"orchard-nav analyze: {err}", file=sys.stderr)
         return 2
-    write_report(result, out, plots=args.plots)
+    try:
+        write_report(result, out, plots=args.plots)
+    except OSError as err:
+        print(f"orchard-nav analyze: cannot write the report into {out}: "
+              f"{err.strerror or err}", file=sys.stderr)
+        return 2
     for p in result.problems:
         print(f"warning: {p}", file=sys.stderr)
     f = result.figures
