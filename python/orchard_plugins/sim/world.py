@@ -86,7 +86,11 @@ class OrchardSpec:
     plant_spacing: float = 2.0       #: [m] distance between trunks in a row
     trunk_diameter: float = 0.15     #: [m] mean trunk diameter
     trunk_diameter_sigma: float = 0.0  #: [m] 1-sigma variation of the diameter (clipped at 0.05 m)
-    position_jitter: float = 0.0     #: [m] 1-sigma jitter of each trunk position (x and y)
+    position_jitter: float = 0.0     #: [m] jitter of each trunk position (x and y): the 1-sigma
+                                     #: of a normal draw, or the bound of a uniform one
+    jitter_distribution: str = "normal"  #: "normal" or "uniform" (x, y each in +-position_jitter)
+    row_bend: float = 0.0            #: [m] sagitta of a parabolic bow of every row (toward +y
+                                     #: at its middle, 0 at its first and last tree); 0: straight
     missing_probability: float = 0.0  #: probability that a tree is missing
     headland_x: float = 3.0          #: [m] free margin before the first and after the last tree
     headland_y: float = 2.0          #: [m] free margin outside the outer rows
@@ -106,6 +110,10 @@ class OrchardSpec:
             v = getattr(self, name)
             if not (np.isfinite(v) and v >= 0):
                 raise ValueError(f"OrchardSpec.{name} must be finite and >= 0, got {v!r}")
+        if self.jitter_distribution not in ("normal", "uniform"):
+            raise ValueError("OrchardSpec.jitter_distribution must be 'normal' or 'uniform'")
+        if not np.isfinite(self.row_bend) or abs(self.row_bend) >= self.row_spacing / 2:
+            raise ValueError("OrchardSpec.row_bend must be finite and below half the row spacing")
         if not (0.0 <= self.missing_probability <= 1.0):
             raise ValueError("OrchardSpec.missing_probability must be in [0, 1]")
         if self.trunk_diameter >= min(self.row_spacing, self.plant_spacing):
@@ -141,14 +149,18 @@ class OrchardWorld:
     def __init__(self, spec: OrchardSpec, rng: Optional[np.random.Generator] = None):
         spec.validate()
         self.spec = spec
+        self._bend = float(spec.row_bend)
         rng = np.random.default_rng(0) if rng is None else rng
         nr, nt = int(spec.rows), int(spec.trees_per_row)
         rows, idx = np.meshgrid(np.arange(nr), np.arange(nt), indexing="ij")
         rows, idx = rows.ravel(), idx.ravel()
         x = spec.headland_x + idx * spec.plant_spacing
-        y = spec.headland_y + rows * spec.row_spacing
+        y = spec.headland_y + rows * spec.row_spacing + self.bend_offset(idx)
         # Draw every random number for every tree (missing or not) so the count never varies.
-        jitter = rng.normal(0.0, 1.0, size=(rows.size, 2)) * spec.position_jitter
+        if spec.jitter_distribution == "uniform":
+            jitter = rng.uniform(-1.0, 1.0, size=(rows.size, 2)) * spec.position_jitter
+        else:
+            jitter = rng.normal(0.0, 1.0, size=(rows.size, 2)) * spec.position_jitter
         diam = spec.trunk_diameter + rng.normal(0.0, 1.0, size=rows.size) * spec.trunk_diameter_sigma
         keep = rng.random(rows.size) >= spec.missing_probability
         diam = np.clip(diam, 0.05, None)
@@ -173,6 +185,21 @@ class OrchardWorld:
     def row_y(self, j: int) -> float:
         """[m] y of tree row ``j``."""
         return self.spec.headland_y + j * self.spec.row_spacing
+
+    def bend_offset(self, i) -> np.ndarray:
+        """[m] y offset of the planted row line at (fractional) tree index ``i`` (``row_bend``'s
+        parabola: 0 at the first and last tree, ``row_bend`` half way)."""
+        n = max(int(self.spec.trees_per_row) - 1, 1)
+        u = np.asarray(i, dtype=float) / n
+        return self._bend * 4.0 * u * (1.0 - u)
+
+    def row_line(self, j: int, step: float = 0.05) -> np.ndarray:
+        """(N, 2) the planted line of tree row ``j`` from its first to its last tree position
+        (with ``row_bend``; trunk jitter and missing trees are not in it): the ground truth of
+        the row detection."""
+        n = max(2, int(np.ceil((int(self.spec.trees_per_row) - 1) * self.spec.plant_spacing / step)) + 1)
+        i = np.linspace(0.0, int(self.spec.trees_per_row) - 1, n)
+        return np.stack([self.tree_x(i), self.row_y(j) + self.bend_offset(i)], axis=1)
 
     def alley_y(self, k: int) -> float:
         """[m] y of the centre line of alley ``k`` (between rows k and k+1)."""

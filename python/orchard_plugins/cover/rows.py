@@ -1,0 +1,353 @@
+"""Tree rows of an orchard block: detected from an occupancy map, or given in a YAML file.
+
+Detection (``detect_rows``): the occupied cells are labelled into blobs (``scipy.ndimage.label``,
+8-connected); blobs no larger than ``max_trunk_diameter`` are trunks, their centroids the trunk
+positions. The row direction is the dominant angle of the vectors between neighbouring trunks
+(a KD-tree, ``scipy.spatial.cKDTree``), refined by the mean doubled angle near the peak; when the plant and row spacings are alike both a direction
+and its normal are candidates, and the one giving fewer, longer rows wins (rows are longer than
+the block is wide, as in every orchard this package is for). Trunks are grouped by their lateral
+coordinate (gaps wider than ``min_row_gap``), and each group gets a robust low-order fit of the
+lateral offset against the along-row coordinate (a Huber loss by iteratively re-weighted least
+squares, so a trunk far off its row weighs little). Rows are planted parallel, so the block is
+fitted as one shape: an offset per row, a shared slope, and a shared curvature (a bow of the
+whole block) when the Bayesian information criterion prefers it; a row whose own line or
+parabola beats the shared shape by the same criterion (a row that bends on its own) gets its
+own fit. Trunks are then re-assigned to
+their nearest fit once and the fits repeated. Groups of fewer than ``min_trees`` trunks are not
+rows (a lone post, a parked object drawn into the map).
+
+Frame: every row carries the block frame ``u`` (unit vector along the rows) and ``n`` (its left
+normal, REP 103); rows are sorted by increasing lateral coordinate ``t = p . n``.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import List, Optional, Sequence
+
+import numpy as np
+import yaml
+
+__all__ = ["Row", "RowParams", "RowError", "detect_rows", "rows_from_occupancy", "load_rows_yaml",
+           "rows_from_points", "pass_lines"]
+
+
+class RowError(ValueError):
+    """Rows that cannot be detected or read, with a message that names the problem."""
+
+
+@dataclass
+class RowParams:
+    """Row detection parameters."""
+
+    max_trunk_diameter: float = 0.6   #: [m] bigger blobs are not trunks (walls, parked boxes)
+    min_trees: int = 3                #: fewer trunks than this are not a row
+    min_row_gap: float = 0.6          #: [m] lateral gap that separates two rows
+    huber_scale: float = 0.05         #: [m] Huber loss scale of the row fits
+    bend_gain: float = 1.0            #: BIC weight of the block's shared curvature parameter
+    row_own_penalty: float = 3.0      #: BIC weight of each parameter of a row's own fit
+    sample_step: float = 0.25         #: [m] spacing of the points of a row's polyline
+
+    def validate(self):
+        for n in ("max_trunk_diameter", "min_row_gap", "huber_scale", "sample_step"):
+            v = getattr(self, n)
+            if not (math.isfinite(v) and v > 0):
+                raise RowError(f"RowParams.{n} must be finite and > 0, got {v!r}")
+        if int(self.min_trees) < 2:
+            raise RowError("RowParams.min_trees must be >= 2")
+        for n in ("bend_gain", "row_own_penalty"):
+            if not (math.isfinite(getattr(self, n)) and getattr(self, n) >= 1):
+                raise RowError(f"RowParams.{n} must be >= 1")
+
+
+@dataclass
+class Row:
+    """One tree row: its fitted centre line from the first to the last trunk.
+
+    ``coef`` are the polynomial coefficients (highest first) of the lateral offset ``t(s)`` in the
+    block frame (``u``, ``n``), ``s0``/``s1`` the along-row coordinates of its first and last trunk.
+    """
+
+    u: np.ndarray                 #: (2,) unit vector along the rows
+    n: np.ndarray                 #: (2,) left normal of u
+    coef: np.ndarray              #: polynomial t(s), highest power first
+    s0: float                     #: [m] along-row coordinate of the first trunk
+    s1: float                     #: [m] along-row coordinate of the last trunk
+    trunks: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))  #: (K, 2) [m]
+    step: float = 0.25            #: [m] polyline point spacing
+
+    def t(self, s) -> np.ndarray:
+        """[m] lateral coordinate of the row line at along-row coordinate(s) ``s`` (extrapolated
+        beyond the first and last trunk)."""
+        return np.polyval(self.coef, np.asarray(s, dtype=float))
+
+    def to_xy(self, s, t) -> np.ndarray:
+        s, t = np.broadcast_arrays(np.asarray(s, dtype=float), np.asarray(t, dtype=float))
+        return s[..., None] * self.u + t[..., None] * self.n
+
+    @property
+    def line(self) -> np.ndarray:
+        """(N, 2) [m] the row line from its first to its last trunk."""
+        k = max(2, int(math.ceil((self.s1 - self.s0) / self.step)) + 1)
+        s = np.linspace(self.s0, self.s1, k)
+        return self.to_xy(s, self.t(s))
+
+    @property
+    def length(self) -> float:
+        """[m] length of the active span (first to last trunk) along the line."""
+        return float(np.hypot(*np.diff(self.line, axis=0).T).sum())
+
+    @property
+    def t_mid(self) -> float:
+        return float(self.t(0.5 * (self.s0 + self.s1)))
+
+    def to_dict(self) -> dict:
+        return {"points": [[round(float(x), 4), round(float(y), 4)] for x, y in self.line],
+                "trunks": int(len(self.trunks))}
+
+
+def _frame(angle: float):
+    angle = math.atan2(math.sin(angle), math.cos(angle))
+    if angle > math.pi / 2 + 1e-12 or angle <= -math.pi / 2:   # u points toward +x (or +y)
+        angle -= math.copysign(math.pi, angle)
+    u = np.array([math.cos(angle), math.sin(angle)])
+    return u, np.array([-u[1], u[0]])
+
+
+def _huber_lstsq(A: np.ndarray, t: np.ndarray, scale: float):
+    """Huber fit of ``A x ~ t`` by iteratively re-weighted least squares (weight 1 within
+    ``scale`` of the fit, scale/|r| beyond); returns (x, per-point weighted squared residuals)."""
+    w = np.ones_like(t)
+    for _ in range(15):
+        sw = np.sqrt(w)
+        x = np.linalg.lstsq(A * sw[:, None], t * sw, rcond=None)[0]
+        r = np.abs(A @ x - t)
+        w_new = np.where(r <= scale, 1.0, scale / np.maximum(r, 1e-12))
+        if np.max(np.abs(w_new - w)) < 1e-4:
+            break
+        w = w_new
+    return x, w * (A @ x - t) ** 2
+
+
+def _bic(rss: float, n: int, k: float) -> float:
+    return n * math.log(max(rss, 1e-12) / n) + k * math.log(n)
+
+
+def _fit_rows(s: np.ndarray, t: np.ndarray, groups: List[np.ndarray], p: RowParams) -> List[np.ndarray]:
+    """Polynomials t(s) of the groups (highest power first). The rows of a block are planted
+    parallel, so the block gets one shape, an offset per row plus a shared slope (and a shared
+    curvature when the Bayesian information criterion prefers it: a bow of the whole block);
+    a row whose own line or parabola beats the shared shape (BIC) gets its own."""
+    sm = float(np.concatenate([s[g] for g in groups]).mean())
+    sc = max(float(np.ptp(s)), 1e-6)
+    x = (s - sm) / sc                                   # conditioned abscissa
+    idx = np.concatenate(groups)
+    R = len(groups)
+    gid = np.concatenate([np.full(len(g), i) for i, g in enumerate(groups)])
+    xi, tt, n = x[idx], t[idx], len(idx)
+    A = np.zeros((n, R + 2))
+    A[np.arange(n), gid] = 1.0
+    A[:, R] = xi
+    A[:, R + 1] = xi ** 2
+    lin, r_lin = _huber_lstsq(A[:, :-1], tt, p.huber_scale)
+    quad, r_quad = _huber_lstsq(A, tt, p.huber_scale)
+    if _bic(r_quad.sum(), n, R + 1 + p.bend_gain) < _bic(r_lin.sum(), n, R + 1):
+        shape, res = (quad[R + 1], quad[R]), r_quad
+    else:
+        shape, res = (0.0, lin[R]), r_lin
+    base = quad if shape[0] != 0.0 else lin
+    out = []
+    for i in range(R):
+        m = gid == i
+        k = int(m.sum())
+        a = np.array([shape[0], shape[1], base[i]])
+        best = _bic(float(res[m].sum()), k, 1)
+        for deg in (1, 2):
+            if k < 3 * (deg + 1):
+                continue
+            V = np.column_stack([xi[m] ** e for e in range(deg, -1, -1)])
+            own, r_own = _huber_lstsq(V, tt[m], p.huber_scale)
+            b_own = _bic(float(r_own.sum()), k, 1 + deg * p.row_own_penalty)
+            if b_own < best:
+                best, a = b_own, np.concatenate([np.zeros(2 - deg), own])
+        # back to coefficients in s: x = (s - sm) / sc
+        c = np.poly1d([0.0])
+        for ai in a:
+            c = c * np.poly1d([1.0 / sc, -sm / sc]) + ai
+        cf = np.asarray(c.coeffs, dtype=float)
+        out.append(np.concatenate([np.zeros(3 - cf.size), cf]) if cf.size < 3 else cf)
+    return out
+
+
+def _group(t: np.ndarray, gap: float) -> List[np.ndarray]:
+    order = np.argsort(t)
+    cuts = np.nonzero(np.diff(t[order]) > gap)[0] + 1
+    return np.split(order, cuts)
+
+
+def _dominant_angles(pts: np.ndarray) -> List[float]:
+    """Candidate row directions [rad, 0..pi): the strongest angle of neighbour vectors, and its
+    normal when that is about as strong (a square-ish lattice)."""
+    from scipy.spatial import cKDTree
+    k = min(5, len(pts))
+    d, idx = cKDTree(pts).query(pts, k=k)
+    vec = pts[idx[:, 1:]] - pts[:, None, :]
+    dist = d[:, 1:]
+    near = dist <= 1.6 * np.median(dist[:, 0])
+    ang = np.mod(np.arctan2(vec[..., 1], vec[..., 0])[near], math.pi)
+    hist, edges = np.histogram(ang, bins=180, range=(0, math.pi))
+    sm = hist + np.roll(hist, 1) + np.roll(hist, -1)
+    i = int(np.argmax(sm))
+    main = 0.5 * (edges[i] + edges[i + 1])
+    sel = np.abs(np.angle(np.exp(2j * (ang - main)))) < math.radians(4)
+    main = float(np.mod(0.5 * np.angle(np.exp(2j * ang[sel]).mean()), math.pi)) if sel.any() else main
+    j = (i + 90) % 180
+    cands = [main]
+    if sm[j] >= 0.5 * sm[i]:
+        cands.append(float(np.mod(main + math.pi / 2, math.pi)))
+    return cands
+
+
+def rows_from_points(trunks: np.ndarray, params: Optional[RowParams] = None,
+                     angle: Optional[float] = None) -> List[Row]:
+    """Rows fitted to trunk positions (K, 2) [m]; ``angle`` [rad] fixes the row direction."""
+    p = params or RowParams()
+    p.validate()
+    pts = np.asarray(trunks, dtype=float).reshape(-1, 2)
+    pts = pts[np.isfinite(pts).all(axis=1)]
+    if len(pts) < p.min_trees:
+        raise RowError(f"only {len(pts)} trunks found: need at least {p.min_trees} for a row")
+    best = None
+    for a in ([float(angle)] if angle is not None else _dominant_angles(pts)):
+        rows = _rows_along(pts, a, p)
+        if not rows:
+            continue
+        mean_len = float(np.mean([r.s1 - r.s0 for r in rows]))
+        key = (-mean_len, len(rows))
+        if best is None or key < best[0]:
+            best = (key, rows)
+    if best is None:
+        raise RowError(f"no row of >= {p.min_trees} aligned trunks among {len(pts)} trunks")
+    return best[1]
+
+
+def _rows_along(pts: np.ndarray, angle: float, p: RowParams) -> List[Row]:
+    u, n = _frame(angle)
+    s, t = pts @ u, pts @ n
+    groups = [g for g in _group(t, p.min_row_gap) if len(g) >= p.min_trees]
+    for _ in range(2):              # fit, re-assign every trunk to its nearest fit, fit again
+        if not groups:
+            return []
+        coefs = _fit_rows(s, t, groups, p)
+        lat = np.stack([np.abs(np.polyval(c, s) - t) for c in coefs])
+        near = np.argmin(lat, axis=0)
+        ok = lat[near, np.arange(len(s))] < p.min_row_gap
+        groups = [np.nonzero((near == i) & ok)[0] for i in range(len(coefs))]
+        groups = [g for g in groups if len(g) >= p.min_trees]
+    rows = []
+    if not groups:
+        return []
+    for g, c in zip(groups, _fit_rows(s, t, groups, p)):
+        rows.append(Row(u, n, c, float(s[g].min()), float(s[g].max()), pts[g][np.argsort(s[g])], p.sample_step))
+    rows.sort(key=lambda r: r.t_mid)
+    return rows
+
+
+def trunk_blobs(occupied: np.ndarray, resolution: float, origin=(0.0, 0.0, 0.0),
+                max_diameter: float = 0.6) -> np.ndarray:
+    """(K, 2) [m] centroids of the occupied blobs no wider than ``max_diameter``."""
+    from scipy import ndimage
+    occ = np.asarray(occupied, dtype=bool)
+    lab, nlab = ndimage.label(occ, structure=np.ones((3, 3), dtype=bool))
+    if nlab == 0:
+        return np.zeros((0, 2))
+    objs = ndimage.find_objects(lab)
+    ext = np.array([[sl[0].stop - sl[0].start, sl[1].stop - sl[1].start] for sl in objs]) * resolution
+    keep = np.nonzero(ext.max(axis=1) <= max_diameter + resolution)[0] + 1
+    if keep.size == 0:
+        return np.zeros((0, 2))
+    cy, cx = np.array(ndimage.center_of_mass(occ, lab, keep)).reshape(-1, 2).T
+    lx, ly = (cx + 0.5) * resolution, (cy + 0.5) * resolution
+    ox, oy, oth = (float(v) for v in origin)
+    c, sn = math.cos(oth), math.sin(oth)
+    return np.stack([ox + c * lx - sn * ly, oy + sn * lx + c * ly], axis=1)
+
+
+def rows_from_occupancy(occupied: np.ndarray, resolution: float, origin=(0.0, 0.0, 0.0),
+                        params: Optional[RowParams] = None, angle: Optional[float] = None) -> List[Row]:
+    """Rows detected in an occupancy grid (row 0 at the bottom, as ``analysis.mapio``)."""
+    p = params or RowParams()
+    p.validate()
+    return rows_from_points(trunk_blobs(occupied, resolution, origin, p.max_trunk_diameter), p, angle)
+
+
+def detect_rows(map_yaml, params: Optional[RowParams] = None, angle: Optional[float] = None) -> List[Row]:
+    """Rows of a map_server map (YAML + PGM/PNG, read by ``analysis.mapio.load_map``)."""
+    from ..analysis.mapio import load_map
+    m = load_map(map_yaml)
+    return rows_from_occupancy(m.occupied, m.resolution, m.origin, params, angle)
+
+
+def load_rows_yaml(path, params: Optional[RowParams] = None) -> List[Row]:
+    """Rows given explicitly: a YAML mapping ``rows: [[[x, y], [x, y], ...], ...]`` (or each row
+    as ``{points: [[x, y], ...]}``), each row a polyline from its first to its last tree [m,
+    map frame]. The rows must be roughly parallel; they are refitted as in the detection (a line
+    or a parabola through the given points), in the frame of their mean direction."""
+    p = params or RowParams()
+    pth = Path(path)
+    if not pth.is_file():
+        raise RowError(f"{pth}: rows file not found")
+    try:
+        doc = yaml.safe_load(pth.read_text())
+    except yaml.YAMLError as err:
+        raise RowError(f"{pth}: not valid YAML: {err}") from None
+    if not isinstance(doc, dict) or not isinstance(doc.get("rows"), list) or not doc["rows"]:
+        raise RowError(f"{pth}: expected a mapping with a non-empty list 'rows'")
+    lines = []
+    for i, r in enumerate(doc["rows"]):
+        pts = r.get("points") if isinstance(r, dict) else r
+        try:
+            a = np.asarray(pts, dtype=float)
+        except (TypeError, ValueError):
+            raise RowError(f"{pth}: row {i}: points must be [x, y] numbers") from None
+        if a.ndim != 2 or a.shape[1] != 2 or len(a) < 2 or not np.isfinite(a).all():
+            raise RowError(f"{pth}: row {i}: needs >= 2 finite [x, y] points")
+        if np.hypot(*(a[-1] - a[0])) < 1e-6:
+            raise RowError(f"{pth}: row {i}: first and last point coincide")
+        lines.append(a)
+    d = np.array([(l[-1] - l[0]) / np.hypot(*(l[-1] - l[0])) for l in lines])
+    d = d * np.sign(d @ d[0])[:, None]
+    angle = math.atan2(d[:, 1].mean(), d[:, 0].mean())
+    u, n = _frame(angle)
+    rows = []
+    for l in lines:
+        s, t = l @ u, l @ n
+        c = np.polyfit(s, t, min(2, len(s) - 1)) if len(s) >= 3 else np.polyfit(s, t, 1)
+        rows.append(Row(u, n, c, float(s.min()), float(s.max()), l, p.sample_step))
+    rows.sort(key=lambda r: r.t_mid)
+    return rows
+
+
+def pass_lines(rows: Sequence[Row], outer_offset: Optional[float] = None):
+    """Lateral coefficient sets of the ``len(rows) + 1`` pass lines: pass ``p`` runs between row
+    ``p - 1`` and row ``p`` (the mid-line of the two fits); pass 0 and pass ``len(rows)`` run
+    along the outer sides, ``outer_offset`` [m] outside the outer rows (default: half the
+    neighbouring alley's width). Returns a list of polynomial coefficient arrays t(s)."""
+    if len(rows) < 1:
+        raise RowError("no rows")
+    def pad(c, k):
+        return np.concatenate([np.zeros(k - len(c)), c])
+    k = max(len(r.coef) for r in rows)
+    cs = [pad(np.asarray(r.coef, float), k) for r in rows]
+    spacing = [rows[i + 1].t_mid - rows[i].t_mid for i in range(len(rows) - 1)]
+    half = 0.5 * (float(np.mean(spacing)) if spacing else 2.0)
+    lo = half if outer_offset is None else float(outer_offset)
+    out = [cs[0].copy()]
+    out[0][-1] -= (0.5 * spacing[0] if spacing and outer_offset is None else lo)
+    for i in range(len(rows) - 1):
+        out.append(0.5 * (cs[i] + cs[i + 1]))
+    last = cs[-1].copy()
+    last[-1] += (0.5 * spacing[-1] if spacing and outer_offset is None else lo)
+    out.append(last)
+    return out
