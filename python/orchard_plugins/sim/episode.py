@@ -43,6 +43,8 @@ class EpisodeConfig:
     goal_xy_tolerance: float = 0.2      #: [m]
     goal_yaw_tolerance: float = 0.3     #: [rad]
     waypoint_yaw_check: bool = False    #: check yaw at intermediate waypoints too
+    waypoint_through_max_turn: float = 1.75  #: [rad] intermediate waypoints turning at most this
+                                        #: much are driven through without stopping (0: never)
     replan_min_interval_s: float = 1.0  #: [s] at most one re-plan this often
     planner_patience_s: float = 5.0     #: [s] failing re-plans for this long -> "no_plan"
     plan_name: str = "ImprovedAStarPlanner"  #: bag topic /move_base/<plan_name>/plan

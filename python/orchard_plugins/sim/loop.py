@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import math
 import time
-from typing import List, Optional
+from typing import Callable, List, Optional
 
 import numpy as np
 
@@ -66,6 +66,21 @@ def _plan_goal(route: np.ndarray, i: int, start) -> np.ndarray:
     return g
 
 
+_THROUGH_RADIUS = 1.0   #: [m] a driven-through waypoint is passed only within this distance
+
+
+def _drive_through(route: np.ndarray, i: int, max_turn: float) -> bool:
+    """True when intermediate waypoint ``i`` is driven through: it is not the final one and the
+    heading change between the straight legs i-1 -> i and i -> i+1 is at most ``max_turn``."""
+    if max_turn <= 0 or i <= 0 or i >= len(route) - 1:
+        return False
+    a = route[i, :2] - route[i - 1, :2]
+    b = route[i + 1, :2] - route[i, :2]
+    if math.hypot(*a) < 1e-9 or math.hypot(*b) < 1e-9:
+        return False
+    return abs(_angle_diff(math.atan2(b[1], b[0]), math.atan2(a[1], a[0]))) <= max_turn + 1e-12
+
+
 def _angle_diff(a: float, b: float) -> float:
     return math.atan2(math.sin(a - b), math.cos(a - b))
 
@@ -100,7 +115,8 @@ class _PoseHistory:
 
 
 def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict] = None,
-                record: bool = False, planners=None) -> EpisodeLog:
+                record: bool = False, planners=None,
+                progress: Optional[Callable[[float, np.ndarray, int], None]] = None) -> EpisodeLog:
     """Runs one closed-loop episode and returns its EpisodeLog.
 
     Args:
@@ -110,6 +126,17 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
         record: also keep scans, odometry and tracks, enough for ``EpisodeLog.write_bag``.
         planners: an object with the DefaultPlanners interface (plan, compute, track,
             tracks_array, reset) to drive instead of the project's planners (tests).
+        progress: called every control cycle with (t, true pose, current waypoint index)
+            (progress bars of a coverage job).
+
+    Intermediate waypoints: a waypoint whose turn (between the straight legs into and out of
+    it) is at most ``config.waypoint_through_max_turn`` is driven through without stopping:
+    the path handed to the local planner continues past it by the leg to the next waypoint
+    (planned when the path to it is), and the waypoint counts as reached when the pose is
+    within ``goal_xy_tolerance`` of it or, within 1 m of it, projects beyond it on that path; the robot then keeps
+    driving on the already planned leg (no planner reset, no new plan). A sharper turn (or
+    ``waypoint_through_max_turn`` 0) is approached as a goal: the robot brakes to it, the
+    planners are reset and the next leg is planned from the pose reached.
     """
     wall0 = time.perf_counter()
     config.validate()
@@ -188,10 +215,27 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
             return False
         if path is not None and path_wp == wp_i:
             replans += 1
-        path, path_wp = new, wp_i
+        path, path_wp = _through(new), wp_i
         plan_fail_since = None
-        global_plans.append((t, new.copy()))
+        global_plans.append((t, path.copy()))
         return True
+
+    junction: Optional[int] = None   # index of waypoint wp_i in `path` when it is driven through
+
+    def _through(new: np.ndarray) -> np.ndarray:
+        """``new`` (a path ending at waypoint wp_i) continued by the leg to the next waypoint when
+        wp_i is driven through (``_drive_through``), so the local planner does not brake at it."""
+        nonlocal junction
+        junction = None
+        if not _drive_through(route, wp_i, config.waypoint_through_max_turn):
+            return new
+        try:
+            leg = P.plan(cms.global_costmap(), _plan_goal(route, wp_i, route[wp_i - 1]),
+                         _plan_goal(route, wp_i + 1, route[wp_i]))
+        except PlanFailed:
+            return new
+        junction = len(new) - 1
+        return np.concatenate([new, leg[1:]])
 
     k = 0
     t = 0.0
@@ -231,13 +275,24 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
         d_goal = math.hypot(est[0] - goal[0], est[1] - goal[1])
         yaw_ok = (math.isnan(goal[2]) or (not final and not config.waypoint_yaw_check)
                   or abs(_angle_diff(est[2], goal[2])) <= config.goal_yaw_tolerance)
-        if d_goal <= config.goal_xy_tolerance and yaw_ok:
+        # a waypoint driven through is passed once the pose projects beyond it on the path
+        passed = (junction is not None and path_wp == wp_i and path is not None
+                  and d_goal <= _THROUGH_RADIUS and _nearest_index(path, est) >= junction)
+        if (d_goal <= config.goal_xy_tolerance and yaw_ok) or passed:
             if final:
                 outcome, cause, t_goal = "success", "success", t
+            elif junction is not None and path_wp == wp_i:
+                # drive through: keep the already planned leg, no stop, no planner reset
+                rest = path[junction:]
+                wp_i += 1
+                path, path_wp = _through(rest), wp_i
+                global_plans.append((t, path.copy()))
             else:
                 wp_i += 1
                 P.reset()
                 try_plan(t, est)
+        if progress is not None:
+            progress(t, robot.pose, wp_i)
         if outcome != "timeout":
             _log_cycle(L, modes, k, t, start_state, est, (0.0, 0.0), math.nan, math.nan, "goal_reached",
                        math.nan, path, config, obstacles, wp_i, math.nan, math.nan)

@@ -1,0 +1,43 @@
+"""Intermediate waypoints are driven through without stopping where the turn allows it (sim.loop)."""
+import math
+
+import numpy as np
+import pytest
+
+from orchard_plugins.sim.episode import EpisodeConfig
+from orchard_plugins.sim.loop import _drive_through, run_episode
+from orchard_plugins.sim.world import OrchardSpec
+
+NAN = math.nan
+S2_ROUTE = [(4.0, 3.0, 0.0), (11.0, 3.0, NAN), (13.0, 5.0, NAN), (19.0, 5.0, NAN), (21.0, 7.0, 0.0)]
+
+
+def _stops(log, v_stop=0.03):
+    """Standstills after the start-up (t > 3 s) and before the last metre to the goal."""
+    v = np.abs(log.true_twist[:, 0])
+    goal = np.array(S2_ROUTE[-1][:2])
+    far = np.hypot(*(log.pose_true[:, :2] - goal).T) > 1.0
+    still = (v < v_stop) & (log.t > 3.0) & far
+    return int(np.sum(np.diff(still.astype(int)) == 1))
+
+
+def test_drive_through_rule():
+    r = np.array(S2_ROUTE)
+    assert [_drive_through(r, i, 1.75) for i in range(5)] == [False, True, True, True, False]
+    assert not any(_drive_through(r, i, 0.0) for i in range(5))          # 0: never
+    assert not _drive_through(r, 1, math.radians(40))                     # the 45 deg turns
+    u_turn = np.array([(0.0, 0.0, 0.0), (5.0, 0.0, NAN), (0.0, 0.1, 0.0)])
+    assert not _drive_through(u_turn, 1, 1.75)
+
+
+@pytest.mark.slow
+def test_s2_route_without_stops_and_on_the_path():
+    base = dict(world=OrchardSpec(rows=4, trees_per_row=14), route=S2_ROUTE)
+    old = run_episode(EpisodeConfig(**base, waypoint_through_max_turn=0.0), 2000)
+    new = run_episode(EpisodeConfig(**base), 2000)
+    assert old.outcome == new.outcome == "success"
+    assert _stops(old) >= 2                 # it brakes to a standstill at the waypoints
+    assert _stops(new) == 0
+    assert new.time_to_goal < old.time_to_goal
+    assert np.nanmean(new.path_distance) <= 0.03
+    assert np.nanmin(new.min_trunk_clearance) > 0.0
