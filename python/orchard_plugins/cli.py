@@ -6,6 +6,7 @@ Each sub-command lives beside the code it drives and registers itself through a
 - ``plan``    (orchard_plugins.plan_cli): plan once on a generated orchard and draw the path
 - ``demo``, ``bench`` (orchard_plugins.bench.cli): simulated runs and scenario benchmarks
 - ``analyze`` (orchard_plugins.analysis.cli): the paper's tracking figures from a recorded bag
+- ``cover``   (orchard_plugins.cover.cli): the weeding job of an orchard block (route, simulation)
 """
 import argparse
 import importlib
@@ -15,6 +16,7 @@ COMMAND_MODULES = (
     "orchard_plugins.plan_cli",
     "orchard_plugins.bench.cli",
     "orchard_plugins.analysis.cli",
+    "orchard_plugins.cover.cli",
 )
 
 

@@ -134,6 +134,29 @@ def _bic(rss: float, n: int, k: float) -> float:
     return n * math.log(max(rss, 1e-12) / n) + k * math.log(n)
 
 
+def _shared_fit(x: np.ndarray, t: np.ndarray, gid: np.ndarray, R: int, deg: int, scale: float):
+    """Huber fit (IRLS) of t = offset[gid] + sum_k a_k x^k (k = 1 .. deg, shared by every
+    group), solved by the weighted within-group transform (no dense design matrix).
+    Returns (offsets (R,), shape coefficients (highest power first, constant 0), residuals^2*w)."""
+    X = np.column_stack([x ** k for k in range(deg, 0, -1)])
+    w = np.ones_like(t)
+    for _ in range(15):
+        ws = np.maximum(np.bincount(gid, w, R), 1e-12)
+        mx = np.stack([np.bincount(gid, w * X[:, j], R) / ws for j in range(deg)], 1)
+        mt = np.bincount(gid, w * t, R) / ws
+        Xc, tc = X - mx[gid], t - mt[gid]
+        sw = np.sqrt(w)
+        a = np.linalg.lstsq(Xc * sw[:, None], tc * sw, rcond=None)[0]
+        off = mt - mx @ a
+        r = np.abs(off[gid] + X @ a - t)
+        w_new = np.where(r <= scale, 1.0, scale / np.maximum(r, 1e-12))
+        if np.max(np.abs(w_new - w)) < 1e-4:
+            break
+        w = w_new
+    res = w * (off[gid] + X @ a - t) ** 2
+    return off, np.concatenate([np.zeros(2 - deg), a]), res
+
+
 def _fit_rows(s: np.ndarray, t: np.ndarray, groups: List[np.ndarray], p: RowParams) -> List[np.ndarray]:
     """Polynomials t(s) of the groups (highest power first). The rows of a block are planted
     parallel, so the block gets one shape, an offset per row plus a shared slope (and a shared
@@ -146,17 +169,12 @@ def _fit_rows(s: np.ndarray, t: np.ndarray, groups: List[np.ndarray], p: RowPara
     R = len(groups)
     gid = np.concatenate([np.full(len(g), i) for i, g in enumerate(groups)])
     xi, tt, n = x[idx], t[idx], len(idx)
-    A = np.zeros((n, R + 2))
-    A[np.arange(n), gid] = 1.0
-    A[:, R] = xi
-    A[:, R + 1] = xi ** 2
-    lin, r_lin = _huber_lstsq(A[:, :-1], tt, p.huber_scale)
-    quad, r_quad = _huber_lstsq(A, tt, p.huber_scale)
+    off1, sh1, r_lin = _shared_fit(xi, tt, gid, R, 1, p.huber_scale)
+    off2, sh2, r_quad = _shared_fit(xi, tt, gid, R, 2, p.huber_scale)
     if _bic(r_quad.sum(), n, R + 1 + p.bend_gain) < _bic(r_lin.sum(), n, R + 1):
-        shape, res = (quad[R + 1], quad[R]), r_quad
+        shape, res, base = sh2, r_quad, off2
     else:
-        shape, res = (0.0, lin[R]), r_lin
-    base = quad if shape[0] != 0.0 else lin
+        shape, res, base = sh1, r_lin, off1
     out = []
     for i in range(R):
         m = gid == i
@@ -171,12 +189,9 @@ def _fit_rows(s: np.ndarray, t: np.ndarray, groups: List[np.ndarray], p: RowPara
             b_own = _bic(float(r_own.sum()), k, 1 + deg * p.row_own_penalty)
             if b_own < best:
                 best, a = b_own, np.concatenate([np.zeros(2 - deg), own])
-        # back to coefficients in s: x = (s - sm) / sc
-        c = np.poly1d([0.0])
-        for ai in a:
-            c = c * np.poly1d([1.0 / sc, -sm / sc]) + ai
-        cf = np.asarray(c.coeffs, dtype=float)
-        out.append(np.concatenate([np.zeros(3 - cf.size), cf]) if cf.size < 3 else cf)
+        a2, a1, a0 = a                      # back to coefficients in s: x = (s - sm) / sc
+        out.append(np.array([a2 / sc ** 2, a1 / sc - 2 * a2 * sm / sc ** 2,
+                             a0 - a1 * sm / sc + a2 * sm ** 2 / sc ** 2]))
     return out
 
 

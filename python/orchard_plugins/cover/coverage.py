@@ -1,0 +1,109 @@
+"""Coverage of the tree rows from a driven trajectory.
+
+The tool command along a trajectory (``tool_command``) is what a cover executive switches: on
+while the robot drives a pass (its current goal is that pass's exit) and its projection onto the
+pass lies within the span of a row the pass weeds (first to last trunk), off elsewhere (the
+approach, headland transitions, run-in and run-out).
+
+A point of a row's line counts as weeded (``row_coverage``) when some pose with the tool on has
+it on the tool's side, at most ``reach`` sideways from base_link and at most half the head's
+``width`` ahead or behind. A row's coverage is the weeded fraction of its line from its first to
+its last trunk, sampled every ``step`` metres.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import List, Optional, Sequence
+
+import numpy as np
+
+from .route import Route, ToolSpec
+
+__all__ = ["tool_command", "row_coverage", "CoverageReport", "coverage_report"]
+
+
+def tool_command(route: Route, poses: np.ndarray, pass_of_cycle: np.ndarray) -> np.ndarray:
+    """(N,) bool tool on, for poses (N, 3) and the index (into ``route.items``) of the pass each
+    cycle drives (-1: not on a pass)."""
+    poses = np.asarray(poses, dtype=float)
+    on = np.zeros(len(poses), dtype=bool)
+    for k, it in enumerate(route.items):
+        sel = np.nonzero(pass_of_cycle == k)[0]
+        if sel.size == 0:
+            continue
+        d = ((poses[sel, None, :2] - it.points[None, :, :2]) ** 2).sum(axis=2)
+        on[sel] = it.active[np.argmin(d, axis=1)]
+    return on
+
+
+def row_coverage(rows, poses: np.ndarray, on: np.ndarray, tool: ToolSpec, step: float = 0.05) -> List[float]:
+    """Fraction [0, 1] of each row's line weeded by the tool along ``poses`` (N, 3)."""
+    p = np.asarray(poses, dtype=float)[np.asarray(on, dtype=bool)]
+    p = p[np.isfinite(p).all(axis=1)]
+    out = []
+    for r in rows:
+        k = max(2, int(np.ceil((r.s1 - r.s0) / step)) + 1)
+        s = np.linspace(r.s0, r.s1, k)
+        q = r.to_xy(s, r.t(s))
+        hit = np.zeros(len(q), dtype=bool)
+        for i in range(0, len(p), 512):
+            c = p[i:i + 512]
+            dx = q[None, :, 0] - c[:, None, 0]
+            dy = q[None, :, 1] - c[:, None, 1]
+            ch, sh = np.cos(c[:, 2])[:, None], np.sin(c[:, 2])[:, None]
+            along = ch * dx + sh * dy
+            lat = -sh * dx + ch * dy            # + left of the robot
+            side = {"right": (lat < 0), "left": (lat > 0), "both": np.ones_like(lat, dtype=bool)}[tool.side]
+            hit |= ((np.abs(along) <= 0.5 * tool.width) & side & (np.abs(lat) <= tool.reach)).any(axis=0)
+        out.append(float(hit.mean()))
+    return out
+
+
+@dataclass
+class CoverageReport:
+    rows: List[float]                    #: weeded fraction of each row
+    distance_m: float                    #: driven distance
+    time_s: float                        #: job time
+    headland_time_s: float               #: time off the passes (approach, transitions)
+    route_length_m: float                #: planned route length
+    passes_done: int
+    passes_total: int
+    skipped: List[int] = field(default_factory=list)  #: route order numbers of passes not done
+    outcome: str = ""
+    trunk_collisions: int = 0
+
+    def to_dict(self) -> dict:
+        return {"rows": [round(v, 4) for v in self.rows], "min_row_coverage": round(min(self.rows), 4),
+                "distance_m": round(self.distance_m, 3), "route_length_m": round(self.route_length_m, 3),
+                "distance_over_route": round(self.distance_m / self.route_length_m, 4) if self.route_length_m else None,
+                "time_s": round(self.time_s, 2), "headland_time_s": round(self.headland_time_s, 2),
+                "passes_done": self.passes_done, "passes_total": self.passes_total,
+                "passes_skipped": list(self.skipped), "outcome": self.outcome,
+                "trunk_collisions": self.trunk_collisions}
+
+    def table(self) -> str:
+        lines = ["| row | weeded |", "|---|---|"]
+        lines += [f"| {i} | {100 * v:.1f} % |" for i, v in enumerate(self.rows)]
+        d = self.to_dict()
+        lines += ["", f"distance {d['distance_m']:.1f} m (route {d['route_length_m']:.1f} m, "
+                      f"ratio {d['distance_over_route']}), time {d['time_s']:.0f} s, headland time "
+                      f"{d['headland_time_s']:.0f} s, passes {self.passes_done}/{self.passes_total}, "
+                      f"skipped {self.skipped or 'none'}, outcome {self.outcome}"]
+        return "\n".join(lines)
+
+
+def coverage_report(route: Route, t: np.ndarray, poses: np.ndarray, pass_of_cycle: np.ndarray,
+                    distance: float, outcome: str = "", done: Optional[Sequence[int]] = None,
+                    trunk_collisions: int = 0) -> CoverageReport:
+    """The report of one driven job: ``t`` (N,) [s], true ``poses`` (N, 3), ``pass_of_cycle``
+    (N,) as in ``tool_command``; ``done`` the route order numbers of the finished passes."""
+    t = np.asarray(t, dtype=float)
+    on = tool_command(route, poses, pass_of_cycle)
+    cov = row_coverage(route.rows, poses, on, route.tool)
+    dt = np.diff(t, append=t[-1] if len(t) else 0.0)
+    headland = float(dt[np.asarray(pass_of_cycle) < 0].sum())
+    n = len(route.items)
+    done = sorted(set(done if done is not None else []))
+    return CoverageReport(cov, float(distance), float(t[-1] - t[0]) if len(t) else 0.0, headland,
+                          route.length, len(done), n, [k for k in range(n) if k not in done], outcome,
+                          trunk_collisions)

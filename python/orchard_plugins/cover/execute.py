@@ -1,0 +1,103 @@
+"""A coverage route driven in the simulator: the closed loop of ``sim.loop.run_episode`` over the
+route's waypoints (start, then each pass's entry and exit), one progress bar per pass, and the
+coverage report from the true trajectory.
+
+The loop plans every leg with the improved A* on its own global costmap (the headland
+transitions included; waypoints every ``pass_waypoint_spacing`` metres along a pass bring the
+robot back onto the pass line soon after a detour) and drives it with the improved DWA; intermediate waypoints are driven
+through where the turn allows it (``EpisodeConfig.waypoint_through_max_turn``). The tool is on
+while the robot drives toward a pass's exit and its projection is within a weeded row's span
+(``coverage.tool_command``).
+"""
+from __future__ import annotations
+
+import math
+from typing import List, Optional, Sequence
+
+import numpy as np
+
+from .coverage import coverage_report
+from .route import Route
+
+__all__ = ["episode_config", "drive_route", "pass_of_cycles"]
+
+
+def episode_config(route: Route, world_spec, obstacles: Sequence = (), time_factor: float = 3.0, **fields):
+    """The EpisodeConfig of a job: the route's waypoints, a time limit of ``time_factor`` times
+    the route length at the nominal speed (0.3 m/s) plus a minute."""
+    from ..sim.episode import EpisodeConfig
+    wps, _, _ = route.waypoints()
+    wps = wps.copy()
+    wps[1:-1, 2] = np.nan                          # intermediate waypoints: position only
+    cfg = EpisodeConfig(world=world_spec, obstacles=list(obstacles), route=[tuple(w) for w in wps],
+                        time_limit_s=time_factor * route.length / 0.3 + 60.0, **fields)
+    cfg.validate()
+    return cfg
+
+
+def pass_of_cycles(route: Route, waypoint_index: np.ndarray) -> np.ndarray:
+    """(N,) index into route.items of the pass each cycle drives (-1: approach/headland)."""
+    _, tags, _ = route.waypoints()
+    tags = np.asarray(tags)
+    wi = np.nan_to_num(np.asarray(waypoint_index, dtype=float), nan=0).astype(int)
+    return tags[np.clip(wi, 0, len(tags) - 1)]
+
+
+class _Bars:
+    """One tqdm bar per pass, advanced by the along-pass progress of the true pose."""
+
+    def __init__(self, route: Route, enabled: bool):
+        self.route, self.enabled = route, enabled
+        _, self.tags, _ = route.waypoints()
+        self.bar, self.k = None, -1
+
+    def __call__(self, t, pose, wp_i):
+        if not self.enabled:
+            return
+        k = self.tags[wp_i] if wp_i < len(self.tags) else -1
+        if k != self.k:
+            self.close()
+            self.k = k
+            if k >= 0:
+                from tqdm import tqdm
+                it = self.route.items[k]
+                self.bar = tqdm(total=round(it.length, 1), unit="m", leave=True,
+                                desc=f"pass {k + 1}/{len(self.route.items)} (rows {list(it.covers)})")
+        if self.bar is not None and self.k >= 0:
+            it = self.route.items[self.k]
+            i = int(np.argmin(np.hypot(it.points[:, 0] - pose[0], it.points[:, 1] - pose[1])))
+            done = round(float(np.hypot(*np.diff(it.points[:i + 1, :2], axis=0).T).sum()), 1)
+            if done > self.bar.n:
+                self.bar.update(min(done, self.bar.total) - self.bar.n)
+
+    def close(self):
+        if self.bar is not None:
+            self.bar.close()
+            self.bar = None
+
+
+#: planner parameters of a job: a waypoint on a pass that an obstacle covers is replaced by the
+#: nearest free cell within 0.6 m (move_base's default_tolerance), so the robot goes around it
+JOB_PLANNER_PARAMS = {"global": {"default_tolerance": 0.6}}
+
+
+def drive_route(route: Route, world_spec, seed: int, obstacles: Sequence = (), planner_params=None,
+                progress: bool = True, record: bool = False, **fields):
+    """Drives ``route`` in the simulator; returns (EpisodeLog, CoverageReport)."""
+    from ..sim.loop import run_episode
+    planner_params = JOB_PLANNER_PARAMS if planner_params is None else planner_params
+    cfg = episode_config(route, world_spec, obstacles, **fields)
+    bars = _Bars(route, progress)
+    try:
+        log = run_episode(cfg, seed, planner_params, record=record, progress=bars)
+    finally:
+        bars.close()
+    poc = pass_of_cycles(route, log.waypoint_index)
+    _, tags, exits = route.waypoints()
+    reached = int(np.nanmax(log.waypoint_index)) if len(log.waypoint_index) else 0
+    if log.outcome == "success":
+        reached = len(tags)
+    done: List[int] = [k for k, e in enumerate(exits) if e < reached]
+    rep = coverage_report(route, log.t, log.pose_true, poc, log.distance, log.cause, done,
+                          int(log.cause == "collision:trunk"))
+    return log, rep

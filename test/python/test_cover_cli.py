@@ -1,0 +1,68 @@
+"""`orchard-nav cover`: route files, picture, bag; --sim coverage report; clear errors."""
+import json
+
+import numpy as np
+import pytest
+import yaml
+
+from orchard_plugins.cli import main
+from orchard_plugins.sim.world import OrchardSpec, OrchardWorld
+
+
+@pytest.fixture(scope="module")
+def small_map(tmp_path_factory):
+    d = tmp_path_factory.mktemp("map")
+    world = OrchardWorld(OrchardSpec(rows=4, trees_per_row=8, position_jitter=0.05, missing_probability=0.1),
+                         np.random.default_rng(5))
+    _, yml = world.write_map(str(d))
+    return yml
+
+
+def test_cover_writes_route_picture_and_bag(small_map, tmp_path, capsys):
+    out = tmp_path / "out"
+    assert main(["cover", small_map, "--tool-side", "right", "--out", str(out)]) == 0
+    d = json.loads((out / "route.json").read_text())
+    assert yaml.safe_load((out / "route.yaml").read_text())["passes"] == d["passes"]
+    assert len(d["rows"]) == 4 and len(d["passes"]) == 4
+    assert sorted(r for p in d["passes"] for r in p["rows"]) == [0, 1, 2, 3]
+    assert (out / "route.png").stat().st_size > 10000
+    from rosbags.highlevel import AnyReader
+    with AnyReader([out / "route.bag"]) as reader:
+        conns = {c.topic: c for c in reader.connections}
+        assert conns["/cover/route"].msgtype == "nav_msgs/msg/Path"
+        msgs = [reader.deserialize(raw, c.msgtype) for c, _, raw in reader.messages(connections=[conns["/cover/route"]])]
+    assert len(msgs) == 1 and len(msgs[0].poses) > 100
+    assert "passes 4" in capsys.readouterr().out
+
+
+def test_cover_rows_file_overrides_detection(small_map, tmp_path):
+    rows = tmp_path / "rows.yaml"
+    rows.write_text("rows:\n  - [[3, 2], [17, 2]]\n  - [[3, 4], [17, 4]]\n")
+    out = tmp_path / "out"
+    assert main(["cover", small_map, "--rows", str(rows), "--tool-side", "both", "--out", str(out), "--no-plot"]) == 0
+    d = json.loads((out / "route.json").read_text())
+    assert len(d["rows"]) == 2 and len(d["passes"]) == 1
+
+
+@pytest.mark.parametrize("argv,msg", [
+    (["missing.yaml"], "not found"),
+    (["MAP", "--sim"], "--sim needs a simulator world"),
+    (["MAP", "--reach", "0.4"], "reach"),
+])
+def test_cover_bad_input(small_map, tmp_path, capsys, argv, msg):
+    argv = [small_map if a == "MAP" else a for a in argv]
+    assert main(["cover", *argv, "--out", str(tmp_path / "o")]) == 2
+    assert msg in capsys.readouterr().err
+
+
+@pytest.mark.slow
+def test_cover_sim_covers_every_row(tmp_path):
+    job = tmp_path / "job.yaml"
+    job.write_text("world: {rows: 3, trees_per_row: 6}\nseed: 1\nstart: [1.0, 1.0, 0.0]\ntool: {side: left}\n")
+    out = tmp_path / "out"
+    assert main(["cover", str(job), "--out", str(out), "--sim", "--no-progress", "--no-plot"]) == 0
+    rep = yaml.safe_load((out / "coverage.yaml").read_text())
+    assert rep["outcome"] == "success" and rep["passes_skipped"] == []
+    assert min(rep["rows"]) >= 0.99
+    assert rep["trunk_collisions"] == 0
+    assert abs(rep["distance_over_route"] - 1.0) <= 0.05
