@@ -33,18 +33,22 @@ def main(argv=None):
     t0 = time.perf_counter()
     occ = world.occupancy()
     t1 = time.perf_counter()
+    c1 = time.process_time()
     rows = rows_from_occupancy(occ, world.resolution)
     t2 = time.perf_counter()
+    c2 = time.process_time()
     print(f"block: {args.rows} rows x {(trees - 1) * 2.0:.0f} m, map {occ.shape[1]} x {occ.shape[0]} cells; "
-          f"rasterised in {1e3 * (t1 - t0):.0f} ms, {len(rows)} rows detected in {1e3 * (t2 - t1):.0f} ms")
-    times, route = [], None
+          f"rasterised in {1e3 * (t1 - t0):.0f} ms, {len(rows)} rows detected in {1e3 * (t2 - t1):.0f} ms "
+          f"({1e3 * (c2 - c1):.0f} ms CPU)")
+    times, cpu, route = [], [], None
     for _ in range(args.repeat):
-        w0 = time.perf_counter()
+        w0, c0 = time.perf_counter(), time.process_time()
         route = plan_route(rows, (1.0, 1.0, 0.0), occ, world.resolution, tool=ToolSpec(side=args.side))
         times.append(time.perf_counter() - w0)
+        cpu.append(time.process_time() - c0)
     tm = route.timings
-    print(f"route ({route.method}, tool {args.side}): median {1e3 * statistics.median(times):.0f} ms over "
-          f"{args.repeat} (items {tm['items_ms']:.0f} ms, order {tm['order_ms']:.0f} ms, "
+    print(f"route ({route.method}, tool {args.side}): median {1e3 * statistics.median(times):.0f} ms wall, "
+          f"{1e3 * statistics.median(cpu):.0f} ms CPU over {args.repeat} (last run: items {tm['items_ms']:.0f} ms, order {tm['order_ms']:.0f} ms, "
           f"{len(route.segments) - len(route.items)} transitions with the improved A* {tm['transitions_ms']:.0f} ms)")
     print(f"route length {route.length:.1f} m ({len(route.items)} passes, {route.pass_length:.1f} m of passes); "
           f"estimate {route.estimated_cost:.1f} m vs snake order {route.baseline_cost:.1f} m "

@@ -369,9 +369,10 @@ def _local_search(seq: List[int], items, C, L, budget_s: float) -> List[int]:
     """Or-opt (move a run of 1-3 items elsewhere) and alternative swaps (the other item that
     covers the same rows), first improvement, until none improves or the budget is spent."""
     m = len(items)
-    alt = {}
+    by_cover: dict = {}
     for i, it in enumerate(items):
-        alt[i] = [j for j, jt in enumerate(items) if j != i and jt.covers == it.covers]
+        by_cover.setdefault(it.covers, []).append(i)
+    alt = {i: [j for j in by_cover[it.covers] if j != i] for i, it in enumerate(items)}
     t_end = time.perf_counter() + budget_s
     seq = list(seq)
     improved = True

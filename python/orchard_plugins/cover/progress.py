@@ -1,0 +1,89 @@
+"""Progress of a weeding job, persisted so an executive resumes without re-doing passes.
+
+The file (JSON, written atomically: a temporary file then ``os.replace``) holds the route's
+digest, the passes done, the passes skipped once (blocked: their goal aborted after the
+navigation's recovery) and the passes that failed again on their retry. The order of work: the
+route's passes in order, skipping the done and the skipped ones; when none is left, every
+skipped pass once more, in order; a pass that fails on its retry is reported as failed. A file
+for another route (a different digest) is not resumed: the job starts afresh.
+"""
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+from pathlib import Path
+from typing import List, Optional
+
+__all__ = ["JobProgress", "route_digest"]
+
+
+def route_digest(route_dict: dict) -> str:
+    """A digest of a route's passes (order, pass, direction, entry, exit)."""
+    key = json.dumps([[p["pass"], p["direction"], p["entry"], p["exit"]] for p in route_dict["passes"]])
+    return hashlib.sha1(key.encode()).hexdigest()[:16]
+
+
+class JobProgress:
+    """Which passes of a route are done, skipped or failed, kept in ``path``."""
+
+    def __init__(self, path, n_passes: int, digest: str):
+        self.path = Path(path)
+        self.n = int(n_passes)
+        self.digest = digest
+        self.done: List[int] = []
+        self.skipped: List[int] = []
+        self.failed: List[int] = []
+        self.resumed = False
+        if self.path.is_file():
+            try:
+                d = json.loads(self.path.read_text())
+            except (OSError, ValueError):
+                d = None
+            if isinstance(d, dict) and d.get("digest") == digest and d.get("passes") == self.n:
+                self.done = [int(k) for k in d.get("done", [])]
+                self.skipped = [int(k) for k in d.get("skipped", [])]
+                self.failed = [int(k) for k in d.get("failed", [])]
+                self.resumed = True
+
+    def _save(self):
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        tmp = self.path.with_suffix(self.path.suffix + ".tmp")
+        tmp.write_text(json.dumps({"digest": self.digest, "passes": self.n, "done": self.done,
+                                   "skipped": self.skipped, "failed": self.failed}))
+        os.replace(tmp, self.path)
+
+    def next_pass(self) -> Optional[int]:
+        """The pass to drive next, or None when every pass is done or failed."""
+        for k in range(self.n):
+            if k not in self.done and k not in self.skipped and k not in self.failed:
+                return k
+        for k in self.skipped:
+            if k not in self.done and k not in self.failed:
+                return k
+        return None
+
+    def is_retry(self, k: int) -> bool:
+        return k in self.skipped
+
+    def mark_done(self, k: int):
+        if k not in self.done:
+            self.done.append(int(k))
+        self._save()
+
+    def mark_blocked(self, k: int):
+        """A pass whose goal aborted: skipped the first time (retried at the end), failed the second."""
+        if k in self.skipped:
+            self.failed.append(int(k))
+        else:
+            self.skipped.append(int(k))
+        self._save()
+
+    @property
+    def finished(self) -> bool:
+        return self.next_pass() is None
+
+    def summary(self) -> dict:
+        return {"passes": self.n, "done": sorted(self.done),
+                "skipped_then_done": sorted(k for k in self.skipped if k in self.done),
+                "failed": sorted(self.failed), "resumed": self.resumed}
