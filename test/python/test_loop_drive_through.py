@@ -4,6 +4,7 @@ import math
 import numpy as np
 import pytest
 
+from orchard_plugins.bench.metrics import count_stops
 from orchard_plugins.sim.episode import EpisodeConfig
 from orchard_plugins.sim.loop import _drive_through, run_episode
 from orchard_plugins.sim.world import OrchardSpec
@@ -12,13 +13,9 @@ NAN = math.nan
 S2_ROUTE = [(4.0, 3.0, 0.0), (11.0, 3.0, NAN), (13.0, 5.0, NAN), (19.0, 5.0, NAN), (21.0, 7.0, 0.0)]
 
 
-def _stops(log, v_stop=0.03):
-    """Standstills after the start-up (t > 3 s) and before the last metre to the goal."""
-    v = np.abs(log.true_twist[:, 0])
-    goal = np.array(S2_ROUTE[-1][:2])
-    far = np.hypot(*(log.pose_true[:, :2] - goal).T) > 1.0
-    still = (v < v_stop) & (log.t > 3.0) & far
-    return int(np.sum(np.diff(still.astype(int)) == 1))
+def _stops(log):
+    """The benchmark's stop count (commanded standstills of >= 0.3 s followed by motion)."""
+    return count_stops(log.t, log.cmd[:, 0])
 
 
 def test_drive_through_rule():

@@ -49,6 +49,18 @@ def project_distances(points: np.ndarray, line: np.ndarray) -> np.ndarray:
     return np.array([project(x, y).distance for x, y in points.tolist()], dtype=float)
 
 
+# --------------------------------------------------------------------------- path joining
+def smooth_joined_path(path: np.ndarray, distance_field, smoother_params=None):
+    """``path`` (N, 3) (two plans joined at a waypoint) smoothed by the core's eq. 7 smoother
+    against ``distance_field``, so the corner at the joint is rounded like the planner's own
+    corners; None when it gives no usable path (the caller keeps the joined path)."""
+    xy = np.ascontiguousarray(path[:, :2], dtype=float)
+    args = (xy, float(path[-1, 2]), distance_field) + (() if smoother_params is None else (smoother_params,))
+    poses, stats = _core.smooth_path(*args)
+    out = np.asarray(poses, dtype=float)
+    return out if out.ndim == 2 and len(out) >= 2 and np.isfinite(out).all() else None
+
+
 # --------------------------------------------------------------------------- rasterisation
 def _cell_centres(width_m, height_m, res, origin):
     from ..maps import grid_shape

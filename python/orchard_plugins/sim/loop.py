@@ -20,7 +20,7 @@ from typing import Callable, List, Optional
 
 import numpy as np
 
-from ._deps import DefaultPlanners, LocalCommand, PlanFailed
+from ._deps import DefaultPlanners, LocalCommand, PlanFailed, smooth_joined_path
 from .costmaps import OrchardCostmaps
 from .episode import EpisodeConfig, EpisodeLog
 from .collision import step_clearances
@@ -132,7 +132,7 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
     Intermediate waypoints: a waypoint whose turn (between the straight legs into and out of
     it) is at most ``config.waypoint_through_max_turn`` is driven through without stopping:
     the path handed to the local planner continues past it by the leg to the next waypoint
-    (planned when the path to it is), and the waypoint counts as reached when the pose is
+    (planned when the path to it is; the joint is rounded by the core's eq. 7 smoother), and the waypoint counts as reached when the pose is
     within ``goal_xy_tolerance`` of it or, within 1 m of it, projects beyond it on that path; the robot then keeps
     driving on the already planned leg (no planner reset, no new plan). A sharper turn (or
     ``waypoint_through_max_turn`` 0) is approached as a goal: the robot brakes to it, the
@@ -234,8 +234,14 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
                          _plan_goal(route, wp_i + 1, route[wp_i]))
         except PlanFailed:
             return new
-        junction = len(new) - 1
-        return np.concatenate([new, leg[1:]])
+        joined = np.concatenate([new, leg[1:]])
+        gp = getattr(P, "global_planner", None)
+        if gp is not None:     # round the corner at the joint like the planner's own (eq. 7)
+            smooth = smooth_joined_path(joined, gp.distance_field, gp.params.smoother_params())
+            if smooth is not None:
+                joined = smooth
+        junction = _nearest_index(joined, route[wp_i])
+        return joined
 
     k = 0
     t = 0.0
