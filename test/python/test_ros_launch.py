@@ -34,7 +34,8 @@ def node_types(config):
 
 def test_every_launch_file_is_covered():
     assert {p.name for p in LAUNCH.glob("*.launch")} == {
-        "robot.launch", "drivers.launch", "move_base.launch", "sim.launch", "move_base_sim.launch"}
+        "robot.launch", "drivers.launch", "move_base.launch", "sim.launch", "move_base_sim.launch",
+        "cover.launch"}
 
 
 def test_robot_launch_brings_up_the_paper_stack():
@@ -120,3 +121,12 @@ def test_roslaunch_nodes_command_lists_the_nodes():
                              capture_output=True, text=True, timeout=60, env=dict(os.environ))
     assert out.returncode == 0, out.stderr
     assert set(out.stdout.split()) == {"/orchard_sim", "/move_base"}
+
+
+def test_cover_launch_wires_the_cover_node():
+    cfg = load("cover.launch", ["route_file:=/tmp/route.json", "goal_timeout:=120"])
+    assert {(p, t) for p, t, _ in node_types(cfg)} == {("orchard_plugins", "orchard_cover_node")}
+    p = cfg.params
+    assert p["/orchard_cover_node/route_file"].value == "/tmp/route.json"
+    assert p["/orchard_cover_node/goal_timeout"].value == 120
+    assert p["/orchard_cover_node/action"].value == "move_base"

@@ -1,0 +1,194 @@
+"""``orchard_cover_node``: drives a coverage route (``orchard-nav cover ... --out DIR`` writes
+DIR/route.json) through the ``move_base`` action, pass by pass.
+
+For every pass of the route, in order: one goal to the pass's entry (the headland transition),
+one goal to its exit (the pass itself; the tool is on over the pass's active span). Works with
+move_base and with ``orchard_nav_node`` alike (both serve the ``move_base`` action).
+
+Topics: ``~route`` (nav_msgs/Path, latched: the whole route), ``~tool`` (std_msgs/Bool: on
+exactly while the robot drives a pass and its position, from the action feedback, projects
+into the span of a row the pass weeds), ``/diagnostics`` (diagnostic_msgs/DiagnosticArray at
+1 Hz: passes done, skipped, failed, the current pass).
+
+Progress: written to ``~progress_file`` as each pass completes (``cover.progress.JobProgress``);
+a restarted node resumes from it without re-doing finished passes (the interrupted pass is
+driven again). A pass whose goal aborts (move_base gave up after its recovery) is skipped and
+retried once at the end; if it aborts again it is reported as failed.
+
+Parameters (defaults, units):
+
+| name | default | meaning |
+|---|---|---|
+| `~route_file` | required | route.json written by `orchard-nav cover` |
+| `~progress_file` | `~/.ros/orchard_cover_progress.json` | persisted progress |
+| `~action` | `move_base` | action server name |
+| `~frame_id` | `map` | frame of the goals and the route |
+| `~server_timeout` | 30.0 s | wait for the action server |
+| `~goal_timeout` | 0.0 s | cancel a goal after this long (0: never) |
+"""
+from __future__ import annotations
+
+import json
+import math
+import os
+import sys
+from typing import List, Tuple
+
+import numpy as np
+
+from ..cover.progress import JobProgress, route_digest
+
+__all__ = ["pass_goals", "tool_on", "CoverNode", "main"]
+
+
+def pass_goals(route: dict) -> List[dict]:
+    """For each pass of a route dict (route.json): its entry and exit poses (x, y, yaw), its
+    points (N, 2) and tool-active flags (N,)."""
+    segs = [s for s in route["segments"] if s["kind"] == "pass"]
+    out = []
+    for p, s in zip(route["passes"], segs):
+        pts = np.asarray(s["poses"], dtype=float)
+        out.append({"order": p["order"], "rows": p["rows"], "entry": tuple(pts[0]), "exit": tuple(pts[-1]),
+                    "points": pts[:, :2], "active": np.asarray(s["tool_on"], dtype=bool)})
+    return out
+
+
+def tool_on(goal: dict, x: float, y: float) -> bool:
+    """Tool command at (x, y) while driving ``goal``'s pass: the flag of the nearest pass point."""
+    d = np.hypot(goal["points"][:, 0] - x, goal["points"][:, 1] - y)
+    return bool(goal["active"][int(np.argmin(d))])
+
+
+class CoverNode:
+    def __init__(self):
+        import actionlib
+        import rospy
+        from move_base_msgs.msg import MoveBaseAction
+        from nav_msgs.msg import Path
+        from std_msgs.msg import Bool
+        self.rospy = rospy
+        route_file = rospy.get_param("~route_file")
+        with open(route_file) as f:
+            self.route = json.load(f)
+        self.goals = pass_goals(self.route)
+        self.frame = rospy.get_param("~frame_id", "map")
+        path = os.path.expanduser(rospy.get_param("~progress_file", "~/.ros/orchard_cover_progress.json"))
+        self.progress = JobProgress(path, len(self.goals), route_digest(self.route))
+        self.goal_timeout = float(rospy.get_param("~goal_timeout", 0.0))
+        self.tool_pub = rospy.Publisher("~tool", Bool, queue_size=1, latch=True)
+        self.route_pub = rospy.Publisher("~route", Path, queue_size=1, latch=True)
+        self.current = None
+        self.tool_state = None
+        self._diag_pub = None
+        try:
+            from diagnostic_msgs.msg import DiagnosticArray
+            self._diag_pub = rospy.Publisher("/diagnostics", DiagnosticArray, queue_size=1)
+        except ImportError:
+            rospy.logwarn("orchard_cover_node: diagnostic_msgs is not installed: no diagnostics")
+        self.client = actionlib.SimpleActionClient(rospy.get_param("~action", "move_base"), MoveBaseAction)
+        if not self.client.wait_for_server(rospy.Duration(float(rospy.get_param("~server_timeout", 30.0)))):
+            raise RuntimeError("orchard_cover_node: no move_base action server")
+        self._publish_route()
+        self._set_tool(False)
+        rospy.Timer(rospy.Duration(1.0), lambda _e: self._diagnostics())
+        if self.progress.resumed:
+            rospy.loginfo("orchard_cover_node: resuming, passes done %s", sorted(self.progress.done))
+
+    def _pose_stamped(self, pose: Tuple[float, float, float]):
+        from geometry_msgs.msg import PoseStamped
+        ps = PoseStamped()
+        ps.header.frame_id = self.frame
+        ps.header.stamp = self.rospy.Time.now()
+        ps.pose.position.x, ps.pose.position.y = float(pose[0]), float(pose[1])
+        ps.pose.orientation.z, ps.pose.orientation.w = math.sin(pose[2] / 2), math.cos(pose[2] / 2)
+        return ps
+
+    def _publish_route(self):
+        from nav_msgs.msg import Path
+        msg = Path()
+        msg.header.frame_id = self.frame
+        msg.header.stamp = self.rospy.Time.now()
+        for s in self.route["segments"]:
+            for p in s["poses"]:
+                msg.poses.append(self._pose_stamped(p))
+        self.route_pub.publish(msg)
+
+    def _set_tool(self, on: bool):
+        from std_msgs.msg import Bool
+        if on != self.tool_state:
+            self.tool_state = on
+            self.tool_pub.publish(Bool(data=on))
+
+    def _diagnostics(self):
+        if self._diag_pub is None:
+            return
+        from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+        s = self.progress.summary()
+        st = DiagnosticStatus(name="orchard_cover_node: job", hardware_id="cover")
+        st.level = DiagnosticStatus.WARN if s["failed"] else DiagnosticStatus.OK
+        st.message = f"{len(s['done'])}/{s['passes']} passes done"
+        st.values = [KeyValue(key=k, value=str(v)) for k, v in s.items()]
+        st.values.append(KeyValue(key="current_pass", value=str(self.current)))
+        arr = DiagnosticArray()
+        arr.header.stamp = self.rospy.Time.now()
+        arr.status = [st]
+        self._diag_pub.publish(arr)
+
+    def _drive(self, pose, goal=None) -> bool:
+        """One move_base goal; True when it succeeded. ``goal``: the pass (tool from feedback)."""
+        from actionlib_msgs.msg import GoalStatus
+        from move_base_msgs.msg import MoveBaseGoal
+
+        def feedback(fb):
+            if goal is not None:
+                p = fb.base_position.pose.position
+                self._set_tool(tool_on(goal, p.x, p.y))
+        self.client.send_goal(MoveBaseGoal(target_pose=self._pose_stamped(pose)), feedback_cb=feedback)
+        timeout = self.rospy.Duration(self.goal_timeout) if self.goal_timeout > 0 else self.rospy.Duration(0)
+        finished = self.client.wait_for_result(timeout)
+        self._set_tool(False)
+        if not finished:
+            self.client.cancel_goal()
+            return False
+        return self.client.get_state() == GoalStatus.SUCCEEDED
+
+    def run(self) -> int:
+        rospy = self.rospy
+        while not rospy.is_shutdown():
+            k = self.progress.next_pass()
+            if k is None:
+                break
+            self.current = k
+            g = self.goals[k]
+            rospy.loginfo("orchard_cover_node: pass %d/%d (rows %s)%s", k + 1, len(self.goals), g["rows"],
+                          " (retry)" if self.progress.is_retry(k) else "")
+            ok = self._drive(g["entry"]) and self._drive(g["exit"], g)
+            if rospy.is_shutdown():
+                break
+            if ok:
+                self.progress.mark_done(k)
+            else:
+                rospy.logwarn("orchard_cover_node: pass %d blocked", k + 1)
+                self.progress.mark_blocked(k)
+        self.current = None
+        self._diagnostics()
+        s = self.progress.summary()
+        if s["failed"]:
+            rospy.logerr("orchard_cover_node: passes %s failed twice", [k + 1 for k in s["failed"]])
+        rospy.loginfo("orchard_cover_node: job finished: %s", s)
+        return 0 if not s["failed"] else 1
+
+
+def main(argv=None):
+    import rospy
+    rospy.init_node("orchard_cover_node", argv=argv)
+    try:
+        node = CoverNode()
+    except (KeyError, OSError, ValueError, RuntimeError) as err:
+        rospy.logfatal(f"orchard_cover_node: {err}")
+        return 2
+    return node.run()
+
+
+if __name__ == "__main__":
+    sys.exit(main())
