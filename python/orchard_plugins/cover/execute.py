@@ -5,7 +5,9 @@ coverage report from the true trajectory.
 The loop plans every leg with the improved A* on its own global costmap (the headland
 transitions included; waypoints every ``pass_waypoint_spacing`` metres along a pass bring the
 robot back onto the pass line soon after a detour) and drives it with the improved DWA; intermediate waypoints are driven
-through where the turn allows it (``EpisodeConfig.waypoint_through_max_turn``). The tool is on
+through where the turn allows it (``EpisodeConfig.waypoint_through_max_turn``, 0.35 rad for a
+job: the waypoints along a pass, not its entry and exit, where the robot turns on the spot as
+the route planned). The tool is on
 while the robot drives toward a pass's exit and its projection is within a weeded row's span
 (``coverage.tool_command``).
 """
@@ -29,6 +31,7 @@ def episode_config(route: Route, world_spec, obstacles: Sequence = (), time_fact
     wps, _, _ = route.waypoints()
     wps = wps.copy()
     wps[1:-1, 2] = np.nan                          # intermediate waypoints: position only
+    fields.setdefault("waypoint_through_max_turn", JOB_THROUGH_MAX_TURN)
     cfg = EpisodeConfig(world=world_spec, obstacles=list(obstacles), route=[tuple(w) for w in wps],
                         time_limit_s=time_factor * route.length / 0.3 + 60.0, **fields)
     cfg.validate()
@@ -75,6 +78,10 @@ class _Bars:
             self.bar.close()
             self.bar = None
 
+
+#: [rad] a job drives through the waypoints along a pass (collinear) but stops and turns at a
+#: pass's entry and exit: rounding those corners would cut the ends of the rows off the pass
+JOB_THROUGH_MAX_TURN = 0.35
 
 #: planner parameters of a job: a waypoint on a pass that an obstacle covers is replaced by the
 #: nearest free cell within 0.6 m (move_base's default_tolerance), so the robot goes around it
