@@ -176,14 +176,17 @@ def test_failed_plan_to_next_waypoint_stops_then_retries_or_gives_up():
     w = OrchardWorld(OrchardSpec(rows=3, trees_per_row=6))
     y0 = w.alley_y(0)
     route = [(3.0, y0, 0.0), (5.0, y0, float("nan")), (8.0, y0, 0.0)]
+    # the waypoint is approached as a goal (not driven through: that would plan the next leg
+    # ahead and spend a failure there), so the next leg is planned at the waypoint
+    stop = dict(waypoint_through_max_turn=0.0)
     # two failures (retried once per replan_min_interval_s = 1 s), then it plans and arrives
-    log = run_episode(_cfg(route=route), 1, planners=StraightLinePlanners(fail_goal_x=8.0, fail_times=2))
+    log = run_episode(_cfg(route=route, **stop), 1, planners=StraightLinePlanners(fail_goal_x=8.0, fail_times=2))
     assert log.outcome == "success"
     waiting = log.mode == "no_plan"
     assert 15 <= waiting.sum() <= 30                      # ~2 s of standing still
     assert np.all(log.cmd[waiting] == 0.0) and log.replans == 0
     # never plannable: "no_plan" after planner_patience_s
-    log = run_episode(_cfg(route=route), 1, planners=StraightLinePlanners(fail_goal_x=8.0, fail_times=10 ** 6))
+    log = run_episode(_cfg(route=route, **stop), 1, planners=StraightLinePlanners(fail_goal_x=8.0, fail_times=10 ** 6))
     assert log.outcome == "no_plan"
     t_wait = log.t[log.mode == "no_plan"]
     assert t_wait[-1] - t_wait[0] == pytest.approx(5.0, abs=0.25)
