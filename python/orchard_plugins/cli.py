@@ -7,6 +7,7 @@ Each sub-command lives beside the code it drives and registers itself through a
 - ``demo``, ``bench`` (orchard_plugins.bench.cli): simulated runs and scenario/suite benchmarks
 - ``sweep``   (orchard_plugins.bench.sweep): parameter search over a suite
 - ``analyze`` (orchard_plugins.analysis.cli): the paper's tracking figures from a recorded bag
+- ``cover``   (orchard_plugins.cover.cli): the weeding job of an orchard block (route, simulation)
 """
 import argparse
 import importlib
@@ -17,6 +18,7 @@ COMMAND_MODULES = (
     "orchard_plugins.bench.cli",
     "orchard_plugins.bench.sweep",
     "orchard_plugins.analysis.cli",
+    "orchard_plugins.cover.cli",
 )
 
 
