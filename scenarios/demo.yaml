@@ -31,7 +31,7 @@ obstacles:
     meet_time: [2.0, 4.0]
 figures: [success_rate, collision_rate, mean_tracking_error_m, max_tracking_error_m,
           min_clearance_m, oscillations_per_10m, decision_ms_median]
-goals:                    # BENCH.md goals, judged on the mean of `improved`
+goals:                    # docs/benchmark_definition.md goals, judged on the mean of `improved`
   trunk_collisions: "<= 0"
 configs:
   traditional:

@@ -1,4 +1,4 @@
-# S1 straight alley (BENCH.md): 20 m along the centre line of alley 1, no moving obstacles.
+# S1 straight alley (docs/benchmark_definition.md): 20 m along the centre line of alley 1, no moving obstacles.
 # Main figures: max and mean lateral deviation from the centre line, oscillations per 10 m.
 #
 # World layout (orchard_plugins.sim.OrchardWorld): tree rows along +x at y = 2, 4, 6, 8 m,
@@ -24,7 +24,7 @@ reference:
   alley: 1
 obstacles: []
 figures: [max_lateral_deviation_m, mean_lateral_deviation_m, oscillations_per_10m]
-goals:                    # BENCH.md goals, judged on the mean of `improved`
+goals:                    # docs/benchmark_definition.md goals, judged on the mean of `improved`
   max_lateral_deviation_m: "<= 0.05"
   oscillation_reduction: ">= 0.9"
   decision_ms_median: "<= 1"

@@ -1,4 +1,4 @@
-# S2 multi-point (BENCH.md, the paper's Fig. 10 test): 4 waypoints, crossing two tree rows
+# S2 multi-point (docs/benchmark_definition.md, the paper's Fig. 10 test): 4 waypoints, crossing two tree rows
 # through inter-tree gaps (row y = 4 at the gap x = 12, row y = 6 at the gap x = 20).
 # Main figures: mean and max tracking error to the global path, min trunk clearance.
 name: s2_multi_point
@@ -23,7 +23,7 @@ reference:
   kind: global_path
 obstacles: []
 figures: [mean_tracking_error_m, max_tracking_error_m, min_clearance_m]
-goals:                    # BENCH.md goals, judged on the mean of `improved`
+goals:                    # docs/benchmark_definition.md goals, judged on the mean of `improved`
   mean_tracking_error_m: "<= 0.025"
   trunk_collisions: "<= 0"
   decision_ms_median: "<= 1"

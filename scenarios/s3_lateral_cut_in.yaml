@@ -1,4 +1,4 @@
-# S3 lateral cut-in (BENCH.md): S1 plus a 0.4 m obstacle crossing the alley at 0.2 m/s out of
+# S3 lateral cut-in (docs/benchmark_definition.md): S1 plus a 0.4 m obstacle crossing the alley at 0.2 m/s out of
 # an inter-tree gap, released when the robot is 2-4 s from the crossing point (the simulator's
 # meet_time trigger reads the robot's true state, never the planner's).
 # Main figures: success rate, collisions, max lateral deviation.
@@ -29,7 +29,7 @@ obstacles:
     side: 0               # 0: from either row at random
     meet_time: [2.0, 4.0] # [s] released when the robot is this far (in time) from the gap
 figures: [success_rate, collision_rate, max_lateral_deviation_m]
-goals:                    # BENCH.md goals, judged on the mean of `improved`
+goals:                    # docs/benchmark_definition.md goals, judged on the mean of `improved`
   success_rate: ">= 0.995"
   max_lateral_deviation_m: "<= 0.05"
   oscillation_reduction: ">= 0.9"

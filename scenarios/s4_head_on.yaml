@@ -1,4 +1,4 @@
-# S4 head-on (BENCH.md): a pedestrian walks down the alley toward the robot at 0.2-0.5 m/s,
+# S4 head-on (docs/benchmark_definition.md): a pedestrian walks down the alley toward the robot at 0.2-0.5 m/s,
 # keeping 0.3-0.5 m to its right of the centre line (+y when walking -x).
 # Main figures: success rate, min clearance, stops.
 name: s4_head_on
@@ -30,7 +30,7 @@ obstacles:
     start_time: 0.0       # [s]
     travel: 24.0          # [m] walks past the robot to the far headland
 figures: [success_rate, min_clearance_m, stops]
-goals:                    # BENCH.md goals, judged on the mean of `improved`
+goals:                    # docs/benchmark_definition.md goals, judged on the mean of `improved`
   trunk_collisions: "<= 0"
 configs:
   traditional:

@@ -1,4 +1,4 @@
-# S5 unknown objects (BENCH.md): 1-3 objects of 0.2-0.5 m in the alley that the map does not
+# S5 unknown objects (docs/benchmark_definition.md): 1-3 objects of 0.2-0.5 m in the alley that the map does not
 # have (the lidar sees them, the global planner's first plan does not).
 # Main figures: success rate, re-plans, clearance.
 name: s5_unknown_objects
@@ -28,7 +28,7 @@ obstacles:
     lateral: [-0.4, 0.4]  # [m] from the centre line
     meet_time: null
 figures: [success_rate, replans, min_clearance_m]
-goals:                    # BENCH.md goals, judged on the mean of `improved`
+goals:                    # docs/benchmark_definition.md goals, judged on the mean of `improved`
   trunk_collisions: "<= 0"
 configs:
   traditional:

@@ -1,4 +1,4 @@
-# S6 blocked alley (BENCH.md): a parked tractor (1.5 m x 1.2 m) stands in the middle of alley 1,
+# S6 blocked alley (docs/benchmark_definition.md): a parked tractor (1.5 m x 1.2 m) stands in the middle of alley 1,
 # leaving 0.33 m between it and each tree row: the 0.5 m wide robot cannot pass and must re-plan
 # through another alley (through the inter-tree gaps or round the headland).
 # Main figures: success rate, time to goal.
@@ -29,7 +29,7 @@ obstacles:
     lateral: 0.0
     meet_time: null
 figures: [success_rate, time_to_goal_s, replans]
-goals:                    # BENCH.md goals, judged on the mean of `improved`
+goals:                    # docs/benchmark_definition.md goals, judged on the mean of `improved`
   trunk_collisions: "<= 0"
 configs:
   traditional:

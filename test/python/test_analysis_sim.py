@@ -55,7 +55,7 @@ def test_commands_and_counts_match_the_simulator_log(episode):
     assert f["oscillations"] == count_oscillations(cmd[:, 1])
     assert f["replans"] == log.replans
     assert f["plan_messages"] == len(log.global_plans)
-    # the simulator's base answers 0.1 s late (BENCH.md), seen through 10 Hz odometry
+    # the simulator's base answers 0.1 s late (docs/benchmark_definition.md), seen through 10 Hz odometry
     assert f["command_latency_s"] == pytest.approx(0.1, abs=0.05 + 0.005)
     # wheel odometry against the true distance: slip noise of a few percent
     assert f["distance_m"] == pytest.approx(log.distance, rel=0.05)

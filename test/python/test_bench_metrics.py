@@ -31,7 +31,7 @@ def test_deviation_stats_uses_absolute_distance_sampled_at_10hz():
     assert mx == pytest.approx(0.3)
     grid = np.abs(np.interp(np.arange(0, 2.0001, 0.1), t, d))
     assert mean == pytest.approx(grid.mean())
-    # a spike between two 10 Hz samples is not seen: the figure is sampled at 10 Hz (BENCH.md)
+    # a spike between two 10 Hz samples is not seen: the figure is sampled at 10 Hz (docs/benchmark_definition.md)
     d2 = np.zeros_like(t)
     d2[76] = 1.0  # t = 1.52
     assert m.deviation_stats(t, d2)[0] == pytest.approx(0.0)

@@ -152,7 +152,7 @@ def test_results_json_schema_report_and_plots(tmp_path):
         assert 0.0 < lo < 1.0 and hi == pytest.approx(1.0)
     md = (tmp_path / "report.md").read_text()
     assert "| figure | unit | traditional | improved | improved vs traditional |" in md
-    assert "orchard-nav bench short.yaml" in md and "Goals (BENCH.md)" in md
+    assert "orchard-nav bench short.yaml" in md and "Goals (docs/benchmark_definition.md)" in md
     for png in ("trajectories.png", "lateral_deviation.png", "velocities.png", "decision_time.png"):
         assert (tmp_path / png).stat().st_size > 1000
         assert f"]({png})" in md

@@ -75,7 +75,7 @@ def closed_loop(dwa, w, path, start, steps, obstacles=lambda t: [], dt=0.1):
 
 
 def oscillations(ws, threshold=0.05):
-    """Sign changes of w between peaks with |w| > threshold (BENCH.md's definition)."""
+    """Sign changes of w between peaks with |w| > threshold (the benchmark definition's definition)."""
     n, last = 0, 0
     for w in ws:
         if abs(w) > threshold:

@@ -3,7 +3,7 @@
 :func:`analyze_bag` reads a ROS 1 / ROS 2 bag (bagio), :func:`analyze_run` computes the figures
 from arrays (so the simulator can use it without a bag). Every figure that cannot be computed
 soundly is ``None`` with its reason in ``AnalysisResult.missing``; every doubtful input is a line
-in ``AnalysisResult.problems``. Definitions: docs/analysis.md and BENCH.md.
+in ``AnalysisResult.problems``. Definitions: docs/analysis.md and docs/benchmark_definition.md.
 """
 from __future__ import annotations
 
@@ -62,7 +62,7 @@ class AnalysisOptions:
     map_path: Optional[str] = None          #: map_server YAML, for the clearance figures
     waypoints: Optional[np.ndarray] = None  #: (K, 2) key points [m] in the plan frame
     n_waypoints: int = 20                   #: key points evenly spaced along the first plan
-    sample_rate: float = 10.0               #: [Hz] trajectory sampling (BENCH.md: 10 Hz)
+    sample_rate: float = 10.0               #: [Hz] trajectory sampling (docs/benchmark_definition.md: 10 Hz)
     max_latency: float = 1.0                #: [s] largest command latency searched
     latency_step: float = 0.005             #: [s] grid of the cross-correlation
     cmd_timeout: float = 0.5                #: [s] a command older than this no longer holds
@@ -70,7 +70,7 @@ class AnalysisOptions:
     tf_tolerance: float = 1.0               #: [s] hold of a tf edge beyond its recorded span
     stop_speed: float = 0.02                #: [m/s] below this the robot is stopped
     stop_min_duration: float = 0.5          #: [s] shortest stop counted
-    oscillation_threshold: float = 0.05     #: [rad/s] BENCH.md dead band
+    oscillation_threshold: float = 0.05     #: [rad/s] docs/benchmark_definition.md dead band
     new_goal_distance: float = 0.25         #: [m] plan end moved more than this: a new goal
     footprint: Optional[Tuple[float, float]] = (0.60, 0.50)  #: [m] length, width; None: centre
     time_source: str = "auto"               #: 'auto', 'header' or 'record'

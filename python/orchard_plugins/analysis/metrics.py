@@ -1,4 +1,4 @@
-"""Run figures shared by the bag analysis and the simulator benchmark (BENCH.md definitions).
+"""Run figures shared by the bag analysis and the simulator benchmark (docs/benchmark_definition.md definitions).
 
 Numpy on top of the core: the point-to-path projection is the core's (``_core.GlobalPath``);
 none needs ROS. Units: m, rad, s.
@@ -21,7 +21,7 @@ __all__ = [
 
 
 def count_oscillations(w_cmd, threshold: float = 0.05) -> int:
-    """Oscillations of a commanded angular velocity series (BENCH.md).
+    """Oscillations of a commanded angular velocity series (docs/benchmark_definition.md).
 
     One oscillation is a sign change of ``w_cmd`` between two consecutive peaks of
     ``|w_cmd| > threshold`` [rad/s]: samples at or below the threshold are ignored, and what is

@@ -1,8 +1,8 @@
-"""BENCH.md figures of one episode, and their summaries (mean and 95% interval) over episodes.
+"""docs/benchmark_definition.md figures of one episode, and their summaries (mean and 95% interval) over episodes.
 
 Per-episode figures come from plain arrays (:func:`episode_figures_from_series`), so they can be
 checked on hand-made series with known answers; :mod:`.sim_adapter` reads the simulator's
-``EpisodeLog`` into those arrays. Definitions (BENCH.md, "Figures"):
+``EpisodeLog`` into those arrays. Definitions (docs/benchmark_definition.md, "Figures"):
 
 - lateral deviation: distance of the robot centre to the reference line (the alley centre line
   in S1/S3, the current global path elsewhere), sampled at 10 Hz; max and mean.
@@ -68,7 +68,7 @@ RATE_FIGURES = ("success_rate", "collision_rate")
 #: min of a minimum); goals on them are judged on the worst episode.
 WORST_FIGURES = ("max_lateral_deviation_m", "max_tracking_error_m", "min_clearance_m",
                  "min_obstacle_clearance_m")
-#: Lateral deviation and tracking error are sampled at this rate (BENCH.md), Hz.
+#: Lateral deviation and tracking error are sampled at this rate (docs/benchmark_definition.md), Hz.
 SAMPLE_RATE_HZ = 10.0
 
 

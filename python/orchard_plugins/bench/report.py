@@ -167,7 +167,7 @@ def _goal_value(doc, fig: str, config: str):
 def check_goals(doc: Dict[str, Any], goals: Dict[str, str], config: str = "improved"):
     """[(figure, goal, measured, met, worst)] for goals like ``{"success_rate": ">= 0.995"}``.
 
-    Goals are judged on the summary mean (BENCH.md reports every figure as a mean);
+    Goals are judged on the summary mean (docs/benchmark_definition.md reports every figure as a mean);
     ``worst`` is the worst episode's value for :data:`~.metrics.WORST_FIGURES` (None otherwise),
     shown beside it. ``oscillation_reduction`` is 1 - improved / traditional mean oscillations
     per 10 m.
@@ -189,7 +189,7 @@ def check_goals(doc: Dict[str, Any], goals: Dict[str, str], config: str = "impro
 
 def goals_markdown(doc: Dict[str, Any], goals: Dict[str, str], config: str = "improved") -> str:
     """The goals table: figure, goal, mean measured on ``config``, met, worst episode."""
-    lines = [f"Goals (BENCH.md), judged on the mean of `{config}`:", "",
+    lines = [f"Goals (docs/benchmark_definition.md), judged on the mean of `{config}`:", "",
              "| figure | goal | measured (mean) | met | worst episode |", "|---|---|---|---|---|"]
     for fig, goal, value, met, worst in check_goals(doc, goals, config):
         shown = "-" if value is None else f"{value:.4g}"

@@ -47,14 +47,14 @@ __all__ = [
 
 #: What the lateral deviation is measured against (see :class:`Reference`).
 REFERENCE_KINDS = ("alley", "line", "global_path")
-#: Configuration names every scenario must define (BENCH.md compares these two).
+#: Configuration names every scenario must define (docs/benchmark_definition.md compares these two).
 REQUIRED_CONFIGS = ("traditional", "improved")
 #: A goal is a comparison with a number: ``"<= 0.05"``, ``">= 0.995"``.
 GOAL_PATTERN = re.compile(r"^\s*(<=|>=|<|>)\s*([-+]?[0-9]*\.?[0-9]+(?:[eE][-+]?[0-9]+)?)\s*$")
 #: Goal figures derived from two configurations: 1 - improved / traditional oscillations.
 GOAL_ONLY_FIGURES = ("oscillation_reduction",)
 #: Robot footprint half-width (m) used by the "impossible geometry" checks when the scenario's
-#: robot section does not give a footprint: BENCH.md's reference robot is 0.50 m wide.
+#: robot section does not give a footprint: the benchmark definition's reference robot is 0.50 m wide.
 DEFAULT_HALF_WIDTH = 0.25
 
 

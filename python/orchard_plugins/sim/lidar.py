@@ -21,7 +21,7 @@ __all__ = ["LidarSpec", "Scan", "Lidar"]
 
 @dataclass
 class LidarSpec:
-    """RPLIDAR A1 defaults (BENCH.md)."""
+    """RPLIDAR A1 defaults (docs/benchmark_definition.md)."""
 
     beams: int = 360              #: beams per revolution
     rate_hz: float = 8.0          #: [Hz] revolutions per second

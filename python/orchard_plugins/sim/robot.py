@@ -30,7 +30,7 @@ __all__ = ["RobotSpec", "Robot"]
 
 @dataclass
 class RobotSpec:
-    """Reference robot of BENCH.md."""
+    """Reference robot of docs/benchmark_definition.md."""
 
     length: float = 0.60          #: [m] footprint along x, centred on base_link
     width: float = 0.50           #: [m] footprint along y
