@@ -3,7 +3,7 @@
 # Main figures: success rate, min clearance, stops.
 name: s4_head_on
 description: a pedestrian walking down the alley toward the robot, 0.2-0.5 m/s
-episodes: 100
+episodes: 200
 seed: 4000
 nominal_speed: 0.3
 world:

@@ -3,7 +3,7 @@
 # Main figures: success rate, re-plans, clearance.
 name: s5_unknown_objects
 description: 1-3 unknown objects of 0.2-0.5 m in the alley, not in the map
-episodes: 100
+episodes: 200
 seed: 5000
 nominal_speed: 0.3
 world:

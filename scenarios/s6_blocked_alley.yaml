@@ -4,7 +4,7 @@
 # Main figures: success rate, time to goal.
 name: s6_blocked_alley
 description: a parked tractor blocks the alley; the robot must re-plan through another alley
-episodes: 100
+episodes: 200
 seed: 6000
 nominal_speed: 0.3
 world:
