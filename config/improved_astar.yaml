@@ -9,7 +9,8 @@ ImprovedAStarPlanner:
   l3: 1.0                 # [1/m] weight of the clearance penalty P (0 = traditional A*)
   alpha: 10.0             # [1/m] growth rate of P inside r_safe
   r_safe: 0.4             # [m] safety distance (paper)
-  inscribed_radius: 0.25  # [m] cells closer than this to an obstacle are never on a path
+  inscribed_radius: 0.33  # [m] cells closer than this to an obstacle are never on a path
+  path_check_clearance: 0.3  # [m] blocked-path test: a path point closer than this to an obstacle re-plans (0 = lethal only)
   allow_unknown: true     # unknown cells are traversable
   default_tolerance: 0.0  # [m] plan to the nearest free cell within this of a blocked goal
   escape_start: true      # a start inside the inflated (not lethal) zone is left outward

@@ -57,6 +57,9 @@ ImprovedDWAPlanner:
   obstacle_margin: 0.05             # [m] added to a moving track's radius (size / velocity error)
   moving_speed_min: 0.1             # [m/s] slower tracks count as standing for the terminal check
   prediction_margin_rate: 0.05      # [m/s] growth of that margin with the prediction time
+  lane_horizon: 12.0                # [s] an oncoming track meeting the robot within this shifts the reference aside
+  lane_margin: 0.2                  # [m] wanted gap between the footprint's side and the oncoming track's disc
+  lane_max_offset: 0.6              # [m] largest sideways shift of the reference
   # adaptive window expansion (escape)
   escape_no_progress_time: 3.0      # [s] without progress before escaping
   escape_progress_distance: 0.05    # [m] path progress that counts
@@ -76,6 +79,7 @@ ImprovedDWAPlanner:
   use_replan_trigger: true
   use_terminal_check: true          # braking or driving on after a rollout must stay clear of moving tracks
   use_pass_ahead: true              # accelerating candidates when no constant-speed sample is admissible
+  use_lane_choice: true             # shift the reference away from an oncoming track's corridor
   # adapter only (not in DWAParams)
   odom_topic: odom                  # current velocity (nav_msgs/Odometry)
   laser_topics: [scan]              # sensor_msgs/LaserScan topics fed to the obstacle tracker

@@ -60,6 +60,7 @@ std::string AStarParams::validate() const {
   finite_ge("r_safe", r_safe, 0.0);
   finite_ge("inscribed_radius", inscribed_radius, 0.0);
   finite_ge("default_tolerance", default_tolerance, 0.0);
+  finite_ge("path_check_clearance", path_check_clearance, 0.0);
   finite_ge("resample_step", resample_step, 0.0);
   finite_ge("max_corner_cut", max_corner_cut, 0.0);
   if (!(corner_fraction > 0.0 && corner_fraction <= 0.5))
@@ -83,9 +84,20 @@ AStarParams AStarParams::preset(const std::string& name) {
   if (name == "traditional") {
     p.l3 = 0.0;
     p.smooth = false;
+    p.inscribed_radius = 0.25;    // the robot's half width: the clearance of move_base's planner
+    p.path_check_clearance = 0.0;  // blocked only by a lethal cell on the path
     return p;
   }
   throw std::invalid_argument("unknown preset '" + name + "' (known: improved, traditional)");
+}
+
+PathCheckResult ImprovedAStar::checkPath(const GridView& grid, const double* path, std::size_t n, double x,
+                                         double y, double skip, double distance) {
+  if (!grid.valid()) return PathCheckResult();
+  df_.update(grid, static_cast<std::uint8_t>(params_.lethal_cost));
+  // Clearance 0: a point on a lethal cell (distance 0) is blocked, anything else is not.
+  const double need = params_.path_check_clearance > 0.0 ? params_.path_check_clearance : 1e-6;
+  return checkPathClearance(df_, path, n, x, y, skip, distance, need);
 }
 
 SmootherParams AStarParams::smootherParams() const {

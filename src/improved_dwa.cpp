@@ -78,6 +78,7 @@ bool DWAParams::preset(const std::string& name, DWAParams& out) {
     out.use_replan_trigger = false;
     out.use_terminal_check = false;
     out.use_pass_ahead = false;
+    out.use_lane_choice = false;
     return true;
   }
   return false;
@@ -95,7 +96,8 @@ std::string DWAParams::validate() const {
       forward_clearance, closing_gain, lateral_clearance, path_distance_scale, lookahead,
       replan_lateral_error, local_goal_margin, threat_alpha, threat_warn_on, threat_warn_off,
       threat_stop_on, threat_stop_off, threat_hold_time, threat_range, threat_horizon, emergency_decel,
-      threat_min_lateral, warn_speed_ratio, obstacle_margin, moving_speed_min, prediction_margin_rate, escape_no_progress_time, escape_progress_distance,
+      threat_min_lateral, warn_speed_ratio, obstacle_margin, moving_speed_min, prediction_margin_rate,
+      lane_horizon, lane_margin, lane_max_offset, escape_no_progress_time, escape_progress_distance,
       escape_braking_distance, escape_min_vel, escape_hold_time, rotate_heading_threshold,
       rotate_exit_threshold};
   for (double x : finite_fields) {
@@ -137,6 +139,8 @@ std::string DWAParams::validate() const {
   if (obstacle_margin < 0.0 || moving_speed_min < 0.0 || prediction_margin_rate < 0.0)
     err << "obstacle_margin, moving_speed_min and prediction_margin_rate must be >= 0; ";
   if (warn_speed_ratio < 0.0 || warn_speed_ratio > 1.0) err << "warn_speed_ratio must be in [0, 1]; ";
+  if (lane_horizon <= 0.0 || lane_margin < 0.0 || lane_max_offset < 0.0)
+    err << "lane_horizon > 0, lane_margin >= 0 and lane_max_offset >= 0 required; ";
   if (escape_no_progress_time <= 0.0 || escape_hold_time <= 0.0 || escape_progress_distance <= 0.0)
     err << "escape times and progress distance must be > 0; ";
   if (escape_braking_distance < 0.0 || escape_min_vel < 0.0 || escape_min_vel > max_vel_x)
@@ -145,6 +149,18 @@ std::string DWAParams::validate() const {
       rotate_exit_threshold > rotate_heading_threshold)
     err << "0 < rotate_exit_threshold <= rotate_heading_threshold required; ";
   return err.str();
+}
+
+LaneChoiceParams DWAParams::laneChoice() const {
+  LaneChoiceParams l;
+  l.horizon = lane_horizon;
+  l.margin = lane_margin;
+  l.max_offset = lane_max_offset;
+  l.half_width = 0.5 * footprint_width + footprint_padding;
+  l.static_clearance = l.half_width + 0.05;  // 0.05 m to every surface on the shifted reference
+  l.speed_min = moving_speed_min;
+  l.nominal_speed = target_vel_x;
+  return l;
 }
 
 // ------------------------------------------------------------------------------------------
@@ -161,6 +177,7 @@ std::string ImprovedDWA::setParams(const DWAParams& params) {
     footprint_.padding = params_.footprint_padding;
     footprint_.circle_spacing = params_.footprint_circle_spacing;
     footprint_.build();
+    lane_params_ = params_.laneChoice();
     steps_ = std::max(1, static_cast<int>(std::ceil(params_.sim_time / params_.sim_granularity - 1e-9)));
     const std::size_t n_normal = static_cast<std::size_t>(params_.vx_samples) * params_.vth_samples;
     // Normal samples, then the escape and the pass-ahead candidates (one per angular sample).
@@ -217,6 +234,7 @@ void ImprovedDWA::reset() {
   have_projection_ = false;
   last_s_ = 0.0;
   sub_goal_.reset();
+  lane_.reset();
 }
 
 void ImprovedDWA::setPath(const double* path, std::size_t n) {
@@ -225,7 +243,11 @@ void ImprovedDWA::setPath(const double* path, std::size_t n) {
                     (m == 0 || std::memcmp(path_raw_.data(), path, m * sizeof(double)) == 0);
   if (same) return;
   path_raw_.assign(path, path + m);
+  const double s_old = have_projection_ ? last_s_ : 0.0;
   path_.set(path_raw_.data(), n);
+  // A re-plan starts at the robot: a held lane decision moves to the new arc lengths.
+  const PathProjection np = path_.project(ctx_.robot.x, ctx_.robot.y);
+  lane_.rebase(s_old - (np.valid ? np.s : 0.0));
   // A new plan: the sub-goal, projection and progress start over.
   sub_goal_.reset();
   have_projection_ = false;
@@ -251,6 +273,11 @@ double ImprovedDWA::escapeVelocity(double remaining) const {
 
 double ImprovedDWA::lateralThreat(const Pose2D& pose, double v, const Obstacle& o) const {
   if (!o.finite() || !pose.finite()) return 0.0;
+  // A standing object (slower than moving_speed_min: a bin, a parked tractor, whose track
+  // velocity is only the tracker's noise) is no lateral threat: next to the path it makes eq. 10
+  // large through the d_lat floor alone and would hold the robot in a stop forever; the
+  // clearance critic and the blocked-path re-plan deal with it.
+  if (!isMoving(o)) return 0.0;
   const double c = std::cos(pose.yaw), s = std::sin(pose.yaw);
   const double dx = o.x - pose.x, dy = o.y - pose.y;
   const double lx = c * dx + s * dy, ly = -s * dx + c * dy;
@@ -544,7 +571,6 @@ void ImprovedDWA::compute(const DistanceField& field, const GridView& grid, cons
   ctx_.field = &field;
   ctx_.footprint = &footprint_;
   ctx_.obstacles = &obstacles;
-  ctx_.path = &path_;
   ctx_.lookahead = p.lookahead;
   ctx_.max_vel_x = p.max_vel_x;
   ctx_.goal_tolerance = p.xy_goal_tolerance;
@@ -555,11 +581,21 @@ void ImprovedDWA::compute(const DistanceField& field, const GridView& grid, cons
                        : path_.project(pose.x, pose.y);
   have_projection_ = true;
   last_s_ = proj.s;
-  ctx_.robot_projection = proj;
-  out.lateral_error = proj.lateral_error;
-  out.replan_needed = p.use_replan_trigger && replanNeeded(proj, fusion_);
-  ctx_.sub_goal = p.use_rolling_subgoal ? sub_goal_.update(path_, proj, p.lookahead)
-                                        : localGoalInWindow(path_, proj, grid, p.local_goal_margin);
+  // The reference the critics, the sub-goal and the re-plan trigger measure against: the path,
+  // or the path shifted aside for an oncoming track (lane_choice.h).
+  const GlobalPath& ref = p.use_lane_choice && lane_.update(path_, proj.s, obstacles, field, lane_params_).active &&
+                                  lane_.shifted(path_, lane_params_, lane_path_)
+                              ? lane_path_
+                              : path_;
+  const PathProjection rproj = &ref == &path_ ? proj
+                                              : ref.project(pose.x, pose.y, proj.s, fusion_.projection_back_window,
+                                                            fusion_.projection_forward_window);
+  ctx_.path = &ref;
+  ctx_.robot_projection = rproj;
+  out.lateral_error = rproj.lateral_error;
+  out.replan_needed = p.use_replan_trigger && replanNeeded(rproj, fusion_);
+  ctx_.sub_goal = p.use_rolling_subgoal ? sub_goal_.update(ref, rproj, p.lookahead)
+                                        : localGoalInWindow(ref, rproj, grid, p.local_goal_margin);
   out.sub_goal = ctx_.sub_goal;
   for (TrajectoryCritic* c : critics_) c->prepare(ctx_);
 

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "orchard_plugins/distance_field.h"
+#include "orchard_plugins/path_check.h"
 #include "orchard_plugins/grid.h"
 #include "orchard_plugins/path_smoother.h"
 #include "orchard_plugins/pose.h"
@@ -35,7 +36,11 @@ struct AStarParams {
   double l3 = 1.0;                ///< [1/m of path] weight of the clearance penalty P; 0 = traditional A*
   double alpha = 10.0;            ///< [1/m] growth rate of P inside r_safe (eq. 6)
   double r_safe = 0.4;            ///< [m] safety distance of eq. 6 (paper default)
-  double inscribed_radius = 0.25; ///< [m] hard constraint: cells with d < this are never on a path
+  double inscribed_radius = 0.33; ///< [m] hard constraint: cells with d < this are never on a path
+                                  ///< (half width 0.25 + 0.05 to every surface + a lidar cell's spread)
+  double path_check_clearance = 0.3;  ///< [m] blocked-path test (checkPath): a remaining path point
+                                      ///< closer than this to a lethal cell makes the path blocked;
+                                      ///< 0 = off (only lethal cells on the path, the old test)
   bool allow_unknown = true;      ///< unknown (255) cells are traversable (as move_base's global_planner)
   double default_tolerance = 0.0; ///< [m] move_base's: plan to the nearest reachable free cell within it
   bool escape_start = true;       ///< a start cell that is not traversable but not lethal (inscribed,
@@ -112,6 +117,14 @@ class ImprovedAStar {
   /// Plans from start to goal (world frame of `grid`). Never throws for bad input: the status
   /// says what was wrong.
   PlanResult plan(const GridView& grid, const Pose2D& start, const Pose2D& goal);
+
+  /// Would this planner still make `path` on `grid`? checkPathClearance() of the stretch
+  /// [skip, skip + distance] m after the pose nearest to (x, y), against path_check_clearance
+  /// (a little below inscribed_radius, so that a fresh plan is not blocked at once), or, with
+  /// path_check_clearance 0, only points on a lethal cell. The distance field is updated as
+  /// plan() does (cached while the map is unchanged).
+  PathCheckResult checkPath(const GridView& grid, const double* path, std::size_t n, double x, double y,
+                            double skip, double distance);
 
   /// The cached distance field of the last map.
   const DistanceField& distanceField() const { return df_; }

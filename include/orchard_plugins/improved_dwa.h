@@ -15,6 +15,7 @@
 #include "orchard_plugins/fusion.h"
 #include "orchard_plugins/grid.h"
 #include "orchard_plugins/kinematics.h"
+#include "orchard_plugins/lane_choice.h"
 #include "orchard_plugins/obstacle_tracker.h"
 #include "orchard_plugins/pose.h"
 
@@ -86,6 +87,11 @@ struct DWAParams {
   double moving_speed_min = 0.1;      ///< [m/s] slower tracks count as standing for the terminal check
   double prediction_margin_rate = 0.05;  ///< [m/s] growth of that margin with the prediction time (velocity error)
 
+  // --- lane choice for oncoming tracks (lane_choice.h) ---
+  double lane_horizon = 12.0;         ///< [s] an oncoming track meeting the robot within this shifts the reference aside
+  double lane_margin = 0.2;           ///< [m] wanted gap between the footprint's side and the oncoming track's disc
+  double lane_max_offset = 0.6;       ///< [m] largest sideways shift of the reference
+
   // --- adaptive window expansion (escape) ---
   double escape_no_progress_time = 3.0;   ///< [s] without progress before escaping
   double escape_progress_distance = 0.05; ///< [m] path progress that counts
@@ -107,9 +113,12 @@ struct DWAParams {
   bool use_replan_trigger = true;    ///< report re-plan on lateral error or a blocked path
   bool use_terminal_check = true;    ///< a rollout must end where braking or driving on is clear of moving tracks
   bool use_pass_ahead = true;        ///< accelerating candidates when no constant-speed sample is admissible
+  bool use_lane_choice = true;       ///< shift the reference away from an oncoming track's corridor (lane_choice.h)
 
   /// Empty string when consistent, otherwise every problem found.
   std::string validate() const;
+  /// The LaneChoice settings these parameters give (footprint, speeds, lane_* fields).
+  LaneChoiceParams laneChoice() const;
   KinematicLimits limits() const;
   FusionParams fusion() const;
   /// "improved" (the defaults) or "traditional"; false for an unknown name.
@@ -232,6 +241,9 @@ class ImprovedDWA {
   std::vector<double> path_raw_;
   RollingSubGoal sub_goal_;
   CriticContext ctx_;
+  LaneChoice lane_;            // sideways shift of the reference for an oncoming track
+  LaneChoiceParams lane_params_;
+  GlobalPath lane_path_;       // the shifted reference while lane_ is active
 
   // Scratch (sized once per parameter set; no allocation in the hot loop).
   std::vector<TrajPose> buffer_;       // all rollouts of a sampling pass

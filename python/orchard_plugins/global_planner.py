@@ -221,6 +221,18 @@ class ImprovedAStar:
             raise PlanningError(raw.status.name, raw.message, raw)
         return PlanResult(raw)
 
+    def check_path(self, costmap, path, pose, distance: float, skip: float = 0.0):
+        """Would this planner still make ``path`` (N, 3) on ``costmap``? The ``distance`` m of it
+        that start ``skip`` m after the pose nearest to ``pose`` (x, y[, yaw]) must keep
+        ``inscribed_radius`` (less half a cell) from every lethal cell; returns the core's
+        PathCheckResult (``.blocked``, ``.blocked_s``, ``.min_clearance``)."""
+        if not isinstance(costmap, Costmap):
+            raise TypeError(f"costmap must be a Costmap, got {type(costmap).__name__}")
+        p = _pose3(tuple(pose)[:2] + (0.0,), "pose")
+        arr = np.ascontiguousarray(np.asarray(path, dtype=float).reshape(-1, 3))
+        return self._planner.check_path(costmap.costs, costmap.resolution, costmap.origin, arr, p[0], p[1],
+                                        float(skip), float(distance))
+
     @property
     def distance_field(self):
         """The planner's cached DistanceField (of the last map planned on)."""

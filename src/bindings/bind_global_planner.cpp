@@ -88,6 +88,8 @@ void defineGlobalPlanner(py::module& m) {
       .def_readwrite("alpha", &AStarParams::alpha, "[1/m] growth rate of P inside r_safe")
       .def_readwrite("r_safe", &AStarParams::r_safe, "[m] safety distance of eq. 6")
       .def_readwrite("inscribed_radius", &AStarParams::inscribed_radius, "[m] hard clearance floor")
+      .def_readwrite("path_check_clearance", &AStarParams::path_check_clearance,
+                     "[m] blocked-path test clearance (check_path); 0 = lethal cells only")
       .def_readwrite("allow_unknown", &AStarParams::allow_unknown, "unknown cells are traversable")
       .def_readwrite("default_tolerance", &AStarParams::default_tolerance, "[m] goal tolerance")
       .def_readwrite("escape_start", &AStarParams::escape_start,
@@ -151,6 +153,18 @@ void defineGlobalPlanner(py::module& m) {
       .def_readonly("smoothing", &PlanResult::smoothing)
       .def("ok", &PlanResult::ok);
 
+  py::class_<PathCheckResult>(m, "PathCheckResult", "Outcome of ImprovedAStar.check_path")
+      .def_readonly("blocked", &PathCheckResult::blocked)
+      .def_readonly("blocked_s", &PathCheckResult::blocked_s, "[m] along the path from the robot's nearest pose")
+      .def_readonly("blocked_x", &PathCheckResult::blocked_x, "[m]")
+      .def_readonly("blocked_y", &PathCheckResult::blocked_y, "[m]")
+      .def_readonly("min_clearance", &PathCheckResult::min_clearance, "[m]")
+      .def_readonly("checked", &PathCheckResult::checked)
+      .def("__repr__", [](const PathCheckResult& r) {
+        return "PathCheckResult(blocked=" + std::string(r.blocked ? "True" : "False") +
+               ", blocked_s=" + std::to_string(r.blocked_s) + ", min_clearance=" + std::to_string(r.min_clearance) + ")";
+      });
+
   py::class_<ImprovedAStar>(m, "ImprovedAStar", "8-connected improved A* (eq. 5-6) + eq. 7 smoothing")
       .def(py::init<const AStarParams&>(), py::arg("params") = AStarParams())
       .def_property(
@@ -173,6 +187,23 @@ void defineGlobalPlanner(py::module& m) {
           },
           py::arg("costs"), py::arg("resolution"), py::arg("origin"), py::arg("start"), py::arg("goal"),
           "Plans on a 2-D uint8 cost array (rows = y); never raises for a bad start/goal/map: see status.")
+      .def(
+          "check_path",
+          [](ImprovedAStar& self, const py::array& costs, double resolution, Origin origin,
+             const py::array_t<double, py::array::c_style | py::array::forcecast>& path, double x, double y,
+             double skip, double distance) {
+            if (path.size() != 0 && (path.ndim() != 2 || path.shape(1) != 3))
+              throw py::value_error("path must be an (n, 3) array of (x, y, yaw)");
+            const GridView g = gridFromArray(costs, resolution, origin);
+            const std::size_t n = path.size() == 0 ? 0 : static_cast<std::size_t>(path.shape(0));
+            const double* p = path.data();
+            py::gil_scoped_release nogil;
+            return self.checkPath(g, p, n, x, y, skip, distance);
+          },
+          py::arg("costs"), py::arg("resolution"), py::arg("origin"), py::arg("path"), py::arg("x"), py::arg("y"),
+          py::arg("skip"), py::arg("distance"),
+          "Would this planner still make `path`: every point of the stretch [skip, skip + distance] m after "
+          "the pose nearest (x, y) at least path_check_clearance from a lethal cell (0: not on a lethal cell)?")
       .def_property_readonly("distance_field", &ImprovedAStar::distanceField, py::return_value_policy::reference_internal)
       .def_property_readonly("memory_bytes", &ImprovedAStar::memoryBytes)
       .def_property_readonly("heap_peak", &ImprovedAStar::heapPeak)

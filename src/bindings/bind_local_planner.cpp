@@ -319,6 +319,9 @@ void defineLocalPlanner(py::module& m) {
       .def_readwrite("obstacle_margin", &DWAParams::obstacle_margin, "[m] added to a moving track's radius (size / velocity error)")
       .def_readwrite("moving_speed_min", &DWAParams::moving_speed_min, "[m/s] slower tracks count as standing for the terminal check")
       .def_readwrite("prediction_margin_rate", &DWAParams::prediction_margin_rate, "[m/s] growth of that margin with the prediction time (velocity error)")
+      .def_readwrite("lane_horizon", &DWAParams::lane_horizon, "[s] an oncoming track meeting the robot within this shifts the reference aside")
+      .def_readwrite("lane_margin", &DWAParams::lane_margin, "[m] wanted gap between the footprint's side and the oncoming track's disc")
+      .def_readwrite("lane_max_offset", &DWAParams::lane_max_offset, "[m] largest sideways shift of the reference")
       .def_readwrite("escape_no_progress_time", &DWAParams::escape_no_progress_time, "[s] without progress before escaping")
       .def_readwrite("escape_progress_distance", &DWAParams::escape_progress_distance, "[m] path progress that counts")
       .def_readwrite("escape_braking_distance", &DWAParams::escape_braking_distance, "[m] max braking distance of the escape velocity")
@@ -335,6 +338,7 @@ void defineLocalPlanner(py::module& m) {
       .def_readwrite("use_replan_trigger", &DWAParams::use_replan_trigger, "report re-plan on lateral error or a blocked path")
       .def_readwrite("use_terminal_check", &DWAParams::use_terminal_check, "a rollout must end where braking or driving on is clear of moving tracks")
       .def_readwrite("use_pass_ahead", &DWAParams::use_pass_ahead, "accelerating candidates when no constant-speed sample is admissible")
+      .def_readwrite("use_lane_choice", &DWAParams::use_lane_choice, "shift the reference away from an oncoming track's corridor")
       .def("validate", &DWAParams::validate, "Empty string when consistent, else the problems")
       .def_static(
           "preset",

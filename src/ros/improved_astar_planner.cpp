@@ -43,6 +43,7 @@ AStarParams loadParams(const ros::NodeHandle& nh) {
   loadParam(nh, "inscribed_radius", p.inscribed_radius);
   loadParam(nh, "allow_unknown", p.allow_unknown);
   loadParam(nh, "default_tolerance", p.default_tolerance);
+  loadParam(nh, "path_check_clearance", p.path_check_clearance);
   loadParam(nh, "escape_start", p.escape_start);
   std::string h = heuristicName(p.heuristic);
   nh.param("heuristic", h, h);

@@ -69,6 +69,9 @@ DWAParams loadDWAParams(const ros::NodeHandle& nh) {
   ORCHARD_LOAD(p, obstacle_margin);
   ORCHARD_LOAD(p, moving_speed_min);
   ORCHARD_LOAD(p, prediction_margin_rate);
+  ORCHARD_LOAD(p, lane_horizon);
+  ORCHARD_LOAD(p, lane_margin);
+  ORCHARD_LOAD(p, lane_max_offset);
   ORCHARD_LOAD(p, escape_no_progress_time);
   ORCHARD_LOAD(p, escape_progress_distance);
   ORCHARD_LOAD(p, escape_braking_distance);
@@ -83,6 +86,7 @@ DWAParams loadDWAParams(const ros::NodeHandle& nh) {
   ORCHARD_LOAD(p, use_window_expansion);
   ORCHARD_LOAD(p, use_terminal_check);
   ORCHARD_LOAD(p, use_pass_ahead);
+  ORCHARD_LOAD(p, use_lane_choice);
   ORCHARD_LOAD(p, use_rotate_in_place);
   ORCHARD_LOAD(p, use_replan_trigger);
   return p;
@@ -134,6 +138,7 @@ const char* heuristicName(Heuristic h) {
 // lists name every Params field.
 #define ORCHARD_ASTAR_CONFIG_FIELDS(X)                                                          \
   X(l1) X(l2) X(l3) X(alpha) X(r_safe) X(inscribed_radius) X(allow_unknown) X(default_tolerance) \
+  X(path_check_clearance)                                                                       \
   X(escape_start) X(lethal_cost) X(max_expansions) X(smooth) X(resample_step)                   \
   X(corner_fraction) X(max_corner_cut)
 #define ORCHARD_DWA_CONFIG_FIELDS(X)                                                            \
@@ -148,11 +153,12 @@ const char* heuristicName(Heuristic h) {
   X(threat_warn_off) X(threat_stop_on) X(threat_stop_off) X(threat_hold_time) X(threat_range)   \
   X(threat_horizon) X(threat_min_lateral) X(warn_speed_ratio) X(emergency_decel)                \
   X(obstacle_margin) X(moving_speed_min) X(prediction_margin_rate)                              \
+  X(lane_horizon) X(lane_margin) X(lane_max_offset)                                             \
   X(escape_no_progress_time) X(escape_progress_distance) X(escape_braking_distance)             \
   X(escape_min_vel) X(escape_hold_time) X(rotate_heading_threshold) X(rotate_exit_threshold)    \
   X(use_rolling_subgoal) X(use_path_alignment) X(use_conflict_cone) X(use_lateral_braking)      \
   X(use_window_expansion) X(use_rotate_in_place) X(use_replan_trigger) X(use_terminal_check)    \
-  X(use_pass_ahead)
+  X(use_pass_ahead) X(use_lane_choice)
 
 // dynamic_reconfigure's int_t is a 32-bit int: max_expansions (int64) is clamped into it.
 #define ORCHARD_TO_CONFIG(field) c.field = static_cast<decltype(c.field)>(p.field);

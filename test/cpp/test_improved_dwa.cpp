@@ -102,6 +102,25 @@ TEST(ImprovedDWA, LateralThreatEq10) {
   EXPECT_NEAR(dwa.lateralThreat(Pose2D(0, 0, a), 0.3, r), 0.2 / 0.45, 1e-12);
 }
 
+TEST(ImprovedDWA, StandingObjectWithTrackerNoiseIsNoLateralThreat) {
+  // A parked bin 1.5 m ahead next to the path whose track carries the tracker's velocity noise
+  // (0.05 m/s sideways, below moving_speed_min 0.1 m/s): the d_lat floor alone would make
+  // T = 0.05 / 0.05 = 1 (an emergency stop, forever). It is a static obstacle: T = 0.
+  Scene s;
+  ImprovedDWA dwa;
+  const Obstacle bin(1.5, 0.35, 0.0, -0.05, 0.17);
+  EXPECT_EQ(dwa.lateralThreat(Pose2D(0, 0, 0), 0.3, bin), 0.0);
+  std::vector<Obstacle> obs{bin};
+  for (int k = 0; k < 5; ++k) {
+    DWAResult r;
+    dwa.compute(s.grid, Pose2D(0, 0, 0), 0.3, 0.0, s.path.data(), s.n(), obs, r);
+    ASSERT_NE(r.mode, DWAMode::kStop) << k << ": " << r.reason;
+    ASSERT_EQ(r.threat, 0.0);
+  }
+  // Walking at 0.2 m/s it is a threat again.
+  EXPECT_GT(dwa.lateralThreat(Pose2D(0, 0, 0), 0.3, Obstacle(1.5, 0.6, 0.0, -0.2, 0.17)), 0.0);
+}
+
 TEST(ImprovedDWA, WarnThenStopWithHysteresis) {
   Scene s;
   DWAParams p;  // warn 0.25 / 0.15, stop 0.6 / 0.4, hold 0.5 s

@@ -8,7 +8,7 @@ import numpy.typing
 import typing
 from . import rplidar
 from . import base
-__all__: list[str] = ['AStarParams', 'COST_FREE', 'COST_INSCRIBED', 'COST_LETHAL', 'COST_UNKNOWN', 'DWAParams', 'DWAResult', 'DistanceField', 'DynamicWindow', 'FusionParams', 'GlobalPath', 'Heuristic', 'ImprovedAStar', 'ImprovedDWA', 'InflationParams', 'KinematicLimits', 'Obstacle', 'ObstacleTracker', 'ObstacleTrackerParams', 'PathPoint', 'PathProjection', 'PlanResult', 'PlanStatus', 'RollingSubGoal', 'SmoothStats', 'SmootherParams', 'TrackerResult', 'WheelCommandStatus', 'WheelSpeeds', 'base', 'braking_distance', 'dynamic_window', 'goal_reached', 'inflate_costs', 'integrate_arc', 'integrate_wheel_travel', 'plan_status_name', 'propagate', 'replan_needed', 'rplidar', 'simplify_path', 'smooth_path', 'twist_from_wheel_speeds', 'wheel_speeds_from_twist']
+__all__: list[str] = ['AStarParams', 'COST_FREE', 'COST_INSCRIBED', 'COST_LETHAL', 'COST_UNKNOWN', 'DWAParams', 'DWAResult', 'DistanceField', 'DynamicWindow', 'FusionParams', 'GlobalPath', 'Heuristic', 'ImprovedAStar', 'ImprovedDWA', 'InflationParams', 'KinematicLimits', 'Obstacle', 'ObstacleTracker', 'ObstacleTrackerParams', 'PathCheckResult', 'PathPoint', 'PathProjection', 'PlanResult', 'PlanStatus', 'RollingSubGoal', 'SmoothStats', 'SmootherParams', 'TrackerResult', 'WheelCommandStatus', 'WheelSpeeds', 'base', 'braking_distance', 'dynamic_window', 'goal_reached', 'inflate_costs', 'integrate_arc', 'integrate_wheel_travel', 'plan_status_name', 'propagate', 'replan_needed', 'rplidar', 'simplify_path', 'smooth_path', 'twist_from_wheel_speeds', 'wheel_speeds_from_twist']
 class DistanceField:
     """
     Exact Euclidean distance [m] of every cell centre to the nearest obstacle cell centre (Felzenszwalb-Huttenlocher), cached by content.
@@ -277,6 +277,14 @@ class AStarParams:
     def corner_fraction(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def path_check_clearance(self) -> float:
+        """
+        [m] blocked-path test clearance (check_path); 0 = lethal cells only
+        """
+    @path_check_clearance.setter
+    def path_check_clearance(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def default_tolerance(self) -> float:
         """
         [m] goal tolerance
@@ -456,6 +464,38 @@ class SmoothStats:
     @property
     def vertices(self) -> int:
         ...
+class PathCheckResult:
+    """
+    Outcome of ImprovedAStar.check_path
+    """
+    def __repr__(self) -> str:
+        ...
+    @property
+    def blocked(self) -> bool:
+        ...
+    @property
+    def blocked_s(self) -> float:
+        """
+        [m] along the path from the robot's nearest pose
+        """
+    @property
+    def blocked_x(self) -> float:
+        """
+        [m]
+        """
+    @property
+    def blocked_y(self) -> float:
+        """
+        [m]
+        """
+    @property
+    def checked(self) -> int:
+        ...
+    @property
+    def min_clearance(self) -> float:
+        """
+        [m]
+        """
 class PlanResult:
     """
     Outcome of ImprovedAStar.plan
@@ -523,6 +563,10 @@ class ImprovedAStar:
     def plan(self, costs: numpy.ndarray, resolution: typing.SupportsFloat | typing.SupportsIndex, origin: tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex], start: tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex], goal: tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex]) -> PlanResult:
         """
         Plans on a 2-D uint8 cost array (rows = y); never raises for a bad start/goal/map: see status.
+        """
+    def check_path(self, costs: numpy.ndarray, resolution: typing.SupportsFloat | typing.SupportsIndex, origin: tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex], path: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], x: typing.SupportsFloat | typing.SupportsIndex, y: typing.SupportsFloat | typing.SupportsIndex, skip: typing.SupportsFloat | typing.SupportsIndex, distance: typing.SupportsFloat | typing.SupportsIndex) -> PathCheckResult:
+        """
+        Would this planner still make `path`: every point of the stretch [skip, skip + distance] m after the pose nearest (x, y) at least path_check_clearance from a lethal cell (0: not on a lethal cell)?
         """
     @property
     def distance_field(self) -> DistanceField:
@@ -1167,6 +1211,38 @@ class DWAParams:
         """
     @use_pass_ahead.setter
     def use_pass_ahead(self, arg0: bool) -> None:
+        ...
+    @property
+    def lane_horizon(self) -> float:
+        """
+        [s] an oncoming track meeting the robot within this shifts the reference aside
+        """
+    @lane_horizon.setter
+    def lane_horizon(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def lane_margin(self) -> float:
+        """
+        [m] wanted gap between the footprint's side and the oncoming track's disc
+        """
+    @lane_margin.setter
+    def lane_margin(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def lane_max_offset(self) -> float:
+        """
+        [m] largest sideways shift of the reference
+        """
+    @lane_max_offset.setter
+    def lane_max_offset(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def use_lane_choice(self) -> bool:
+        """
+        shift the reference away from an oncoming track's corridor
+        """
+    @use_lane_choice.setter
+    def use_lane_choice(self, arg0: bool) -> None:
         ...
     @property
     def use_terminal_check(self) -> bool:

@@ -277,9 +277,21 @@ class NavCore:
         cell): an obstacle the map did not have, or seen only after the plan was made.
 
         The plan is sampled every quarter cell, so a one-cell obstacle line (the face of an
-        object the laser sees) between two plan poses is not stepped over."""
+        object the laser sees) between two plan poses is not stepped over.
+
+        With the planner's ``path_check_clearance`` > 0 (the improved preset) the test is the
+        planner's own (``ImprovedAStar.check_path``, the same as the simulator's): a point of
+        that stretch within ``path_check_clearance`` of a lethal cell, where the planner would not
+        make the path now (an object beside the plan that the robot does not fit past)."""
         if self.path is None or len(self.path) == 0:
             return False
+        cm = self.costmaps
+        skip = math.hypot(*cm.footprint_half)  # the robot's own cells (cleared by the footprint)
+        if self.astar.params.path_check_clearance > 0.0:
+            if skip >= distance:
+                return False
+            master = gp.Costmap(cm.master(), cm.res, cm.origin)
+            return bool(self.astar.check_path(master, self.path, pose, distance - skip, skip).blocked)
         p = self.path[:, :2]
         i = int(np.argmin((p[:, 0] - pose[0]) ** 2 + (p[:, 1] - pose[1]) ** 2))
         p = p[i:]
@@ -287,8 +299,6 @@ class NavCore:
         s = np.concatenate([[0.0], np.cumsum(seg)])
         if s[-1] <= 0.0:
             return False
-        cm = self.costmaps
-        skip = math.hypot(*cm.footprint_half)  # the robot's own cells (cleared by the footprint)
         if skip >= min(distance, s[-1]):
             return False
         q = np.arange(skip, min(distance, s[-1]), 0.25 * cm.res)

@@ -184,6 +184,15 @@ class DefaultPlanners:
             raise PlanFailed(str(getattr(e, "status", "planning_error")), str(e)) from e
         return _as_path(res)
 
+    def check_path(self, master_costmap, path, pose, distance: float, skip: float):
+        """The global planner's blocked-path test (``ImprovedAStar.check_path``) of the path
+        stretch [skip, skip + distance] m ahead of ``pose`` on the un-inflated master costmap:
+        True when the planner would no longer make it; None when the planner's
+        ``path_check_clearance`` is 0 (the test is off: the caller checks lethal cells)."""
+        if self.global_planner.params.path_check_clearance <= 0.0:
+            return None
+        return bool(self.global_planner.check_path(master_costmap, path, pose, distance, skip).blocked)
+
     def track(self, scan, sensor_pose, static_costmap):
         tracks = self.tracker.update(scan.ranges, scan.angle_min, scan.angle_increment,
                                      tuple(map(float, sensor_pose)), scan.stamp, static_costmap)

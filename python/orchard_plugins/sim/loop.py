@@ -20,7 +20,7 @@ from typing import List, Optional
 
 import numpy as np
 
-from ._deps import DefaultPlanners, LocalCommand, PlanFailed
+from ._deps import DefaultPlanners, LocalCommand, PlanFailed, make_costmap
 from .costmaps import OrchardCostmaps
 from .episode import EpisodeConfig, EpisodeLog
 from .collision import step_clearances
@@ -248,15 +248,11 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
         # ---- a failed plan is retried (move_base's planner_frequency), then patience runs out
         if plan_fail_since is not None and t - last_plan_t >= config.replan_min_interval_s:
             try_plan(t, est)
-        # ---- blocked path: remaining path cells lethal in the global costmap (which changes
-        # only when a scan came in)
+        # ---- blocked path (the global costmap changes only when a scan came in): the global
+        # planner's own test (a remaining path point within its path_check_clearance of a
+        # lethal cell: it would not make this path now), else remaining path cells lethal
         if sensed and path is not None and t - last_plan_t >= config.replan_min_interval_s:
-            i0 = _nearest_index(path, est)
-            rest = path[i0:]
-            if config.lookahead_check_m is not None:
-                seg = np.hypot(*np.diff(rest[:, :2], axis=0).T).cumsum() if len(rest) > 1 else np.zeros(0)
-                rest = rest[:1 + int(np.searchsorted(seg, config.lookahead_check_m))]
-            if cms.lethal_along(rest[:, :2]).any():
+            if _path_blocked(P, cms, path, est, config.lookahead_check_m, math.hypot(hl, hw)):
                 try_plan(t, est)
 
         # ---- local planner (no plan to the current waypoint yet: stand still, as move_base)
@@ -338,6 +334,24 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
         laser_mount=(config.lidar.mount_x, config.lidar.mount_y, config.lidar.mount_yaw),
         plan_name=config.plan_name)
     return log
+
+
+def _path_blocked(P, cms, path: np.ndarray, est, lookahead_check_m: Optional[float], skip: float) -> bool:
+    """The blocked-path test of the current path from the estimated pose: the planners'
+    ``check_path`` (beyond the robot's own footprint, ``skip`` m) where they have one and it is
+    on, else a lethal master cell on a remaining path pose."""
+    check = getattr(P, "check_path", None)
+    if check is not None:
+        dist = math.inf if lookahead_check_m is None else float(lookahead_check_m)
+        res = check(make_costmap(cms.master(), cms.res, cms.origin), path, est, min(dist, 1e6), skip)
+        if res is not None:
+            return res
+    i0 = _nearest_index(path, est)
+    rest = path[i0:]
+    if lookahead_check_m is not None:
+        seg = np.hypot(*np.diff(rest[:, :2], axis=0).T).cumsum() if len(rest) > 1 else np.zeros(0)
+        rest = rest[:1 + int(np.searchsorted(seg, lookahead_check_m))]
+    return bool(cms.lethal_along(rest[:, :2]).any())
 
 
 def _compose(a: np.ndarray, b: np.ndarray) -> np.ndarray:

@@ -1,0 +1,74 @@
+// Lane choice for an oncoming person: a decision over the next several seconds, longer than the
+// DWA's rollout. A tracked obstacle walking toward the robot along the path is predicted to the
+// meeting; the robot's reference (the path the heading, path-distance and alignment critics and
+// the re-plan trigger measure against) is shifted sideways, away from the predicted corridor of
+// the track, to the side with room in the local costmap, before the meeting and until the
+// track is past. So the path critics stop pulling the robot back into the person's lane while
+// the person is there, and the robot moves over early enough (the rollout alone sees the person
+// only 2 s ahead, too late to change lanes at walking speeds). Velocity obstacles and TEB's
+// homotopy classes make the same choice (which side to pass on) ahead of the local optimisation.
+#pragma once
+
+#include <cmath>
+#include <vector>
+
+#include "orchard_plugins/distance_field.h"
+#include "orchard_plugins/fusion.h"
+#include "orchard_plugins/obstacle_tracker.h"
+
+namespace orchard_plugins {
+
+/// Settings of LaneChoice (the DWAParams lane_* fields).
+struct LaneChoiceParams {
+  double horizon = 12.0;       ///< [s] oncoming tracks that meet the robot within this are passed aside
+  double margin = 0.2;         ///< [m] wanted gap between the footprint's side and the track's disc
+  double max_offset = 0.6;     ///< [m] largest sideways shift of the reference
+  double half_width = 0.27;    ///< [m] footprint half width plus padding
+  double static_clearance = 0.33;  ///< [m] the shifted reference keeps this from lethal cells
+  double speed_min = 0.1;      ///< [m/s] slower tracks are not oncoming walkers
+  double nominal_speed = 0.3;  ///< [m/s] the robot's speed for the meeting prediction
+  double ramp_length = 1.5;    ///< [m] the shift grows from 0 to full over this much path
+  double pass_length = 1.0;    ///< [m] the full shift lasts this far past the track, then ramps back
+};
+
+/// Chooses and holds a sideways shift of the reference path for the oncoming track that meets
+/// the robot first. Stateful: the side chosen for a track is kept while that track is active.
+class LaneChoice {
+ public:
+  struct Decision {
+    bool active = false;
+    double offset = 0.0;     ///< [m] full shift, + to the left of the path's direction
+    double s_start = 0.0;    ///< [m] arc length where the ramp in starts
+    double s_end = 0.0;      ///< [m] arc length where the full shift ends (ramp out after it)
+    double t_meet = 0.0;     ///< [s] predicted time to the meeting
+    int track = -1;          ///< index of the track in the input
+  };
+
+  void reset();
+  /// A new path whose arc length is the old one's minus ds (a re-plan from the robot's pose):
+  /// the held decision keeps its place along the ground.
+  void rebase(double ds) {
+    if (!d_.active || !std::isfinite(ds)) return;
+    d_.s_start -= ds;
+    d_.s_end -= ds;
+  }
+  /// One decision for the robot at arc length s_robot on `path`; `field` is the local costmap's
+  /// distance field (the room on either side is looked up there).
+  const Decision& update(const GlobalPath& path, double s_robot, const std::vector<Obstacle>& tracks,
+                         const DistanceField& field, const LaneChoiceParams& p);
+  const Decision& decision() const { return d_; }
+  /// Shift [m] at arc length s under the current decision (0 when inactive).
+  double offsetAt(double s, const LaneChoiceParams& p) const;
+  /// `path` with every pose moved sideways by offsetAt(s) (into `out`); false when inactive.
+  bool shifted(const GlobalPath& path, const LaneChoiceParams& p, GlobalPath& out);
+
+ private:
+  double room(const GlobalPath& path, double s0, double s1, double side, const DistanceField& field,
+              const LaneChoiceParams& p) const;
+  Decision d_;
+  int side_ = 0;          ///< held side (-1 right, +1 left) of the held track
+  int held_id_ = -2;      ///< track id the side is held for
+  std::vector<double> buf_;
+};
+
+}  // namespace orchard_plugins

@@ -1,0 +1,127 @@
+#include "orchard_plugins/lane_choice.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace orchard_plugins {
+
+void LaneChoice::reset() {
+  d_ = Decision();
+  side_ = 0;
+  held_id_ = -2;
+}
+
+double LaneChoice::room(const GlobalPath& path, double s0, double s1, double side, const DistanceField& field,
+                        const LaneChoiceParams& p) const {
+  // Largest shift (0.05 m steps) toward `side` at which every sample of [s0, s1] keeps the
+  // static clearance; shifts must be reachable through smaller ones (no jumping over a trunk).
+  double best = 0.0;
+  const double step = 0.05;
+  for (double off = step; off <= p.max_offset + 1e-9; off += step) {
+    for (double s = s0; s <= s1 + 1e-9; s += 0.1) {
+      const PathPoint q = path.at(s);
+      const double nx = -std::sin(q.tangent_yaw), ny = std::cos(q.tangent_yaw);
+      if (field.distanceAt(q.x + side * off * nx, q.y + side * off * ny) < p.static_clearance) return best;
+    }
+    best = off;
+  }
+  return best;
+}
+
+const LaneChoice::Decision& LaneChoice::update(const GlobalPath& path, double s_robot,
+                                               const std::vector<Obstacle>& tracks, const DistanceField& field,
+                                               const LaneChoiceParams& p) {
+  Decision best;
+  best.t_meet = 1e300;
+  double best_lat = 0.0;
+  if (!path.empty() && std::isfinite(s_robot)) {
+    for (std::size_t i = 0; i < tracks.size(); ++i) {
+      const Obstacle& o = tracks[i];
+      if (!o.finite()) continue;
+      const double speed = std::hypot(o.vx, o.vy);
+      if (speed < p.speed_min) continue;
+      const PathProjection pr = path.project(o.x, o.y, s_robot, 0.5, p.horizon * (p.nominal_speed + 1.0) + 2.0);
+      if (!pr.valid || pr.s <= s_robot) continue;
+      const double tx = std::cos(pr.tangent_yaw), ty = std::sin(pr.tangent_yaw);
+      const double along = o.vx * tx + o.vy * ty;  // < 0: toward the robot
+      if (along > -p.speed_min) continue;
+      // Mostly along the path (a walker, not a crosser: those the DWA's threat logic handles).
+      if (std::fabs(along) < 0.7 * speed) continue;
+      const double reach = p.half_width + o.radius + p.margin;
+      if (std::fabs(pr.lateral_error) > reach + p.max_offset) continue;  // far enough aside already
+      const double t_meet = (pr.s - s_robot) / (p.nominal_speed - along);
+      if (t_meet > p.horizon || t_meet >= best.t_meet) continue;
+      best.active = true;
+      best.t_meet = t_meet;
+      best.track = static_cast<int>(i);
+      best.s_end = pr.s + p.pass_length;
+      best_lat = pr.lateral_error;
+    }
+  }
+  if (!best.active) {
+    // The track passed (or is lost): the shift ramps out behind the held end.
+    if (d_.active && s_robot > d_.s_end + p.ramp_length) reset();
+    else if (d_.active) d_.track = -1;
+    return d_;
+  }
+  const Obstacle& o = tracks[static_cast<std::size_t>(best.track)];
+  const double reach = p.half_width + o.radius + p.margin;
+  // The robot must pass the track's predicted lateral position with `reach` between centres.
+  const double need_right = std::min(0.0, best_lat - reach);  // shift (<= 0) to pass on the right
+  const double need_left = std::max(0.0, best_lat + reach);   // shift (>= 0) to pass on the left
+  const double s0 = s_robot + 0.3, s1 = s_robot + 1.6;        // within the local costmap
+  const double room_r = room(path, s0, s1, -1.0, field, p), room_l = room(path, s0, s1, 1.0, field, p);
+  const bool fits_r = -need_right <= room_r + 1e-9, fits_l = need_left <= room_l + 1e-9;
+  int side;
+  const int id = o.id >= 0 ? o.id : -1;
+  // The side held for this track is kept while it fits, or while the other side does not fit
+  // either, or when the meeting is too close to change lanes (flip-flopping mid-pass is worse
+  // than a tight pass).
+  const bool held = held_id_ == id && side_ != 0;
+  const bool fits_held = side_ < 0 ? fits_r : fits_l, fits_other = side_ < 0 ? fits_l : fits_r;
+  if (held && (fits_held || !fits_other || best.t_meet < 4.0)) side = side_;
+  else if (fits_r && fits_l) side = (-need_right <= need_left) ? -1 : 1;  // the smaller move
+  else if (fits_r) side = -1;
+  else if (fits_l) side = 1;
+  else side = (room_r - (-need_right) >= room_l - need_left) ? -1 : 1;    // the side short by less
+  const double off = side < 0 ? -std::min(-need_right, room_r) : std::min(need_left, room_l);
+  const bool same = d_.active && held_id_ == id && side_ == side;
+  best.offset = off;
+  best.s_start = same ? d_.s_start : s_robot;
+  if (same && std::fabs(off) < std::fabs(d_.offset)) best.offset = d_.offset;  // never shrink mid-pass
+  d_ = best;
+  side_ = side;
+  held_id_ = id;
+  return d_;
+}
+
+double LaneChoice::offsetAt(double s, const LaneChoiceParams& p) const {
+  if (!d_.active || d_.offset == 0.0) return 0.0;
+  const double ramp = std::max(p.ramp_length, 1e-3);
+  auto smooth = [](double u) {
+    u = std::min(1.0, std::max(0.0, u));
+    return u * u * (3.0 - 2.0 * u);
+  };
+  double f = smooth((s - d_.s_start) / ramp);
+  if (s > d_.s_end) f = std::min(f, 1.0 - smooth((s - d_.s_end) / ramp));
+  return d_.offset * f;
+}
+
+bool LaneChoice::shifted(const GlobalPath& path, const LaneChoiceParams& p, GlobalPath& out) {
+  if (!d_.active || d_.offset == 0.0 || path.size() < 2) return false;
+  const auto& xs = path.xs();
+  const auto& ys = path.ys();
+  const auto& s = path.arcLengths();
+  buf_.resize(3 * xs.size());
+  for (std::size_t i = 0; i < xs.size(); ++i) {
+    const double yaw = path.segmentYaw(i == 0 ? 0 : i - 1);
+    const double off = offsetAt(s[i], p);
+    buf_[3 * i] = xs[i] - off * std::sin(yaw);
+    buf_[3 * i + 1] = ys[i] + off * std::cos(yaw);
+    buf_[3 * i + 2] = i + 1 == xs.size() ? path.goalYaw() : yaw;
+  }
+  out.set(buf_.data(), xs.size());
+  return true;
+}
+
+}  // namespace orchard_plugins

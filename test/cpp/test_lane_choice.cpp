@@ -1,0 +1,132 @@
+// Lane choice (lane_choice.h): an oncoming walker beside the path shifts the reference to the
+// free side before the meeting, holds it until the walker is past, picks the other side when
+// the free one has no room, and ignores crossers, standing objects and tracks far aside. Wired
+// into the DWA: the robot moves away from the walker's lane seconds before the rollout sees it.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "dwa_test_scene.h"
+#include "orchard_plugins/improved_dwa.h"
+#include "orchard_plugins/lane_choice.h"
+
+using namespace orchard_plugins;
+using test_support::Scene;
+
+namespace {
+// An alley along +x: trunk rows (lethal lines) at y = +-1 over a 4 x 4 m window at the origin.
+struct Alley {
+  std::vector<std::uint8_t> cells = std::vector<std::uint8_t>(80 * 80, 0);
+  GridView grid;
+  DistanceField field;
+  GlobalPath path;
+  explicit Alley(double wall_left = 1.0, double wall_right = -1.0) {
+    grid = GridView(cells.data(), 80, 80, 0.05, -2.0, -2.0);
+    for (int ix = 0; ix < 80; ++ix)
+      for (int iy = 0; iy < 80; ++iy) {
+        const double y = -2.0 + (iy + 0.5) * 0.05;
+        if (y >= wall_left || y <= wall_right) cells[static_cast<std::size_t>(iy * 80 + ix)] = cost::kLethal;
+      }
+    field.update(grid);
+    std::vector<double> p;
+    for (int i = 0; i <= 400; ++i) {
+      p.push_back(-2.0 + 0.05 * i);
+      p.push_back(0.0);
+      p.push_back(0.0);
+    }
+    path.set(p.data(), p.size() / 3);
+  }
+};
+Obstacle walker(double x, double y, double vx) {
+  Obstacle o(x, y, vx, 0.0, 0.25);
+  o.id = 7;
+  return o;
+}
+}  // namespace
+
+TEST(LaneChoice, OncomingWalkerOnTheLeftShiftsTheReferenceRight) {
+  Alley a;
+  LaneChoice lc;
+  LaneChoiceParams p;
+  // Robot at s = 2 (x = 0); walker 5 m ahead, 0.4 m left, walking toward the robot at 0.4 m/s.
+  const auto& d = lc.update(a.path, 2.0, {walker(5.0, 0.4, -0.4)}, a.field, p);
+  ASSERT_TRUE(d.active);
+  EXPECT_LT(d.offset, 0.0);  // to the right
+  // Gap between the centres: half width + radius + margin.
+  EXPECT_NEAR(0.4 - d.offset, p.half_width + 0.25 + p.margin, 1e-9);
+  EXPECT_NEAR(d.t_meet, 5.0 / 0.7, 1e-6);
+  // The shift ramps in from the robot and lasts past the walker.
+  EXPECT_NEAR(lc.offsetAt(2.0, p), 0.0, 1e-12);
+  EXPECT_NEAR(lc.offsetAt(2.0 + p.ramp_length, p), d.offset, 1e-12);
+  EXPECT_NEAR(lc.offsetAt(7.0 + 0.5 * p.pass_length, p), d.offset, 1e-12);
+  EXPECT_NEAR(lc.offsetAt(7.0 + p.pass_length + p.ramp_length + 0.1, p), 0.0, 1e-12);
+  GlobalPath shifted;
+  ASSERT_TRUE(lc.shifted(a.path, p, shifted));
+  EXPECT_NEAR(shifted.project(2.0, 0.0).distance, 0.0, 0.02);
+  EXPECT_NEAR(shifted.at(6.0).y, d.offset, 0.02);
+}
+
+TEST(LaneChoice, NoRoomOnTheFreeSidePassesOnTheOther) {
+  // A wall 0.5 m right of the path: the shifted reference cannot go right; walker at -0.1.
+  Alley a(1.5, -0.5);
+  LaneChoice lc;
+  LaneChoiceParams p;
+  const auto& d = lc.update(a.path, 2.0, {walker(5.0, -0.1, -0.4)}, a.field, p);
+  ASSERT_TRUE(d.active);
+  EXPECT_GT(d.offset, 0.0);
+}
+
+TEST(LaneChoice, HoldsTheSideUntilThePassThenRampsOut) {
+  Alley a;
+  LaneChoice lc;
+  LaneChoiceParams p;
+  const double off = lc.update(a.path, 2.0, {walker(5.0, 0.05, -0.4)}, a.field, p).offset;
+  // The walker drifts over the centre line: the chosen side is kept.
+  for (int k = 0; k < 10; ++k) {
+    const auto& d = lc.update(a.path, 2.0 + 0.03 * k, {walker(5.0 - 0.07 * k, 0.05 - 0.01 * k, -0.4)}, a.field, p);
+    ASSERT_TRUE(d.active);
+    ASSERT_EQ(std::signbit(d.offset), std::signbit(off)) << k;
+  }
+  // Walker gone (behind the robot): the held shift stays until its end, then resets.
+  EXPECT_TRUE(lc.update(a.path, 4.0, {}, a.field, p).active);
+  EXPECT_FALSE(lc.update(a.path, 30.0, {}, a.field, p).active);
+}
+
+TEST(LaneChoice, CrossersStandingObjectsAndFarTracksAreIgnored) {
+  Alley a;
+  LaneChoice lc;
+  LaneChoiceParams p;
+  Obstacle crosser(3.0, 0.8, 0.0, -0.3, 0.2);
+  Obstacle standing(3.0, 0.3, -0.03, 0.0, 0.2);
+  Obstacle same_way(3.0, 0.3, 0.4, 0.0, 0.25);
+  Obstacle far(20.0, 0.3, -0.4, 0.0, 0.25);      // meets the robot after the horizon
+  Obstacle aside(5.0, 1.8, -0.4, 0.0, 0.25);     // already far enough aside
+  EXPECT_FALSE(lc.update(a.path, 2.0, {crosser, standing, same_way, far, aside}, a.field, p).active);
+}
+
+TEST(LaneChoice, DWAMovesAsideBeforeTheRolloutSeesTheWalker) {
+  // Walker 4.5 m ahead at 0.35 m left, 0.4 m/s toward the robot: beyond the 2 s rollout (with
+  // the robot at 0.3 m/s they close 1.4 m in 2 s). With lane choice the robot steers right at
+  // once; without it, it keeps to the path.
+  Scene s;
+  std::vector<Obstacle> obs{walker(4.5, 0.35, -0.4)};
+  DWAParams on;
+  DWAParams off;
+  off.use_lane_choice = false;
+  ImprovedDWA with(on), without(off);
+  double y_with = 0.0, y_without = 0.0;
+  DWAResult r1, r2;
+  with.compute(s.grid, Pose2D(0, 0, 0), 0.3, 0.0, s.path.data(), s.n(), obs, r1);
+  without.compute(s.grid, Pose2D(0, 0, 0), 0.3, 0.0, s.path.data(), s.n(), obs, r2);
+  ASSERT_FALSE(r1.trajectory.empty());
+  ASSERT_FALSE(r2.trajectory.empty());
+  y_with = r1.trajectory.back().y;
+  y_without = r2.trajectory.back().y;
+  EXPECT_LT(r1.w, 0.0) << r1.reason;  // turning right, away from the walker
+  EXPECT_LT(y_with, y_without - 0.02);
+  EXPECT_NE(r1.mode, DWAMode::kReplan);  // the shift is not a lateral error
+  DWAParams trad;
+  ASSERT_TRUE(DWAParams::preset("traditional", trad));
+  EXPECT_FALSE(trad.use_lane_choice);
+}
