@@ -282,7 +282,8 @@ class NavCore:
         With the planner's ``path_check_clearance`` > 0 (the improved preset) the test is the
         planner's own (``ImprovedAStar.check_path``, the same as the simulator's): a point of
         that stretch within ``path_check_clearance`` of a lethal cell, where the planner would not
-        make the path now (an object beside the plan that the robot does not fit past)."""
+        make the path now (an object beside the plan that the robot does not fit past); the
+        cells of moving tracks are left out (``OrchardCostmaps.master_without_movers``)."""
         if self.path is None or len(self.path) == 0:
             return False
         cm = self.costmaps
@@ -290,7 +291,7 @@ class NavCore:
         if self.astar.params.path_check_clearance > 0.0:
             if skip >= distance:
                 return False
-            master = gp.Costmap(cm.master(), cm.res, cm.origin)
+            master = gp.Costmap(cm.master_without_movers(self.tracks), cm.res, cm.origin)
             return bool(self.astar.check_path(master, self.path, pose, distance - skip, skip).blocked)
         p = self.path[:, :2]
         i = int(np.argmin((p[:, 0] - pose[0]) ** 2 + (p[:, 1] - pose[1]) ** 2))

@@ -215,6 +215,32 @@ class OrchardCostmaps:
         costs, origin = self.local_window(pose)
         return make_costmap(costs, self.res, origin)
 
+    def master_without_movers(self, tracks, speed_min: float = 0.1, margin: float = 0.3) -> np.ndarray:
+        """The master grid with the obstacle-layer cells within ``radius + margin`` of every
+        track moving at least ``speed_min`` [m/s] freed (the static layer kept): the grid the
+        blocked-path test reads. A person walking the alley marks a trail of lethal cells that
+        the local planner deals with; re-planning the global path around them every second is a
+        re-planning storm, not a re-route. ``tracks``: objects with x, y, vx, vy, radius."""
+        m = self.master()
+        if not self.spec.global_obstacle_layer:
+            return m
+        h, w = m.shape
+        for o in tracks or ():
+            x, y, vx, vy, r = (float(o.x), float(o.y), float(o.vx), float(o.vy), float(o.radius))
+            if not all(math.isfinite(v) for v in (x, y, vx, vy, r)) or math.hypot(vx, vy) < speed_min:
+                continue
+            rr = r + margin
+            i0, i1 = max(int((x - rr - self.origin[0]) / self.res), 0), min(int((x + rr - self.origin[0]) / self.res) + 1, w)
+            j0, j1 = max(int((y - rr - self.origin[1]) / self.res), 0), min(int((y + rr - self.origin[1]) / self.res) + 1, h)
+            if i0 >= i1 or j0 >= j1:
+                continue
+            xs = self.origin[0] + (np.arange(i0, i1) + 0.5) * self.res - x
+            ys = self.origin[1] + (np.arange(j0, j1) + 0.5) * self.res - y
+            near = xs[None, :] ** 2 + ys[:, None] ** 2 <= rr * rr
+            sub = m[j0:j1, i0:i1]
+            sub[near] = self.static[j0:j1, i0:i1][near]
+        return m
+
     def lethal_along(self, xy: np.ndarray) -> np.ndarray:
         """True for each point (K, 2) whose master cell is lethal (the blocked-path test);
         points off the map are not lethal."""

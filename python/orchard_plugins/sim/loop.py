@@ -252,7 +252,7 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
         # planner's own test (a remaining path point within its path_check_clearance of a
         # lethal cell: it would not make this path now), else remaining path cells lethal
         if sensed and path is not None and t - last_plan_t >= config.replan_min_interval_s:
-            if _path_blocked(P, cms, path, est, config.lookahead_check_m, math.hypot(hl, hw)):
+            if _path_blocked(P, cms, path, est, config.lookahead_check_m, math.hypot(hl, hw), tracks):
                 try_plan(t, est)
 
         # ---- local planner (no plan to the current waypoint yet: stand still, as move_base)
@@ -336,14 +336,17 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
     return log
 
 
-def _path_blocked(P, cms, path: np.ndarray, est, lookahead_check_m: Optional[float], skip: float) -> bool:
+def _path_blocked(P, cms, path: np.ndarray, est, lookahead_check_m: Optional[float], skip: float,
+                  tracks=()) -> bool:
     """The blocked-path test of the current path from the estimated pose: the planners'
-    ``check_path`` (beyond the robot's own footprint, ``skip`` m) where they have one and it is
-    on, else a lethal master cell on a remaining path pose."""
+    ``check_path`` (beyond the robot's own footprint, ``skip`` m; the cells of moving tracks
+    left out, ``OrchardCostmaps.master_without_movers``) where they have one and it is on, else
+    a lethal master cell on a remaining path pose."""
     check = getattr(P, "check_path", None)
     if check is not None:
         dist = math.inf if lookahead_check_m is None else float(lookahead_check_m)
-        res = check(make_costmap(cms.master(), cms.res, cms.origin), path, est, min(dist, 1e6), skip)
+        grid = cms.master_without_movers(tracks)
+        res = check(make_costmap(grid, cms.res, cms.origin), path, est, min(dist, 1e6), skip)
         if res is not None:
             return res
     i0 = _nearest_index(path, est)
