@@ -63,7 +63,7 @@ TEST(LaneChoice, OncomingWalkerOnTheLeftShiftsTheReferenceRight) {
   EXPECT_NEAR(lc.offsetAt(7.0 + p.pass_length + p.ramp_length + 0.1, p), 0.0, 1e-12);
   GlobalPath shifted;
   ASSERT_TRUE(lc.shifted(a.path, p, shifted));
-  EXPECT_NEAR(shifted.project(2.0, 0.0).distance, 0.0, 0.02);
+  EXPECT_NEAR(shifted.project(0.0, 0.0).distance, 0.0, 0.02);  // s = 2 is x = 0: the ramp starts at the robot
   EXPECT_NEAR(shifted.at(6.0).y, d.offset, 0.02);
 }
 

@@ -288,11 +288,13 @@ class NavCore:
             return False
         cm = self.costmaps
         skip = math.hypot(*cm.footprint_half)  # the robot's own cells (cleared by the footprint)
-        if self.astar.params.path_check_clearance > 0.0:
-            if skip >= distance:
+        clear = self.astar.params.path_check_clearance
+        if clear > 0.0:
+            # the robot's own cells are within the clearance of the path up to skip + clear ahead
+            if skip + clear >= distance:
                 return False
             master = gp.Costmap(cm.master_without_movers(self.tracks), cm.res, cm.origin)
-            return bool(self.astar.check_path(master, self.path, pose, distance - skip, skip).blocked)
+            return bool(self.astar.check_path(master, self.path, pose, distance - skip - clear, skip + clear).blocked)
         p = self.path[:, :2]
         i = int(np.argmin((p[:, 0] - pose[0]) ** 2 + (p[:, 1] - pose[1]) ** 2))
         p = p[i:]

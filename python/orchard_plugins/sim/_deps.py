@@ -188,10 +188,12 @@ class DefaultPlanners:
         """The global planner's blocked-path test (``ImprovedAStar.check_path``) of the path
         stretch [skip, skip + distance] m ahead of ``pose`` on the un-inflated master costmap:
         True when the planner would no longer make it; None when the planner's
-        ``path_check_clearance`` is 0 (the test is off: the caller checks lethal cells)."""
-        if self.global_planner.params.path_check_clearance <= 0.0:
+        ``path_check_clearance`` is 0 (the test is off: the caller checks lethal cells). The
+        clearance is added to ``skip``: cells under the robot's own footprint never count."""
+        c = self.global_planner.params.path_check_clearance
+        if c <= 0.0:
             return None
-        return bool(self.global_planner.check_path(master_costmap, path, pose, distance, skip).blocked)
+        return bool(self.global_planner.check_path(master_costmap, path, pose, distance, skip + c).blocked)
 
     def track(self, scan, sensor_pose, static_costmap):
         tracks = self.tracker.update(scan.ranges, scan.angle_min, scan.angle_increment,
