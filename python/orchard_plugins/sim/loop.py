@@ -21,7 +21,7 @@ from typing import Callable, List, Optional
 
 import numpy as np
 
-from ._deps import DefaultPlanners, LocalCommand, PlanFailed, smooth_joined_path, tracker_param_default
+from ._deps import DefaultPlanners, LocalCommand, PlanFailed, make_costmap, smooth_joined_path, tracker_param_default
 from .costmaps import OrchardCostmaps
 from .episode import EpisodeConfig, EpisodeLog
 from .ground_truth import GroundTruthPerception
@@ -322,15 +322,11 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
         # ---- a failed plan is retried (move_base's planner_frequency), then patience runs out
         if plan_fail_since is not None and t - last_plan_t >= config.replan_min_interval_s:
             try_plan(t, est)
-        # ---- blocked path: remaining path cells lethal in the global costmap (which changes
-        # only when a scan came in)
+        # ---- blocked path (the global costmap changes only when a scan came in): the global
+        # planner's own test (a remaining path point within its path_check_clearance of a
+        # lethal cell: it would not make this path now), else remaining path cells lethal
         if sensed and path is not None and t - last_plan_t >= config.replan_min_interval_s:
-            i0 = _nearest_index(path, est)
-            rest = path[i0:]
-            if config.lookahead_check_m is not None:
-                seg = np.hypot(*np.diff(rest[:, :2], axis=0).T).cumsum() if len(rest) > 1 else np.zeros(0)
-                rest = rest[:1 + int(np.searchsorted(seg, config.lookahead_check_m))]
-            if cms.lethal_along(rest[:, :2]).any():
+            if _path_blocked(P, cms, path, est, config.lookahead_check_m, math.hypot(hl, hw), tracks):
                 try_plan(t, est)
 
         # ---- local planner (no plan to the current waypoint yet: stand still, as move_base)
@@ -420,6 +416,27 @@ def _max_track_radius(planner_params: Optional[dict]) -> float:
     if "max_cluster_radius" in tr:
         return float(tr["max_cluster_radius"])
     return float(tracker_param_default("max_cluster_radius"))
+
+
+def _path_blocked(P, cms, path: np.ndarray, est, lookahead_check_m: Optional[float], skip: float,
+                  tracks=()) -> bool:
+    """The blocked-path test of the current path from the estimated pose: the planners'
+    ``check_path`` (beyond the robot's own footprint, ``skip`` m; the cells of moving tracks
+    left out, ``OrchardCostmaps.master_without_movers``) where they have one and it is on, else
+    a lethal master cell on a remaining path pose."""
+    check = getattr(P, "check_path", None)
+    if check is not None:
+        dist = math.inf if lookahead_check_m is None else float(lookahead_check_m)
+        grid = cms.master_without_movers(tracks)
+        res = check(make_costmap(grid, cms.res, cms.origin), path, est, min(dist, 1e6), skip)
+        if res is not None:
+            return res
+    i0 = _nearest_index(path, est)
+    rest = path[i0:]
+    if lookahead_check_m is not None:
+        seg = np.hypot(*np.diff(rest[:, :2], axis=0).T).cumsum() if len(rest) > 1 else np.zeros(0)
+        rest = rest[:1 + int(np.searchsorted(seg, lookahead_check_m))]
+    return bool(cms.lethal_along(rest[:, :2]).any())
 
 
 def _compose(a: np.ndarray, b: np.ndarray) -> np.ndarray:
