@@ -74,7 +74,8 @@ def test_analyze_out_on_a_file_is_one_line(bag, tmp_path, capsys):
     target = tmp_path / "taken"
     target.write_text("a file\n")
     assert cli_main(["analyze", str(bag), "--out", str(target), "--no-progress", "--no-plots"]) == 2
-    assert f"cannot write the report into {target}" in one_line_error(capsys)
+    # found before the bag is read (the up-front --out check), in one line naming the path
+    assert f"--out {target}: is a file, not a folder" in one_line_error(capsys)
 
 
 def test_map_file_not_utf8_names_the_file(tmp_path, bag, capsys):
