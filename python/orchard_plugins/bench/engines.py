@@ -1,8 +1,8 @@
 """Where episodes run: the local process pool (default) or a Ray cluster (``--ray ADDRESS``).
 
-An engine takes a list of :class:`~.runner.Task` and yields ``(index, EpisodeResult)`` as each
+An engine takes a list of :class:`~.task.Task` and yields ``(index, EpisodeResult)`` as each
 episode finishes, in any order. Every engine runs the same function
-(:func:`~.runner.run_task`) on the same task, and an episode is deterministic for its seed, so
+(:func:`~.task.run_task`) on the same task, and an episode is deterministic for its seed, so
 the per-episode figures do not depend on the engine (only the wall-clock figures such as the
 decision time do).
 
@@ -39,7 +39,7 @@ class LocalEngine:
         self._pool = None
 
     def run(self, tasks: Sequence, worker_error) -> Iterator[Tuple[int, object]]:
-        from .runner import run_task
+        from .task import run_task
 
         if self.jobs == 1:
             for i, task in enumerate(tasks):
@@ -170,7 +170,7 @@ class RayEngine:
 
 
 def _ray_task(task):
-    from .runner import run_task
+    from .task import run_task
 
     return run_task(task)
 

@@ -14,44 +14,16 @@ finished with ``partial=True`` instead of losing it.
 from __future__ import annotations
 
 import time
-import traceback
 from dataclasses import dataclass, field
 from typing import Any, Callable, Dict, List, Optional, Sequence
 
 from tqdm import tqdm
 
 from .scenario import Scenario
+from .task import EpisodeResult, Task, run_task, worker_error as _worker_error
 
 __all__ = ["Task", "EpisodeResult", "BenchResult", "run_task", "run_tasks", "run_benchmark",
            "scenario_tasks", "collect", "select_configs"]
-
-
-@dataclass
-class EpisodeResult:
-    """One episode: its figures (with seed, outcome, cause), an optional trace for plots, the
-    per-cycle decision times (ms), the bag written for it, if any, and its wall-clock and CPU
-    time (s) in the worker."""
-
-    config: str
-    seed: int
-    figures: Dict[str, Any]
-    trace: Optional[Dict[str, Any]] = None
-    decision_ms: Any = None
-    bag: Optional[str] = None
-    wall_s: float = 0.0
-    cpu_s: float = 0.0
-
-
-@dataclass(frozen=True)
-class Task:
-    """One episode to run: configuration ``config`` of ``scenario`` with ``seed``."""
-
-    scenario: Scenario
-    config: str
-    seed: int
-    bag: Optional[str] = None
-    keep_trace: bool = False
-    planners: Optional[Callable] = None
 
 
 @dataclass
@@ -80,34 +52,6 @@ def select_configs(scenario: Scenario, names: Optional[Sequence[str]]) -> List[s
         raise ValueError(f"{scenario.source}: configs: no configuration named "
                          f"{', '.join(unknown)} (the file has {', '.join(scenario.configs)})")
     return list(names)
-
-
-def run_task(task: Task) -> EpisodeResult:
-    """Run one episode (in whatever process the engine chose)."""
-    from . import sim_adapter
-
-    start, cpu = time.perf_counter(), time.process_time()
-    try:
-        figures, trace, decision_ms, bag = sim_adapter.run_one(
-            task.scenario, task.config, task.seed, bag_path=task.bag, keep_trace=task.keep_trace,
-            planners=task.planners)
-    except Exception as exc:  # the episode is reported with its cause, never dropped
-        last = traceback.extract_tb(exc.__traceback__)[-1]
-        figures = sim_adapter.error_figures(
-            f"error:{type(exc).__name__}: {exc} ({last.filename.rsplit('/', 1)[-1]}:"
-            f"{last.lineno})")
-        trace, decision_ms, bag = None, None, None
-    figures = {"seed": int(task.seed), **figures}
-    return EpisodeResult(task.config, int(task.seed), figures, trace, decision_ms, bag,
-                         time.perf_counter() - start, time.process_time() - cpu)
-
-
-def _worker_error(task: Task, exc: BaseException) -> EpisodeResult:
-    from . import sim_adapter
-
-    figures = {"seed": int(task.seed), **sim_adapter.error_figures(
-        f"error:worker:{type(exc).__name__}: {exc}")}
-    return EpisodeResult(task.config, int(task.seed), figures)
 
 
 def _from_record(rec: Dict[str, Any]) -> EpisodeResult:
