@@ -25,9 +25,11 @@ __all__ = ["NavParams", "GoalCheck", "NavCore", "PlanningGate", "footprint_half_
 
 #: ROS-only keys of ~ImprovedDWAPlanner/ (adapter settings, not DWAParams fields).
 DWA_ADAPTER_KEYS = ("odom_topic", "laser_topics", "map_topic", "scan_timeout",
-                    "plan_retransform_distance", "plan_retransform_angle", "publish_markers")
-#: ROS-only keys of ~ImprovedAStarPlanner/.
-ASTAR_ADAPTER_KEYS = ("publish_clearance",)
+                    "plan_retransform_distance", "plan_retransform_angle", "publish_markers",
+                    "footprint_from_costmap")
+#: ROS-only keys of ~ImprovedAStarPlanner/ (footprint_from_costmap: the move_base plugins read
+#: costmap_2d's footprint; this node has its own costmaps, built from its own parameters).
+ASTAR_ADAPTER_KEYS = ("publish_clearance", "footprint_from_costmap")
 
 
 @dataclass
@@ -293,7 +295,13 @@ class NavCore:
             # the robot's own cells are within the clearance of the path up to skip + clear ahead
             if skip + clear >= distance:
                 return False
-            master = gp.Costmap(cm.master_without_movers(self.tracks), cm.res, cm.origin)
+            # Only the window that can hold the checked stretch and every lethal cell within
+            # `clear` of it (the stretch is at most `distance` of path from the pose nearest the
+            # robot, 1 m of slack for the lateral error): the planner's distance field of a
+            # 200 x 100 m map costs ~170 ms, of this window well under 1 ms, with the same answer.
+            grid, origin = _window(cm.master_without_movers(self.tracks), cm.res, cm.origin,
+                                   pose, distance + max(clear, self.astar.params.inscribed_radius) + 1.0)
+            master = gp.Costmap(grid, cm.res, origin)
             return bool(self.astar.check_path(master, self.path, pose, distance - skip - clear, skip + clear).blocked)
         p = self.path[:, :2]
         i = int(np.argmin((p[:, 0] - pose[0]) ** 2 + (p[:, 1] - pose[1]) ** 2))
@@ -319,3 +327,17 @@ class NavCore:
         self.costmaps.clear_footprint(tuple(pose))
         local = self.costmaps.local_costmap(tuple(pose))
         return self.dwa.compute(local, tuple(pose), tuple(velocity), self.path, self.tracks)
+
+
+def _window(grid: np.ndarray, res: float, origin, center, half: float):
+    """The cells of ``grid`` within ``half`` metres (a square) of ``center``, and its origin."""
+    h, w = grid.shape
+    n = int(math.ceil(half / res))
+    ci = int(math.floor((center[0] - origin[0]) / res))
+    cj = int(math.floor((center[1] - origin[1]) / res))
+    i0, i1 = max(ci - n, 0), min(ci + n + 1, w)
+    j0, j1 = max(cj - n, 0), min(cj + n + 1, h)
+    if i0 >= i1 or j0 >= j1:     # the robot is off the map: check it all
+        return grid, (origin[0], origin[1])
+    return (np.ascontiguousarray(grid[j0:j1, i0:i1]),
+            (origin[0] + i0 * res, origin[1] + j0 * res))
