@@ -31,8 +31,10 @@ def test_inflation_consistent_with_r_safe_and_footprint():
     circumscribed = max(math.hypot(x, y) for x, y in c["footprint"])
     infl = c["inflation_layer"]["inflation_radius"]
     assert infl >= r_safe and infl >= circumscribed
-    assert math.isclose(inscribed, min(max(abs(p[1]) for p in c["footprint"]),
-                                       max(abs(p[0]) for p in c["footprint"])))
+    # the A*'s hard constraint is the footprint's inscribed radius plus a margin (0.05 m to
+    # every surface and a cell's spread), and inside r_safe, where the eq. 6 penalty works
+    footprint_inscribed = min(max(abs(p[1]) for p in c["footprint"]), max(abs(p[0]) for p in c["footprint"]))
+    assert footprint_inscribed <= inscribed < r_safe
 
 
 def test_costmaps_frames_and_layers():

@@ -384,8 +384,9 @@ def test_parameters_by_name_and_unknown_names():
     d = _core.AStarParams()
     assert {n: getattr(d, n) for n in ("l1", "l2", "l3", "alpha", "r_safe", "inscribed_radius",
                                        "default_tolerance")} == {
-        "l1": 1.0, "l2": 1.0, "l3": 1.0, "alpha": 10.0, "r_safe": 0.4, "inscribed_radius": 0.25,
+        "l1": 1.0, "l2": 1.0, "l3": 1.0, "alpha": 10.0, "r_safe": 0.4, "inscribed_radius": 0.33,
         "default_tolerance": 0.0}
+    assert trad.inscribed_radius == 0.25   # the baseline keeps the footprint's half width
 
 
 def test_result_fields_and_caching(lattice):

@@ -72,4 +72,4 @@ def test_catkin_make_builds_the_package(tmp_path):
         gen = subprocess.run(["bash", "-c", f"source devel/setup.bash && {sys.executable} -c '{script}'"],
                              cwd=tmp_path, env=env, capture_output=True, text=True, timeout=120)
         assert gen.returncode == 0, gen.stdout + gen.stderr
-        assert gen.stdout.split() == ["16", "63"], gen.stdout
+        assert gen.stdout.split() == ["18", "67"], gen.stdout  # fields of the two .cfg files
