@@ -45,6 +45,11 @@ class Launch:
         return self.log_path.read_text(errors="replace")[-4000:]
 
     def stop(self):
+        # roslaunch starts every node in a session of its own, so a roslaunch killed before it
+        # has shut its nodes down leaves them running on the session's roscore, where they
+        # would feed the next test (a blocked-alley simulator's tractor seen in another
+        # world): the nodes are collected first and killed after.
+        nodes = _children(self.proc.pid)
         if self.proc.poll() is None:
             os.killpg(self.proc.pid, signal.SIGINT)
             try:
@@ -52,7 +57,25 @@ class Launch:
             except subprocess.TimeoutExpired:
                 os.killpg(self.proc.pid, signal.SIGKILL)
                 self.proc.wait()
+        for pid in nodes:
+            try:
+                os.kill(pid, signal.SIGKILL)
+            except (ProcessLookupError, PermissionError):
+                pass
         self.log.close()
+
+
+def _children(pid):
+    """PIDs of the processes whose parent is `pid` (from /proc)."""
+    out = []
+    for stat in pathlib.Path("/proc").glob("[0-9]*/stat"):
+        try:
+            fields = stat.read_text().rsplit(")", 1)[1].split()
+        except (OSError, IndexError):
+            continue
+        if int(fields[1]) == pid:
+            out.append(int(stat.parent.name))
+    return out
 
 
 class Robot:
