@@ -262,7 +262,7 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
         est = robot.localize(dt_c) if k > 0 else est
         start_state = (robot.pose.copy(), (robot.enc_v, robot.enc_w), (robot.true_v, robot.true_w))
         # ---- sensing: scans completed since the last cycle (perception "ground_truth": the
-        # true obstacle states instead, every cycle; the scans are still cast and recorded)
+        # true obstacle states instead, every cycle; scans are cast only to be recorded)
         if truth is not None:
             tracks = truth.update(t, _compose(robot.pose[None, :], lidar_mount[None, :])[0])
         for sc in ([] if truth is not None else pending_scans):
@@ -371,7 +371,11 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
             hist.add(tp + dt_p, robot.pose)
             odom_hist.add(tp + dt_p, robot.odom)
             while next_scan + lidar.spec.period <= tp + dt_p + 1e-9:
-                pending_scans.append(lidar.scan(next_scan, hist.at, s_discs, s_boxes, obstacles))
+                # with ground-truth perception a scan is only recorded (for the bag): not cast
+                # unless it is (ray casting is most of an episode's CPU time; the lidar's noise
+                # stream is its own, so nothing else changes)
+                if truth is None or record:
+                    pending_scans.append(lidar.scan(next_scan, hist.at, s_discs, s_boxes, obstacles))
                 next_scan += lidar.spec.period
         times = t + dt_p * np.arange(1, n_sub + 1)
         ct, co, names = step_clearances(steps, times, world.trunks, obj_discs, obj_disc_ids, s_boxes,
