@@ -35,9 +35,11 @@ if(NOT DEFINED SKBUILD_PROJECT_NAME AND NOT ORCHARD_NO_ROS)
 endif()
 
 # ---------------------------------------------------------------------------------------------
-# The ROS-free core: every .cpp directly in src/ is core by definition (adapters are in src/ros,
+# The ROS-free core: every .cpp directly in src/ and in src/critics (the DWA's score terms, one a
+# file) and src/dwa (the parts of the DWA's cycle) is core by definition (adapters are in src/ros,
 # bindings in src/bindings), so the glob cannot pull in a ROS file.
-file(GLOB ORCHARD_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+file(GLOB ORCHARD_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/src/critics/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/src/dwa/*.cpp)
 add_library(orchard_core STATIC ${ORCHARD_CORE_SOURCES})
 target_include_directories(orchard_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

@@ -1,64 +1,10 @@
-#include "orchard_plugins/dwa_critics.h"
+#include "orchard_plugins/critics/clearance_critic.h"
 
 #include <algorithm>
 #include <cmath>
 
 namespace orchard_plugins {
 
-namespace {
-constexpr double kPi = 3.141592653589793;
-}
-
-// ------------------------------------------------------------------------------------------
-const PathProjection& CriticContext::endProjection(const Trajectory& t) const {
-  if (!t.projected) {
-    const TrajPose& e = t.end();
-    // The end pose is at most max_vel_x * horizon from the robot: search that much around it
-    // (plus a margin for the robot's own lateral offset).
-    const double reach = rollout_reach + 0.5;
-    t.end_projection = path->project(e.x, e.y, robot_projection.s, reach, reach);
-    t.projected = true;
-  }
-  return t.end_projection;
-}
-
-// ------------------------------------------------------------------------------------------
-double HeadingCritic::score(const Trajectory& traj, const CriticContext& ctx) {
-  const TrajPose& e = traj.end();
-  double gx = ctx.sub_goal.x, gy = ctx.sub_goal.y;
-  if (rolling) {
-    const PathProjection& pr = ctx.endProjection(traj);
-    const PathPoint g = ctx.path->at(pr.s + ctx.lookahead);
-    gx = g.x;
-    gy = g.y;
-  }
-  const double dx = gx - e.x, dy = gy - e.y;
-  if (dx * dx + dy * dy < ctx.goal_tolerance * ctx.goal_tolerance) return 0.0;
-  // Angle between (c, s) and (dx, dy) without an atan2 of the difference.
-  const double cross = e.c * dy - e.s * dx, dot = e.c * dx + e.s * dy;
-  return std::fabs(std::atan2(cross, dot)) / kPi;
-}
-
-double VelocityCritic::score(const Trajectory& traj, const CriticContext& ctx) {
-  const double vmax = ctx.max_vel_x > 0.0 ? ctx.max_vel_x : 1.0;
-  if (target_vel > 0.0) return std::min(1.0, std::fabs(traj.v - target_vel) / vmax);
-  return std::min(1.0, std::max(0.0, (vmax - traj.v) / vmax));
-}
-
-double PathDistanceCritic::score(const Trajectory& traj, const CriticContext& ctx) {
-  const PathProjection& pr = ctx.endProjection(traj);
-  if (!pr.valid) return 1.0;
-  return std::min(pr.distance, scale) / scale;
-}
-
-double PathAlignmentCritic::score(const Trajectory& traj, const CriticContext& ctx) {
-  const PathProjection& pr = ctx.endProjection(traj);
-  if (!pr.valid) return 1.0;
-  const double err = std::fabs(normalizeAngle(traj.end().yaw - pr.tangent_yaw));
-  return std::min(1.0, err / (0.5 * kPi));
-}
-
-// ------------------------------------------------------------------------------------------
 void ClearanceCritic::prepare(const CriticContext& ctx) {
   field_ = ctx.field;
   fp_ = ctx.footprint;

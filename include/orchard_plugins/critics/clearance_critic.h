@@ -1,0 +1,67 @@
+#pragma once
+
+#include <vector>
+
+#include "orchard_plugins/critics/trajectory_critic.h"
+
+namespace orchard_plugins {
+
+/// Clearance (eq. 8, eq. 9): rejects a trajectory whose footprint touches a lethal cell of the
+/// local costmap or a tracked obstacle at the same future time (constant-velocity prediction);
+/// otherwise the worst pose's cost 1 - clearance / range, where range is
+///  - `clearance_cap` for every obstacle (traditional), or with the conflict cone
+///  - forward conflict (|bearing| <= conflict_angle): forward_clearance + closing_gain * closing
+///    speed (the safety distance grows with the closing speed),
+///  - lateral obstacle (a trunk beside the alley): lateral_clearance (more tolerant).
+/// With `terminal_check`, a trajectory is also rejected when neither continuation is clear of the
+/// moving tracks (speed >= moving_speed_min) up to terminal_horizon: braking at brake_decel after
+/// one control period and standing, or the whole rollout then driving on straight at its end
+/// speed. A robot that brakes in a crosser's lane is hit even when the crosser arrives after the
+/// rollout's horizon (the failure of a plain DWA: it stops in the lane and the crosser walks
+/// into it); this check keeps only commands after which stopping, or going on, stays clear.
+class ClearanceCritic : public TrajectoryCritic {
+ public:
+  bool use_conflict_cone = false;
+  double clearance_cap = 0.6;        ///< [m] traditional range
+  double conflict_angle = 0.5236;    ///< [rad] half-angle of the forward cone (30 deg)
+  double forward_clearance = 0.5;    ///< [m] forward range at zero closing speed
+  double closing_gain = 1.0;         ///< [s] extra range per m/s of closing speed
+  double lateral_clearance = 0.1;    ///< [m] lateral range
+  bool reject_only = false;          ///< escape scoring: only reject, cost 0
+  bool terminal_check = false;       ///< check the continuations after the rollout (see above)
+  double terminal_horizon = 6.0;     ///< [s] from now: how far the continuations are checked
+  double brake_decel = 1.0;          ///< [m/s^2] braking of the stop continuation
+  double commit_time = 0.1;          ///< [s] the command runs this long before braking could start
+  double moving_speed_min = 0.1;     ///< [m/s] tracks at least this fast are "moving"
+  double moving_margin = 0.0;        ///< [m] added to a moving track's radius
+  double moving_margin_rate = 0.0;   ///< [m/s] and this much per second of prediction
+
+  const char* name() const override { return "clearance"; }
+  bool canReject() const override { return true; }
+  void prepare(const CriticContext& ctx) override;
+  double score(const Trajectory& traj, const CriticContext& ctx) override;
+  /// Smallest footprint clearance [m] of the last scored trajectory (static and dynamic).
+  double lastMinClearance() const { return last_min_clearance_; }
+  /// [m] footprint clearance of one pose against the static field (negative = collision).
+  double staticClearance(const TrajPose& p, int* circle = nullptr) const;
+
+ private:
+  double interpolate(double wx, double wy) const;
+  double rangeFor(double ux, double uy, const TrajPose& p, double closing) const;
+  /// False when neither continuation after the trajectory's end is clear of the moving tracks.
+  bool terminalSafe(const Trajectory& traj) const;
+
+  const DistanceField* field_ = nullptr;
+  const Footprint* fp_ = nullptr;
+  const float* d_ = nullptr;
+  int width_ = 0, height_ = 0;
+  double inv_res_ = 20.0, ox_ = 0.0, oy_ = 0.0;
+  double cos_cone_ = 0.866;
+  double max_range_ = 0.6;
+  double robot_speed_ = 0.0;
+  std::vector<Obstacle> dyn_;  // obstacles that can reach the robot within the horizon
+  std::vector<char> moving_;   // per dyn_ entry: fast enough for the margin and terminal check
+  double last_min_clearance_ = 0.0;
+};
+
+}  // namespace orchard_plugins
