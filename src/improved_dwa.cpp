@@ -9,18 +9,6 @@
 
 namespace orchard_plugins {
 
-namespace {
-inline TrajPose makePose(const Pose2D& p) {
-  TrajPose t;
-  t.x = p.x;
-  t.y = p.y;
-  t.yaw = p.yaw;
-  t.c = std::cos(p.yaw);
-  t.s = std::sin(p.yaw);
-  return t;
-}
-}  // namespace
-
 ImprovedDWA::ImprovedDWA(const DWAParams& params) { setParams(params); }
 
 std::string ImprovedDWA::setParams(const DWAParams& params) {
@@ -141,7 +129,7 @@ void ImprovedDWA::compute(const DistanceField& field, const GridView& grid, cons
   cycle(field, grid, pose, v, w, path, n_path, obstacles, out);
 
   if (!obstacle_report.clean()) out.reason += (out.reason.empty() ? "" : "; ") + obstacle_report.note();
-  if (out.trajectory.empty() && pose.finite()) out.trajectory.push_back(makePose(pose));
+  if (out.trajectory.empty() && pose.finite()) out.trajectory.push_back(toTrajPose(pose));
   out.compute_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
@@ -160,7 +148,7 @@ void ImprovedDWA::cycle(const DistanceField& field, const GridView& grid, const 
   // Fusion with the global path: projection, lateral error, sub-goal, re-plan trigger.
   const PathProjection proj = followPath(field, grid, pose, v, w, obstacles, out);
   // The robot already in collision: nothing is safe to command.
-  const TrajPose cur = makePose(pose);
+  const TrajPose cur = toTrajPose(pose);
   if (inCollision(cur, obstacles, out)) return;
   const DynamicWindow win = dynamicWindow(v, w, limits_, p.controller_period);
   out.window = win;

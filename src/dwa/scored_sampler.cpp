@@ -5,18 +5,6 @@
 
 namespace orchard_plugins {
 
-namespace {
-inline TrajPose makePose(const Pose2D& p) {
-  TrajPose t;
-  t.x = p.x;
-  t.y = p.y;
-  t.yaw = p.yaw;
-  t.c = std::cos(p.yaw);
-  t.s = std::sin(p.yaw);
-  return t;
-}
-}  // namespace
-
 void ScoredSampler::configure(const DWAParams& p, int steps) {
   params_ = p;
   generator_.configure(p.sim_granularity, steps);
@@ -167,7 +155,7 @@ int ScoredSampler::sampleAndScore(double v0, double v1, int nv, double w0, doubl
   out.v = t.v;
   out.w = t.w;
   best_poses_.clear();
-  best_poses_.push_back(makePose(ctx_.robot));
+  best_poses_.push_back(toTrajPose(ctx_.robot));
   best_poses_.insert(best_poses_.end(), t.poses, t.poses + t.n);
   return best;
 }

@@ -8,6 +8,7 @@
 // sample as soon as its partial weighted sum exceeds the best total so far (costs are >= 0).
 #pragma once
 
+#include <cmath>
 #include <vector>
 
 #include "orchard_plugins/distance_field.h"
@@ -24,6 +25,17 @@ struct TrajPose {
   double x = 0.0, y = 0.0, yaw = 0.0;
   double c = 1.0, s = 0.0;  ///< cos(yaw), sin(yaw)
 };
+
+/// The pose with its heading's cosine and sine.
+inline TrajPose toTrajPose(const Pose2D& p) {
+  TrajPose t;
+  t.x = p.x;
+  t.y = p.y;
+  t.yaw = p.yaw;
+  t.c = std::cos(p.yaw);
+  t.s = std::sin(p.yaw);
+  return t;
+}
 
 /// A sampled trajectory: poses at t = dt, 2 dt, ... n dt under constant (v, w) (eq. 2).
 struct Trajectory {
