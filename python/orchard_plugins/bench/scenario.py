@@ -566,9 +566,7 @@ def parse_scenario(data: Any, source: str = "<scenario>", *, geometry: bool = Tr
                         sections["sim"], route, reference, tuple(obstacles), configs,
                         tuple(raw_fig), goals)
     if geometry:
-        geom = sim_adapter.world_geometry(scenario)
-        if geom is not None:
-            check_geometry(scenario, **geom)
+        check_geometry(scenario, **sim_adapter.world_geometry(scenario))
     return scenario
 
 

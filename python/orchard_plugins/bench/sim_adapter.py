@@ -16,11 +16,9 @@ __all__ = ["section_targets", "check_planner_config", "obstacle_kinds", "world_g
 
 
 def _sim():
-    try:
-        from orchard_plugins import sim
-    except ImportError:  # the simulator is not importable (a partial install)
-        return None
-    return sim if hasattr(sim, "OrchardSpec") else None
+    from orchard_plugins import sim
+
+    return sim
 
 
 #: EpisodeConfig fields a scenario sets through its own top-level keys (not through ``sim:``).
@@ -35,31 +33,20 @@ def section_targets() -> Dict[str, Any]:
     """Scenario section -> simulator dataclass its keys are checked against (``sim`` is the
     rest of ``EpisodeConfig``: rates, re-plan timing, ...)."""
     sim = _sim()
-    if sim is None:
-        return {}
-    out = {"world": getattr(sim, "OrchardSpec", None), "robot": getattr(sim, "RobotSpec", None),
-           "sensor": getattr(sim, "LidarSpec", None),
-           "costmap": getattr(sim, "CostmapSpec", None),
-           "obstacle": getattr(sim, "ObstacleSpec", None),
-           "sim": getattr(sim, "EpisodeConfig", None)}
-    return {k: v for k, v in out.items() if v is not None}
+    return {"world": sim.OrchardSpec, "robot": sim.RobotSpec, "sensor": sim.LidarSpec,
+            "costmap": sim.CostmapSpec, "obstacle": sim.ObstacleSpec, "sim": sim.EpisodeConfig}
 
 
 def check_planner_config(params: Dict[str, Any]) -> Optional[Tuple[str, str]]:
     """Build the planners of a ``planner_params`` dict once, as the simulator will; returns
     (section, message) of the first error ("global", "local" or "tracker"), or None.
 
-    Presets, parameter names and values are judged by the planners themselves; a planner that is
-    not importable (a partial install) is not checked here.
+    Presets, parameter names and values are judged by the planners themselves.
     """
     import orchard_plugins as op
 
-    builders = (("global", getattr(op, "ImprovedAStar", None)),
-                ("local", getattr(op, "ImprovedDWA", None)),
-                ("tracker", getattr(op, "ObstacleTracker", None)))
+    builders = (("global", op.ImprovedAStar), ("local", op.ImprovedDWA), ("tracker", op.ObstacleTracker))
     for section, cls in builders:
-        if cls is None:
-            continue
         kw = dict(params.get(section) or {})
         try:
             if section == "tracker":
@@ -83,11 +70,9 @@ def _world(scenario, rng=None):
     return sim.OrchardWorld(spec, rng)
 
 
-def world_geometry(scenario) -> Optional[Dict[str, Any]]:
+def world_geometry(scenario) -> Dict[str, Any]:
     """Keyword arguments of :func:`~.scenario.check_geometry` for the scenario's orchard (drawn
-    with its first seed), or None without the simulator."""
-    if _sim() is None:
-        return None
+    with its first seed)."""
     world = _world(scenario, np.random.default_rng(scenario.seed))
     half_width = float(scenario.robot.get("width", 0.50)) / 2.0
     discs, _ = world.discs()
@@ -120,8 +105,6 @@ def error_figures(cause: str) -> Dict[str, Any]:
 def episode_config(scenario):
     """The simulator's ``EpisodeConfig`` of a scenario (the seed goes to ``run_episode``)."""
     sim = _sim()
-    if sim is None:
-        raise RuntimeError("orchard_plugins.sim is not importable")
     # Every waypoint gets a yaw: the file's, or the heading of the segment into it. Intermediate
     # yaws are not checked unless sim.waypoint_yaw_check is set, but the planner is handed each
     # waypoint as its goal and rejects a NaN yaw (non_finite_goal).

@@ -1,4 +1,4 @@
-"""The simulator's single doorway to the rest of the project (core and teammates' front ends).
+"""The simulator's single doorway to the rest of the project (the core and the planners' Python front ends).
 
 Every call into ``orchard_plugins._core`` (kinematics, inflation, distance fields), the
 planners and the tracker goes through here, so an API change is fixed in one place. No
@@ -187,8 +187,8 @@ class DefaultPlanners:
         self.global_planner = op.ImprovedAStar(g.pop("preset", None), **g)
         self.local_planner = op.ImprovedDWA(loc.pop("preset", None), **loc)
         self.tracker = op.ObstacleTracker(**tr)
-        self._Obstacle = getattr(op, "Obstacle", None)
-        self._PlanningError = getattr(op, "PlanningError", RuntimeError)
+        self._Obstacle = op.Obstacle
+        self._PlanningError = op.PlanningError
 
     def reset(self):
         if hasattr(self.local_planner, "reset"):
@@ -197,7 +197,7 @@ class DefaultPlanners:
     def plan(self, costmap, start, goal) -> np.ndarray:
         try:
             res = self.global_planner.plan(costmap, tuple(map(float, start)), tuple(map(float, goal)))
-        except self._PlanningError as e:  # noqa: B014 - may be RuntimeError before `global` lands
+        except self._PlanningError as e:
             raise PlanFailed(str(getattr(e, "status", "planning_error")), str(e)) from e
         return _as_path(res)
 
@@ -230,9 +230,7 @@ class DefaultPlanners:
         return o
 
     def compute(self, local_costmap, pose, velocity, path, tracks) -> LocalCommand:
-        obs = tracks
-        if self._Obstacle is not None:
-            obs = [t if isinstance(t, self._Obstacle) else self._as_obstacle(t) for t in tracks]
+        obs = [t if isinstance(t, self._Obstacle) else self._as_obstacle(t) for t in tracks]
         cmd = self.local_planner.compute(local_costmap, tuple(map(float, pose)), tuple(map(float, velocity)),
                                          path, obstacles=obs)
         traj = getattr(cmd, "trajectory", None)
