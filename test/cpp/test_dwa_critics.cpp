@@ -5,9 +5,11 @@
 #include <random>
 #include <vector>
 
+#include "dwa_test_scene.h"
 #include "orchard_plugins/dwa_critics.h"
 
 using namespace orchard_plugins;
+using Scene = test_support::CriticScene;
 
 namespace {
 TrajPose tp(double x, double y, double yaw) {
@@ -19,41 +21,6 @@ TrajPose tp(double x, double y, double yaw) {
   p.s = std::sin(yaw);
   return p;
 }
-
-GlobalPath straightPath() {
-  std::vector<Pose2D> p;
-  for (int i = 0; i <= 100; ++i) p.emplace_back(0.1 * i, 0.0, 0.0);
-  GlobalPath g;
-  g.set(p);
-  return g;
-}
-
-/// A free 4 m x 4 m grid around (0, 0) and its distance field, with optional lethal cells.
-struct Scene {
-  std::vector<std::uint8_t> cells = std::vector<std::uint8_t>(80 * 80, 0);
-  GridView grid{nullptr, 80, 80, 0.05, -2.0, -2.0};
-  DistanceField field;
-  Footprint fp;
-  GlobalPath path = straightPath();
-  std::vector<Obstacle> obstacles;
-  CriticContext ctx;
-  void lethalAt(double x, double y) {
-    Cell c;
-    grid.data = cells.data();
-    ASSERT_TRUE(grid.worldToCell(x, y, c));
-    cells[grid.index(c.x, c.y)] = cost::kLethal;
-  }
-  void prepare() {
-    grid.data = cells.data();
-    field.update(grid);
-    fp.build();
-    ctx.field = &field;
-    ctx.footprint = &fp;
-    ctx.obstacles = &obstacles;
-    ctx.path = &path;
-    ctx.robot_projection = path.project(0.0, 0.0);
-  }
-};
 
 Trajectory single(const std::vector<TrajPose>& poses, double v = 0.3, double w = 0.0) {
   Trajectory t;
