@@ -23,7 +23,6 @@
 #include "orchard_plugins/dwa/scored_sampler.h"
 #include "orchard_plugins/dwa/threat.h"
 #include "orchard_plugins/dwa/window_expansion.h"
-#include "orchard_plugins/dwa_critics.h"
 #include "orchard_plugins/fusion.h"
 #include "orchard_plugins/grid.h"
 #include "orchard_plugins/kinematics.h"

@@ -6,7 +6,12 @@
 #include <vector>
 
 #include "dwa_test_scene.h"
-#include "orchard_plugins/dwa_critics.h"
+#include "orchard_plugins/critics/clearance_critic.h"
+#include "orchard_plugins/critics/heading_critic.h"
+#include "orchard_plugins/critics/path_alignment_critic.h"
+#include "orchard_plugins/critics/path_distance_critic.h"
+#include "orchard_plugins/critics/trajectory_critic.h"
+#include "orchard_plugins/critics/velocity_critic.h"
 
 using namespace orchard_plugins;
 using Scene = test_support::CriticScene;

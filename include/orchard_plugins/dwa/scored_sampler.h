@@ -8,10 +8,15 @@
 #include <array>
 #include <vector>
 
+#include "orchard_plugins/critics/clearance_critic.h"
+#include "orchard_plugins/critics/heading_critic.h"
+#include "orchard_plugins/critics/path_alignment_critic.h"
+#include "orchard_plugins/critics/path_distance_critic.h"
+#include "orchard_plugins/critics/trajectory_critic.h"
+#include "orchard_plugins/critics/velocity_critic.h"
 #include "orchard_plugins/dwa/params.h"
 #include "orchard_plugins/dwa/result.h"
 #include "orchard_plugins/dwa/trajectory_generator.h"
-#include "orchard_plugins/dwa_critics.h"
 
 namespace orchard_plugins {
 
