@@ -45,7 +45,7 @@ def test_public_names():
 
 
 @pytest.mark.parametrize("header,struct,cls", [
-    ("improved_dwa.h", "DWAParams", op.DWAParams),
+    ("dwa/params.h", "DWAParams", op.DWAParams),
     ("obstacle_tracker.h", "ObstacleTrackerParams", op.ObstacleTrackerParams),
 ])
 def test_every_params_field_is_bound_with_its_cpp_default(header, struct, cls):
