@@ -196,16 +196,17 @@ TEST(RotateInPlace, TurnCommandsBrakeableAngularSpeedAndChecksTheSweep) {
   EXPECT_NEAR(out.trajectory.back().yaw, 1.5, 1e-12);
   ASSERT_TRUE(RotateInPlace::turn(-0.5, tp(0, 0, 0), win, 2.0, clearance, fp.padding, p, out));
   EXPECT_LT(out.w, 0.0);
-  // A trunk beside the robot's front-left corner: turning left sweeps the corner into it,
-  // turning right swings it away.
-  s.lethalAt(0.175, 0.33);
-  s.lethalAt(0.225, 0.33);
+  // A trunk ahead-left of the robot (0.37 m away at 62 deg, clear of the footprint's covering
+  // circles at rest): turning left by 0.5 rad sweeps the front-left circle into it, turning
+  // right by as much swings every circle away.
+  s.lethalAt(0.185, 0.32);
   s.prepare();
   clearance.prepare(ctx);
   ASSERT_GE(clearance.staticClearance(tp(0, 0, 0)), fp.padding);
-  EXPECT_TRUE(RotateInPlace::turn(-1.5, tp(0, 0, 0), win, 2.0, clearance, fp.padding, p, out));
-  EXPECT_FALSE(RotateInPlace::turn(1.5, tp(0, 0, 0), win, 2.0, clearance, fp.padding, p, out));
-  EXPECT_LT(out.trajectory.size(), 16u);  // the sweep up to the pose that collides
+  EXPECT_TRUE(RotateInPlace::turn(-0.5, tp(0, 0, 0), win, 2.0, clearance, fp.padding, p, out));
+  EXPECT_EQ(out.trajectory.size(), 6u);
+  EXPECT_FALSE(RotateInPlace::turn(0.5, tp(0, 0, 0), win, 2.0, clearance, fp.padding, p, out));
+  EXPECT_LT(out.trajectory.size(), 6u);  // the sweep up to the pose that collides
 }
 
 // ------------------------------------------------------------------------------------------
