@@ -24,23 +24,34 @@ def _rows(R, rng, spacing=2.0, length=20.0, jag=0.0):
 
 def _brute_force(items, C, L, R, upper):
     """Every sequence of items (depth first, cheapest next item first) that covers all rows,
-    starting from the feasible cost ``upper``; a branch is cut only when its cost so far plus
-    the shortest passes the rows still to weed need reaches the best found (a bound every
-    completion satisfies: each remaining row needs a pass of at least that length)."""
+    starting from the feasible cost ``upper``; a branch is cut only when its cost so far plus a
+    lower bound of any completion reaches the best found. The bound: every row still to weed is
+    first weeded by some item j, which costs at least its pass plus the cheapest transition into
+    it, c_j = L_j + min_i C[i, j], and weeds at most |covers_j| rows first; so a completion costs
+    at least the sum over the remaining rows r of min over the items j weeding r of
+    c_j / |covers_j|. A partial sequence is also dropped when another one that weeded the same
+    rows and ended at the same item cost no more (what follows depends on those two only): a
+    dominance table, without which 10 rows take minutes."""
     m = len(items)
     cover = [set(it.covers) for it in items]
-    Lmin = float(L[[i for i in range(m) if cover[i]]].min())
-    per = max(len(c) for c in cover)
+    c_in = L + C[:m + 1, :m].min(axis=0)
+    lb_row = np.array([min(c_in[j] / len(cover[j]) for j in range(m) if r in cover[j]) for r in range(R)])
     best = [upper + 1e-6, None]
 
+    seen = {}
+
     def dfs(seq, covered, cost, last):
+        key = (frozenset(covered), last)
+        if seen.get(key, math.inf) <= cost + 1e-12:
+            return
+        seen[key] = cost
         left = R - len(covered)
         if left == 0:
             total = cost + C[last, m + 1]
             if total < best[0] - 1e-9:
                 best[0], best[1] = total, list(seq)
             return
-        if cost + math.ceil(left / per) * Lmin >= best[0] - 1e-9:
+        if cost + sum(lb_row[r] for r in range(R) if r not in covered) >= best[0] - 1e-9:
             return
         for j in sorted(range(m), key=lambda j: C[last, j] + L[j]):
             if cover[j] - covered and j not in seq:
@@ -52,7 +63,7 @@ def _brute_force(items, C, L, R, upper):
     return best[0], best[1]
 
 
-CASES = [(R, side, seed) for R in range(1, 9) for side, seed in (("right", R), ("left", 50 + R), ("both", 100 + R))]
+CASES = [(R, side, seed) for R in range(1, 11) for side, seed in (("right", R), ("left", 50 + R), ("both", 100 + R))]
 
 
 @pytest.mark.parametrize("R,side,seed", CASES, ids=[f"{c[0]}rows-{c[1]}" for c in CASES])
