@@ -63,9 +63,9 @@ def test_cover_sim_covers_every_row(tmp_path):
     assert main(["cover", str(job), "--out", str(out), "--sim", "--no-progress", "--no-plot"]) == 0
     rep = yaml.safe_load((out / "coverage.yaml").read_text())
     assert rep["outcome"] == "success" and rep["passes_skipped"] == []
-    # 0.99 on this block before the issue-11 planner changes were merged (lane choice, the
-    # A*'s 0.33 m inscribed radius); 0.95 after, on its least-covered row: not diagnosed yet
-    # (docs/coverage.md). The guard stays at what is measured, so a further loss fails.
-    assert min(rep["rows"]) >= 0.95
+    # 95 % on its least-covered row with the 0.2 m goal tolerance at the passes' entries: the
+    # robot stopped up to 0.2 m off the line there and was still beyond the tool's reach at the
+    # first trunk; 100 % with the job's 0.05 m (cover.execute.JOB_GOAL_TOLERANCE)
+    assert min(rep["rows"]) >= 0.99
     assert rep["trunk_collisions"] == 0
     assert abs(rep["distance_over_route"] - 1.0) <= 0.05

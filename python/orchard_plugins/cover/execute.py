@@ -32,6 +32,7 @@ def episode_config(route: Route, world_spec, obstacles: Sequence = (), time_fact
     wps = wps.copy()
     wps[1:-1, 2] = np.nan                          # intermediate waypoints: position only
     fields.setdefault("waypoint_through_max_turn", JOB_THROUGH_MAX_TURN)
+    fields.setdefault("goal_xy_tolerance", JOB_GOAL_TOLERANCE)
     cfg = EpisodeConfig(world=world_spec, obstacles=list(obstacles), route=[tuple(w) for w in wps],
                         time_limit_s=time_factor * route.length / 0.3 + 60.0, **fields)
     cfg.validate()
@@ -83,9 +84,18 @@ class _Bars:
 #: pass's entry and exit: rounding those corners would cut the ends of the rows off the pass
 JOB_THROUGH_MAX_TURN = 0.35
 
+#: [m] position tolerance of the waypoints a job stops at (a pass's entry and exit). The entry
+#: is where the robot lines up on the pass: the alley's mid-line is 1.0 m from the row in S1's
+#: geometry and the tool reaches 1.2 m, so the default 0.2 m is all of the lateral slack; a
+#: robot stopped 0.2 m off the line drives the next leg toward a waypoint 4 m on and is still
+#: 0.2 m off at the first trunk, 1 m in (measured: the 3-row test block's least row 95.0 %,
+#: its first 0.5 m beyond reach; 100 % with 0.05 m)
+JOB_GOAL_TOLERANCE = 0.05
+
 #: planner parameters of a job: a waypoint on a pass that an obstacle covers is replaced by the
-#: nearest free cell within 0.6 m (move_base's default_tolerance), so the robot goes around it
-JOB_PLANNER_PARAMS = {"global": {"default_tolerance": 0.6}}
+#: nearest free cell within 0.6 m (move_base's default_tolerance), so the robot goes around it;
+#: the local planner's goal tolerance is the job's (JOB_GOAL_TOLERANCE)
+JOB_PLANNER_PARAMS = {"global": {"default_tolerance": 0.6}, "local": {"xy_goal_tolerance": JOB_GOAL_TOLERANCE}}
 
 
 def drive_route(route: Route, world_spec, seed: int, obstacles: Sequence = (), planner_params=None,
