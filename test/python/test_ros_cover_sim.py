@@ -1,0 +1,139 @@
+"""End to end with a real roscore: `orchard_cover_node` covers a 4-row block through the move_base
+action of the standalone navigation node on the simulator (sim.launch + cover.launch), is killed
+in the middle of the job, is restarted and finishes from its progress file, driving no pass
+twice except the interrupted one."""
+import json
+import os
+import signal
+import subprocess
+import time
+
+import pytest
+
+from test_ros_nav_sim import Launch, Robot, _children, launch_env
+
+pytestmark = [pytest.mark.ros, pytest.mark.slow]
+
+# 4 rows of 5 trees (y = 2, 4, 6, 8; x = 3 .. 11), the simulator's world and the cover job's
+WORLD = """world:
+  rows: 4
+  trees_per_row: 5
+  row_spacing: 2.0
+  plant_spacing: 2.0
+  trunk_diameter: 0.15
+start: [1.0, 1.0, 0.0]
+"""
+JOB = WORLD + "seed: 0\ntool: {side: right, reach: 1.2, width: 0.3}\n"
+
+
+class CoverLaunch(Launch):
+    """`roslaunch orchard_plugins cover.launch ...` in its own process group (stopped like the
+    simulator's launch: roslaunch, then the node it started)."""
+
+    def __init__(self, tmp, name, *args):
+        import pathlib
+        self.log_path = pathlib.Path(tmp) / f"{name}.log"
+        self.log = open(self.log_path, "wb")
+        self.proc = subprocess.Popen(
+            ["roslaunch", "--wait", "orchard_plugins", "cover.launch", *args],
+            env=launch_env(), stdout=self.log, stderr=subprocess.STDOUT,
+            stdin=subprocess.DEVNULL, start_new_session=True)
+
+    def kill_node(self):
+        """SIGKILL the cover node itself (a crash: no shutdown hook, no goal cancelled)."""
+        nodes = _children(self.proc.pid)
+        assert nodes, "cover node not running:\n" + self.tail()
+        for pid in nodes:
+            os.kill(pid, signal.SIGKILL)
+
+
+def _progress(path):
+    try:
+        return json.loads(path.read_text())
+    except (OSError, ValueError):
+        return None
+
+
+def test_cover_node_covers_block_killed_and_resumed(roscore, rospy_node, tmp_path):
+    from move_base_msgs.msg import MoveBaseActionGoal
+    from orchard_plugins.cli import main
+    from std_msgs.msg import Bool
+
+    job, world = tmp_path / "job.yaml", tmp_path / "world.yaml"
+    job.write_text(JOB)
+    world.write_text(WORLD)
+    out = tmp_path / "route"
+    assert main(["cover", str(job), "--out", str(out), "--no-plot"]) == 0
+    route = json.loads((out / "route.json").read_text())
+    passes = route["passes"]
+    assert len(passes) == 4 and sorted(r for p in passes for r in p["rows"]) == [0, 1, 2, 3]
+    entries = [tuple(p["entry"][:2]) for p in passes]
+    exits = [tuple(p["exit"][:2]) for p in passes]
+    progress = tmp_path / "progress.json"
+    args = [f"route_file:={out / 'route.json'}", f"progress_file:={progress}"]
+
+    goals = []     # (x, y) of every goal sent to move_base, by either cover node
+    tool = []      # tool commands
+    subs = [rospy_node.Subscriber("/move_base/goal", MoveBaseActionGoal,
+                                  lambda m: goals.append((m.goal.target_pose.pose.position.x,
+                                                          m.goal.target_pose.pose.position.y))),
+            rospy_node.Subscriber("/orchard_cover_node/tool", Bool, lambda m: tool.append(m.data))]
+
+    def goal_of(kind, k):
+        return (entries if kind == "entry" else exits)[k]
+
+    def same(sent, expected):
+        """The goals ``sent`` are the (kind, pass) goals ``expected``, in order (by position:
+        a pass's exit may be the next pass's entry)."""
+        return len(sent) == len(expected) and all(
+            abs(g[0] - goal_of(*e)[0]) < 1e-3 and abs(g[1] - goal_of(*e)[1]) < 1e-3 for g, e in zip(sent, expected))
+
+    # 2 sim seconds a wall second and a 3 s sensor timeout: on a loaded machine (a shared CI
+    # runner) the navigation node's loop starves at 3x and aborts a goal for a late /scan
+    sim = Launch(tmp_path, f"world_file:={world}", "sensor_timeout:=3.0", rtf=2.0)
+    robot, cover = None, None
+    try:
+        robot = Robot(rospy_node, sim)
+        cover = CoverLaunch(tmp_path, "cover1", *args)
+        # killed while it drives the second pass: pass 0 done, the second pass's exit goal sent
+        deadline = time.monotonic() + 150
+        while True:
+            d = _progress(progress)
+            if d and d["done"] == [0] and same(goals[:4], [("entry", 0), ("exit", 0), ("entry", 1), ("exit", 1)]):
+                break
+            assert cover.proc.poll() is None, f"cover node ended early: {d}, goals {goals}\n" + cover.tail()
+            assert time.monotonic() < deadline, f"pass 1 never started: {d}, goals {goals}\n" + cover.tail()
+            time.sleep(0.2)
+        time.sleep(2.0)            # well into the pass
+        cover.kill_node()
+        cover.proc.wait(timeout=30)  # a required node died: roslaunch ends
+        cover.stop()
+        first = list(goals)
+        assert _progress(progress)["done"] == [0]
+
+        cover = CoverLaunch(tmp_path, "cover2", *args)
+        deadline = time.monotonic() + 240
+        while cover.proc.poll() is None:
+            assert time.monotonic() < deadline, f"job not finished: {_progress(progress)}\n" + cover.tail()
+            time.sleep(0.5)
+        log = cover.tail()
+        assert cover.proc.returncode == 0, log
+        assert "resuming, passes done [0]" in log, log
+        d = _progress(progress)
+        assert sorted(d["done"]) == [0, 1, 2, 3] and d["failed"] == [] and d["skipped"] == [], d
+        second = goals[len(first):]
+        # first run: pass 0 entry and exit, pass 1 entry and exit (interrupted); the restart
+        # drives pass 1 again (the interrupted pass), then passes 2 and 3, each once
+        assert same(first, [("entry", 0), ("exit", 0), ("entry", 1), ("exit", 1)]), (first, entries, exits)
+        assert same(second, [("entry", 1), ("exit", 1), ("entry", 2), ("exit", 2), ("entry", 3), ("exit", 3)]), \
+            (second, entries, exits)
+        assert True in tool and tool[-1] is False
+        assert robot.collisions == 0
+    finally:
+        for s in subs:
+            s.unregister()
+        if cover is not None:
+            cover.stop()
+        if robot is not None:
+            robot.close()
+        sim.stop()
