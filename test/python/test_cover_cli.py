@@ -48,6 +48,7 @@ def test_cover_rows_file_overrides_detection(small_map, tmp_path):
     (["missing.yaml"], "not found"),
     (["MAP", "--sim"], "--sim needs a simulator world"),
     (["MAP", "--reach", "0.4"], "reach"),
+    (["MAP", "--interrupt-at", "-1"], "--interrupt-at"),
 ])
 def test_cover_bad_input(small_map, tmp_path, capsys, argv, msg):
     argv = [small_map if a == "MAP" else a for a in argv]
@@ -69,3 +70,20 @@ def test_cover_sim_covers_every_row(tmp_path):
     assert min(rep["rows"]) >= 0.99
     assert rep["trunk_collisions"] == 0
     assert abs(rep["distance_over_route"] - 1.0) <= 0.05
+
+
+@pytest.mark.slow
+def test_cover_sim_interrupted_and_resumed(tmp_path):
+    """Stopped in the middle of the job and resumed from where the robot stood: the passes
+    finished before are not driven again, the interrupted one is, and the rows are covered as in
+    one go."""
+    job = tmp_path / "job.yaml"
+    job.write_text("world: {rows: 3, trees_per_row: 6}\nseed: 1\nstart: [1.0, 1.0, 0.0]\ntool: {side: left}\n")
+    out = tmp_path / "out"
+    assert main(["cover", str(job), "--out", str(out), "--sim", "--no-progress", "--no-plot",
+                 "--interrupt-at", "60"]) == 0
+    rep = yaml.safe_load((out / "coverage.yaml").read_text())
+    assert rep["outcome"] == "success" and rep["passes_done"] == 3 and rep["passes_skipped"] == []
+    assert rep["resumed_from_pass"] in (1, 2)   # 60 s in: the second or the third pass
+    assert min(rep["rows"]) >= 0.99
+    assert rep["trunk_collisions"] == 0

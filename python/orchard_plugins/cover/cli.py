@@ -41,6 +41,9 @@ def register(subparsers):
     p.add_argument("--sim", action="store_true", help="also drive the route in the simulator (job files)")
     p.add_argument("--seed", type=int, default=None, help="world and episode seed (default: the job's, or 0)")
     p.add_argument("--no-obstacles", action="store_true", help="--sim without the job's obstacles")
+    p.add_argument("--interrupt-at", type=float, default=None, metavar="S",
+                   help="--sim: stop the job after S seconds and resume it from where the robot stands "
+                        "(finished passes are not driven again, the interrupted one is)")
     p.add_argument("--no-progress", action="store_true", help="no progress bars")
     p.add_argument("--no-plot", action="store_true", help="no pictures")
     p.set_defaults(func=run)
@@ -76,6 +79,8 @@ def run(args) -> int:
         kind, doc = load_job(args.map)
     except ValueError as err:
         return _fail(str(err))
+    if args.interrupt_at is not None and not (math.isfinite(args.interrupt_at) and args.interrupt_at > 0):
+        return _fail(f"--interrupt-at must be a time > 0 s, got {args.interrupt_at}")
     if args.sim and kind != "job":
         return _fail("--sim needs a simulator world: give a cover job YAML (see scenarios/cover/), not a map_server map")
     tool_doc = dict(doc.get("tool") or {}) if kind == "job" else {}
@@ -132,14 +137,13 @@ def run(args) -> int:
         return 0
     from .execute import drive_route
     log, rep = drive_route(route, spec, seed, [] if args.no_obstacles else obstacles,
-                           progress=not args.no_progress)
+                           progress=not args.no_progress, interrupt_at_s=args.interrupt_at)
     (out / "coverage.yaml").write_text(yaml.safe_dump(rep.to_dict(), sort_keys=False))
     (out / "coverage.md").write_text(rep.table() + "\n")
     if not args.no_plot:
         from .coverage import tool_command
-        from .execute import pass_of_cycles
         from .plot import draw_route
-        on = tool_command(route, log.pose_true, pass_of_cycles(route, log.waypoint_index))
+        on = tool_command(route, log.pose_true, log.pass_of_cycle)
         draw_route(route, str(out / "sim.png"), trunks, log.pose_true, on,
                    title=f"driven: {rep.distance_m:.1f} m, min row coverage {100 * min(rep.rows):.1f} %")
     print(rep.table())

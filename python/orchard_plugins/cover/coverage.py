@@ -71,9 +71,11 @@ class CoverageReport:
     skipped: List[int] = field(default_factory=list)  #: route order numbers of passes not done
     outcome: str = ""
     trunk_collisions: int = 0
+    resumed_from_pass: Optional[int] = None  #: interrupted and resumed: route order number of the pass driven again
 
     def to_dict(self) -> dict:
-        return {"rows": [round(v, 4) for v in self.rows], "min_row_coverage": round(min(self.rows), 4),
+        extra = {} if self.resumed_from_pass is None else {"resumed_from_pass": self.resumed_from_pass}
+        return {**extra, "rows": [round(v, 4) for v in self.rows], "min_row_coverage": round(min(self.rows), 4),
                 "distance_m": round(self.distance_m, 3), "route_length_m": round(self.route_length_m, 3),
                 "distance_over_route": round(self.distance_m / self.route_length_m, 4) if self.route_length_m else None,
                 "time_s": round(self.time_s, 2), "headland_time_s": round(self.headland_time_s, 2),
@@ -88,7 +90,9 @@ class CoverageReport:
         lines += ["", f"distance {d['distance_m']:.1f} m (route {d['route_length_m']:.1f} m, "
                       f"ratio {d['distance_over_route']}), time {d['time_s']:.0f} s, headland time "
                       f"{d['headland_time_s']:.0f} s, passes {self.passes_done}/{self.passes_total}, "
-                      f"skipped {self.skipped or 'none'}, outcome {self.outcome}"]
+                      f"skipped {self.skipped or 'none'}, outcome {self.outcome}"
+                      + ("" if self.resumed_from_pass is None else
+                         f", interrupted and resumed at pass {self.resumed_from_pass + 1}")]
         return "\n".join(lines)
 
 

@@ -24,17 +24,19 @@ from .route import Route
 __all__ = ["episode_config", "drive_route", "pass_of_cycles"]
 
 
-def episode_config(route: Route, world_spec, obstacles: Sequence = (), time_factor: float = 3.0, **fields):
-    """The EpisodeConfig of a job: the route's waypoints, a time limit of ``time_factor`` times
-    the route length at the nominal speed (0.3 m/s) plus a minute."""
+def episode_config(route: Route, world_spec, obstacles: Sequence = (), time_factor: float = 3.0,
+                   waypoints: Optional[np.ndarray] = None, **fields):
+    """The EpisodeConfig of a job: the route's waypoints (or ``waypoints``: a resumed job's), a
+    time limit of ``time_factor`` times the route length at the nominal speed (0.3 m/s) plus a
+    minute."""
     from ..sim.episode import EpisodeConfig
-    wps, _, _ = route.waypoints()
+    wps = route.waypoints()[0] if waypoints is None else np.asarray(waypoints, dtype=float)
     wps = wps.copy()
     wps[1:-1, 2] = np.nan                          # intermediate waypoints: position only
     fields.setdefault("waypoint_through_max_turn", JOB_THROUGH_MAX_TURN)
     fields.setdefault("goal_xy_tolerance", JOB_GOAL_TOLERANCE)
-    cfg = EpisodeConfig(world=world_spec, obstacles=list(obstacles), route=[tuple(w) for w in wps],
-                        time_limit_s=time_factor * route.length / 0.3 + 60.0, **fields)
+    fields.setdefault("time_limit_s", time_factor * route.length / 0.3 + 60.0)
+    cfg = EpisodeConfig(world=world_spec, obstacles=list(obstacles), route=[tuple(w) for w in wps], **fields)
     cfg.validate()
     return cfg
 
@@ -98,23 +100,66 @@ JOB_GOAL_TOLERANCE = 0.05
 JOB_PLANNER_PARAMS = {"global": {"default_tolerance": 0.6}, "local": {"xy_goal_tolerance": JOB_GOAL_TOLERANCE}}
 
 
-def drive_route(route: Route, world_spec, seed: int, obstacles: Sequence = (), planner_params=None,
-                progress: bool = True, record: bool = False, **fields):
-    """Drives ``route`` in the simulator; returns (EpisodeLog, CoverageReport)."""
+def _drive(route: Route, world_spec, seed: int, obstacles, planner_params, progress: bool, record: bool,
+           first: int = 0, start=None, **fields):
+    """One episode over the route's waypoints from pass ``first`` on (from pose ``start``, or the
+    route's start). Returns (log, tags of its cycles' passes (N,), route order numbers of the
+    passes whose exit it reached)."""
     from ..sim.loop import run_episode
-    planner_params = JOB_PLANNER_PARAMS if planner_params is None else planner_params
-    cfg = episode_config(route, world_spec, obstacles, **fields)
+    wps, tags, exits = route.waypoints()
+    tags = np.asarray(tags)
+    i0 = 1 if first == 0 else exits[first - 1] + 1          # waypoint index of pass first's entry
+    sub_wps = np.vstack([wps[:1] if start is None else np.asarray(start, dtype=float)[None, :3], wps[i0:]])
+    sub_tags = np.concatenate([[-1], tags[i0:]])
+    cfg = episode_config(route, world_spec, obstacles, waypoints=sub_wps, **fields)
     bars = _Bars(route, progress)
+    bars.tags = list(sub_tags)
     try:
         log = run_episode(cfg, seed, planner_params, record=record, progress=bars)
     finally:
         bars.close()
-    poc = pass_of_cycles(route, log.waypoint_index)
-    _, tags, exits = route.waypoints()
-    reached = int(np.nanmax(log.waypoint_index)) if len(log.waypoint_index) else 0
+    wi = np.nan_to_num(np.asarray(log.waypoint_index, dtype=float), nan=0).astype(int)
+    poc = sub_tags[np.clip(wi, 0, len(sub_tags) - 1)]
+    reached = int(wi.max()) if len(wi) else 0
     if log.outcome == "success":
-        reached = len(tags)
-    done: List[int] = [k for k, e in enumerate(exits) if e < reached]
-    rep = coverage_report(route, log.t, log.pose_true, poc, log.distance, log.cause, done,
-                          int(log.cause == "collision:trunk"))
-    return log, rep
+        reached = len(sub_tags)
+    done = [k for k in range(first, len(exits)) if exits[k] - i0 + 1 < reached]
+    return log, poc, done
+
+
+def drive_route(route: Route, world_spec, seed: int, obstacles: Sequence = (), planner_params=None,
+                progress: bool = True, record: bool = False, interrupt_at_s: Optional[float] = None,
+                **fields):
+    """Drives ``route`` in the simulator; returns (EpisodeLog, CoverageReport).
+
+    ``interrupt_at_s``: the job is stopped after that many seconds (the episode's time limit: a
+    crash or a shutdown mid-pass) and resumed, as ``orchard_cover_node`` does from its progress
+    file, by a second episode from where the robot stood: the passes whose exit was reached are
+    not driven again, the interrupted one is, from its entry. The report is over both
+    trajectories; the log returned is the last episode's (its ``pose_true``, ``t`` and
+    ``pass_of_cycle`` are those of the two joined, ``resumed_at_s`` the time of the restart)."""
+    planner_params = JOB_PLANNER_PARAMS if planner_params is None else planner_params
+    if interrupt_at_s is None:
+        log, poc, done = _drive(route, world_spec, seed, obstacles, planner_params, progress, record, **fields)
+        log.pass_of_cycle = poc
+        return log, coverage_report(route, log.t, log.pose_true, poc, log.distance, log.cause, done,
+                                    int(log.cause == "collision:trunk"))
+    log1, poc1, done1 = _drive(route, world_spec, seed, obstacles, planner_params, progress, record,
+                               time_limit_s=float(interrupt_at_s), **fields)
+    if log1.outcome == "success" or log1.cause == "collision:trunk":
+        log1.pass_of_cycle = poc1
+        return log1, coverage_report(route, log1.t, log1.pose_true, poc1, log1.distance, log1.cause, done1,
+                                     int(log1.cause == "collision:trunk"))
+    first = next(k for k in range(len(route.items)) if k not in done1)
+    log2, poc2, done2 = _drive(route, world_spec, seed, obstacles, planner_params, progress, record,
+                               first=first, start=log1.pose_true[-1], **fields)
+    t = np.concatenate([log1.t, log2.t + log1.t[-1] + 0.1])
+    poses = np.concatenate([log1.pose_true, log2.pose_true])
+    poc = np.concatenate([poc1, poc2])
+    collisions = int(log1.cause == "collision:trunk") + int(log2.cause == "collision:trunk")
+    rep = coverage_report(route, t, poses, poc, log1.distance + log2.distance, log2.cause, done1 + done2, collisions)
+    rep.resumed_from_pass = first
+    log2.t, log2.pose_true = t, poses
+    log2.resumed_at_s = float(log1.t[-1])
+    log2.pass_of_cycle = poc
+    return log2, rep
