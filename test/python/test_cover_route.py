@@ -164,3 +164,22 @@ def test_bad_inputs(s1_block):
     with pytest.raises(RouteError, match="no room to turn|no path|clearance"):
         plan_route(rows_from_occupancy(nocc, 0.05), (0.6, 1.0, 0.0), nocc, 0.05,
                    params=RouteParams(run_out=0.3))
+
+
+def test_unreachable_strip_beside_an_object():
+    """A strip is unreachable where every position on its tool side within reach is closer to an
+    object than the planner passes (cover.coverage.unreachable): an object 0.3 m from a row's
+    line, on the side its pass weeds it from, hides about its own width of that row; the same
+    object in the middle of the alley (passed on the tool's side) or beside the other row of the
+    alley (weeded from elsewhere) hides nothing."""
+    from orchard_plugins.cover.coverage import unreachable
+    u, n = np.array([1.0, 0.0]), np.array([0.0, 1.0])
+    rows = [Row(u, n, np.array([0.0, 2.0 + 2 * j]), 3.0, 23.0) for j in range(3)]   # y = 2, 4, 6
+    route = plan_route(rows, (1.0, 1.0, 0.0), tool=ToolSpec(side="right"))
+    weeds_row0 = [it for it in route.items if it.covers == (0,)][0]
+    assert weeds_row0.p == 1 and weeds_row0.d == 1          # from alley 1 (y = 3), driven along +x
+    lost = lambda obj: [float(m.sum()) * 0.05 for m in unreachable(route, np.array(obj))]
+    near = lost([[10.0, 2.7, 0.2]])                          # 0.5 m from row 0's line, r 0.2 m
+    assert 0.2 <= near[0] <= 0.6 and near[1:] == [0.0, 0.0]
+    assert lost([[10.0, 3.0, 0.2]]) == [0.0, 0.0, 0.0]
+    assert lost(np.zeros((0, 3))) == [0.0, 0.0, 0.0]

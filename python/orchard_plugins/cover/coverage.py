@@ -36,8 +36,10 @@ def tool_command(route: Route, poses: np.ndarray, pass_of_cycle: np.ndarray) -> 
     return on
 
 
-def row_coverage(rows, poses: np.ndarray, on: np.ndarray, tool: ToolSpec, step: float = 0.05) -> List[float]:
-    """Fraction [0, 1] of each row's line weeded by the tool along ``poses`` (N, 3)."""
+def row_coverage(rows, poses: np.ndarray, on: np.ndarray, tool: ToolSpec, step: float = 0.05,
+                 masks: bool = False) -> List:
+    """Fraction [0, 1] of each row's line weeded by the tool along ``poses`` (N, 3) (``masks``:
+    the bool mask of the weeded line points instead)."""
     p = np.asarray(poses, dtype=float)[np.asarray(on, dtype=bool)]
     p = p[np.isfinite(p).all(axis=1)]
     out = []
@@ -55,7 +57,41 @@ def row_coverage(rows, poses: np.ndarray, on: np.ndarray, tool: ToolSpec, step: 
             lat = -sh * dx + ch * dy            # + left of the robot
             side = {"right": (lat < 0), "left": (lat > 0), "both": np.ones_like(lat, dtype=bool)}[tool.side]
             hit |= ((np.abs(along) <= 0.5 * tool.width) & side & (np.abs(lat) <= tool.reach)).any(axis=0)
-        out.append(float(hit.mean()))
+        out.append(hit if masks else float(hit.mean()))
+    return out
+
+
+#: [m] an object's distance (edge to base_link) a position beside it must keep to count as
+#: reachable: the improved A*'s inscribed radius, the closest its plans pass
+REACH_CLEARANCE = 0.33
+#: [m] closest lane to a row line (the route's: half the footprint width + 0.15 m)
+LANE_MIN = 0.40
+
+
+def unreachable(route: Route, objects: np.ndarray, step: float = 0.05, clearance: float = REACH_CLEARANCE,
+                lane_min: float = LANE_MIN) -> List[np.ndarray]:
+    """For each row, a bool mask over its line points (as ``row_coverage`` samples them) of the
+    points no robot position can weed: every position on the row's tool side (the side of the
+    pass that weeds it), ``lane_min`` to ``reach`` from the line, is within ``clearance`` of one
+    of the static ``objects`` (K, 3: x, y, radius; objects not in the map, e.g. S5's parked
+    ones). The tool reaching across an object is not modelled (it is counted reachable)."""
+    objects = np.asarray(objects, dtype=float).reshape(-1, 3)
+    out = []
+    for ri, r in enumerate(route.rows):
+        k = max(2, int(np.ceil((r.s1 - r.s0) / step)) + 1)
+        s = np.linspace(r.s0, r.s1, k)
+        q = r.to_xy(s, r.t(s))
+        bad = np.zeros(len(q), dtype=bool)
+        its = [it for it in route.items if ri in it.covers]
+        if len(objects) and its and route.tool.reach > lane_min:
+            it = its[0]
+            mid = it.points[len(it.points) // 2, :2]
+            side = np.sign(float(np.dot(mid, r.n)) - float(r.t(np.dot(mid, r.u)))) or 1.0
+            d = np.arange(lane_min, route.tool.reach + 1e-9, 0.02)
+            c = q[:, None, :] + side * d[None, :, None] * r.n[None, None, :]          # (P, D, 2)
+            gap = np.hypot(c[..., None, 0] - objects[:, 0], c[..., None, 1] - objects[:, 1]) - objects[:, 2]
+            bad = ~(gap.min(axis=2) >= clearance).any(axis=1)
+        out.append(bad)
     return out
 
 
@@ -72,9 +108,14 @@ class CoverageReport:
     outcome: str = ""
     trunk_collisions: int = 0
     resumed_from_pass: Optional[int] = None  #: interrupted and resumed: route order number of the pass driven again
+    unreachable_m: List[float] = field(default_factory=list)  #: per row, strip length no position can weed
+    rows_reachable: List[float] = field(default_factory=list)  #: per row, weeded fraction of its reachable strip
 
     def to_dict(self) -> dict:
         extra = {} if self.resumed_from_pass is None else {"resumed_from_pass": self.resumed_from_pass}
+        if self.unreachable_m:
+            extra["unreachable_m"] = [round(v, 2) for v in self.unreachable_m]
+            extra["rows_reachable"] = [round(v, 4) for v in self.rows_reachable]
         return {**extra, "rows": [round(v, 4) for v in self.rows], "min_row_coverage": round(min(self.rows), 4),
                 "distance_m": round(self.distance_m, 3), "route_length_m": round(self.route_length_m, 3),
                 "distance_over_route": round(self.distance_m / self.route_length_m, 4) if self.route_length_m else None,
@@ -84,8 +125,13 @@ class CoverageReport:
                 "trunk_collisions": self.trunk_collisions}
 
     def table(self) -> str:
-        lines = ["| row | weeded |", "|---|---|"]
-        lines += [f"| {i} | {100 * v:.1f} % |" for i, v in enumerate(self.rows)]
+        if self.unreachable_m:
+            lines = ["| row | weeded | unreachable | weeded of the reachable |", "|---|---|---|---|"]
+            lines += [f"| {i} | {100 * v:.1f} % | {u:.2f} m | {100 * w:.1f} % |"
+                      for i, (v, u, w) in enumerate(zip(self.rows, self.unreachable_m, self.rows_reachable))]
+        else:
+            lines = ["| row | weeded |", "|---|---|"]
+            lines += [f"| {i} | {100 * v:.1f} % |" for i, v in enumerate(self.rows)]
         d = self.to_dict()
         lines += ["", f"distance {d['distance_m']:.1f} m (route {d['route_length_m']:.1f} m, "
                       f"ratio {d['distance_over_route']}), time {d['time_s']:.0f} s, headland time "
@@ -98,16 +144,25 @@ class CoverageReport:
 
 def coverage_report(route: Route, t: np.ndarray, poses: np.ndarray, pass_of_cycle: np.ndarray,
                     distance: float, outcome: str = "", done: Optional[Sequence[int]] = None,
-                    trunk_collisions: int = 0) -> CoverageReport:
+                    trunk_collisions: int = 0, objects: Optional[np.ndarray] = None) -> CoverageReport:
     """The report of one driven job: ``t`` (N,) [s], true ``poses`` (N, 3), ``pass_of_cycle``
-    (N,) as in ``tool_command``; ``done`` the route order numbers of the finished passes."""
+    (N,) as in ``tool_command``; ``done`` the route order numbers of the finished passes;
+    ``objects`` (K, 3: x, y, radius) static objects not in the map, for the unreachable strip
+    (``unreachable``)."""
     t = np.asarray(t, dtype=float)
     on = tool_command(route, poses, pass_of_cycle)
-    cov = row_coverage(route.rows, poses, on, route.tool)
+    hit = row_coverage(route.rows, poses, on, route.tool, masks=True)
+    cov = [float(h.mean()) for h in hit]
+    unreach, of_reach = [], []
+    if objects is not None:
+        for r, h, bad in zip(route.rows, hit, unreachable(route, objects)):
+            step_m = (r.s1 - r.s0) / max(len(h) - 1, 1)
+            unreach.append(float(bad.sum()) * step_m)
+            of_reach.append(float(h[~bad].mean()) if (~bad).any() else 1.0)
     dt = np.diff(t, append=t[-1] if len(t) else 0.0)
     headland = float(dt[np.asarray(pass_of_cycle) < 0].sum())
     n = len(route.items)
     done = sorted(set(done if done is not None else []))
     return CoverageReport(cov, float(distance), float(t[-1] - t[0]) if len(t) else 0.0, headland,
                           route.length, len(done), n, [k for k in range(n) if k not in done], outcome,
-                          trunk_collisions)
+                          trunk_collisions, None, unreach, of_reach)

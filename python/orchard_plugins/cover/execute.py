@@ -21,7 +21,7 @@ import numpy as np
 from .coverage import coverage_report
 from .route import Route
 
-__all__ = ["episode_config", "drive_route", "pass_of_cycles"]
+__all__ = ["episode_config", "drive_route", "pass_of_cycles", "static_objects"]
 
 
 def episode_config(route: Route, world_spec, obstacles: Sequence = (), time_factor: float = 3.0,
@@ -127,6 +127,18 @@ def _drive(route: Route, world_spec, seed: int, obstacles, planner_params, progr
     return log, poc, done
 
 
+def static_objects(log) -> np.ndarray:
+    """(K, 3) x, y, radius of the episode's obstacles that never moved (S5's parked objects; not
+    in the map), for the report's unreachable strip."""
+    xy = np.asarray(getattr(log, "obstacle_xy", np.zeros((0, 0, 2))), dtype=float)
+    rad = np.asarray(getattr(log, "obstacle_radii", None) if getattr(log, "obstacle_radii", None) is not None
+                     else np.zeros(0), dtype=float)
+    if xy.ndim != 3 or xy.shape[1] == 0 or len(xy) == 0:
+        return np.zeros((0, 3))
+    still = np.nanmax(np.hypot(*(xy - xy[:1]).transpose(2, 0, 1)), axis=0) < 0.01
+    return np.column_stack([xy[0, still], rad[still]])
+
+
 def drive_route(route: Route, world_spec, seed: int, obstacles: Sequence = (), planner_params=None,
                 progress: bool = True, record: bool = False, interrupt_at_s: Optional[float] = None,
                 **fields):
@@ -143,13 +155,13 @@ def drive_route(route: Route, world_spec, seed: int, obstacles: Sequence = (), p
         log, poc, done = _drive(route, world_spec, seed, obstacles, planner_params, progress, record, **fields)
         log.pass_of_cycle = poc
         return log, coverage_report(route, log.t, log.pose_true, poc, log.distance, log.cause, done,
-                                    int(log.cause == "collision:trunk"))
+                                    int(log.cause == "collision:trunk"), static_objects(log))
     log1, poc1, done1 = _drive(route, world_spec, seed, obstacles, planner_params, progress, record,
                                time_limit_s=float(interrupt_at_s), **fields)
     if log1.outcome == "success" or log1.cause == "collision:trunk":
         log1.pass_of_cycle = poc1
         return log1, coverage_report(route, log1.t, log1.pose_true, poc1, log1.distance, log1.cause, done1,
-                                     int(log1.cause == "collision:trunk"))
+                                     int(log1.cause == "collision:trunk"), static_objects(log1))
     first = next(k for k in range(len(route.items)) if k not in done1)
     log2, poc2, done2 = _drive(route, world_spec, seed, obstacles, planner_params, progress, record,
                                first=first, start=log1.pose_true[-1], **fields)
@@ -157,7 +169,8 @@ def drive_route(route: Route, world_spec, seed: int, obstacles: Sequence = (), p
     poses = np.concatenate([log1.pose_true, log2.pose_true])
     poc = np.concatenate([poc1, poc2])
     collisions = int(log1.cause == "collision:trunk") + int(log2.cause == "collision:trunk")
-    rep = coverage_report(route, t, poses, poc, log1.distance + log2.distance, log2.cause, done1 + done2, collisions)
+    rep = coverage_report(route, t, poses, poc, log1.distance + log2.distance, log2.cause, done1 + done2, collisions,
+                          static_objects(log1))
     rep.resumed_from_pass = first
     log2.t, log2.pose_true = t, poses
     log2.resumed_at_s = float(log1.t[-1])
