@@ -136,16 +136,11 @@ def test_transitions_clear_of_trunks_and_map_edge(s1_block, side):
         assert (d - world.trunks[None, :, 2]).min() >= p.half_width - 0.05
         edge = np.minimum.reduce([xy[:, 0], xy[:, 1], world.width - xy[:, 0], world.height - xy[:, 1]])
         assert edge.min() >= p.half_width - 0.05
-    # the planned length adds up; a pass weeding both its rows follows the alley's centre line,
-    # a one-sided pass runs tool_side_shift off it toward the row it weeds
+    # the planned length adds up, and the passes follow the alley centre lines
     assert route.length == pytest.approx(sum(s.length for s in route.segments))
     for it in route.items:
         if 1 <= it.p <= 5:
-            d = np.abs(polyline_distance(it.points[it.active, :2], world.alley_centerline(it.p - 1)))
-            assert np.abs(d - (0.0 if len(it.covers) == 2 else p.tool_side_shift)).max() < 0.06
-            if len(it.covers) == 1:
-                row_y = rows[it.covers[0]].to_xy(it.points[it.active, 0], rows[it.covers[0]].t(it.points[it.active, 0]))[:, 1]
-                assert np.abs(np.abs(it.points[it.active, 1] - row_y) - (1.0 - p.tool_side_shift)).max() < 0.06
+            assert np.abs(polyline_distance(it.points[it.active, :2], world.alley_centerline(it.p - 1))).max() < 0.06
 
 
 def test_bad_inputs(s1_block):

@@ -2,9 +2,8 @@
 
 Passes: pass ``p`` (0 .. R) runs between row ``p - 1`` and row ``p`` of the R rows (``rows.
 pass_lines``), on their mid-line; pass 0 and pass R run along the block's outer sides. A pass
-that weeds one row only runs ``tool_side_shift`` (0.25 m) off the mid-line toward that row, closer
-where the tool would not reach it from there (to ``reach - 0.1`` m from the row), never closer than
-half the footprint width + 0.15 m. Driven along +u (direction
+that weeds one row only is moved toward it where the tool would not reach it from the mid-line
+(to ``reach - 0.1`` m from the row, never closer than half the footprint width + 0.15 m). Driven along +u (direction
 +1) a pass has row ``p - 1`` on its right and row ``p`` on its left; driven along -u the other
 way round. A tool on the ``right`` (``left``) weeds the row on that side, a tool on ``both``
 sides weeds both. An *item* is a (pass, direction) pair and covers the rows its tool side faces;
@@ -84,11 +83,6 @@ class RouteParams:
     inflation_radius: float = 0.55  #: [m] inflation of the transition A*'s costmap
     plan_transitions: bool = True   #: False: straight-line transitions (ordering studies only)
     pass_waypoint_spacing: float = 4.0  #: [m] waypoints along a pass for execution (0: entry, exit only)
-    #: [m] a one-sided pass runs this far off the alley's mid-line toward the row it weeds: the
-    #: tool keeps lateral slack for tracking errors, and an object in the middle of the alley is
-    #: passed on the tool's side (the planner's path to the next waypoint goes round it on the
-    #: side nearer to the lane), where the row stays within reach
-    tool_side_shift: float = 0.25
 
     def validate(self):
         for n in ("run_out", "crop_margin", "step", "robot_length", "robot_width", "time_budget_s",
@@ -96,8 +90,6 @@ class RouteParams:
             v = getattr(self, n)
             if not (math.isfinite(v) and v > 0):
                 raise RouteError(f"RouteParams.{n} must be finite and > 0, got {v!r}")
-        if not (math.isfinite(self.tool_side_shift) and self.tool_side_shift >= 0):
-            raise RouteError(f"RouteParams.tool_side_shift must be finite and >= 0, got {self.tool_side_shift!r}")
         if int(self.exact_max_rows) < 1 or int(self.exact_max_rows) > 16:
             raise RouteError("RouteParams.exact_max_rows must be in 1..16")
 
@@ -243,19 +235,16 @@ def make_items(rows: Sequence[Row], tool: ToolSpec, params: RouteParams) -> List
             cov = _covers(p, d, R, tool.side)
             t = t_mid
             if len(cov) == 1:
-                # one row weeded: the lane runs tool_side_shift off the alley's mid-line toward
-                # it (closer still when the tool does not reach that far), never closer than the
-                # footprint's half width + _TRUNK_MARGIN to the row line
+                # one row weeded: the lane keeps the row within reach (the alley's mid-line, or
+                # closer to the row when the tool does not reach that far)
                 r = rows[cov[0]]
                 off = r.t(s) - t_mid
-                dist = np.abs(off)
-                if (dist - (tool.reach - _REACH_MARGIN)).max() > 0 and \
-                        tool.reach - _REACH_MARGIN <= params.half_width + _TRUNK_MARGIN + 1e-9:
-                    raise RouteError(f"pass {p}: the tool reach {tool.reach:.2f} m does not reach row "
-                                     f"{cov[0]} from a lane clear of its trunks")
-                target = np.minimum(dist - params.tool_side_shift, tool.reach - _REACH_MARGIN)
-                target = np.minimum(np.maximum(target, params.half_width + _TRUNK_MARGIN), dist)
-                t = r.t(s) - np.sign(off) * target
+                need = np.abs(off) - (tool.reach - _REACH_MARGIN)
+                if need.max() > 0:
+                    t = t_mid + np.sign(off) * np.maximum(need, 0.0)
+                    if (np.abs(r.t(s) - t)).min() < params.half_width + _TRUNK_MARGIN:
+                        raise RouteError(f"pass {p}: the tool reach {tool.reach:.2f} m does not reach row "
+                                         f"{cov[0]} from a lane clear of its trunks")
             for r in cov:
                 off = float(np.abs(rows[r].t(s) - t).max())
                 if off > tool.reach:
