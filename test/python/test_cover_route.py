@@ -24,23 +24,34 @@ def _rows(R, rng, spacing=2.0, length=20.0, jag=0.0):
 
 def _brute_force(items, C, L, R, upper):
     """Every sequence of items (depth first, cheapest next item first) that covers all rows,
-    starting from the feasible cost ``upper``; a branch is cut only when its cost so far plus
-    the shortest passes the rows still to weed need reaches the best found (a bound every
-    completion satisfies: each remaining row needs a pass of at least that length)."""
+    starting from the feasible cost ``upper``; a branch is cut only when its cost so far plus a
+    lower bound of any completion reaches the best found. The bound: every row still to weed is
+    first weeded by some item j, which costs at least its pass plus the cheapest transition into
+    it, c_j = L_j + min_i C[i, j], and weeds at most |covers_j| rows first; so a completion costs
+    at least the sum over the remaining rows r of min over the items j weeding r of
+    c_j / |covers_j|. A partial sequence is also dropped when another one that weeded the same
+    rows and ended at the same item cost no more (what follows depends on those two only): a
+    dominance table, without which 10 rows take minutes."""
     m = len(items)
     cover = [set(it.covers) for it in items]
-    Lmin = float(L[[i for i in range(m) if cover[i]]].min())
-    per = max(len(c) for c in cover)
+    c_in = L + C[:m + 1, :m].min(axis=0)
+    lb_row = np.array([min(c_in[j] / len(cover[j]) for j in range(m) if r in cover[j]) for r in range(R)])
     best = [upper + 1e-6, None]
 
+    seen = {}
+
     def dfs(seq, covered, cost, last):
+        key = (frozenset(covered), last)
+        if seen.get(key, math.inf) <= cost + 1e-12:
+            return
+        seen[key] = cost
         left = R - len(covered)
         if left == 0:
             total = cost + C[last, m + 1]
             if total < best[0] - 1e-9:
                 best[0], best[1] = total, list(seq)
             return
-        if cost + math.ceil(left / per) * Lmin >= best[0] - 1e-9:
+        if cost + sum(lb_row[r] for r in range(R) if r not in covered) >= best[0] - 1e-9:
             return
         for j in sorted(range(m), key=lambda j: C[last, j] + L[j]):
             if cover[j] - covered and j not in seq:
@@ -52,7 +63,7 @@ def _brute_force(items, C, L, R, upper):
     return best[0], best[1]
 
 
-CASES = [(R, side, seed) for R in range(1, 9) for side, seed in (("right", R), ("left", 50 + R), ("both", 100 + R))]
+CASES = [(R, side, seed) for R in range(1, 11) for side, seed in (("right", R), ("left", 50 + R), ("both", 100 + R))]
 
 
 @pytest.mark.parametrize("R,side,seed", CASES, ids=[f"{c[0]}rows-{c[1]}" for c in CASES])
@@ -148,3 +159,22 @@ def test_bad_inputs(s1_block):
     with pytest.raises(RouteError, match="no room to turn|no path|clearance"):
         plan_route(rows_from_occupancy(nocc, 0.05), (0.6, 1.0, 0.0), nocc, 0.05,
                    params=RouteParams(run_out=0.3))
+
+
+def test_unreachable_strip_beside_an_object():
+    """A strip is unreachable where every position on its tool side within reach is closer to an
+    object than the planner passes (cover.coverage.unreachable): an object 0.3 m from a row's
+    line, on the side its pass weeds it from, hides about its own width of that row; the same
+    object in the middle of the alley (passed on the tool's side) or beside the other row of the
+    alley (weeded from elsewhere) hides nothing."""
+    from orchard_plugins.cover.coverage import unreachable
+    u, n = np.array([1.0, 0.0]), np.array([0.0, 1.0])
+    rows = [Row(u, n, np.array([0.0, 2.0 + 2 * j]), 3.0, 23.0) for j in range(3)]   # y = 2, 4, 6
+    route = plan_route(rows, (1.0, 1.0, 0.0), tool=ToolSpec(side="right"))
+    weeds_row0 = [it for it in route.items if it.covers == (0,)][0]
+    assert weeds_row0.p == 1 and weeds_row0.d == 1          # from alley 1 (y = 3), driven along +x
+    lost = lambda obj: [float(m.sum()) * 0.05 for m in unreachable(route, np.array(obj))]
+    near = lost([[10.0, 2.7, 0.2]])                          # 0.5 m from row 0's line, r 0.2 m
+    assert 0.2 <= near[0] <= 0.6 and near[1:] == [0.0, 0.0]
+    assert lost([[10.0, 3.0, 0.2]]) == [0.0, 0.0, 0.0]
+    assert lost(np.zeros((0, 3))) == [0.0, 0.0, 0.0]
