@@ -252,3 +252,16 @@ def test_sim_core_counts_a_collision():
     for _ in range(150):
         sim.step()
     assert sim.collisions == 1 and sim.min_clearance <= 0.0
+
+
+def test_sim_core_min_clearance_to_trunks_and_to_objects():
+    # Start (1, 2) facing +x, 0.6 x 0.5 m footprint: the nearest trunk (2, 1) is 0.68 m ahead of
+    # the nose and 0.75 m beside it; a parked box 1 m ahead of the nose is the nearest object.
+    world = {**WORLD["world"], "extra_objects": [
+        {"name": "box", "x": 2.8, "y": 2.0, "length": 0.4, "width": 0.4, "known": False}]}
+    sim = SimCore({**WORLD, "world": world, "noise": False, "start": [1.0, 2.0, 0.0]})
+    sim.step()
+    trunk = math.hypot(2.0 - 1.3, 1.0 - 1.75) - 0.075  # nose corner (1.3, 1.75) to trunk (2, 1)
+    assert sim.min_trunk_clearance == pytest.approx(trunk, abs=1e-6)
+    assert sim.min_object_clearance == pytest.approx(2.6 - 1.3, abs=1e-6)
+    assert sim.min_clearance == pytest.approx(min(trunk, 1.3), abs=1e-6)

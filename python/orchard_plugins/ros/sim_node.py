@@ -6,7 +6,9 @@ Publishes ``/clock`` (sim time: run the other nodes with ``/use_sim_time`` true)
 ``/tf`` (odom -> base_link, and map -> odom as the localisation stand-in: true pose plus the
 simulated AMCL-like error), ``/tf_static`` (base_link -> laser), the latched ``map``
 (nav_msgs/OccupancyGrid of the trunks and known objects), ``~ground_truth`` (nav_msgs/Odometry,
-true pose in map) and ``~collisions`` (std_msgs/UInt32, latched, footprint contacts so far).
+true pose in map), ``~collisions`` (std_msgs/UInt32, latched, footprint contacts so far) and
+``~min_clearance`` (std_msgs/Float64MultiArray ``[trunk, object]``: the true footprint's least
+distance so far to a trunk and to any other object, inf before there is any).
 Subscribes ``cmd_vel`` (geometry_msgs/Twist; a command older than ``~cmd_timeout`` stops the
 robot) and ``~mute`` (std_msgs/String: comma-separated sensors to silence, "scan", "odom";
 "" restores them) for failure tests.
@@ -128,7 +130,9 @@ class SimCore:
         self.scan_start = self.t
         self.collisions = 0
         self.in_contact = False
-        self.min_clearance = math.inf
+        self.min_clearance = math.inf         # [m] footprint to anything, so far
+        self.min_trunk_clearance = math.inf   # [m] footprint to a trunk, so far
+        self.min_object_clearance = math.inf  # [m] footprint to any other object, so far
         self.estimate = self.robot.estimate()
 
     def command(self, v: float, w: float, brake: bool = False):
@@ -137,10 +141,14 @@ class SimCore:
     def _check_collision(self):
         x, y, yaw = self.robot.pose
         hl, hw = self.robot_spec.half_length, self.robot_spec.half_width
-        c = [np.inf]
+        c = [np.inf]  # everything but the trunks
+        trunk = math.inf
         if len(self.discs):
-            c.append(float(np.min(rect_disc_clearance(x, y, yaw, hl, hw, self.discs[:, 0],
-                                                      self.discs[:, 1], self.discs[:, 2]))))
+            d = rect_disc_clearance(x, y, yaw, hl, hw, self.discs[:, 0], self.discs[:, 1], self.discs[:, 2])
+            n = len(self.world.trunks)  # world.discs(): the trunks first, then disc objects
+            trunk = float(np.min(d[:n])) if n else math.inf
+            if len(d) > n:
+                c.append(float(np.min(d[n:])))
         if len(self.boxes):
             c.append(float(np.min(rect_box_clearance(x, y, yaw, hl, hw, self.boxes))))
         for o in self.obstacles:
@@ -151,7 +159,9 @@ class SimCore:
             else:
                 pos = o.position(self.t)
                 c.append(float(rect_disc_clearance(x, y, yaw, hl, hw, [pos[0]], [pos[1]], [o.radius])[0]))
-        clearance = min(c)
+        self.min_trunk_clearance = min(self.min_trunk_clearance, trunk)
+        self.min_object_clearance = min(self.min_object_clearance, min(c))
+        clearance = min(trunk, min(c))
         self.min_clearance = min(self.min_clearance, clearance)
         contact = clearance <= 0.0
         if contact and not self.in_contact:
@@ -191,7 +201,7 @@ class SimNode:
         from nav_msgs.msg import OccupancyGrid, Odometry
         from rosgraph_msgs.msg import Clock
         from sensor_msgs.msg import LaserScan
-        from std_msgs.msg import String, UInt32
+        from std_msgs.msg import Float64MultiArray, String, UInt32
 
         self.rospy = rospy
         self.core = SimCore(params)
@@ -202,6 +212,9 @@ class SimNode:
         self.truth_pub = rospy.Publisher("~ground_truth", Odometry, queue_size=10)
         self.map_pub = rospy.Publisher("map", OccupancyGrid, queue_size=1, latch=True)
         self.collision_pub = rospy.Publisher("~collisions", UInt32, queue_size=1, latch=True)
+        # True minimum clearances so far (footprint rectangle to trunks / to any other object,
+        # parked or moving), std_msgs/Float64MultiArray [trunk, object] at the odom rate.
+        self.clearance_pub = rospy.Publisher("~min_clearance", Float64MultiArray, queue_size=1)
         self.tf = tf2_ros.TransformBroadcaster()
         self.tf_static = tf2_ros.StaticTransformBroadcaster()
         self._lock = threading.Lock()
@@ -287,6 +300,8 @@ class SimNode:
                 tfs.append(self._transform(self.p["map_frame"], self.p["odom_frame"], t, c.map_to_odom()))
             self.tf.sendTransform(tfs)
         self.truth_pub.publish(self._odometry(self.p["map_frame"], r.pose, r.true_v, r.true_w, t))
+        from std_msgs.msg import Float64MultiArray
+        self.clearance_pub.publish(Float64MultiArray(data=[c.min_trunk_clearance, c.min_object_clearance]))
         if c.collisions != self._published_collisions:
             from std_msgs.msg import UInt32
             self.collision_pub.publish(UInt32(c.collisions))
