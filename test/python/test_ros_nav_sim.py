@@ -3,7 +3,6 @@
 import math
 import os
 import pathlib
-import signal
 import subprocess
 import sys
 import threading
@@ -12,6 +11,7 @@ import time
 import pytest
 
 import orchard_plugins
+from orchard_plugins.ros.compare_stock import stop_launch
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 pytestmark = [pytest.mark.ros, pytest.mark.slow]
@@ -48,34 +48,9 @@ class Launch:
         # roslaunch starts every node in a session of its own, so a roslaunch killed before it
         # has shut its nodes down leaves them running on the session's roscore, where they
         # would feed the next test (a blocked-alley simulator's tractor seen in another
-        # world): the nodes are collected first and killed after.
-        nodes = _children(self.proc.pid)
-        if self.proc.poll() is None:
-            os.killpg(self.proc.pid, signal.SIGINT)
-            try:
-                self.proc.wait(timeout=20)
-            except subprocess.TimeoutExpired:
-                os.killpg(self.proc.pid, signal.SIGKILL)
-                self.proc.wait()
-        for pid in nodes:
-            try:
-                os.kill(pid, signal.SIGKILL)
-            except (ProcessLookupError, PermissionError):
-                pass
+        # world): stop_launch collects the nodes first and kills them after.
+        stop_launch(self.proc)
         self.log.close()
-
-
-def _children(pid):
-    """PIDs of the processes whose parent is `pid` (from /proc)."""
-    out = []
-    for stat in pathlib.Path("/proc").glob("[0-9]*/stat"):
-        try:
-            fields = stat.read_text().rsplit(")", 1)[1].split()
-        except (OSError, IndexError):
-            continue
-        if int(fields[1]) == pid:
-            out.append(int(stat.parent.name))
-    return out
 
 
 class Robot:
