@@ -84,13 +84,9 @@ void ImprovedAStarPlanner::initialize(std::string name, costmap_2d::Costmap2DROS
   }
   nh.param("publish_clearance", publish_clearance_, publish_clearance_);
   nh.param("footprint_from_costmap", footprint_from_costmap_, footprint_from_costmap_);
-  if (!footprint_from_costmap_) {
-    const double costmap_r = costmap_ros->getLayeredCostmap()->getInscribedRadius();
-    if (std::fabs(costmap_r - params_.inscribed_radius) > 1e-3) {
-      ROS_WARN("ImprovedAStarPlanner %s: inscribed_radius %.3f m (footprint_from_costmap false) "
-               "differs from the costmap's inscribed radius %.3f m", name.c_str(),
-               params_.inscribed_radius, costmap_r);
-    }
+  {
+    AStarParams p = params_;  // the parameter stays what the server reports
+    checkFootprint(p);
   }
   planner_.reset(new ImprovedAStar(params_));
   plan_pub_ = nh.advertise<nav_msgs::Path>("plan", 1);
@@ -109,6 +105,22 @@ void ImprovedAStarPlanner::initialize(std::string name, costmap_2d::Costmap2DROS
   ROS_INFO("ImprovedAStarPlanner %s: frame %s, r_safe %.2f m, l3 %.2f, alpha %.1f /m, "
            "default_tolerance %.2f m, smooth %s", name.c_str(), frame_.c_str(), params_.r_safe,
            params_.l3, params_.alpha, params_.default_tolerance, params_.smooth ? "on" : "off");
+}
+
+void ImprovedAStarPlanner::checkFootprint(AStarParams& p) {
+  // The robot is the costmap's (its footprint or robot_radius, with its footprint_padding): the
+  // radius behind its INSCRIBED cells, read at each plan so a footprint change applies at once.
+  const double costmap_r = costmap_ros_->getLayeredCostmap()->getInscribedRadius();
+  if (!std::isfinite(costmap_r) || costmap_r < 0.0) return;
+  if (footprint_from_costmap_) {
+    p.inscribed_radius = costmap_r;
+  } else if (!mismatch_warned_ && std::fabs(costmap_r - p.inscribed_radius) > 0.01) {
+    // The parameter is an explicit override: say once that it is another robot.
+    mismatch_warned_ = true;
+    ROS_WARN("ImprovedAStarPlanner %s: inscribed_radius %.3f m (footprint_from_costmap false) "
+             "differs from the costmap's inscribed radius %.3f m", name_.c_str(), p.inscribed_radius,
+             costmap_r);
+  }
 }
 
 #ifdef ORCHARD_WITH_DYNRECONF
@@ -202,16 +214,19 @@ PlanResult ImprovedAStarPlanner::compute(const geometry_msgs::PoseStamped& start
   // costmap describes now (its inscribed radius follows footprint changes at run time).
   AStarParams p = params_;
   if (tolerance > 0.0) p.default_tolerance = tolerance;
-  if (footprint_from_costmap_) {
-    const double r = costmap_ros_->getLayeredCostmap()->getInscribedRadius();
-    if (std::isfinite(r) && r >= 0.0) p.inscribed_radius = r;
-  }
+  checkFootprint(p);
   if (p.default_tolerance != planner_->params().default_tolerance ||
       p.inscribed_radius != planner_->params().inscribed_radius ||
       !planner_->params().validate().empty()) {
     if (p.inscribed_radius != planner_->params().inscribed_radius) {
-      ROS_INFO("ImprovedAStarPlanner %s: inscribed radius %.3f m (%s)", name_.c_str(), p.inscribed_radius,
-               footprint_from_costmap_ ? "costmap footprint" : "parameter");
+      if (footprint_from_costmap_) {
+        ROS_INFO("ImprovedAStarPlanner %s: inscribed radius %.3f m from the costmap's footprint "
+                 "(the parameter's %.3f m is not used: footprint_from_costmap)", name_.c_str(),
+                 p.inscribed_radius, params_.inscribed_radius);
+      } else {
+        ROS_INFO("ImprovedAStarPlanner %s: inscribed radius %.3f m (parameter)", name_.c_str(),
+                 p.inscribed_radius);
+      }
     }
     planner_->setParams(p);
   }

@@ -77,12 +77,20 @@ class ImprovedAStarPlanner : public nav_core::BaseGlobalPlanner
     std::lock_guard<std::mutex> guard(mutex_);
     return params_;
   }
+  /// [m] the inscribed radius the last plan used (the costmap's with footprint_from_costmap).
+  double inscribedRadiusInUse() {
+    std::lock_guard<std::mutex> guard(mutex_);
+    return planner_ ? planner_->params().inscribed_radius : params_.inscribed_radius;
+  }
 
  private:
   /// Shared body of the makePlan overloads.
   PlanResult compute(const geometry_msgs::PoseStamped& start, const geometry_msgs::PoseStamped& goal,
                      double tolerance, std::vector<geometry_msgs::PoseStamped>& plan);
   void publishClearance(const std::string& frame, const ros::Time& stamp);
+  /// footprint_from_costmap: p.inscribed_radius = the layered costmap's; else warn once when the
+  /// parameter differs from it by more than 0.01 m.
+  void checkFootprint(AStarParams& p);
 #ifdef ORCHARD_WITH_DYNRECONF
   /// dynamic_reconfigure callback: validates, then swaps the parameters under mutex_.
   void reconfigure(ImprovedAStarPlannerConfig& config, uint32_t level);
@@ -96,6 +104,7 @@ class ImprovedAStarPlanner : public nav_core::BaseGlobalPlanner
   AStarParams params_;
   bool publish_clearance_ = true;
   bool footprint_from_costmap_ = true;  // inscribed_radius from the layered costmap at each plan
+  bool mismatch_warned_ = false;        // footprint_from_costmap false: parameter != costmap, said once
   ros::Publisher plan_pub_;
   ros::Publisher clearance_pub_;
   std::mutex mutex_;  // makePlan may be called from move_base's planner thread and a service

@@ -42,6 +42,17 @@ void markInscribed(costmap_2d::Costmap2D& cm, double inscribed) {
     }
 }
 
+std::vector<geometry_msgs::Point> points(const std::vector<std::pair<double, double>>& xy) {
+  std::vector<geometry_msgs::Point> out;
+  for (const auto& v : xy) {
+    geometry_msgs::Point pt;
+    pt.x = v.first;
+    pt.y = v.second;
+    out.push_back(pt);
+  }
+  return out;
+}
+
 int posesOnInscribed(const costmap_2d::Costmap2D& cm, const std::vector<geometry_msgs::PoseStamped>& plan) {
   int n = 0;
   for (const auto& q : plan) {
@@ -159,17 +170,35 @@ TEST_F(FootprintPluginTest, NonRectangularPolygonAndItsChangeAtRunTime) {
   lethalAt(cm, 0.97, 2.0);
   EXPECT_TRUE(inCollision(*p));
   // The costmap's footprint changes (a tool folded away): the next cycle follows it.
-  std::vector<geometry_msgs::Point> body;
-  for (const auto& v : std::vector<std::pair<double, double>>{{0.3, 0.25}, {-0.3, 0.25}, {-0.3, -0.25}, {0.3, -0.25}}) {
-    geometry_msgs::Point pt;
-    pt.x = v.first;
-    pt.y = v.second;
-    body.push_back(pt);
-  }
-  nose_->setUnpaddedRobotFootprint(body);
+  nose_->setUnpaddedRobotFootprint(points({{0.3, 0.25}, {-0.3, 0.25}, {-0.3, -0.25}, {0.3, -0.25}}));
   EXPECT_FALSE(inCollision(*p)) << p->lastResult().reason;
   EXPECT_EQ(p->footprint().vertices.size(), 4u);
   clear(cm);
+}
+
+TEST_F(FootprintPluginTest, AStarFollowsTheCostmapFootprintAndWarnsOnAnOverride) {
+  costmap_2d::Costmap2D& cm = *nose_->getCostmap();
+  clear(cm);
+  const std::vector<geometry_msgs::Point> before = nose_->getUnpaddedRobotFootprint();
+  std::unique_ptr<ImprovedAStarPlanner> p(new ImprovedAStarPlanner());
+  p->initialize("astar_follow", nose_.get());
+  const auto start = ot::poseStamped("map", 0.5, 2.0), goal = ot::poseStamped("map", 9.0, 4.0);
+  std::vector<geometry_msgs::PoseStamped> plan;
+  ASSERT_TRUE(p->makePlan(start, goal, plan)) << p->lastResult().message;
+  EXPECT_NEAR(p->inscribedRadiusInUse(), nose_->getLayeredCostmap()->getInscribedRadius(), 1e-9);
+  EXPECT_NEAR(p->params().inscribed_radius, 0.33, 1e-9);  // the parameter itself is kept
+  // A wider robot at run time: the next plan uses its inscribed radius.
+  nose_->setUnpaddedRobotFootprint(points({{0.4, 0.4}, {-0.4, 0.4}, {-0.4, -0.4}, {0.4, -0.4}}));
+  ASSERT_TRUE(p->makePlan(start, goal, plan)) << p->lastResult().message;
+  EXPECT_NEAR(p->inscribedRadiusInUse(), 0.41, 1e-6);  // 0.4 + costmap_2d's 0.01 padding
+  // The explicit override keeps the parameter (and says once that it is another robot).
+  ros::NodeHandle nh("~/astar_override");
+  nh.setParam("footprint_from_costmap", false);
+  std::unique_ptr<ImprovedAStarPlanner> own(new ImprovedAStarPlanner());
+  own->initialize("astar_override", nose_.get());
+  ASSERT_TRUE(own->makePlan(start, goal, plan)) << own->lastResult().message;
+  EXPECT_NEAR(own->inscribedRadiusInUse(), 0.33, 1e-9);
+  nose_->setUnpaddedRobotFootprint(before);
 }
 
 TEST_F(FootprintPluginTest, ReplanCausesAreTheCoresReasonsCounted) {
