@@ -11,9 +11,11 @@
                         [m/s], [rad/s], [m/s^2], [rad/s^2]: ImprovedDWAPlanner and DWAPlannerROS
                         (max_vel_x also as its max_vel_trans); target_vel_x [m/s] for ours only
        planner_frequency [Hz] move_base's (config/move_base.yaml: 0 = plan on request)
-     The failing stock configuration of docs/ros.md ("Robot is oscillating"):
+     The stock configuration docs/ros.md saw fail ("Robot is oscillating", 2026-12-14; it reached
+     the goal on 2026-12-17, so the failure depends on the run):
        global_planner:=global_planner/GlobalPlanner local_planner:=dwa_local_planner/DWAPlannerROS
-       footprint:="[]" robot_radius:=0.46 planner_frequency:=1.0 -->
+       footprint:="[]" robot_radius:=0.46 planner_frequency:=1.0
+     All of these rows, run and tabulated: python -m orchard_plugins.ros.compare_stock -->
 <launch>
   <arg name="world_file" default="$(find orchard_plugins)/config/sim_orchard_40x20.yaml"/>
   <arg name="real_time_factor" default="1.0"/>
