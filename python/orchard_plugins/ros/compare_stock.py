@@ -70,6 +70,10 @@ STACKS = {
              "orchard_plugins/ImprovedAStarPlanner + ImprovedDWAPlanner"),
     "stock": (_STOCK + EQUAL_TERMS, ("lattice", "crosser", "parked"),
               "global_planner/GlobalPlanner + dwa_local_planner/DWAPlannerROS"),
+    # Ours at the stock DWA's speed: target_vel_x (ours only; 0.3 m/s in improved_dwa.yaml) at
+    # the shared max_vel_x.
+    "ours-v05": (EQUAL_TERMS + ["target_vel_x:=0.5"], ("lattice", "crosser", "parked"),
+                 "orchard_plugins at target_vel_x 0.5 m/s"),
     # The configuration docs/ros.md reported spinning / "Robot is oscillating" with.
     "stock-r046": (_STOCK + ['footprint:=[]', "robot_radius:=0.46", "planner_frequency:=1.0"],
                    ("lattice",), "stock, no footprint, robot_radius 0.46 m, planner_frequency 1 Hz, "
