@@ -17,7 +17,8 @@ plugins differ. The routes:
 - ``parked``: the same alley with a parked 1.5 x 1.2 m tractor at (9, 2) that is not in the map.
 
 The documented failing stock configuration (``stock-r046``: no footprint, robot_radius 0.46 m,
-planner_frequency 1 Hz) is run on the lattice as well. Reported per run, from the simulator's
+planner_frequency 1 Hz) is run on the lattice as well; ``--stacks ours-v05`` runs ours at
+``target_vel_x`` 0.5 m/s, the stock DWA's speed (not in the default set). Reported per run, from the simulator's
 ground truth (``/orchard_sim/ground_truth``, ``~collisions``, ``~min_clearance``): the
 move_base result, time to goal [s sim], distance [m], total rotation [rad], the true minimum
 clearance of the footprint rectangle to a trunk and to any other object [m], collisions.
