@@ -109,3 +109,12 @@ ImprovedDWAPlanner:
     birth_hits: 3                   # associations before a track is reported
     death_misses: 5                 # consecutive scans without association before deletion
     max_dt: 1.0                     # [s] a longer gap between scans restarts all tracks
+    bearing_noise_beams: 0.5        # [beams] 1-sigma of a cluster centre across the beam, in beam spacings at its range
+    use_standing_test: true         # classify tracks standing / moving (Obstacle.standing)
+    moving_min_age: 1.0             # [s] a younger track moves only by its displacement
+    moving_speed_on: 0.15           # [m/s] an older standing track this fast ...
+    moving_confirm_scans: 2         # ... in this many consecutive updates is moving
+    moving_displacement: 0.5        # [m] a standing track this far from where it stands is moving
+    standing_anchor_time: 2.0       # [s] time constant of where it stands (mean position)
+    standing_speed_off: 0.08        # [m/s] a moving track slower than this ...
+    standing_time: 1.0              # [s] ... for this long is standing again

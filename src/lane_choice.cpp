@@ -37,7 +37,7 @@ const LaneChoice::Decision& LaneChoice::update(const GlobalPath& path, double s_
   if (!path.empty() && std::isfinite(s_robot)) {
     for (std::size_t i = 0; i < tracks.size(); ++i) {
       const Obstacle& o = tracks[i];
-      if (!o.finite()) continue;
+      if (!o.finite() || o.standing) continue;  // a bin's wandering centre is no oncoming walker
       const double speed = std::hypot(o.vx, o.vy);
       if (speed < p.speed_min) continue;
       const PathProjection pr = path.project(o.x, o.y, s_robot, 0.5, p.horizon * (p.nominal_speed + 1.0) + 2.0);

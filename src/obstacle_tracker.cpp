@@ -29,7 +29,8 @@ std::string ObstacleTrackerParams::validate() const {
   const double f[] = {range_min, range_max, static_margin, range_noise_ratio, range_noise_min,
                       breakpoint_lambda, breakpoint_max_distance, max_cluster_radius, min_radius, gate_chi2,
                       gate_max_distance, process_accel_noise, measurement_noise,
-                      initial_velocity_sigma, max_dt};
+                      initial_velocity_sigma, max_dt, bearing_noise_beams, moving_min_age, moving_speed_on, moving_displacement,
+                      standing_anchor_time, standing_speed_off, standing_time};
   for (double x : f)
     if (!std::isfinite(x)) return "every parameter must be finite; ";
   if (range_min < 0.0 || range_max <= range_min) err << "0 <= range_min < range_max required; ";
@@ -45,6 +46,14 @@ std::string ObstacleTrackerParams::validate() const {
     err << "noise sigmas must be > 0; ";
   if (birth_hits < 1 || death_misses < 1) err << "birth_hits and death_misses must be >= 1; ";
   if (max_dt <= 0.0) err << "max_dt must be > 0; ";
+  if (bearing_noise_beams < 0.0) err << "bearing_noise_beams must be >= 0; ";
+  if (moving_min_age < 0.0) err << "moving_min_age must be >= 0; ";
+  if (moving_speed_on <= 0.0 || moving_displacement <= 0.0 || standing_anchor_time <= 0.0 ||
+      standing_time < 0.0 || standing_speed_off < 0.0)
+    err << "moving_speed_on, moving_displacement, standing_anchor_time must be > 0 and standing_time, "
+           "standing_speed_off >= 0; ";
+  if (standing_speed_off > moving_speed_on) err << "standing_speed_off must be <= moving_speed_on; ";
+  if (moving_confirm_scans < 1) err << "moving_confirm_scans must be >= 1; ";
   return err.str();
 }
 
@@ -150,7 +159,11 @@ void ObstacleTracker::extractClusters(const float* ranges, int n, double angle_m
     Eigen::Vector2d away(mean.x() - sp.x, mean.y() - sp.y);
     const double nrm = away.norm();
     away = nrm > 1e-9 ? Eigen::Vector2d(away / nrm) : Eigen::Vector2d(1.0, 0.0);
-    clusters_.push_back(Cluster{mean, away, radius});
+    const double sr = params_.measurement_noise;
+    const double st = std::max(sr, params_.bearing_noise_beams * mean_range * std::fabs(angle_increment));
+    const Eigen::Vector2d across(-away.y(), away.x());
+    const Eigen::Matrix2d Rc = sr * sr * away * away.transpose() + st * st * across * across.transpose();
+    clusters_.push_back(Cluster{mean, away, radius, Rc});
   };
   std::vector<std::size_t> idx;
   const std::size_t first = wrap ? 1 : 0, last = wrap ? segs.size() - 1 : segs.size();
@@ -175,11 +188,45 @@ Obstacle ObstacleTracker::toObstacle(const Track& t, double stamp) const {
   o.y = t.x(1);
   o.vx = t.x(2);
   o.vy = t.x(3);
+  o.standing = params_.use_standing_test && t.standing;
   o.radius = t.radius;
   o.age = stamp - t.first_stamp;
   o.hits = t.hits;
   o.covariance = t.P;
   return o;
+}
+
+void ObstacleTracker::classify(Track& t, double stamp, double dt) const {
+  const double speed = t.x.tail<2>().norm();
+  const Eigen::Vector2d pos = t.x.head<2>();
+  if (t.standing) {
+    const bool old_enough = stamp - t.first_stamp >= params_.moving_min_age - 1e-9;
+    t.fast_updates = old_enough && speed >= params_.moving_speed_on ? t.fast_updates + 1 : 0;
+    if (t.fast_updates >= params_.moving_confirm_scans ||
+        (t.anchor_hits > 0 && (pos - t.anchor).norm() >= params_.moving_displacement)) {
+      t.standing = false;
+      t.slow_since = -1.0;
+      return;
+    }
+    // Where it stands: the mean of its positions, then an exponential mean (time constant
+    // standing_anchor_time), so the slow drift of a seen-from-elsewhere centre is followed and a
+    // step away from it is not.
+    const double a = std::max(1.0 / (t.anchor_hits + 1), std::min(1.0, dt / params_.standing_anchor_time));
+    t.anchor = t.anchor_hits == 0 ? pos : Eigen::Vector2d(t.anchor + a * (pos - t.anchor));
+    ++t.anchor_hits;
+    return;
+  }
+  if (speed >= params_.standing_speed_off) {
+    t.slow_since = -1.0;
+    return;
+  }
+  if (t.slow_since < 0.0) t.slow_since = stamp;
+  if (stamp - t.slow_since >= params_.standing_time) {
+    t.standing = true;
+    t.anchor = pos;
+    t.anchor_hits = 1;
+    t.fast_updates = 0;
+  }
 }
 
 TrackerResult ObstacleTracker::update(const float* ranges, int n, double angle_min,
@@ -210,10 +257,11 @@ TrackerResult ObstacleTracker::update(const float* ranges, int n, double angle_m
   if (static_map.valid()) static_field_.update(static_map);
   else static_field_.update(GridView());  // no map: no filtering
 
+  double dt_scan = 0.0;  // since the previous scan (0 for the first)
   if (have_stamp_) {
-    const double dt = stamp - last_stamp_;
-    if (dt > params_.max_dt) tracks_.clear();  // too old to predict
-    else predict(dt);
+    dt_scan = stamp - last_stamp_;
+    if (dt_scan > params_.max_dt) tracks_.clear();  // too old to predict
+    else predict(dt_scan);
   }
   last_stamp_ = stamp;
   have_stamp_ = true;
@@ -221,19 +269,15 @@ TrackerResult ObstacleTracker::update(const float* ranges, int n, double angle_m
   extractClusters(ranges, n, angle_min, angle_increment, sensor_pose, out);
 
   // Gated global-nearest-neighbour association (greedy on the Mahalanobis distance).
-  const double R = params_.measurement_noise * params_.measurement_noise;
   std::vector<std::tuple<double, std::size_t, std::size_t>>& pairs = pair_scratch_;
   pairs.clear();
   for (std::size_t ti = 0; ti < tracks_.size(); ++ti) {
     const Track& t = tracks_[ti];
-    Eigen::Matrix2d S = t.P.topLeftCorner<2, 2>();
-    S(0, 0) += R;
-    S(1, 1) += R;
-    const Eigen::Matrix2d Si = S.inverse();
     for (std::size_t ci = 0; ci < clusters_.size(); ++ci) {
       const Eigen::Vector2d y = clusters_[ci].centre(t.radius) - t.x.head<2>();
       if (y.norm() > params_.gate_max_distance) continue;
-      const double d2 = y.dot(Si * y);
+      const Eigen::Matrix2d S = t.P.topLeftCorner<2, 2>() + clusters_[ci].R;
+      const double d2 = y.dot(S.inverse() * y);
       if (d2 <= params_.gate_chi2) pairs.emplace_back(d2, ti, ci);
     }
   }
@@ -244,9 +288,8 @@ TrackerResult ObstacleTracker::update(const float* ranges, int n, double angle_m
     if (t_used[ti] || c_used[ci]) continue;
     t_used[ti] = c_used[ci] = 1;
     Track& t = tracks_[ti];
-    Eigen::Matrix2d S = t.P.topLeftCorner<2, 2>();
-    S(0, 0) += R;
-    S(1, 1) += R;
+    const Eigen::Matrix2d& R = clusters_[ci].R;
+    const Eigen::Matrix2d S = t.P.topLeftCorner<2, 2>() + R;
     const Eigen::Matrix<double, 4, 2> K = t.P.leftCols<2>() * S.inverse();
     // Radius: running mean over the hits, so that the centre correction settles quickly.
     t.radius += (clusters_[ci].radius - t.radius) / static_cast<double>(t.hits + 1);
@@ -255,10 +298,11 @@ TrackerResult ObstacleTracker::update(const float* ranges, int n, double angle_m
     Eigen::Matrix<double, 2, 4> H = Eigen::Matrix<double, 2, 4>::Zero();
     H(0, 0) = H(1, 1) = 1.0;
     const Eigen::Matrix4d IKH = Eigen::Matrix4d::Identity() - K * H;
-    t.P = IKH * t.P * IKH.transpose() + K * (R * Eigen::Matrix2d::Identity()) * K.transpose();  // Joseph form
+    t.P = IKH * t.P * IKH.transpose() + K * R * K.transpose();  // Joseph form
     ++t.hits;
     t.misses = 0;
     if (t.hits >= params_.birth_hits) t.confirmed = true;
+    classify(t, stamp, dt_scan);
   }
   // Misses and deaths.
   std::size_t keep = 0;
@@ -277,10 +321,13 @@ TrackerResult ObstacleTracker::update(const float* ranges, int n, double angle_m
     t.id = next_id_++;
     const Eigen::Vector2d c = clusters_[ci].centre(clusters_[ci].radius);
     t.x << c.x(), c.y(), 0.0, 0.0;
-    t.P = Eigen::Vector4d(R, R, sv * sv, sv * sv).asDiagonal();
+    t.P = Eigen::Vector4d(0.0, 0.0, sv * sv, sv * sv).asDiagonal();
+    t.P.topLeftCorner<2, 2>() = clusters_[ci].R;
     t.radius = clusters_[ci].radius;
     t.first_stamp = stamp;
     t.hits = 1;
+    t.anchor = c;  // born standing, where it is first seen
+    t.anchor_hits = 1;
     t.confirmed = params_.birth_hits <= 1;
     tracks_.push_back(t);
   }

@@ -30,6 +30,11 @@ struct Obstacle {
   int hits = 0;         ///< associations so far
   /// Covariance of the state (x, y, vx, vy) [m^2, m^2/s, m^2/s^2].
   Eigen::Matrix4d covariance = Eigen::Matrix4d::Zero();
+  /// True for a track the tracker's standing test holds to be standing (ObstacleTrackerParams::
+  /// use_standing_test): its velocity is the filter's, but not evidence enough to shift the
+  /// lane for it (lane_choice.h) or to free its cells in a blocked-path test. The DWA's
+  /// prediction and threat terms still use vx, vy. Obstacles given by hand: false.
+  bool standing = false;
 
   Obstacle() = default;
   Obstacle(double px, double py, double pvx, double pvy, double r)
@@ -55,11 +60,29 @@ struct ObstacleTrackerParams {
   double gate_chi2 = 13.8;               ///< Mahalanobis^2 gate (2 dof; 13.8 = 99.9%)
   double gate_max_distance = 1.0;        ///< [m] Euclidean gate on top of the Mahalanobis one
   double process_accel_noise = 0.5;      ///< [m/s^2] white-acceleration sigma of the CV model
-  double measurement_noise = 0.03;       ///< [m] 1-sigma of a cluster centre
+  double measurement_noise = 0.03;       ///< [m] 1-sigma of a cluster centre (along the beam; floor across it)
+  /// [beams] 1-sigma of a cluster centre across the beam, in beam spacings at its range: which
+  /// beams hit a small object changes from scan to scan, so the centre jumps sideways by a
+  /// fraction of the beam spacing (about 0.1 m at 6 m for a 1 degree lidar); 0: isotropic.
+  double bearing_noise_beams = 0.5;
   double initial_velocity_sigma = 1.0;   ///< [m/s] velocity sigma of a new track
   int birth_hits = 3;                    ///< associations before a track is reported
   int death_misses = 5;                  ///< consecutive scans without association before deletion
   double max_dt = 1.0;                   ///< [s] a longer gap between scans restarts all tracks
+  // --- standing or moving (a bin seen from a driving robot shows a filtered speed of up to
+  // about 0.1 m/s: the cluster centre wanders as the visible arc changes; reported as such, the
+  // planners would treat a bin as a slow walker: lane shifts, threats, freed costmap cells) ---
+  // Every track is born standing: a young track's velocity is mostly the noise of a partial
+  // view (a bin first seen shows 0.3-0.9 m/s for about a second), so it is trusted only after
+  // moving_min_age; a fast mover shows itself sooner by its displacement.
+  bool use_standing_test = true;         ///< classify tracks standing / moving (Obstacle::standing)
+  double moving_min_age = 1.0;           ///< [s] a younger track moves only by its displacement
+  double moving_speed_on = 0.15;         ///< [m/s] an older standing track this fast ...
+  int moving_confirm_scans = 2;          ///< ... in this many consecutive updates is moving
+  double moving_displacement = 0.5;      ///< [m] a standing track this far from where it stands is moving
+  double standing_anchor_time = 2.0;     ///< [s] time constant of "where it stands" (mean position)
+  double standing_speed_off = 0.08;      ///< [m/s] a moving track slower than this ...
+  double standing_time = 1.0;            ///< [s] ... for this long is standing again
 
   /// Empty string when consistent, otherwise what is wrong.
   std::string validate() const;
@@ -111,11 +134,19 @@ class ObstacleTracker {
     int hits = 0;
     int misses = 0;
     bool confirmed = false;
+    // Standing test: where it stands (mean position), consecutive fast updates, and the stamp
+    // since which a moving track is slow (negative: not slow).
+    bool standing = true;
+    Eigen::Vector2d anchor = Eigen::Vector2d::Zero();
+    int anchor_hits = 0;
+    int fast_updates = 0;
+    double slow_since = -1.0;
   };
   struct Cluster {
     Eigen::Vector2d mean;  // centroid of the returns
     Eigen::Vector2d away;  // unit vector from the sensor to the centroid
     double radius;
+    Eigen::Matrix2d R;     // measurement covariance of the centre (along / across the beam)
     /// The laser sees the near side only: for beams spread evenly across a disc of radius r,
     /// the mean depth of the returns is pi/4 r in front of its centre.
     Eigen::Vector2d centre(double r) const { return mean + (0.7853981633974483 * r) * away; }
@@ -124,6 +155,8 @@ class ObstacleTracker {
   void extractClusters(const float* ranges, int n, double angle_min, double angle_increment,
                        const Pose2D& sensor_pose, TrackerResult& out);
   Obstacle toObstacle(const Track& t, double stamp) const;
+  /// The standing test of a track just updated at `stamp` (dt since its previous update).
+  void classify(Track& t, double stamp, double dt) const;
 
   ObstacleTrackerParams params_;
   DistanceField static_field_;

@@ -204,6 +204,7 @@ void defineLocalPlanner(py::module& m) {
       .def_readwrite("age", &Obstacle::age, "[s]")
       .def_readwrite("hits", &Obstacle::hits)
       .def_readwrite("covariance", &Obstacle::covariance, "4x4 covariance of (x, y, vx, vy)")
+      .def_readwrite("standing", &Obstacle::standing, "the tracker's standing test holds it standing (lane choice and blocked-path tests ignore its velocity)")
       .def_property_readonly("speed", [](const Obstacle& o) { return std::hypot(o.vx, o.vy); })
       .def("__repr__", [](const Obstacle& o) {
         std::ostringstream s;
@@ -231,6 +232,15 @@ void defineLocalPlanner(py::module& m) {
       .def_readwrite("birth_hits", &ObstacleTrackerParams::birth_hits, "associations before a track is reported")
       .def_readwrite("death_misses", &ObstacleTrackerParams::death_misses, "consecutive scans without association before deletion")
       .def_readwrite("max_dt", &ObstacleTrackerParams::max_dt, "[s] a longer gap between scans restarts all tracks")
+      .def_readwrite("bearing_noise_beams", &ObstacleTrackerParams::bearing_noise_beams, "[beams] 1-sigma of a cluster centre across the beam, in beam spacings at its range; 0: isotropic")
+      .def_readwrite("use_standing_test", &ObstacleTrackerParams::use_standing_test, "classify tracks standing / moving (Obstacle.standing)")
+      .def_readwrite("moving_min_age", &ObstacleTrackerParams::moving_min_age, "[s] a younger track moves only by its displacement")
+      .def_readwrite("moving_speed_on", &ObstacleTrackerParams::moving_speed_on, "[m/s] an older standing track this fast ...")
+      .def_readwrite("moving_confirm_scans", &ObstacleTrackerParams::moving_confirm_scans, "... in this many consecutive updates is moving")
+      .def_readwrite("moving_displacement", &ObstacleTrackerParams::moving_displacement, "[m] a standing track this far from where it stands is moving")
+      .def_readwrite("standing_anchor_time", &ObstacleTrackerParams::standing_anchor_time, "[s] time constant of where it stands (mean position)")
+      .def_readwrite("standing_speed_off", &ObstacleTrackerParams::standing_speed_off, "[m/s] a moving track slower than this ...")
+      .def_readwrite("standing_time", &ObstacleTrackerParams::standing_time, "[s] ... for this long is standing again")
       .def("validate", &ObstacleTrackerParams::validate);
   py::class_<TrackerResult>(m, "TrackerResult", "Result of one tracker update")
       .def_property_readonly("status", [](const TrackerResult& r) { return trackerStatusName(r.status); })

@@ -112,6 +112,15 @@ ObstacleTrackerParams loadTrackerParams(const ros::NodeHandle& nh) {
   ORCHARD_LOAD(p, birth_hits);
   ORCHARD_LOAD(p, death_misses);
   ORCHARD_LOAD(p, max_dt);
+  ORCHARD_LOAD(p, bearing_noise_beams);
+  ORCHARD_LOAD(p, use_standing_test);
+  ORCHARD_LOAD(p, moving_min_age);
+  ORCHARD_LOAD(p, moving_speed_on);
+  ORCHARD_LOAD(p, moving_confirm_scans);
+  ORCHARD_LOAD(p, moving_displacement);
+  ORCHARD_LOAD(p, standing_anchor_time);
+  ORCHARD_LOAD(p, standing_speed_off);
+  ORCHARD_LOAD(p, standing_time);
   return p;
 }
 

@@ -103,6 +103,13 @@ TEST(LaneChoice, CrossersStandingObjectsAndFarTracksAreIgnored) {
   Obstacle far(20.0, 0.3, -0.4, 0.0, 0.25);      // meets the robot after the horizon
   Obstacle aside(5.0, 1.8, -0.4, 0.0, 0.25);     // already far enough aside
   EXPECT_FALSE(lc.update(a.path, 2.0, {crosser, standing, same_way, far, aside}, a.field, p).active);
+  // A bin whose filtered centre wanders toward the robot at 0.4 m/s: the tracker holds it
+  // standing, and the lane is not shifted for it (the same track not held standing would).
+  Obstacle bin = walker(5.0, 0.4, -0.4);
+  bin.standing = true;
+  EXPECT_FALSE(lc.update(a.path, 2.0, {bin}, a.field, p).active);
+  bin.standing = false;
+  EXPECT_TRUE(lc.update(a.path, 2.0, {bin}, a.field, p).active);
 }
 
 TEST(LaneChoice, DWAMovesAsideBeforeTheRolloutSeesTheWalker) {

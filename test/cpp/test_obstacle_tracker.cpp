@@ -208,3 +208,124 @@ TEST(ObstacleTracker, TwoObstaclesKeepTheirIdentities) {
   }
   EXPECT_GE(id_a, 0);
 }
+
+namespace {
+/// Drives `tracker` over `seconds` at 8 Hz: the sensor at sensor(t), the scene at scene(t);
+/// calls check(t, result) after every update.
+template <class Sensor, class Scene, class Check>
+void drive(ObstacleTracker& tracker, const Orchard& o, std::mt19937& rng, double t0, double seconds,
+           Sensor sensor, Scene scene, Check check) {
+  for (int k = 0; k * 0.125 <= seconds + 1e-9; ++k) {
+    const double t = t0 + k * 0.125;
+    std::vector<Disc> s = o.trunks;
+    for (const Disc& d : scene(t)) s.push_back(d);
+    const Pose2D sp = sensor(t);
+    const auto r = scan(sp, s, rng);
+    const auto res = tracker.update(r.data(), 360, -kPi, 2.0 * kPi / 360.0, sp, 100.0 + t, o.grid);
+    ASSERT_EQ(res.status, TrackerStatus::kOk) << res.reason;
+    check(t, res);
+  }
+}
+}  // namespace
+
+TEST(ObstacleTracker, StandingTestABinSeenFromADrivingRobotStands) {
+  // A 0.3 m bin in the alley, the robot driving toward and past it at 0.3 m/s: its track must
+  // be reported standing on every scan (a moving one would make the lane choice shift the
+  // robot aside for it and the blocked-path test free its cells), whatever the filter's
+  // velocity (which reaches 0.4 m/s here: the test fails with the standing test off).
+  Orchard o;
+  for (int seed = 0; seed < 5; ++seed) {
+    std::mt19937 rng(100 + seed);
+    ObstacleTracker tracker;
+    int reported = 0;
+    drive(tracker, o, rng, 0.0, 12.0, [](double t) { return Pose2D(-2.0 + 0.3 * t, 0.0, 0.0); },
+          [](double) { return std::vector<Disc>{{3.0, 0.35, 0.15}}; },
+          [&](double t, const TrackerResult& res) {
+            for (const Obstacle& tr : res.tracks) {
+              ++reported;
+              EXPECT_TRUE(tr.standing) << "seed " << seed << " t " << t << " speed " << std::hypot(tr.vx, tr.vy);
+            }
+          });
+    EXPECT_GT(reported, 50) << "seed " << seed;
+  }
+}
+
+TEST(ObstacleTracker, StandingTestAStandingPersonWhoStartsWalkingIsMovingWithinASecond) {
+  // S3's crosser: standing in a gap of the tree row, then walking across the alley at 0.2 m/s.
+  Orchard o;
+  for (int seed = 0; seed < 10; ++seed) {
+    std::mt19937 rng(200 + seed);
+    ObstacleTracker tracker;
+    const double t_go = 3.0;
+    double t_moving = -1.0;
+    Obstacle last;
+    drive(tracker, o, rng, 0.0, t_go + 2.0, [](double) { return Pose2D(0.0, 0.0, 0.0); },
+          [&](double t) { return std::vector<Disc>{{3.0, 0.9 - 0.2 * std::max(0.0, t - t_go), 0.2}}; },
+          [&](double t, const TrackerResult& res) {
+            ASSERT_LE(res.tracks.size(), 1u);
+            if (res.tracks.empty()) return;
+            const Obstacle& tr = res.tracks[0];
+            if (t < t_go) EXPECT_TRUE(tr.standing) << "seed " << seed << " t " << t;
+            if (t >= t_go && !tr.standing && t_moving < 0.0) t_moving = t;
+            last = tr;
+          });
+    ASSERT_GT(t_moving, 0.0) << "seed " << seed << ": never reported moving";
+    EXPECT_LE(t_moving - t_go, 1.0) << "seed " << seed;
+    EXPECT_FALSE(last.standing);
+    EXPECT_NEAR(std::hypot(last.vx, last.vy), 0.2, 0.08) << "seed " << seed;
+  }
+}
+
+TEST(ObstacleTracker, StandingTestAFastYoungMoverMovesByItsDisplacement) {
+  // First seen walking at 1 m/s: moving before moving_min_age, from its displacement.
+  Orchard o;
+  std::mt19937 rng(300);
+  ObstacleTracker tracker;
+  double t_moving = -1.0, t_first = -1.0;
+  drive(tracker, o, rng, 0.0, 1.5, [](double) { return Pose2D(0.0, 0.0, 0.0); },
+        [](double t) { return std::vector<Disc>{{2.0 + 1.0 * t, -0.4, 0.2}}; },
+        [&](double t, const TrackerResult& res) {
+          if (res.tracks.empty()) return;
+          if (t_first < 0.0) t_first = t;
+          if (!res.tracks[0].standing && t_moving < 0.0) t_moving = t;
+        });
+  ASSERT_GE(t_first, 0.0);
+  ASSERT_GT(t_moving, 0.0);
+  EXPECT_LT(t_moving, tracker.params().moving_min_age);
+}
+
+TEST(ObstacleTracker, StandingTestAWalkerWhoStopsStandsAgainAndTheTestCanBeOff) {
+  Orchard o;
+  std::mt19937 rng(400);
+  ObstacleTracker tracker;
+  const double t_stop = 3.0;
+  bool moved = false, last_standing = false;
+  double t_standing = -1.0;
+  drive(tracker, o, rng, 0.0, t_stop + 3.0, [](double) { return Pose2D(0.0, 0.0, 0.0); },
+        [&](double t) { return std::vector<Disc>{{2.0 + 0.5 * std::min(t, t_stop), -0.5, 0.25}}; },
+        [&](double t, const TrackerResult& res) {
+          if (res.tracks.empty()) return;
+          moved = moved || !res.tracks[0].standing;
+          last_standing = res.tracks[0].standing;
+          if (t > t_stop && last_standing && t_standing < 0.0) t_standing = t;
+        });
+  EXPECT_TRUE(moved);
+  EXPECT_TRUE(last_standing);
+  EXPECT_LE(t_standing - t_stop, tracker.params().standing_time + 1.0);
+
+  ObstacleTrackerParams off;
+  off.use_standing_test = false;
+  ObstacleTracker raw(off);
+  std::mt19937 rng2(400);
+  drive(raw, o, rng2, 0.0, 2.0, [](double) { return Pose2D(0.0, 0.0, 0.0); },
+        [](double t) { return std::vector<Disc>{{2.0 + 0.5 * t, -0.5, 0.25}}; },
+        [&](double, const TrackerResult& res) {
+          for (const Obstacle& tr : res.tracks) EXPECT_FALSE(tr.standing);
+        });
+  ObstacleTrackerParams bad;
+  bad.standing_speed_off = 0.3;  // above moving_speed_on
+  EXPECT_NE(bad.validate(), "");
+  bad = ObstacleTrackerParams();
+  bad.bearing_noise_beams = -1.0;
+  EXPECT_NE(bad.validate(), "");
+}

@@ -73,6 +73,37 @@ def test_crosser_speed_and_heading_within_target_after_one_second(seed):
     assert cov.shape == (4, 4) and np.all(np.linalg.eigvalsh(cov) > 0)
 
 
+@pytest.mark.parametrize("seed", range(3))
+def test_standing_test_bin_stands_and_a_walker_moves(seed):
+    """A bin seen from a robot driving past is reported standing on every scan;
+    a person standing in a gap who starts across at 0.2 m/s is reported moving within 1 s."""
+    rng = np.random.default_rng(100 + seed)
+    static = trunk_map(TRUNKS)
+    bins = ObstacleTracker()
+    n = 0
+    for k in range(97):  # 12 s at 8 Hz, the sensor driving at 0.3 m/s
+        t = k / 8.0
+        sensor = (-2.0 + 0.3 * t, 0.0, 0.0)
+        for o in bins.update(cast(sensor, TRUNKS + [(3.0, 0.35, 0.15)], rng), ANGLE_MIN, INC,
+                             sensor, 10.0 + t, static):
+            n += 1
+            assert o.standing, (t, o)
+    assert n > 50
+    walker = ObstacleTracker()
+    moving_at = None
+    for k in range(41):  # stands 3 s, then walks toward the robot's lane
+        t = k / 8.0
+        y = 0.9 - 0.2 * max(0.0, t - 3.0)
+        tracks = walker.update(cast((0.0, 0.0, 0.0), TRUNKS + [(3.0, y, 0.2)], rng), ANGLE_MIN, INC,
+                               (0.0, 0.0, 0.0), 10.0 + t, static)
+        if tracks and t < 3.0:
+            assert tracks[0].standing
+        if tracks and t >= 3.0 and not tracks[0].standing and moving_at is None:
+            moving_at = t
+    assert moving_at is not None and moving_at - 3.0 <= 1.0
+    assert math.hypot(tracks[0].vx, tracks[0].vy) == pytest.approx(0.2, abs=0.08)
+
+
 def test_sensor_pose_is_applied_in_the_map_frame():
     rng = np.random.default_rng(1)
     tracker = ObstacleTracker()

@@ -105,3 +105,20 @@ def test_per_beam_sensor_poses():
     cm2 = _cms()
     cm2.update_scan(np.array([1.0, 1.0]), 0.0, 0.01, np.array([[np.nan, 2.5, 0.0], [1.0, 2.5, 0.0]]))
     assert cm2.obstacle.sum() == 254
+
+
+def test_blocked_path_grid_frees_moving_tracks_but_not_standing_ones():
+    """``master_without_movers``: a moving track's cells are freed (a walker's trail is the local
+    planner's business); a track the tracker holds standing keeps them, whatever its filtered
+    velocity (a bin's wandering centre must not hide it from the blocked-path test)."""
+    from types import SimpleNamespace
+    cm = _cms()
+    cm.update_scan(_one_beam(1.0), 0.0, 0.01, (1.0, 2.5, 0.0))      # marks (2.025, 2.525)
+    assert cm.master()[50, 40] == 254
+    walker = SimpleNamespace(x=2.0, y=2.5, vx=-0.4, vy=0.0, radius=0.2, standing=False)
+    assert cm.master_without_movers([walker])[50, 40] == 0
+    held = SimpleNamespace(x=2.0, y=2.5, vx=-0.4, vy=0.0, radius=0.2, standing=True)
+    assert cm.master_without_movers([held])[50, 40] == 254
+    slow = SimpleNamespace(x=2.0, y=2.5, vx=-0.05, vy=0.0, radius=0.2)  # no flag: by its speed
+    assert cm.master_without_movers([slow])[50, 40] == 254
+    assert cm.master()[50, 80] == 254 and cm.master_without_movers([walker])[50, 80] == 254

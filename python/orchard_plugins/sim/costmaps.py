@@ -220,7 +220,8 @@ class OrchardCostmaps:
 
     def master_without_movers(self, tracks, speed_min: float = 0.1, margin: float = 0.3) -> np.ndarray:
         """The master grid with the obstacle-layer cells within ``radius + margin`` of every
-        track moving at least ``speed_min`` [m/s] freed (the static layer kept): the grid the
+        track moving at least ``speed_min`` [m/s] (and not held standing by the tracker's standing
+        test, ``Obstacle.standing``) freed (the static layer kept): the grid the
         blocked-path test reads. A person walking the alley marks a trail of lethal cells that
         the local planner deals with; re-planning the global path around them every second is a
         re-planning storm, not a re-route. ``tracks``: objects with x, y, vx, vy, radius."""
@@ -231,6 +232,8 @@ class OrchardCostmaps:
         for o in tracks or ():
             x, y, vx, vy, r = (float(o.x), float(o.y), float(o.vx), float(o.vy), float(o.radius))
             if not all(math.isfinite(v) for v in (x, y, vx, vy, r)) or math.hypot(vx, vy) < speed_min:
+                continue
+            if getattr(o, "standing", False):   # the tracker holds it standing: its cells stay
                 continue
             rr = r + margin
             i0, i1 = max(int((x - rr - self.origin[0]) / self.res), 0), min(int((x + rr - self.origin[0]) / self.res) + 1, w)
