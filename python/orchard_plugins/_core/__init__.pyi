@@ -940,6 +940,14 @@ class Obstacle:
     def speed(self) -> float:
         ...
     @property
+    def standing(self) -> bool:
+        """
+        the tracker's standing test holds it standing (lane choice and blocked-path tests ignore its velocity)
+        """
+    @standing.setter
+    def standing(self, arg0: bool) -> None:
+        ...
+    @property
     def vx(self) -> float:
         """
         [m/s]
@@ -978,6 +986,14 @@ class ObstacleTrackerParams:
     def __init__(self) -> None:
         ...
     def validate(self) -> str:
+        ...
+    @property
+    def bearing_noise_beams(self) -> float:
+        """
+        [beams] 1-sigma of a cluster centre across the beam, in beam spacings at its range; 0: isotropic
+        """
+    @bearing_noise_beams.setter
+    def bearing_noise_beams(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def birth_hits(self) -> int:
@@ -1076,6 +1092,38 @@ class ObstacleTrackerParams:
     def min_radius(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def moving_confirm_scans(self) -> int:
+        """
+        ... in this many consecutive updates is moving
+        """
+    @moving_confirm_scans.setter
+    def moving_confirm_scans(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def moving_displacement(self) -> float:
+        """
+        [m] a standing track this far from where it stands is moving
+        """
+    @moving_displacement.setter
+    def moving_displacement(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def moving_min_age(self) -> float:
+        """
+        [s] a younger track moves only by its displacement
+        """
+    @moving_min_age.setter
+    def moving_min_age(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def moving_speed_on(self) -> float:
+        """
+        [m/s] an older standing track this fast ...
+        """
+    @moving_speed_on.setter
+    def moving_speed_on(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def process_accel_noise(self) -> float:
         """
         [m/s^2] white-acceleration sigma of the CV model
@@ -1116,12 +1164,44 @@ class ObstacleTrackerParams:
     def range_noise_ratio(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def standing_anchor_time(self) -> float:
+        """
+        [s] time constant of where it stands (mean position)
+        """
+    @standing_anchor_time.setter
+    def standing_anchor_time(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def standing_speed_off(self) -> float:
+        """
+        [m/s] a moving track slower than this ...
+        """
+    @standing_speed_off.setter
+    def standing_speed_off(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def standing_time(self) -> float:
+        """
+        [s] ... for this long is standing again
+        """
+    @standing_time.setter
+    def standing_time(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def static_margin(self) -> float:
         """
         [m] points this close to a mapped obstacle are dropped
         """
     @static_margin.setter
     def static_margin(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def use_standing_test(self) -> bool:
+        """
+        classify tracks standing / moving (Obstacle.standing)
+        """
+    @use_standing_test.setter
+    def use_standing_test(self, arg0: bool) -> None:
         ...
 class TrackerResult:
     """
