@@ -32,8 +32,9 @@ struct Obstacle {
   Eigen::Matrix4d covariance = Eigen::Matrix4d::Zero();
   /// True for a track the tracker's standing test holds to be standing (ObstacleTrackerParams::
   /// use_standing_test): its velocity is the filter's, but not evidence enough to shift the
-  /// lane for it (lane_choice.h) or to free its cells in a blocked-path test. The DWA's
-  /// prediction and threat terms still use vx, vy. Obstacles given by hand: false.
+  /// lane for it (lane_choice.h), to free its cells in a blocked-path test or to be an eq. 10
+  /// threat (dwa/threat.h). The DWA's rollout prediction and terminal check still use vx, vy.
+  /// Obstacles given by hand: false.
   bool standing = false;
 
   Obstacle() = default;
@@ -70,7 +71,7 @@ struct ObstacleTrackerParams {
   int death_misses = 5;                  ///< consecutive scans without association before deletion
   double max_dt = 1.0;                   ///< [s] a longer gap between scans restarts all tracks
   // --- standing or moving (a bin seen from a driving robot shows a filtered speed of up to
-  // about 0.1 m/s: the cluster centre wanders as the visible arc changes; reported as such, the
+  // about 0.2 m/s: the cluster centre wanders as the visible arc changes; taken at its word, the
   // planners would treat a bin as a slow walker: lane shifts, threats, freed costmap cells) ---
   // Every track is born standing: a young track's velocity is mostly the noise of a partial
   // view (a bin first seen shows 0.3-0.9 m/s for about a second), so it is trusted only after

@@ -14,7 +14,9 @@ double lateralThreat(const Pose2D& pose, double v, const Obstacle& o, const Foot
   // velocity is only the tracker's noise) is no lateral threat: next to the path it makes eq. 10
   // large through the d_lat floor alone and would hold the robot in a stop forever; the
   // clearance critic and the blocked-path re-plan deal with it.
-  if (!isMovingTrack(o, p.moving_speed_min)) return 0.0;
+  // A track the tracker holds standing (Obstacle::standing) is no threat either: its speed is
+  // the wander of a partly seen centre.
+  if (o.standing || !isMovingTrack(o, p.moving_speed_min)) return 0.0;
   const double c = std::cos(pose.yaw), s = std::sin(pose.yaw);
   const double dx = o.x - pose.x, dy = o.y - pose.y;
   const double lx = c * dx + s * dy, ly = -s * dx + c * dy;

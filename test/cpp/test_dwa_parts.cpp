@@ -73,6 +73,10 @@ TEST(LateralThreat, FreeFunctionsMatchTheStopGeometry) {
   // A crosser 1.0 m ahead, 1.2 m to the left, walking right at 0.2 m/s: T = 0.2 / (1.2 - 0.45).
   const Obstacle crosser(1.0, 1.2, 0.0, -0.2, 0.2);
   EXPECT_NEAR(lateralThreat(Pose2D(0, 0, 0), 0.3, crosser, fp, p), 0.2 / 0.75, 1e-12);
+  // The same track held standing by the tracker (a bin whose centre wanders): no threat.
+  Obstacle held = crosser;
+  held.standing = true;
+  EXPECT_EQ(lateralThreat(Pose2D(0, 0, 0), 0.3, held, fp, p), 0.0);
   double T = 0.0;
   int idx = -1;
   strongestThreat(Pose2D(0, 0, 0), 0.3, {Obstacle(3.0, 3.0, 0, 0, 0.2), crosser}, fp, p, T, idx);
