@@ -149,7 +149,9 @@ def test_tracks_feed_the_dwa():
     from orchard_plugins import ImprovedDWA
     rng = np.random.default_rng(3)
     tracker = ObstacleTracker()
-    for k in range(6):
+    # 1.25 s of scans: a track is a threat once the tracker holds it moving (1 s old and fast in
+    # two updates; younger, its velocity is mostly the noise of a partial view)
+    for k in range(11):
         t = k / 8.0
         tracks = tracker.update(cast((0, 0, 0), [(1.6, 1.0 - 0.2 * t, 0.2)], rng), ANGLE_MIN, INC,
                                 (0, 0, 0), t)
