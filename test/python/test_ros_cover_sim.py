@@ -10,7 +10,8 @@ import time
 
 import pytest
 
-from test_ros_nav_sim import Launch, Robot, _children, launch_env
+from orchard_plugins.ros.compare_stock import children as _children
+from test_ros_nav_sim import Launch, Robot, launch_env
 
 pytestmark = [pytest.mark.ros, pytest.mark.slow]
 
