@@ -203,7 +203,7 @@ void ObstacleTracker::classify(Track& t, double stamp, double dt) const {
     const bool old_enough = stamp - t.first_stamp >= params_.moving_min_age - 1e-9;
     t.fast_updates = old_enough && speed >= params_.moving_speed_on ? t.fast_updates + 1 : 0;
     if (t.fast_updates >= params_.moving_confirm_scans ||
-        (t.anchor_hits > 0 && (pos - t.anchor).norm() >= params_.moving_displacement)) {
+        (pos - t.anchor).norm() >= params_.moving_displacement) {
       t.standing = false;
       t.slow_since = -1.0;
       return;
@@ -212,7 +212,7 @@ void ObstacleTracker::classify(Track& t, double stamp, double dt) const {
     // standing_anchor_time), so the slow drift of a seen-from-elsewhere centre is followed and a
     // step away from it is not.
     const double a = std::max(1.0 / (t.anchor_hits + 1), std::min(1.0, dt / params_.standing_anchor_time));
-    t.anchor = t.anchor_hits == 0 ? pos : Eigen::Vector2d(t.anchor + a * (pos - t.anchor));
+    t.anchor += a * (pos - t.anchor);
     ++t.anchor_hits;
     return;
   }

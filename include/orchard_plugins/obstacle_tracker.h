@@ -135,11 +135,12 @@ class ObstacleTracker {
     int hits = 0;
     int misses = 0;
     bool confirmed = false;
-    // Standing test: where it stands (mean position), consecutive fast updates, and the stamp
-    // since which a moving track is slow (negative: not slow).
+    // Standing test: where it stands (mean position; set at birth and whenever it stands
+    // again, from the positions counted in anchor_hits), consecutive fast updates, and the
+    // stamp since which a moving track is slow (negative: not slow).
     bool standing = true;
     Eigen::Vector2d anchor = Eigen::Vector2d::Zero();
-    int anchor_hits = 0;
+    int anchor_hits = 1;
     int fast_updates = 0;
     double slow_since = -1.0;
   };
