@@ -61,20 +61,20 @@ def row_coverage(rows, poses: np.ndarray, on: np.ndarray, tool: ToolSpec, step: 
     return out
 
 
-#: [m] an object's distance (edge to base_link) a position beside it must keep to count as
-#: reachable: the improved A*'s inscribed radius, the closest its plans pass
-REACH_CLEARANCE = 0.33
 #: [m] closest lane to a row line (the route's: half the footprint width + 0.15 m)
 LANE_MIN = 0.40
 
 
-def unreachable(route: Route, objects: np.ndarray, step: float = 0.05, clearance: float = REACH_CLEARANCE,
+def unreachable(route: Route, objects: np.ndarray, step: float = 0.05, clearance: Optional[float] = None,
                 lane_min: float = LANE_MIN) -> List[np.ndarray]:
     """For each row, a bool mask over its line points (as ``row_coverage`` samples them) of the
     points no robot position can weed: every position on the row's tool side (the side of the
     pass that weeds it), ``lane_min`` to ``reach`` from the line, is within ``clearance`` of one
     of the static ``objects`` (K, 3: x, y, radius; objects not in the map, e.g. S5's parked
     ones). The tool reaching across an object is not modelled (it is counted reachable)."""
+    if clearance is None:   # the improved A*'s inscribed radius (its default), the closest its plans pass
+        from .. import _core
+        clearance = float(_core.AStarParams().inscribed_radius)
     objects = np.asarray(objects, dtype=float).reshape(-1, 3)
     out = []
     for ri, r in enumerate(route.rows):
