@@ -11,7 +11,7 @@
   <arg name="frame_id" default="map"/>
   <arg name="server_timeout" default="30.0" doc="[s] wait for the action server"/>
   <arg name="goal_timeout" default="0.0" doc="[s] cancel a goal after this long (0: never)"/>
-  <node pkg="orchard_plugins" type="orchard_cover_node" name="orchard_cover_node" output="screen" required="true">
+  <node clear_params="true" pkg="orchard_plugins" type="orchard_cover_node" name="orchard_cover_node" output="screen" required="true">
     <param name="route_file" value="$(arg route_file)"/>
     <param name="progress_file" value="$(arg progress_file)"/>
     <param name="action" value="$(arg action)"/>

@@ -19,7 +19,7 @@
   <arg name="laser_z" default="0.25"/>
   <arg name="laser_yaw" default="0.0"/>
 
-  <node pkg="orchard_plugins" type="stm32_base_node" name="stm32_base" output="screen">
+  <node clear_params="true" pkg="orchard_plugins" type="stm32_base_node" name="stm32_base" output="screen">
     <param name="port" value="$(arg base_port)"/>
     <param name="baud" value="$(arg base_baud)"/>
     <param name="track_width" value="$(arg track_width)"/>
@@ -30,7 +30,7 @@
     <param name="publish_tf" value="$(arg publish_odom_tf)"/>
   </node>
 
-  <node pkg="orchard_plugins" type="rplidar_a1_node" name="rplidar" output="screen">
+  <node clear_params="true" pkg="orchard_plugins" type="rplidar_a1_node" name="rplidar" output="screen">
     <param name="serial_port" value="$(arg lidar_port)"/>
     <param name="serial_baudrate" value="$(arg lidar_baud)"/>
     <param name="frame_id" value="$(arg laser_frame)"/>

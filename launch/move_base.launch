@@ -8,7 +8,7 @@
   <arg name="local_planner" default="orchard_plugins/ImprovedDWAPlanner"/>
   <arg name="odom_topic" default="odom"/>
 
-  <node pkg="move_base" type="move_base" name="move_base" output="screen">
+  <node clear_params="true" pkg="move_base" type="move_base" name="move_base" output="screen">
     <rosparam file="$(find orchard_plugins)/config/costmap.yaml" command="load" ns="global_costmap"/>
     <rosparam file="$(find orchard_plugins)/config/costmap.yaml" command="load" ns="local_costmap"/>
     <rosparam file="$(find orchard_plugins)/config/global_costmap.yaml" command="load"/>

@@ -32,7 +32,7 @@
   <arg name="planner_frequency" default=""/>
 
   <param name="/use_sim_time" value="true"/>
-  <node pkg="orchard_plugins" type="orchard_sim_node" name="orchard_sim" output="screen" required="true">
+  <node clear_params="true" pkg="orchard_plugins" type="orchard_sim_node" name="orchard_sim" output="screen" required="true">
     <rosparam file="$(arg world_file)" command="load"/>
     <param name="real_time_factor" value="$(arg real_time_factor)"/>
     <param name="noise" value="$(arg noise)"/>

@@ -34,7 +34,7 @@
     <param name="frame_id" value="$(arg map_frame)"/>
   </node>
 
-  <node pkg="amcl" type="amcl" name="amcl" output="screen">
+  <node clear_params="true" pkg="amcl" type="amcl" name="amcl" output="screen">
     <rosparam file="$(find orchard_plugins)/config/amcl.yaml" command="load"/>
     <param name="global_frame_id" value="$(arg map_frame)"/>
     <param name="odom_frame_id" value="$(arg odom_frame)"/>

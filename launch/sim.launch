@@ -19,7 +19,7 @@
 
   <param name="/use_sim_time" value="true"/>
 
-  <node pkg="orchard_plugins" type="orchard_sim_node" name="orchard_sim" output="screen" required="true">
+  <node clear_params="true" pkg="orchard_plugins" type="orchard_sim_node" name="orchard_sim" output="screen" required="true">
     <rosparam file="$(arg world_file)" command="load"/>
     <rosparam if="$(eval sim_params != '')" file="$(arg sim_params)" command="load"/>
     <param name="real_time_factor" value="$(arg real_time_factor)"/>
@@ -31,7 +31,7 @@
     <param name="laser_frame" value="$(arg laser_frame)"/>
   </node>
 
-  <node pkg="orchard_plugins" type="orchard_nav_node" name="move_base" output="screen">
+  <node clear_params="true" pkg="orchard_plugins" type="orchard_nav_node" name="move_base" output="screen">
     <rosparam file="$(find orchard_plugins)/config/costmap.yaml" command="load" ns="global_costmap"/>
     <rosparam file="$(find orchard_plugins)/config/costmap.yaml" command="load" ns="local_costmap"/>
     <rosparam file="$(find orchard_plugins)/config/global_costmap.yaml" command="load"/>

@@ -91,6 +91,12 @@ def test_cover_node_covers_block_killed_and_resumed(roscore, rospy_node, tmp_pat
 
     # 2 sim seconds a wall second and a 3 s sensor timeout: on a loaded machine (a shared CI
     # runner) the navigation node's loop starves at 3x and aborts a goal for a late /scan
+    # A stopped launch's parameters stay on the roscore: a world from before (here a tractor on
+    # the first pass's entry, and 2 m headlands the route was not planned for) must not leak
+    # into this simulator (the launch files clear their nodes' private parameters)
+    rospy_node.set_param("/orchard_sim/world/extra_objects",
+                         [{"name": "stale", "x": 2.0, "y": 3.0, "length": 1.0, "width": 1.0, "known": True}])
+    rospy_node.set_param("/orchard_sim/world/headland_x", 2.0)
     sim = Launch(tmp_path, f"world_file:={world}", "sensor_timeout:=3.0", rtf=2.0)
     robot, cover = None, None
     try:

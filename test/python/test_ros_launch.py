@@ -156,3 +156,19 @@ def test_cover_launch_wires_the_cover_node():
     assert p["/orchard_cover_node/route_file"].value == "/tmp/route.json"
     assert p["/orchard_cover_node/goal_timeout"].value == 120
     assert p["/orchard_cover_node/action"].value == "move_base"
+
+
+@pytest.mark.parametrize("name", ["robot.launch", "drivers.launch", "move_base.launch", "sim.launch",
+                                  "move_base_sim.launch", "cover.launch"])
+def test_nodes_with_private_parameters_clear_them_first(name):
+    """Every node that reads private parameters starts from the launch file's values only:
+    roslaunch leaves a stopped launch's parameters on a running roscore, so a simulator started
+    after another world would otherwise read that world's extra objects and headlands (a
+    restarted bring-up, or the next end-to-end test on a shared roscore, did exactly that)."""
+    args = ["route_file:=/tmp/route.json"] if name == "cover.launch" else []
+    cfg = load(name, args)
+    ours = [n for n in cfg.nodes if n.package in ("orchard_plugins", "move_base", "amcl")]
+    assert ours
+    cleared = {c.rstrip("/") for c in cfg.clear_params}
+    for n in ours:
+        assert "/" + n.name in cleared, f"{name}: node {n.name} does not clear its private parameters"
