@@ -149,8 +149,16 @@ class CoverNode:
         self._set_tool(False)
         if not finished:
             self.client.cancel_goal()
+            self.rospy.logwarn("orchard_cover_node: goal (%.2f, %.2f) timed out after %.0f s: cancelled",
+                               pose[0], pose[1], self.goal_timeout)
             return False
-        return self.client.get_state() == GoalStatus.SUCCEEDED
+        if self.client.get_state() == GoalStatus.SUCCEEDED:
+            return True
+        # the server's reason (off the map, inside an obstacle, no valid command ...) is what the
+        # operator needs to decide whether a retry can help
+        self.rospy.logwarn("orchard_cover_node: goal (%.2f, %.2f) not reached: %s", pose[0], pose[1],
+                           self.client.get_goal_status_text() or "no reason given")
+        return False
 
     def run(self) -> int:
         rospy = self.rospy
