@@ -25,6 +25,8 @@ from rosbags.highlevel import AnyReader, AnyReaderError
 from rosbags.rosbag1 import Writer, WriterError
 from rosbags.typesys import Stores, get_typestore, get_types_from_msg
 
+from .se2 import quaternion_from_yaw, yaw_from_quaternion
+
 __all__ = [
     "BagError",
     "BagWriter",
@@ -32,8 +34,6 @@ __all__ = [
     "TopicData",
     "read_bag",
     "ros1_typestore",
-    "yaw_from_quaternion",
-    "quaternion_from_yaw",
 ]
 
 #: tf2_msgs/TFMessage is not in rosbags' Noetic store; its definition is one line.
@@ -60,17 +60,6 @@ def ros1_typestore():
     if TF_MESSAGE not in store.types:
         store.register(get_types_from_msg(_TFMESSAGE_DEF, TF_MESSAGE))
     return store
-
-
-def quaternion_from_yaw(yaw: float) -> Tuple[float, float, float, float]:
-    """(x, y, z, w) of a rotation by ``yaw`` [rad] about z."""
-    half = 0.5 * float(yaw)
-    return 0.0, 0.0, math.sin(half), math.cos(half)
-
-
-def yaw_from_quaternion(x, y, z, w):
-    """Yaw [rad] of quaternion(s) (scalars or numpy arrays), the z-y-x Euler convention."""
-    return np.arctan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
 
 
 def _to_ns(t: float) -> int:

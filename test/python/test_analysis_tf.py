@@ -3,7 +3,8 @@ holds within its tolerance, and says when frames are not connected."""
 import numpy as np
 import pytest
 
-from orchard_plugins.analysis.tf2d import TransformBuffer2D, apply, compose, invert
+from orchard_plugins.analysis.tf2d import TransformBuffer2D
+from orchard_plugins.se2 import apply, compose, invert
 
 
 def test_compose_invert_apply():

@@ -10,7 +10,8 @@ import yaml
 from orchard_plugins.global_planner import PlanningError
 from orchard_plugins.ros.nav_core import (NavCore, NavParams, PlanningGate, costmap_spec_from_params,
                                           footprint_half_sizes, split_planner_params)
-from orchard_plugins.ros.sim_node import SimCore, _compose, _inverse
+from orchard_plugins.ros.sim_node import SimCore
+from orchard_plugins.se2 import compose, invert, wrap_angle
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 WORLD = yaml.safe_load((ROOT / "config" / "sim_orchard_40x20.yaml").read_text())
@@ -236,10 +237,11 @@ def test_sim_core_map_to_odom_and_bad_params():
     sim.command(0.3, 0.2)
     for _ in range(100):
         sim.step()
-    m2o = sim.map_to_odom()
-    est = _compose(m2o, tuple(sim.robot.odom))
-    assert np.allclose(est[:2], sim.estimate[:2]) and math.isclose(est[2], sim.estimate[2], abs_tol=1e-9)
-    assert np.allclose(_compose(m2o, _inverse(m2o)), (0, 0, 0), atol=1e-12)
+    m2o = np.array(sim.map_to_odom())
+    est = compose(m2o, np.array(sim.robot.odom))
+    assert np.allclose(est[:2], sim.estimate[:2])
+    assert math.isclose(wrap_angle(est[2]), sim.estimate[2], abs_tol=1e-9)
+    assert np.allclose(compose(m2o, invert(m2o)), (0, 0, 0), atol=1e-12)
     for bad in ({"start": [1.0, float("inf"), 0.0]}, {"physics_rate": 0.0}, {"world": {"rows": 1}},
                 {"robot": {"no_such": 1}}):
         with pytest.raises(ValueError):

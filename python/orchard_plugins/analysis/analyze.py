@@ -17,9 +17,10 @@ from scipy import signal
 
 from ..bagio import (ODOMETRY, PATH, POSE_STAMPED, POSE_WITH_COV, TF_MESSAGE, TWIST,
                      TWIST_STAMPED, BagReader, TopicData)
+from ..se2 import apply, compose
 from .mapio import OccupancyMap, footprint_outline, load_map
 from .metrics import count_oscillations, cumulative_distance, lateral_errors, project_to_path
-from .tf2d import TransformBuffer2D, apply, compose
+from .tf2d import TransformBuffer2D
 
 __all__ = ["AnalysisOptions", "AnalysisResult", "RunData", "Series", "Plan", "analyze_bag",
            "analyze_run", "load_run", "FIGURE_KEYS", "PLAN_TOPIC_CANDIDATES"]

@@ -18,8 +18,8 @@ from typing import Dict, Sequence
 import numpy as np
 
 from ..bagio import BagWriter
+from ..se2 import compose, invert
 from .metrics import cumulative_distance
-from .tf2d import compose, invert
 
 __all__ = ["SyntheticRun", "make_synthetic_run", "write_synthetic_bag", "CYCLE_S"]
 

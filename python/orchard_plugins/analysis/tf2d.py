@@ -9,30 +9,9 @@ from typing import Dict, Iterable, List, Optional, Tuple
 
 import numpy as np
 
-__all__ = ["TransformBuffer2D", "compose", "invert", "apply"]
+from ..se2 import compose, invert
 
-
-def compose(a, b):
-    """a * b for arrays of planar transforms (..., 3) = (x, y, yaw)."""
-    ax, ay, ath = a[..., 0], a[..., 1], a[..., 2]
-    c, s = np.cos(ath), np.sin(ath)
-    return np.stack([ax + c * b[..., 0] - s * b[..., 1],
-                     ay + s * b[..., 0] + c * b[..., 1],
-                     ath + b[..., 2]], axis=-1)
-
-
-def invert(a):
-    """Inverse of planar transforms (..., 3)."""
-    c, s = np.cos(a[..., 2]), np.sin(a[..., 2])
-    x, y = a[..., 0], a[..., 1]
-    return np.stack([-(c * x + s * y), s * x - c * y, -a[..., 2]], axis=-1)
-
-
-def apply(a, xy):
-    """Transforms points (..., 2) by planar transforms a (..., 3)."""
-    c, s = np.cos(a[..., 2]), np.sin(a[..., 2])
-    return np.stack([a[..., 0] + c * xy[..., 0] - s * xy[..., 1],
-                     a[..., 1] + s * xy[..., 0] + c * xy[..., 1]], axis=-1)
+__all__ = ["TransformBuffer2D"]
 
 
 @dataclass

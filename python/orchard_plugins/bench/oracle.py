@@ -49,6 +49,8 @@ from typing import Any, Dict, List, Optional, Tuple
 
 import numpy as np
 
+from ..se2 import wrap_angle
+
 __all__ = ["OracleParams", "OracleResult", "replay", "explain_failure", "failure_time",
            "escape_trajectory"]
 
@@ -316,7 +318,7 @@ def _continuation_clear(ep: _Episode, robot, obstacles, t: float, path: _Path, v
         p = robot.pose
         target = path.point(path.progress(p) + params.lookahead_m)
         alpha = math.atan2(target[1] - p[1], target[0] - p[0]) - p[2]
-        alpha = math.atan2(math.sin(alpha), math.cos(alpha))
+        alpha = wrap_angle(alpha)
         w = max(-spec.w_max, min(spec.w_max, 2.0 * v * math.sin(alpha) / params.lookahead_m))
         if ep.cycle(robot, obstacles, tc, v, w, False, params.clearance_m):
             return False

@@ -37,6 +37,7 @@ from typing import List, Optional, Sequence, Tuple
 
 import numpy as np
 
+from ..se2 import wrap_angle
 from .rows import Row, pass_lines
 
 __all__ = ["ToolSpec", "RouteParams", "RouteError", "Item", "Segment", "Route", "plan_route",
@@ -472,7 +473,7 @@ def _turns(points: np.ndarray, yaw_in: float, yaw_out: float, angle: float) -> L
     out = []
     # headings smoothed over ~0.3 m: a corner of the smoothed plan is not a turn on the spot
     for k in range(1, len(hs)):
-        dh = abs(math.atan2(math.sin(hs[k] - hs[k - 1]), math.cos(hs[k] - hs[k - 1])))
+        dh = abs(wrap_angle(hs[k] - hs[k - 1]))
         if dh > angle:
             out.append(int(at[k - 1] if k - 1 < len(at) else at[-1]))
     return out

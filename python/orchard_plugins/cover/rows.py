@@ -29,6 +29,8 @@ from typing import List, Optional, Sequence
 import numpy as np
 import yaml
 
+from ..se2 import wrap_angle
+
 __all__ = ["Row", "RowParams", "RowError", "detect_rows", "rows_from_occupancy", "load_rows_yaml",
            "rows_from_points", "pass_lines"]
 
@@ -108,7 +110,7 @@ class Row:
 
 
 def _frame(angle: float):
-    angle = math.atan2(math.sin(angle), math.cos(angle))
+    angle = wrap_angle(angle)
     if angle > math.pi / 2 + 1e-12 or angle <= -math.pi / 2:   # u points toward +x (or +y)
         angle -= math.copysign(math.pi, angle)
     u = np.array([math.cos(angle), math.sin(angle)])

@@ -41,6 +41,8 @@ import time
 
 import yaml
 
+from ..se2 import quaternion_from_yaw, wrap_angle
+
 __all__ = ["ROUTES", "STACKS", "children", "stop_launch", "run_all", "main"]
 
 #: The lattice world of move_base_sim.launch (config/sim_orchard_40x20.yaml).
@@ -173,7 +175,7 @@ class Probe:
             if self.active and self.truth is not None:
                 _, x0, y0, a0 = self.truth
                 self.distance += math.hypot(p.x - x0, p.y - y0)
-                self.rotation += abs(math.atan2(math.sin(yaw - a0), math.cos(yaw - a0)))
+                self.rotation += abs(wrap_angle(yaw - a0))
             self.truth = cur
 
     def _on_clear(self, m):
@@ -233,8 +235,8 @@ def run_one(rospy, stack: str, route: str, out: pathlib.Path, rtf: float, noise:
         goal = MoveBaseGoal()
         goal.target_pose.header.frame_id = "map"
         goal.target_pose.pose.position.x, goal.target_pose.pose.position.y = goal_xyz[0], goal_xyz[1]
-        goal.target_pose.pose.orientation.z = math.sin(0.5 * goal_xyz[2])
-        goal.target_pose.pose.orientation.w = math.cos(0.5 * goal_xyz[2])
+        q = goal.target_pose.pose.orientation
+        q.x, q.y, q.z, q.w = quaternion_from_yaw(goal_xyz[2])
         with probe.lock:
             t0 = probe.truth[0]
             probe.active = True

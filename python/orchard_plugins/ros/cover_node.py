@@ -29,7 +29,6 @@ Parameters (defaults, units):
 from __future__ import annotations
 
 import json
-import math
 import os
 import sys
 from typing import List, Tuple
@@ -37,6 +36,7 @@ from typing import List, Tuple
 import numpy as np
 
 from ..cover.progress import JobProgress, route_digest
+from ..se2 import quaternion_from_yaw
 
 __all__ = ["pass_goals", "tool_on", "CoverNode", "main"]
 
@@ -100,7 +100,8 @@ class CoverNode:
         ps.header.frame_id = self.frame
         ps.header.stamp = self.rospy.Time.now()
         ps.pose.position.x, ps.pose.position.y = float(pose[0]), float(pose[1])
-        ps.pose.orientation.z, ps.pose.orientation.w = math.sin(pose[2] / 2), math.cos(pose[2] / 2)
+        q = ps.pose.orientation
+        q.x, q.y, q.z, q.w = quaternion_from_yaw(pose[2])
         return ps
 
     def _publish_route(self):

@@ -33,6 +33,7 @@ from typing import Optional
 import numpy as np
 
 from ..global_planner import PlanningError
+from ..se2 import compose, quaternion_from_yaw
 from .nav_core import (REPLAN_CAUSES, NavCore, NavParams, PlanningGate, costmap_spec_from_params,
                        footprint_half_sizes)
 
@@ -203,7 +204,8 @@ class NavNode:
             ps = PoseStamped()
             ps.header = path.header
             ps.pose.position.x, ps.pose.position.y = float(x), float(y)
-            ps.pose.orientation.z, ps.pose.orientation.w = math.sin(0.5 * yaw), math.cos(0.5 * yaw)
+            q = ps.pose.orientation
+            q.x, q.y, q.z, q.w = quaternion_from_yaw(yaw)
             path.poses.append(ps)
         return path
 
@@ -228,8 +230,8 @@ class NavNode:
         t = self._lookup(frame)
         if t is None:
             return None, f"cannot transform the goal from {frame} to {self.global_frame}"
-        c, s = math.cos(t[2]), math.sin(t[2])
-        return (t[0] + c * goal[0] - s * goal[1], t[1] + s * goal[0] + c * goal[1], goal[2] + t[2]), None
+        goal = compose(np.asarray(t, dtype=float), np.asarray(goal, dtype=float))
+        return tuple(float(v) for v in goal), None
 
     def _execute(self, goal_msg):
         from move_base_msgs.msg import MoveBaseFeedback, MoveBaseResult
@@ -371,8 +373,8 @@ class NavNode:
             fb.base_position.header.frame_id = self.global_frame
             fb.base_position.header.stamp = now
             fb.base_position.pose.position.x, fb.base_position.pose.position.y = pose[0], pose[1]
-            fb.base_position.pose.orientation.z = math.sin(0.5 * pose[2])
-            fb.base_position.pose.orientation.w = math.cos(0.5 * pose[2])
+            q = fb.base_position.pose.orientation
+            q.x, q.y, q.z, q.w = quaternion_from_yaw(pose[2])
             self.server.publish_feedback(fb)
             rate.sleep()
 

@@ -27,6 +27,7 @@ from typing import Optional
 
 import numpy as np
 
+from ..se2 import compose_inverse, quaternion_from_yaw
 from ..sim.geometry import rect_box_clearance, rect_disc_clearance
 from ..sim.lidar import Lidar, LidarSpec
 from ..sim.obstacles import draw_obstacles
@@ -55,22 +56,6 @@ DEFAULTS = {
     "publish_map_odom": True,  # map -> odom from the simulated localisation
     "start_time": 1.0,       # [s] sim time of the first step (0 means "latest" to tf)
 }
-
-
-def _yaw_quaternion(yaw):
-    return 0.0, 0.0, math.sin(0.5 * yaw), math.cos(0.5 * yaw)
-
-
-def _compose(a, b):
-    """Planar a * b (apply b in a's frame)."""
-    c, s = math.cos(a[2]), math.sin(a[2])
-    return (a[0] + c * b[0] - s * b[1], a[1] + s * b[0] + c * b[1],
-            math.atan2(math.sin(a[2] + b[2]), math.cos(a[2] + b[2])))
-
-
-def _inverse(a):
-    c, s = math.cos(a[2]), math.sin(a[2])
-    return (-c * a[0] - s * a[1], s * a[0] - c * a[1], -a[2])
 
 
 class _History:
@@ -188,7 +173,7 @@ class SimCore:
 
     def map_to_odom(self):
         """map -> odom such that map -> odom -> base_link is the estimated pose."""
-        return _compose(tuple(self.estimate), _inverse(tuple(self.robot.odom)))
+        return compose_inverse(tuple(self.estimate), tuple(self.robot.odom))
 
 
 class SimNode:
@@ -266,7 +251,7 @@ class SimNode:
         ts.header.stamp = self._stamp(t)
         ts.child_frame_id = child
         ts.transform.translation.x, ts.transform.translation.y = float(pose[0]), float(pose[1])
-        q = _yaw_quaternion(float(pose[2]))
+        q = quaternion_from_yaw(float(pose[2]))
         (ts.transform.rotation.x, ts.transform.rotation.y, ts.transform.rotation.z,
          ts.transform.rotation.w) = q
         return ts
@@ -283,7 +268,7 @@ class SimNode:
         o.header.stamp = self._stamp(t)
         o.child_frame_id = self.p["base_frame"]
         o.pose.pose.position.x, o.pose.pose.position.y = float(pose[0]), float(pose[1])
-        q = _yaw_quaternion(float(pose[2]))
+        q = quaternion_from_yaw(float(pose[2]))
         (o.pose.pose.orientation.x, o.pose.pose.orientation.y, o.pose.pose.orientation.z,
          o.pose.pose.orientation.w) = q
         o.twist.twist.linear.x = float(v)

@@ -13,12 +13,12 @@ Private parameters (defaults): ~port (/dev/ttyACM0), ~baud (115200), ~track_widt
 ~pose_covariance_diagonal ([0.001, 0.001, 1e6, 1e6, 1e6, 0.03]),
 ~twist_covariance_diagonal ([0.001, 0.001, 1e6, 1e6, 1e6, 0.03]).
 """
-import math
 import sys
 
 from .. import _core
 from ..drivers.logging_adapter import CallableLogger
 from ..drivers.stm32_base import BaseParams, Stm32Base
+from ..se2 import quaternion_from_yaw
 from .diagnostics import start_diagnostics
 
 _base = _core.base
@@ -107,7 +107,7 @@ def main(argv=None):
 
     def on_odom(o):
         stamp = rospy.Time.from_sec(o.stamp)
-        qz, qw = math.sin(0.5 * o.yaw), math.cos(0.5 * o.yaw)
+        _, _, qz, qw = quaternion_from_yaw(o.yaw)
         msg = Odometry()
         msg.header.stamp = stamp
         msg.header.frame_id = odom_frame

@@ -9,20 +9,11 @@ obstacles on /sim/obstacles and the trunks (latched, once) on /sim/trunks.
 """
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
+from ..se2 import compose_inverse
+
 __all__ = ["write_episode_bag"]
-
-
-def _compose_inv(est, odom):
-    """map -> odom transform T such that T * odom = est (2-D poses x, y, yaw)."""
-    yaw = est[2] - odom[2]
-    c, s = math.cos(yaw), math.sin(yaw)
-    x = est[0] - (c * odom[0] - s * odom[1])
-    y = est[1] - (s * odom[0] + c * odom[1])
-    return x, y, math.atan2(math.sin(yaw), math.cos(yaw))
 
 
 def write_episode_bag(log, path: str, plan_name: str = "ImprovedAStarPlanner",
@@ -42,7 +33,7 @@ def write_episode_bag(log, path: str, plan_name: str = "ImprovedAStarPlanner",
             od, est = log.odom_pose[k], log.pose_est[k]
             v, w = log.odom_twist[k]
             bag.odom(t, od[0], od[1], od[2], float(np.nan_to_num(v)), float(np.nan_to_num(w)))
-            bag.tf(t, [("map", "odom", *_compose_inv(est, od)), ("odom", "base_link", od[0], od[1], od[2])])
+            bag.tf(t, [("map", "odom", *compose_inverse(est, od)), ("odom", "base_link", od[0], od[1], od[2])])
             cv, cw = log.cmd[k]
             if np.isfinite(cv) and np.isfinite(cw):
                 bag.cmd_vel(t, float(cv), float(cw))

@@ -30,6 +30,7 @@ from .lidar import Lidar
 from .obstacles import MovingObstacle, draw_obstacles
 from .robot import Robot
 from .world import OrchardWorld, polyline_distance
+from ..se2 import compose, relative, wrap_angle
 
 __all__ = ["run_episode", "build_world"]
 
@@ -80,11 +81,7 @@ def _drive_through(route: np.ndarray, i: int, max_turn: float) -> bool:
     b = route[i + 1, :2] - route[i, :2]
     if math.hypot(*a) < 1e-9 or math.hypot(*b) < 1e-9:
         return False
-    return abs(_angle_diff(math.atan2(b[1], b[0]), math.atan2(a[1], a[0]))) <= max_turn + 1e-12
-
-
-def _angle_diff(a: float, b: float) -> float:
-    return math.atan2(math.sin(a - b), math.cos(a - b))
+    return abs(wrap_angle(math.atan2(b[1], b[0]) - math.atan2(a[1], a[0]))) <= max_turn + 1e-12
 
 
 class _PoseHistory:
@@ -102,7 +99,7 @@ class _PoseHistory:
         yaw = pose[2]
         if self.n:
             prev = self.p[self.n - 1, 2]
-            yaw = prev + math.atan2(math.sin(yaw - prev), math.cos(yaw - prev))
+            yaw = prev + wrap_angle(yaw - prev)
         self.t[self.n] = t
         self.p[self.n] = (pose[0], pose[1], yaw)
         self.n += 1
@@ -201,7 +198,7 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
         # the TF at the scan stamp: true pose then, plus the current localisation error
         p = hist.at(np.array([stamp]))[0]
         e = p + (robot.estimate() - robot.pose)
-        e[2] = math.atan2(math.sin(e[2]), math.cos(e[2]))
+        e[2] = wrap_angle(e[2])
         return e
 
     def try_plan(t: float, start) -> bool:
@@ -264,18 +261,18 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
         # ---- sensing: scans completed since the last cycle (perception "ground_truth": the
         # true obstacle states instead, every cycle; scans are cast only to be recorded)
         if truth is not None:
-            tracks = truth.update(t, _compose(robot.pose[None, :], lidar_mount[None, :])[0])
+            tracks = truth.update(t, compose(robot.pose[None, :], lidar_mount[None, :])[0])
         for sc in ([] if truth is not None else pending_scans):
             sp = est_at(sc.stamp)
             lm = config.lidar
             mount = np.array([lm.mount_x, lm.mount_y, lm.mount_yaw])
-            laser = tuple(_compose(sp[None, :], mount[None, :])[0])
+            laser = tuple(compose(sp[None, :], mount[None, :])[0])
             # Per-beam laser poses as the TF tree gives them (laser_geometry's high-fidelity
             # projection that costmap_2d uses): the map pose at the stamp moved by the odometry
             # between the stamp and each beam's time.
             bt = sc.stamp + np.arange(sc.ranges.size) * sc.time_increment
             od = odom_hist.at(bt)
-            beams = _compose(_compose(sp[None, :], _relative(od[0], od)), mount[None, :])
+            beams = compose(compose(sp[None, :], relative(od[0], od)), mount[None, :])
             cms.update_scan(sc.ranges, sc.angle_min, sc.angle_increment, beams, sc.range_min)
             tracks = P.track(sc, laser, cms.static_costmap)
             if record:
@@ -293,7 +290,7 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
         final = wp_i == len(route) - 1
         d_goal = math.hypot(est[0] - goal[0], est[1] - goal[1])
         yaw_ok = (math.isnan(goal[2]) or (not final and not config.waypoint_yaw_check)
-                  or abs(_angle_diff(est[2], goal[2])) <= config.goal_yaw_tolerance)
+                  or abs(wrap_angle(est[2] - goal[2])) <= config.goal_yaw_tolerance)
         # a waypoint driven through is passed once the pose projects beyond it on the path
         passed = (junction is not None and path_wp == wp_i and path is not None
                   and d_goal <= _THROUGH_RADIUS and _nearest_index(path, est) >= junction)
@@ -441,23 +438,6 @@ def _path_blocked(P, cms, path: np.ndarray, est, lookahead_check_m: Optional[flo
         seg = np.hypot(*np.diff(rest[:, :2], axis=0).T).cumsum() if len(rest) > 1 else np.zeros(0)
         rest = rest[:1 + int(np.searchsorted(seg, lookahead_check_m))]
     return bool(cms.lethal_along(rest[:, :2]).any())
-
-
-def _compose(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Pose composition a (+) b of (N, 3) arrays (b expressed in a's frame)."""
-    c, s = np.cos(a[:, 2]), np.sin(a[:, 2])
-    out = np.empty((max(a.shape[0], b.shape[0]), 3))
-    out[:, 0] = a[:, 0] + c * b[:, 0] - s * b[:, 1]
-    out[:, 1] = a[:, 1] + s * b[:, 0] + c * b[:, 1]
-    out[:, 2] = a[:, 2] + b[:, 2]
-    return out
-
-
-def _relative(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """b expressed in the frame of pose a (a (-) b): a (3,), b (N, 3)."""
-    c, s = math.cos(a[2]), math.sin(a[2])
-    dx, dy = b[:, 0] - a[0], b[:, 1] - a[1]
-    return np.stack([c * dx + s * dy, -s * dx + c * dy, b[:, 2] - a[2]], axis=1)
 
 
 def _log_cycle(L, modes, k, t, start_state, est, cmd, dec_ms, core_ms, mode, lat_err, path, config,

@@ -23,6 +23,7 @@ from typing import Optional, Tuple
 
 import numpy as np
 
+from ..se2 import wrap_angle
 from ._deps import integrate_arc, twist_from_wheel_speeds, wheel_speeds_from_twist
 
 __all__ = ["RobotSpec", "Robot"]
@@ -151,9 +152,9 @@ class Robot:
         self.true_v, self.true_w = twist_from_wheel_speeds(vl * (1 + self._slip[0]), vr * (1 + self._slip[1]),
                                                            s.track_width)
         x, y, yaw = integrate_arc(self.pose[0], self.pose[1], self.pose[2], self.true_v, self.true_w, dt)
-        self.pose[:] = (x, y, math.atan2(math.sin(yaw), math.cos(yaw)))
+        self.pose[:] = (x, y, wrap_angle(yaw))
         x, y, yaw = integrate_arc(self.odom[0], self.odom[1], self.odom[2], self.enc_v, self.enc_w, dt)
-        self.odom[:] = (x, y, math.atan2(math.sin(yaw), math.cos(yaw)))
+        self.odom[:] = (x, y, wrap_angle(yaw))
 
     # ---------------------------------------------------------------- localisation
     def _draw_loc(self, first: bool = False, dt: float = 0.0) -> np.ndarray:
@@ -173,5 +174,5 @@ class Robot:
     def estimate(self) -> np.ndarray:
         """The current estimated map pose (true pose + localisation error)."""
         e = self.pose + self._loc_err
-        e[2] = math.atan2(math.sin(e[2]), math.cos(e[2]))
+        e[2] = wrap_angle(e[2])
         return e
