@@ -38,17 +38,6 @@ def integrate_arc(x: float, y: float, yaw: float, v: float, w: float, dt: float)
     return _core_arc(x, y, yaw, v, w, dt)
 
 
-# --------------------------------------------------------------------------- path projection
-def project_distances(points: np.ndarray, line: np.ndarray) -> np.ndarray:
-    """Distance [m] of each finite point (K, 2) to the polyline (N, 2 or 3) by the core's
-    ``GlobalPath.project``; a line yaw that is missing or not finite is taken as 0 (the
-    distance does not depend on it)."""
-    xy = np.ascontiguousarray(line[:, :2], dtype=float)
-    yaw = line[:, 2] if line.shape[1] >= 3 and np.isfinite(line[:, 2]).all() else np.zeros(len(xy))
-    project = _core.GlobalPath(np.column_stack([xy, yaw])).project
-    return np.array([project(x, y).distance for x, y in points.tolist()], dtype=float)
-
-
 # --------------------------------------------------------------------------- path joining
 def smooth_joined_path(path: np.ndarray, distance_field, smoother_params=None):
     """``path`` (N, 3) (two plans joined at a waypoint) smoothed by the core's eq. 7 smoother

@@ -314,11 +314,12 @@ class OrchardWorld:
 
 
 def polyline_distance(points: np.ndarray, line: np.ndarray) -> np.ndarray:
-    """Distance [m] of each of ``points`` (K, 2) to the polyline ``line`` (N, 2 or 3): the
-    core's path projection (``_core.GlobalPath.project``, the one the local planner's re-plan
-    trigger and ``analysis.metrics`` use), exact over every segment. Non-finite points give
-    NaN; an empty line gives inf."""
-    from ._deps import project_distances
+    """Distance [m] of each of ``points`` (K, 2) to the polyline ``line`` (N, 2 or 3):
+    ``analysis.metrics.project_to_path`` (the core's path projection, the one the local
+    planner's re-plan trigger uses), exact over every segment. Non-finite points give NaN; an
+    empty line gives inf. Line poses that are not finite are passed over, as the core's path
+    passes them over (a line without a finite pose gives 0)."""
+    from ..analysis.metrics import project_to_path
     p = np.asarray(points, dtype=float).reshape(-1, 2)
     line = np.asarray(line, dtype=float)
     if line.ndim != 2 or line.shape[0] == 0 or line.shape[1] < 2:
@@ -326,5 +327,6 @@ def polyline_distance(points: np.ndarray, line: np.ndarray) -> np.ndarray:
     out = np.full(p.shape[0], np.nan)
     ok = np.isfinite(p).all(axis=1)
     if ok.any():
-        out[ok] = project_distances(p[ok], line)
+        line = line[np.isfinite(line[:, :2]).all(axis=1)]
+        out[ok] = project_to_path(p[ok], line)[0] if len(line) else 0.0
     return out
