@@ -8,7 +8,7 @@ import pytest
 
 from orchard_plugins.sim import (EpisodeConfig, ObstacleSpec, OrchardSpec, OrchardWorld, build_world,
                                  run_episode)
-from orchard_plugins.sim._deps import PlanFailed
+from orchard_plugins.sim.planners import PlanFailed
 
 
 class StraightLinePlanners:

@@ -372,7 +372,7 @@ def _route_exists(ep: _Episode, log, t_fail: float, obstacles, params: OraclePar
     """Timeout route check (module docstring) on the map grid with scipy."""
     from scipy import ndimage
     from scipy.sparse import csgraph, csr_matrix
-    from orchard_plugins.sim._deps import rasterize_static
+    from orchard_plugins.sim.world import rasterize_static
 
     world = ep.world
     res = world.resolution

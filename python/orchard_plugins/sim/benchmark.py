@@ -19,7 +19,7 @@ from typing import List, Optional
 
 import numpy as np
 
-from ._deps import DefaultPlanners
+from .planners import DefaultPlanners
 from .costmaps import CostmapSpec, OrchardCostmaps
 from .episode import EpisodeConfig
 from .lidar import Lidar, LidarSpec

@@ -24,11 +24,42 @@ from typing import Optional, Tuple
 
 import numpy as np
 
-from ._deps import inflate, inflation_params, make_costmap, new_distance_field
+from .. import _core
 
 __all__ = ["CostmapSpec", "OrchardCostmaps", "LETHAL", "INSCRIBED", "FREE"]
 
+
 FREE, INSCRIBED, LETHAL, UNKNOWN = 0, 253, 254, 255
+
+
+# ------------------------------------------------------- the planners' Costmap, the core's inflation
+def make_costmap(costs: np.ndarray, resolution: float, origin):
+    """The planners' ``orchard_plugins.Costmap`` over a uint8 cost array (no copy)."""
+    from ..global_planner import Costmap
+    return Costmap(costs, resolution, origin)
+
+
+def inflation_params(inflation_radius: float, cost_scaling_factor: float, inscribed_radius: float):
+    """``_core.InflationParams`` with costmap_2d's names; a ValueError names a bad value."""
+    p = _core.InflationParams()
+    p.inflation_radius = float(inflation_radius)
+    p.cost_scaling_factor = float(cost_scaling_factor)
+    p.inscribed_radius = float(inscribed_radius)
+    err = p.validate()
+    if err:
+        raise ValueError(f"inflation parameters: {err}")
+    return p
+
+
+def new_distance_field():
+    """A ``_core.DistanceField`` (content-cached exact EDT) to reuse across inflations."""
+    return _core.DistanceField()
+
+
+def inflate(costs: np.ndarray, resolution: float, origin, params, distance_field=None) -> np.ndarray:
+    """Inflation layer: ``_core.inflate_costs`` (costmap_2d formula over the exact EDT)."""
+    return _core.inflate_costs(np.ascontiguousarray(costs, dtype=np.uint8), float(resolution),
+                               (float(origin[0]), float(origin[1])), params, distance_field)
 
 
 @dataclass

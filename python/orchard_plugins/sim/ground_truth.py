@@ -26,9 +26,9 @@ from typing import List, Sequence
 
 import numpy as np
 
-from ._deps import rasterize_static
 from .costmaps import LETHAL
 from .geometry import rect_box_clearance, rect_disc_clearance
+from .world import rasterize_static
 
 __all__ = ["PERCEPTIONS", "GroundTruthPerception"]
 

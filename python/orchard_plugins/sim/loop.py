@@ -21,16 +21,16 @@ from typing import Callable, List, Optional
 
 import numpy as np
 
-from ._deps import DefaultPlanners, LocalCommand, PlanFailed, make_costmap, smooth_joined_path, tracker_param_default
-from .costmaps import OrchardCostmaps
+from ..se2 import compose, relative, wrap_angle
+from .costmaps import OrchardCostmaps, make_costmap
 from .episode import EpisodeConfig, EpisodeLog
 from .ground_truth import GroundTruthPerception
 from .collision import step_clearances
 from .lidar import Lidar
 from .obstacles import MovingObstacle, draw_obstacles
+from .planners import DefaultPlanners, LocalCommand, PlanFailed, smooth_joined_path, tracker_param_default
 from .robot import Robot
 from .world import OrchardWorld, polyline_distance
-from ..se2 import compose, relative, wrap_angle
 
 __all__ = ["run_episode", "build_world"]
 

@@ -23,8 +23,8 @@ from typing import Optional, Tuple
 
 import numpy as np
 
+from .. import _core
 from ..se2 import wrap_angle
-from ._deps import integrate_arc, twist_from_wheel_speeds, wheel_speeds_from_twist
 
 __all__ = ["RobotSpec", "Robot"]
 
@@ -85,6 +85,29 @@ class RobotSpec:
         """(4, 2) footprint corners in base_link, counter-clockwise from front-left."""
         hl, hw = self.half_length, self.half_width
         return np.array([[hl, hw], [-hl, hw], [-hl, -hw], [hl, -hw]])
+
+
+# ---------------------------------------------------------------- kinematics (eq. 1, 2)
+_core_wheels = _core.wheel_speeds_from_twist
+_core_twist = _core.twist_from_wheel_speeds
+_core_arc = _core.integrate_arc
+
+
+def wheel_speeds_from_twist(v: float, w: float, track: float, vmax: float) -> Tuple[float, float]:
+    """(v_left, v_right) [m/s] for a body twist: eq. 1 in the core, both wheels scaled to the
+    wheel-speed limit keeping the curvature (a non-finite twist gives zero speeds)."""
+    r = _core_wheels(v, w, track, vmax)
+    return r.left, r.right
+
+
+def twist_from_wheel_speeds(vl: float, vr: float, track: float) -> Tuple[float, float]:
+    """(v, w) [m/s, rad/s] from wheel speeds: eq. 1 in the core."""
+    return _core_twist(vl, vr, track)
+
+
+def integrate_arc(x: float, y: float, yaw: float, v: float, w: float, dt: float):
+    """Pose after driving (v, w) for dt: the exact arc of eq. 2, in the core."""
+    return _core_arc(x, y, yaw, v, w, dt)
 
 
 def _approach(cur: float, target: float, up: float, down: float) -> float:

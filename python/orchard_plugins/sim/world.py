@@ -11,15 +11,15 @@ Every random draw comes from the ``numpy.random.Generator`` handed in, so one se
 from __future__ import annotations
 
 import dataclasses
+import math
 import os
 from dataclasses import dataclass, field
 from typing import ClassVar, List, Optional, Tuple
 
 import numpy as np
 
-from ._deps import rasterize_static
-
-__all__ = ["StaticObject", "OrchardSpec", "OrchardWorld", "draw_value", "polyline_distance"]
+__all__ = ["StaticObject", "OrchardSpec", "OrchardWorld", "draw_value", "polyline_distance",
+           "rasterize_static"]
 
 
 def draw_value(rng: np.random.Generator, value):
@@ -286,7 +286,7 @@ class OrchardWorld:
 
     def to_costmap(self):
         """The static layer as the global planner's ``orchard_plugins.Costmap`` (not inflated)."""
-        from ._deps import make_costmap
+        from .costmaps import make_costmap
         return make_costmap(self.static_costs(), self.resolution, (0.0, 0.0))
 
     def write_map(self, directory: str, name: str = "orchard", occupied_thresh: float = 0.65,
@@ -330,3 +330,41 @@ def polyline_distance(points: np.ndarray, line: np.ndarray) -> np.ndarray:
         line = line[np.isfinite(line[:, :2]).all(axis=1)]
         out[ok] = project_to_path(p[ok], line)[0] if len(line) else 0.0
     return out
+
+
+# --------------------------------------------------------------------------- rasterisation
+def _cell_centres(width_m, height_m, res, origin):
+    from ..maps import grid_shape
+    h, w = grid_shape(width_m, height_m, res)
+    xs = origin[0] + (np.arange(w) + 0.5) * res
+    ys = origin[1] + (np.arange(h) + 0.5) * res
+    return xs, ys, w, h
+
+
+def rasterize_boxes(boxes, width_m, height_m, res, origin):
+    """(H, W) bool: cells whose centre lies inside an oriented box (M, 5) (the simulator's own
+    geometry; boxes are not in the planner's map API)."""
+    xs, ys, w, h = _cell_centres(width_m, height_m, res, origin)
+    occ = np.zeros((h, w), dtype=bool)
+    for cx, cy, hl, hw, yaw in np.asarray(boxes, dtype=float).reshape(-1, 5):
+        rr = math.hypot(hl, hw) + res
+        i0, i1 = max(int((cx - rr - origin[0]) / res), 0), min(int((cx + rr - origin[0]) / res) + 1, w)
+        j0, j1 = max(int((cy - rr - origin[1]) / res), 0), min(int((cy + rr - origin[1]) / res) + 1, h)
+        if i0 >= i1 or j0 >= j1:
+            continue
+        X, Y = np.meshgrid(xs[i0:i1] - cx, ys[j0:j1] - cy)
+        c, s = math.cos(yaw), math.sin(yaw)
+        lx, ly = X * c + Y * s, -X * s + Y * c
+        occ[j0:j1, i0:i1] |= (np.abs(lx) <= hl + res / 2) & (np.abs(ly) <= hw + res / 2)
+    return occ
+
+
+def rasterize_static(discs, boxes, width_m, height_m, res, origin):
+    """(H, W) bool occupancy of discs (N, 3) (``maps.rasterize_discs``, every cell a disc
+    touches) and boxes (M, 5) on a grid with the given origin."""
+    from ..maps import rasterize_discs
+    discs = np.asarray(discs, dtype=float).reshape(-1, 3)
+    occ = rasterize_discs(discs[:, :2], discs[:, 2], width_m, height_m, res, origin) >= 254
+    if len(boxes):
+        occ = occ | rasterize_boxes(boxes, width_m, height_m, res, origin)
+    return occ

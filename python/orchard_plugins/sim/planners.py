@@ -1,41 +1,15 @@
-"""The simulator's single doorway to the rest of the project (the core and the planners' Python front ends).
-
-Every call into ``orchard_plugins._core`` (kinematics, inflation, distance fields), the
-planners and the tracker goes through here, so an API change is fixed in one place. No
-algorithm of the core is written again here.
+"""The project's planners as the simulator drives them: ImprovedAStar, ImprovedDWA and
+ObstacleTracker behind the small interface the closed loop calls (plan, check_path, track,
+compute), and the core's smoother for two plans joined at a waypoint. No algorithm of the
+planners is written again here.
 """
 from __future__ import annotations
 
-import math
 from types import SimpleNamespace
-from typing import Tuple
 
 import numpy as np
 
 from .. import _core
-
-
-# --------------------------------------------------------------------------- kinematics (eq. 1, 2)
-_core_wheels = _core.wheel_speeds_from_twist
-_core_twist = _core.twist_from_wheel_speeds
-_core_arc = _core.integrate_arc
-
-
-def wheel_speeds_from_twist(v: float, w: float, track: float, vmax: float) -> Tuple[float, float]:
-    """(v_left, v_right) [m/s] for a body twist: eq. 1 in the core, both wheels scaled to the
-    wheel-speed limit keeping the curvature (a non-finite twist gives zero speeds)."""
-    r = _core_wheels(v, w, track, vmax)
-    return r.left, r.right
-
-
-def twist_from_wheel_speeds(vl: float, vr: float, track: float) -> Tuple[float, float]:
-    """(v, w) [m/s, rad/s] from wheel speeds: eq. 1 in the core."""
-    return _core_twist(vl, vr, track)
-
-
-def integrate_arc(x: float, y: float, yaw: float, v: float, w: float, dt: float):
-    """Pose after driving (v, w) for dt: the exact arc of eq. 2, in the core."""
-    return _core_arc(x, y, yaw, v, w, dt)
 
 
 # --------------------------------------------------------------------------- path joining
@@ -48,74 +22,6 @@ def smooth_joined_path(path: np.ndarray, distance_field, smoother_params=None):
     poses, stats = _core.smooth_path(*args)
     out = np.asarray(poses, dtype=float)
     return out if out.ndim == 2 and len(out) >= 2 and np.isfinite(out).all() else None
-
-
-# --------------------------------------------------------------------------- rasterisation
-def _cell_centres(width_m, height_m, res, origin):
-    from ..maps import grid_shape
-    h, w = grid_shape(width_m, height_m, res)
-    xs = origin[0] + (np.arange(w) + 0.5) * res
-    ys = origin[1] + (np.arange(h) + 0.5) * res
-    return xs, ys, w, h
-
-
-def rasterize_boxes(boxes, width_m, height_m, res, origin):
-    """(H, W) bool: cells whose centre lies inside an oriented box (M, 5) (the simulator's own
-    geometry; boxes are not in the planner's map API)."""
-    xs, ys, w, h = _cell_centres(width_m, height_m, res, origin)
-    occ = np.zeros((h, w), dtype=bool)
-    for cx, cy, hl, hw, yaw in np.asarray(boxes, dtype=float).reshape(-1, 5):
-        rr = math.hypot(hl, hw) + res
-        i0, i1 = max(int((cx - rr - origin[0]) / res), 0), min(int((cx + rr - origin[0]) / res) + 1, w)
-        j0, j1 = max(int((cy - rr - origin[1]) / res), 0), min(int((cy + rr - origin[1]) / res) + 1, h)
-        if i0 >= i1 or j0 >= j1:
-            continue
-        X, Y = np.meshgrid(xs[i0:i1] - cx, ys[j0:j1] - cy)
-        c, s = math.cos(yaw), math.sin(yaw)
-        lx, ly = X * c + Y * s, -X * s + Y * c
-        occ[j0:j1, i0:i1] |= (np.abs(lx) <= hl + res / 2) & (np.abs(ly) <= hw + res / 2)
-    return occ
-
-
-def rasterize_static(discs, boxes, width_m, height_m, res, origin):
-    """(H, W) bool occupancy of discs (N, 3) (``maps.rasterize_discs``, every cell a disc
-    touches) and boxes (M, 5) on a grid with the given origin."""
-    from ..maps import rasterize_discs
-    discs = np.asarray(discs, dtype=float).reshape(-1, 3)
-    occ = rasterize_discs(discs[:, :2], discs[:, 2], width_m, height_m, res, origin) >= 254
-    if len(boxes):
-        occ = occ | rasterize_boxes(boxes, width_m, height_m, res, origin)
-    return occ
-
-
-# --------------------------------------------------------------------------- costmaps
-def make_costmap(costs: np.ndarray, resolution: float, origin):
-    """The planners' ``orchard_plugins.Costmap`` over a uint8 cost array (no copy)."""
-    from ..global_planner import Costmap
-    return Costmap(costs, resolution, origin)
-
-
-def inflation_params(inflation_radius: float, cost_scaling_factor: float, inscribed_radius: float):
-    """``_core.InflationParams`` with costmap_2d's names; a ValueError names a bad value."""
-    p = _core.InflationParams()
-    p.inflation_radius = float(inflation_radius)
-    p.cost_scaling_factor = float(cost_scaling_factor)
-    p.inscribed_radius = float(inscribed_radius)
-    err = p.validate()
-    if err:
-        raise ValueError(f"inflation parameters: {err}")
-    return p
-
-
-def new_distance_field():
-    """A ``_core.DistanceField`` (content-cached exact EDT) to reuse across inflations."""
-    return _core.DistanceField()
-
-
-def inflate(costs: np.ndarray, resolution: float, origin, params, distance_field=None) -> np.ndarray:
-    """Inflation layer: ``_core.inflate_costs`` (costmap_2d formula over the exact EDT)."""
-    return _core.inflate_costs(np.ascontiguousarray(costs, dtype=np.uint8), float(resolution),
-                               (float(origin[0]), float(origin[1])), params, distance_field)
 
 
 # --------------------------------------------------------------------------- planners
