@@ -56,7 +56,7 @@ def _progress(path):
 
 
 def test_cover_node_covers_block_killed_and_resumed(roscore, rospy_node, tmp_path):
-    from move_base_msgs.msg import MoveBaseActionGoal
+    from geometry_msgs.msg import PoseStamped
     from orchard_plugins.cli import main
     from std_msgs.msg import Bool
 
@@ -73,11 +73,13 @@ def test_cover_node_covers_block_killed_and_resumed(roscore, rospy_node, tmp_pat
     progress = tmp_path / "progress.json"
     args = [f"route_file:={out / 'route.json'}", f"progress_file:={progress}"]
 
-    goals = []     # (x, y) of every goal sent to move_base, by either cover node
+    goals = []     # (x, y) of every goal the navigation node accepted, from either cover node
     tool = []      # tool commands
-    subs = [rospy_node.Subscriber("/move_base/goal", MoveBaseActionGoal,
-                                  lambda m: goals.append((m.goal.target_pose.pose.position.x,
-                                                          m.goal.target_pose.pose.position.y))),
+    # The goals the navigation node accepted (its ~current_goal, one publisher connected from the
+    # start): a restarted cover node's action client is a new publisher on /move_base/goal, and a
+    # subscriber to that topic can miss its first goal while the connection is being made.
+    subs = [rospy_node.Subscriber("/move_base/current_goal", PoseStamped,
+                                  lambda m: goals.append((m.pose.position.x, m.pose.position.y))),
             rospy_node.Subscriber("/orchard_cover_node/tool", Bool, lambda m: tool.append(m.data))]
 
     def goal_of(kind, k):

@@ -92,12 +92,17 @@ def test_one_distance_field_updated_by_four_threads_with_different_maps():
         refs.append(df.data.copy())
     shared = _core.DistanceField()
     lock = threading.Lock()  # held across update + copy: the test checks the field is never torn
+    # `data` is a view, valid while no other thread updates the field (its documented contract):
+    # every thread ends its unlocked updates before any thread reads data. Without this barrier
+    # a thread still in its loop could replace the field between another's update and copy.
+    unlocked_done = threading.Barrier(THREADS)
 
     def work(i):
         out = []
         for _ in range(3):
             shared.update(maps[i].costs, maps[i].resolution, maps[i].origin)
             out.append(shared.distance(5, 5))
+        unlocked_done.wait()
         with lock:
             shared.update(maps[i].costs, maps[i].resolution, maps[i].origin)
             data = shared.data.copy()
