@@ -118,3 +118,5 @@ ImprovedDWAPlanner:
     standing_anchor_time: 2.0       # [s] time constant of where it stands (mean position)
     standing_speed_off: 0.08        # [m/s] a moving track slower than this ...
     standing_time: 1.0              # [s] ... for this long is standing again
+    rebirth_time: 2.0               # [s] how long a lost moving track is remembered (0: off)
+    rebirth_distance: 0.6           # [m] a birth this close to its predicted position inherits it

@@ -30,7 +30,7 @@ std::string ObstacleTrackerParams::validate() const {
                       breakpoint_lambda, breakpoint_max_distance, max_cluster_radius, min_radius, gate_chi2,
                       gate_max_distance, process_accel_noise, measurement_noise,
                       initial_velocity_sigma, max_dt, bearing_noise_beams, moving_min_age, moving_speed_on, moving_displacement,
-                      standing_anchor_time, standing_speed_off, standing_time};
+                      standing_anchor_time, standing_speed_off, standing_time, rebirth_time, rebirth_distance};
   for (double x : f)
     if (!std::isfinite(x)) return "every parameter must be finite; ";
   if (range_min < 0.0 || range_max <= range_min) err << "0 <= range_min < range_max required; ";
@@ -54,6 +54,7 @@ std::string ObstacleTrackerParams::validate() const {
            "standing_speed_off >= 0; ";
   if (standing_speed_off > moving_speed_on) err << "standing_speed_off must be <= moving_speed_on; ";
   if (moving_confirm_scans < 1) err << "moving_confirm_scans must be >= 1; ";
+  if (rebirth_time < 0.0 || rebirth_distance <= 0.0) err << "rebirth_time >= 0 and rebirth_distance > 0 required; ";
   return err.str();
 }
 
@@ -67,6 +68,7 @@ std::string ObstacleTracker::setParams(const ObstacleTrackerParams& params) {
 
 void ObstacleTracker::reset() {
   tracks_.clear();
+  lost_.clear();
   have_stamp_ = false;
 }
 
@@ -260,7 +262,10 @@ TrackerResult ObstacleTracker::update(const float* ranges, int n, double angle_m
   double dt_scan = 0.0;  // since the previous scan (0 for the first)
   if (have_stamp_) {
     dt_scan = stamp - last_stamp_;
-    if (dt_scan > params_.max_dt) tracks_.clear();  // too old to predict
+    if (dt_scan > params_.max_dt) {  // too old to predict
+      tracks_.clear();
+      lost_.clear();
+    }
     else predict(dt_scan);
   }
   last_stamp_ = stamp;
@@ -311,8 +316,13 @@ TrackerResult ObstacleTracker::update(const float* ranges, int n, double angle_m
     if (!t_used[ti]) ++t.misses;
     const int limit = t.confirmed ? params_.death_misses : std::min(2, params_.death_misses);
     if (t.misses < limit) tracks_[keep++] = t;
+    else if (t.confirmed && !t.standing && params_.use_standing_test && params_.rebirth_time > 0.0)
+      lost_.push_back(Lost{t.x.head<2>(), t.x.tail<2>(), stamp, t.first_stamp});
   }
   tracks_.resize(keep);
+  lost_.erase(std::remove_if(lost_.begin(), lost_.end(),
+                             [&](const Lost& l) { return stamp - l.stamp > params_.rebirth_time; }),
+              lost_.end());
   // Births.
   const double sv = params_.initial_velocity_sigma;
   for (std::size_t ci = 0; ci < clusters_.size(); ++ci) {
@@ -329,6 +339,24 @@ TrackerResult ObstacleTracker::update(const float* ranges, int n, double angle_m
     t.anchor = c;  // born standing, where it is first seen
     t.anchor_hits = 1;
     t.confirmed = params_.birth_hits <= 1;
+    // Re-birth: the nearest remembered moving track whose constant-velocity prediction is within
+    // rebirth_distance gives the new track its velocity, its age and its moving state.
+    std::size_t li = lost_.size();
+    double best = params_.rebirth_distance;
+    for (std::size_t k = 0; k < lost_.size(); ++k) {
+      const double d = (c - (lost_[k].p + lost_[k].v * (stamp - lost_[k].stamp))).norm();
+      if (d <= best) {
+        best = d;
+        li = k;
+      }
+    }
+    if (li < lost_.size()) {
+      t.x.tail<2>() = lost_[li].v;
+      t.first_stamp = lost_[li].first_stamp;
+      t.standing = false;
+      t.fast_updates = params_.moving_confirm_scans;
+      lost_.erase(lost_.begin() + static_cast<std::ptrdiff_t>(li));
+    }
     tracks_.push_back(t);
   }
   return finish(TrackerStatus::kOk, "");

@@ -84,6 +84,12 @@ struct ObstacleTrackerParams {
   double standing_anchor_time = 2.0;     ///< [s] time constant of "where it stands" (mean position)
   double standing_speed_off = 0.08;      ///< [m/s] a moving track slower than this ...
   double standing_time = 1.0;            ///< [s] ... for this long is standing again
+  // --- re-birth: a walker is lost for a few scans behind a trunk or another object and found
+  // again as a new track; born standing and young, it would be a bin for moving_min_age and
+  // the lane choice would let go of it. A moving track's motion is remembered for rebirth_time
+  // after its deletion; a track born near where it would be by now is the same object. ---
+  double rebirth_time = 2.0;             ///< [s] how long a lost moving track is remembered (0: off)
+  double rebirth_distance = 0.6;         ///< [m] a birth this close to its predicted position inherits it
 
   /// Empty string when consistent, otherwise what is wrong.
   std::string validate() const;
@@ -153,6 +159,12 @@ class ObstacleTracker {
     /// the mean depth of the returns is pi/4 r in front of its centre.
     Eigen::Vector2d centre(double r) const { return mean + (0.7853981633974483 * r) * away; }
   };
+  /// A lost moving track, remembered for re-birth (its state at deletion, at `stamp`).
+  struct Lost {
+    Eigen::Vector2d p, v;
+    double stamp;
+    double first_stamp;
+  };
   void predict(double dt);
   void extractClusters(const float* ranges, int n, double angle_min, double angle_increment,
                        const Pose2D& sensor_pose, TrackerResult& out);
@@ -163,6 +175,7 @@ class ObstacleTracker {
   ObstacleTrackerParams params_;
   DistanceField static_field_;
   std::vector<Track> tracks_;
+  std::vector<Lost> lost_;
   std::vector<Cluster> clusters_;
   std::vector<Eigen::Vector2d> points_;  // scratch: dynamic points of the scan, in scan order
   std::vector<int> point_beam_;          // scratch: beam index of each point

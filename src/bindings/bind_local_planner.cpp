@@ -241,6 +241,8 @@ void defineLocalPlanner(py::module& m) {
       .def_readwrite("standing_anchor_time", &ObstacleTrackerParams::standing_anchor_time, "[s] time constant of where it stands (mean position)")
       .def_readwrite("standing_speed_off", &ObstacleTrackerParams::standing_speed_off, "[m/s] a moving track slower than this ...")
       .def_readwrite("standing_time", &ObstacleTrackerParams::standing_time, "[s] ... for this long is standing again")
+      .def_readwrite("rebirth_time", &ObstacleTrackerParams::rebirth_time, "[s] how long a lost moving track is remembered (0: off)")
+      .def_readwrite("rebirth_distance", &ObstacleTrackerParams::rebirth_distance, "[m] a birth this close to its predicted position inherits it")
       .def("validate", &ObstacleTrackerParams::validate);
   py::class_<TrackerResult>(m, "TrackerResult", "Result of one tracker update")
       .def_property_readonly("status", [](const TrackerResult& r) { return trackerStatusName(r.status); })

@@ -121,6 +121,8 @@ ObstacleTrackerParams loadTrackerParams(const ros::NodeHandle& nh) {
   ORCHARD_LOAD(p, standing_anchor_time);
   ORCHARD_LOAD(p, standing_speed_off);
   ORCHARD_LOAD(p, standing_time);
+  ORCHARD_LOAD(p, rebirth_time);
+  ORCHARD_LOAD(p, rebirth_distance);
   return p;
 }
 

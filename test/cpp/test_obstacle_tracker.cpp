@@ -329,3 +329,53 @@ TEST(ObstacleTracker, StandingTestAWalkerWhoStopsStandsAgainAndTheTestCanBeOff) 
   bad.bearing_noise_beams = -1.0;
   EXPECT_NE(bad.validate(), "");
 }
+
+TEST(ObstacleTracker, RebirthAWalkerLostForASecondIsMovingWhenFoundAgain) {
+  // Hidden for 1 s (behind a trunk or another object: the track dies after death_misses), the
+  // walker comes back where it would be: the new track keeps its velocity and moves from its
+  // first report. With rebirth_time 0 it is born standing, a bin for moving_min_age.
+  Orchard o;
+  auto walker = [](double t) {
+    if (t >= 2.0 && t < 3.0) return std::vector<Disc>{};
+    return std::vector<Disc>{{2.0 + 0.4 * t, -0.4, 0.2}};
+  };
+  for (double rebirth : {2.0, 0.0}) {
+    ObstacleTrackerParams p;
+    p.rebirth_time = rebirth;
+    ObstacleTracker tracker(p);
+    std::mt19937 rng(500);
+    int first_id = -1;
+    bool seen_again = false, first_report_standing = false;
+    double first_report_speed = 0.0;
+    drive(tracker, o, rng, 0.0, 4.5, [](double) { return Pose2D(0.0, 0.0, 0.0); }, walker,
+          [&](double t, const TrackerResult& res) {
+            if (res.tracks.empty()) return;
+            ASSERT_EQ(res.tracks.size(), 1u) << "t " << t;
+            const Obstacle& tr = res.tracks[0];
+            if (first_id < 0) first_id = tr.id;
+            if (t >= 3.0 && tr.id != first_id && !seen_again) {
+              seen_again = true;
+              first_report_standing = tr.standing;
+              first_report_speed = std::hypot(tr.vx, tr.vy);
+            }
+          });
+    ASSERT_TRUE(seen_again) << "rebirth_time " << rebirth << ": the walker was not tracked again";
+    if (rebirth > 0.0) {
+      EXPECT_FALSE(first_report_standing);
+      EXPECT_NEAR(first_report_speed, 0.4, 0.15);
+    } else {
+      EXPECT_TRUE(first_report_standing);
+    }
+  }
+}
+
+TEST(ObstacleTracker, RebirthParametersAreValidated) {
+  ObstacleTrackerParams p;
+  p.rebirth_time = -1.0;
+  EXPECT_NE(p.validate().find("rebirth"), std::string::npos);
+  p.rebirth_time = 2.0;
+  p.rebirth_distance = 0.0;
+  EXPECT_NE(p.validate().find("rebirth"), std::string::npos);
+  p.rebirth_distance = 0.6;
+  EXPECT_TRUE(p.validate().empty());
+}

@@ -1164,6 +1164,22 @@ class ObstacleTrackerParams:
     def range_noise_ratio(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def rebirth_distance(self) -> float:
+        """
+        [m] a birth this close to its predicted position inherits it
+        """
+    @rebirth_distance.setter
+    def rebirth_distance(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def rebirth_time(self) -> float:
+        """
+        [s] how long a lost moving track is remembered (0: off)
+        """
+    @rebirth_time.setter
+    def rebirth_time(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def standing_anchor_time(self) -> float:
         """
         [s] time constant of where it stands (mean position)
