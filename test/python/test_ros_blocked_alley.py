@@ -33,14 +33,17 @@ def test_blocked_alley_makes_it_replan(roscore, rospy_node, tmp_path):
         robot.goal(14.0, 2.0)
         state, text, GoalStatus = robot.wait(90.0)
         assert state == GoalStatus.SUCCEEDED, "goal state %d: %s\n%s" % (state, text, launch.tail())
+        # Either the first plan already leaves the alley (the tracker holds the tractor's face
+        # standing from about 7 m and the costmaps have its disc: standing_track_layer) or
+        # the blocked check re-routes. The tractor's near face (x = 8.25) is one line of cells
+        # in the obstacle layer; the blocked check sees it blocked_check_distance (3 m) ahead,
+        # not once the robot is at its bumper (a plan whose poses straddle that line used to
+        # miss it: the robot then stopped 0.5 m from the tractor with no valid command).
         blocked = int(text.split("blocked: ")[1].split(",")[0])
-        assert blocked >= 1, text
-        assert robot.plans >= 2
-        # The tractor's near face (x = 8.25) is one line of cells in the obstacle layer; the
-        # blocked check sees it blocked_check_distance (3 m) ahead, not once the robot is at
-        # its bumper (a plan whose poses straddle that line used to miss it: the robot then
-        # stopped 0.5 m from the tractor with no valid command).
-        assert robot.plan_poses[1][0] < 6.5, (robot.plan_poses, text)
+        first_leaves = robot.first_plan_max_offset > 1.0
+        assert first_leaves or (blocked >= 1 and robot.plans >= 2 and robot.plan_poses[1][0] < 6.5), \
+            (robot.first_plan_max_offset, robot.plan_poses, text)
+        assert robot.first_plan_max_offset > 1.0 or max(robot.plan_max_offsets) > 1.0, robot.plan_max_offsets
         assert robot.collisions == 0
         x, y = robot.pose()
         assert math.hypot(x - 14.0, y - 2.0) < 0.25

@@ -267,3 +267,37 @@ def test_sim_core_min_clearance_to_trunks_and_to_objects():
     assert sim.min_trunk_clearance == pytest.approx(trunk, abs=1e-6)
     assert sim.min_object_clearance == pytest.approx(2.6 - 1.3, abs=1e-6)
     assert sim.min_clearance == pytest.approx(min(trunk, 1.3), abs=1e-6)
+
+
+def _disc_scan(sensor, centre, radius, n=360):
+    """Ranges (n beams over 360 degrees from angle 0) of a laser at ``sensor`` (x, y) seeing one
+    disc; inf elsewhere."""
+    ang = np.arange(n) * 2 * math.pi / n
+    d = np.stack([np.cos(ang), np.sin(ang)], axis=1)
+    rel = np.asarray(centre, float) - np.asarray(sensor, float)
+    b = d @ rel
+    disc = b * b - (rel @ rel - radius * radius)
+    r = np.where((disc >= 0) & (b > 0), b - np.sqrt(np.maximum(disc, 0)), np.inf)
+    return r.astype(np.float32), 2 * math.pi / n
+
+
+@pytest.mark.parametrize("dwa,layer,far_half_lethal", [
+    ({}, None, True),                                 # the improved planners: on
+    ({"preset": "traditional"}, None, False),         # the paper's baseline: off
+    ({}, False, False),                               # switched off by parameter
+])
+def test_standing_track_marks_the_far_half_the_lidar_cannot_see(dwa, layer, far_half_lethal):
+    """A bin 2 m ahead: its scans mark its near face only; with the track layer on, the track's
+    whole disc is lethal in the costmaps once the tracker has it, far half included."""
+    common = {} if layer is None else {"standing_track_layer": layer}
+    nav = NavCore(np.zeros((200, 200), np.uint8), 0.05, (0.0, 0.0), costmap_spec_from_params(common, {}),
+                  (0.3, 0.25), {}, dwa)
+    ranges, inc = _disc_scan((3.0, 5.0), (5.0, 5.0), 0.2)
+    for k in range(15):   # 1.4 s: older than moving_min_age (a younger track stands by default)
+        nav.add_scan(ranges, 0.0, inc, (3.0, 5.0, 0.0), 0.1 * k)
+    assert len(nav.tracks) == 1 and nav.tracks[0].standing
+    m = nav.costmaps.master()
+    assert m[100, 96] == 254                                    # the near face (x = 4.8): a hit
+    assert (m[100, 102] == 254) == far_half_lethal              # the far half (x = 5.125): none
+    with pytest.raises(ValueError, match="standing_track_layer"):
+        costmap_spec_from_params({"standing_track_layer": "yes"}, {})

@@ -70,6 +70,8 @@ class Robot:
         self.cmds = []        # (wall time, v, w)
         self.plans = 0
         self.plan_poses = []  # true (x, y) of the robot when each plan arrived
+        self.plan_max_offsets = []  # [m] each plan's largest |y - start_y|
+        self.start_y = float("nan")  # set from the first ground truth
         self.collisions = 0
         self.subs = [
             rospy.Subscriber("/orchard_sim/ground_truth", Odometry, self._on_truth),
@@ -97,6 +99,8 @@ class Robot:
     def _on_truth(self, m):
         with self.lock:
             self.truth = m
+            if self.start_y != self.start_y:   # nan: the first one
+                self.start_y = m.pose.pose.position.y
 
     def _on_cmd(self, m):
         with self.lock:
@@ -105,8 +109,15 @@ class Robot:
     def _on_plan(self, m):
         with self.lock:
             self.plans += 1
+            # [m] the plan's largest distance from the start's y (an alley's centre line)
+            off = max((abs(q.pose.position.y - self.start_y) for q in m.poses), default=0.0)
+            self.plan_max_offsets.append(off)
             if self.truth is not None:
                 self.plan_poses.append(self.pose())
+
+    @property
+    def first_plan_max_offset(self) -> float:
+        return self.plan_max_offsets[0] if self.plan_max_offsets else 0.0
 
     def _on_coll(self, m):
         self.collisions = m.data

@@ -122,3 +122,47 @@ def test_blocked_path_grid_frees_moving_tracks_but_not_standing_ones():
     slow = SimpleNamespace(x=2.0, y=2.5, vx=-0.05, vy=0.0, radius=0.2)  # no flag: by its speed
     assert cm.master_without_movers([slow])[50, 40] == 254
     assert cm.master()[50, 80] == 254 and cm.master_without_movers([walker])[50, 80] == 254
+
+
+def test_standing_tracks_mark_their_disc_and_the_next_scan_clears_what_it_sees():
+    """A standing track's disc is marked lethal in the obstacle layer (both costmaps and the
+    lethal-along test see it); moving, non-finite and unflagged tracks mark nothing. The next
+    scan's ray-tracing clears the disc cells its beams pass through (a disc a little too big or
+    off centre) and leaves the far half, where no beam reaches."""
+    from types import SimpleNamespace
+    cm = _cms()
+    bin_ = SimpleNamespace(x=2.0, y=2.5, vx=0.05, vy=0.0, radius=0.2, standing=True, age=2.0)
+    walker = SimpleNamespace(x=1.0, y=1.0, vx=0.4, vy=0.0, radius=0.2, standing=False, age=2.0)
+    young = SimpleNamespace(x=3.5, y=1.0, vx=0.0, vy=0.0, radius=0.2, standing=True, age=0.5)
+    nan = SimpleNamespace(x=float("nan"), y=3.0, vx=0.0, vy=0.0, radius=0.2, standing=True, age=2.0)
+    noflag = SimpleNamespace(x=3.0, y=3.0, vx=0.0, vy=0.0, radius=0.2, age=2.0)
+    cm.mark_standing_tracks([bin_, walker, young, nan, noflag], 1.0)
+    m = cm.master()
+    assert m[50, 40] == 254 and m[50, 43] == 254 and m[53, 40] == 254   # centre, +x and +y edge
+    assert m[50, 45] == 0                                               # beyond the radius
+    assert m[20, 20] == 0 and m[60, 60] == 0 and m[20, 70] == 0         # walker, no flag, young
+    disc = int((m == 254).sum()) - 1                                    # less the map's own cell
+    assert abs(disc - math.pi * 4 ** 2) < 12                            # a 0.2 m disc at 0.05 m
+    costs, origin = cm.local_window((2.0, 2.5, 0.0))
+    i, j = int((2.0 - origin[0]) / 0.05), int((2.5 - origin[1]) / 0.05)
+    assert costs[j, i] == 254
+    assert cm.lethal_along(np.array([[2.0, 2.5], [1.0, 1.0]])).tolist() == [True, False]
+    assert cm.master_without_movers([bin_, walker])[50, 40] == 254
+    # a beam from (1, 2.5) along +x ends on the bin's near face at x = 1.9: the disc's cells
+    # before it (x in [1.8, 1.9)) are cleared, the face and the far half stay
+    cm.update_scan(_one_beam(0.9), 0.0, 0.01, (1.0, 2.5, 0.0))
+    m = cm.master()
+    assert m[50, 36] == 0 and m[50, 38] == 254 and m[50, 42] == 254
+    cm.reset_obstacles()
+    assert cm.master()[50, 40] == 0 and cm.master()[50, 80] == 254
+    cm.mark_standing_tracks([young], 0.0)           # no age asked for: the young one marks
+    assert cm.master()[20, 70] == 254
+
+
+def test_standing_track_layer_switch_follows_the_preset_unless_set():
+    from orchard_plugins.sim.costmaps import standing_track_layer_on
+    assert standing_track_layer_on(CostmapSpec(), None)
+    assert standing_track_layer_on(CostmapSpec(), {"local": {"preset": "improved"}})
+    assert not standing_track_layer_on(CostmapSpec(), {"local": {"preset": "traditional"}})
+    assert not standing_track_layer_on(CostmapSpec(standing_track_layer=False), {})
+    assert standing_track_layer_on(CostmapSpec(standing_track_layer=True), {"local": {"preset": "traditional"}})

@@ -18,7 +18,7 @@ import numpy as np
 
 from .. import global_planner as gp
 from .. import local_planner as lp
-from ..sim.costmaps import INSCRIBED, CostmapSpec, OrchardCostmaps
+from ..sim.costmaps import INSCRIBED, CostmapSpec, OrchardCostmaps, standing_track_layer_on
 
 __all__ = ["NavParams", "GoalCheck", "NavCore", "PlanningGate", "footprint_half_sizes", "costmap_spec_from_params",
            "split_planner_params"]
@@ -202,7 +202,16 @@ def costmap_spec_from_params(common: dict, local: dict) -> CostmapSpec:
         inf_is_valid=inf_is_valid,
         inflation_radius=float(infl.get("inflation_radius", d.inflation_radius)),
         cost_scaling_factor=float(infl.get("cost_scaling_factor", d.cost_scaling_factor)),
+        standing_track_layer=_optional_bool(common, "standing_track_layer"),
     ))
+
+
+def _optional_bool(d: dict, key: str) -> Optional[bool]:
+    """``d[key]`` when it is a boolean, None when absent; anything else is a ValueError."""
+    v = d.get(key)
+    if v is None or isinstance(v, bool):
+        return v
+    raise ValueError(f"~global_costmap/{key} must be true or false, got {v!r}")
 
 
 def split_planner_params(astar: dict, dwa: dict):
@@ -234,6 +243,8 @@ class NavCore:
         self.astar = gp.ImprovedAStar(ap, **a)
         self.dwa = lp.ImprovedDWA(dp, **d)
         self.tracker = lp.ObstacleTracker(**t)
+        # standing tracks' discs in the costmaps (the simulator's rule: on unless traditional)
+        self.track_layer = standing_track_layer_on(costmap, {"local": {"preset": dp}})
         self.static_costmap = self.costmaps.static_costmap
         self.tracks: List = []
         self.path: Optional[np.ndarray] = None  # (N, 3) current global plan in the map frame
@@ -241,6 +252,8 @@ class NavCore:
     # ------------------------------------------------------------------ sensing
     def add_scan(self, ranges, angle_min, angle_increment, sensor_pose, stamp, range_min=0.0):
         """Obstacle layer and tracker update from one scan (sensor pose in the map frame)."""
+        if self.track_layer:   # the tracks so far; this scan's ray-tracing clears what it sees
+            self.costmaps.mark_standing_tracks(self.tracks, self.tracker.params.moving_min_age)
         self.costmaps.update_scan(ranges, angle_min, angle_increment, sensor_pose, range_min)
         self.tracks = self.tracker.update(np.asarray(ranges, dtype=np.float32), angle_min,
                                           angle_increment, sensor_pose, stamp, self.static_costmap)

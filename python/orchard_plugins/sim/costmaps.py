@@ -6,6 +6,9 @@
   then marks the end points closer than ``obstacle_range`` as lethal; with ``footprint_clearing``
   the robot's own footprint is cleared; ``inf`` returns clear to ``raytrace_range`` only when
   ``inf_is_valid`` (costmap_2d's default is False);
+* standing tracks (``standing_track_layer``, not costmap_2d's): before each scan the whole disc
+  of every track the tracker holds standing is marked in the obstacle layer, and the scan's
+  ray-tracing clears what it sees through; a bin's unseen far half stays;
 * inflation layer: costmap_2d's formula over an exact Euclidean distance transform, in the core
   (``_core.inflate_costs``).
 
@@ -26,7 +29,7 @@ import numpy as np
 
 from .. import _core
 
-__all__ = ["CostmapSpec", "OrchardCostmaps", "LETHAL", "INSCRIBED", "FREE"]
+__all__ = ["CostmapSpec", "OrchardCostmaps", "standing_track_layer_on", "LETHAL", "INSCRIBED", "FREE"]
 
 
 FREE, INSCRIBED, LETHAL, UNKNOWN = 0, 253, 254, 255
@@ -77,6 +80,13 @@ class CostmapSpec:
     cost_scaling_factor: float = 10.0  #: [1/m] exponential decay of the inflated cost
     inscribed_radius: Optional[float] = None  #: [m] None: from the footprint (half width)
     global_obstacle_layer: bool = True  #: the global costmap has the obstacle layer too
+    #: before each scan, mark the whole disc of every track the tracker holds standing
+    #: (``Obstacle.standing``) in the obstacle layer; the scan's ray-tracing then clears what
+    #: it sees through, so what stays is the near face and the half no beam reaches: a lidar
+    #: sees the near half of a bin, and a plan that passes on the side where the unseen far
+    #: half lies runs into it. None: on for the improved planners, off for the ``traditional``
+    #: preset (the paper's baseline has no tracker).
+    standing_track_layer: Optional[bool] = None
 
     def validate(self):
         for n in ("resolution", "local_width", "local_height", "obstacle_range", "raytrace_range"):
@@ -100,6 +110,16 @@ class CostmapSpec:
         s = cls(**(d or {}))
         s.validate()
         return s
+
+
+def standing_track_layer_on(spec: Optional["CostmapSpec"], planner_params: Optional[dict]) -> bool:
+    """Whether standing tracks mark the costmaps: ``spec.standing_track_layer`` when set, else
+    on unless the local planner runs the ``traditional`` preset (the paper's baseline)."""
+    flag = None if spec is None else spec.standing_track_layer
+    if flag is not None:
+        return bool(flag)
+    local = dict((planner_params or {}).get("local") or {})
+    return local.get("preset") != "traditional"
 
 
 class OrchardCostmaps:
@@ -212,6 +232,38 @@ class OrchardCostmaps:
     def reset_obstacles(self):
         self.obstacle[:] = FREE
 
+    def mark_standing_tracks(self, tracks, min_age: float = 0.0):
+        """Marks the discs (centre, ``radius``) of the ``tracks`` the tracker holds standing
+        (``standing`` True) and that are at least ``min_age`` [s] old (the tracker's
+        moving_min_age: a younger track stands by default, not by evidence, and a walker first
+        seen is one) lethal in the obstacle layer, at the tracker's range (farther than a scan
+        marks: the planners learn an object's extent while there is still room to choose its
+        side); moving and non-finite tracks are left out. Called before a scan's ``update_scan``, whose
+        ray-tracing clears the cells of the disc it sees through (a centre or radius that is a
+        little off costs nothing where the lidar can look); the caller decides whether it is on
+        (``standing_track_layer_on``)."""
+        for o in tracks or ():
+            if not getattr(o, "standing", False) or not float(getattr(o, "age", 0.0)) >= min_age:
+                continue
+            x, y, r = float(o.x), float(o.y), float(o.radius)
+            if not all(math.isfinite(v) for v in (x, y, r)) or r <= 0.0:
+                continue
+            win, inside = self._disc(x, y, r)
+            if win is not None:
+                self.obstacle[win][inside] = LETHAL
+
+    def _disc(self, x: float, y: float, r: float):
+        """(the grid window around the disc (x, y, r) as a slice pair, the mask of the cells
+        whose centres lie in the disc), or (None, None) when it misses the grid."""
+        h, w = self.static.shape
+        i0, i1 = max(int((x - r - self.origin[0]) / self.res), 0), min(int((x + r - self.origin[0]) / self.res) + 1, w)
+        j0, j1 = max(int((y - r - self.origin[1]) / self.res), 0), min(int((y + r - self.origin[1]) / self.res) + 1, h)
+        if i0 >= i1 or j0 >= j1:
+            return None, None
+        xs = self.origin[0] + (np.arange(i0, i1) + 0.5) * self.res - x
+        ys = self.origin[1] + (np.arange(j0, j1) + 0.5) * self.res - y
+        return np.s_[j0:j1, i0:i1], xs[None, :] ** 2 + ys[:, None] ** 2 <= r * r
+
     # ---------------------------------------------------------------- costmaps
     def master(self) -> np.ndarray:
         """(H, W) uint8 max of static and obstacle layers (no inflation)."""
@@ -259,23 +311,15 @@ class OrchardCostmaps:
         m = self.master()
         if not self.spec.global_obstacle_layer:
             return m
-        h, w = m.shape
         for o in tracks or ():
             x, y, vx, vy, r = (float(o.x), float(o.y), float(o.vx), float(o.vy), float(o.radius))
             if not all(math.isfinite(v) for v in (x, y, vx, vy, r)) or math.hypot(vx, vy) < speed_min:
                 continue
             if getattr(o, "standing", False):   # the tracker holds it standing: its cells stay
                 continue
-            rr = r + margin
-            i0, i1 = max(int((x - rr - self.origin[0]) / self.res), 0), min(int((x + rr - self.origin[0]) / self.res) + 1, w)
-            j0, j1 = max(int((y - rr - self.origin[1]) / self.res), 0), min(int((y + rr - self.origin[1]) / self.res) + 1, h)
-            if i0 >= i1 or j0 >= j1:
-                continue
-            xs = self.origin[0] + (np.arange(i0, i1) + 0.5) * self.res - x
-            ys = self.origin[1] + (np.arange(j0, j1) + 0.5) * self.res - y
-            near = xs[None, :] ** 2 + ys[:, None] ** 2 <= rr * rr
-            sub = m[j0:j1, i0:i1]
-            sub[near] = self.static[j0:j1, i0:i1][near]
+            win, near = self._disc(x, y, r + margin)
+            if win is not None:
+                m[win][near] = self.static[win][near]
         return m
 
     def lethal_along(self, xy: np.ndarray) -> np.ndarray:

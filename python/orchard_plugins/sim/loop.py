@@ -22,7 +22,7 @@ from typing import Callable, List, Optional
 import numpy as np
 
 from ..se2 import compose, relative, wrap_angle
-from .costmaps import OrchardCostmaps, make_costmap
+from .costmaps import OrchardCostmaps, make_costmap, standing_track_layer_on
 from .episode import EpisodeConfig, EpisodeLog
 from .ground_truth import GroundTruthPerception
 from .collision import step_clearances
@@ -149,6 +149,8 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
     rs = config.robot
     hl, hw = rs.half_length, rs.half_width
     cms = OrchardCostmaps(world.static_costs(), (0.0, 0.0), config.costmap, (hl, hw))
+    track_layer = standing_track_layer_on(config.costmap, planner_params)
+    track_min_age = _tracker_param(planner_params, "moving_min_age")
     P = planners if planners is not None else DefaultPlanners(planner_params)
     P.reset()
 
@@ -273,6 +275,8 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
             bt = sc.stamp + np.arange(sc.ranges.size) * sc.time_increment
             od = odom_hist.at(bt)
             beams = compose(compose(sp[None, :], relative(od[0], od)), mount[None, :])
+            if track_layer:   # the tracks so far; this scan's ray-tracing clears what it sees
+                cms.mark_standing_tracks(tracks, track_min_age)
             cms.update_scan(sc.ranges, sc.angle_min, sc.angle_increment, beams, sc.range_min)
             tracks = P.track(sc, laser, cms.static_costmap)
             if record:
@@ -411,12 +415,15 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
     return log
 
 
+def _tracker_param(planner_params: Optional[dict], name: str) -> float:
+    """The tracker parameter ``name`` of this episode (its override, else the default)."""
+    tr = dict((planner_params or {}).get("tracker") or {})
+    return float(tr[name]) if name in tr else float(tracker_param_default(name))
+
+
 def _max_track_radius(planner_params: Optional[dict]) -> float:
     """[m] the tracker's max_cluster_radius (objects wider are not tracked)."""
-    tr = dict((planner_params or {}).get("tracker") or {})
-    if "max_cluster_radius" in tr:
-        return float(tr["max_cluster_radius"])
-    return float(tracker_param_default("max_cluster_radius"))
+    return _tracker_param(planner_params, "max_cluster_radius")
 
 
 def _path_blocked(P, cms, path: np.ndarray, est, lookahead_check_m: Optional[float], skip: float,
