@@ -132,6 +132,21 @@ def test_timeout_behind_a_blocked_alley_is_avoidable_through_another_alley():
     assert res.status in ("exhausted", "budget")
 
 
+def test_failure_time_is_where_the_robot_stalled_not_the_start():
+    """A timed-out robot drove from x = 4 to x = 9 in 20 s and stayed there; its last global path,
+    planned from the stall, runs back past the start (a detour). The failure is where it
+    stalled, about t = 18-20 s, not at the start (where progress along that path is largest)."""
+    t = np.arange(0.0, 60.0, 0.1)
+    x = np.minimum(4.0 + 0.25 * t, 9.0) + 0.05 * np.sin(3 * t) * (t > 20)   # a little dither
+    pose = np.stack([x, np.full_like(t, 5.0), np.zeros_like(t)], axis=1)
+    back = np.array([[9.0, 5.0, math.pi], [2.0, 5.0, math.pi], [2.0, 7.0, 0.0], [24.0, 7.0, 0.0]])
+    log = SimpleNamespace(outcome="timeout", collision_time=math.nan, t=t, pose_true=pose,
+                          global_plans=[(0.0, np.array([[4.0, 5.0, 0.0], [24.0, 5.0, 0.0]])), (30.0, back)])
+    assert 17.5 <= oracle.failure_time(log) <= 20.0     # from 0.5 m before x = 9 (STALL_RADIUS)
+    log.outcome, log.collision_time = "collision", 12.5
+    assert oracle.failure_time(log) == 12.5
+
+
 def test_bad_oracle_params():
     with pytest.raises(ValueError, match="segment_s"):
         oracle.OracleParams(segment_s=0.0).validate()

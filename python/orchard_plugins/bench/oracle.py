@@ -253,18 +253,25 @@ def _path_at(log, t: float) -> np.ndarray:
     return np.asarray(log.route)[:, :2]
 
 
+#: [m] a timed-out robot that stays within this of where it ended has stalled there
+STALL_RADIUS = 0.5
+
+
 def failure_time(log) -> float:
-    """[s] when an episode failed: the collision time, else the time its progress along the
-    last global path first came within 0.1 m of its final maximum (where it stalled)."""
+    """[s] when an episode failed: the collision time, else the start of its final stay, the
+    first time after which the robot never was more than STALL_RADIUS from where it ended
+    (where it stalled). Progress along the last global path, used before, puts the stall at
+    the start when that path is a detour back past the start (a re-route from the stall)."""
     if str(log.outcome) == "collision" and math.isfinite(float(log.collision_time)):
         return float(log.collision_time)
     p = np.asarray(log.pose_true, dtype=float)
     ok = np.isfinite(p).all(axis=1)
     if not ok.any():
         return 0.0
-    path = _Path(_path_at(log, float(log.t[-1])))
-    s = np.array([path.progress(q) if g else -np.inf for q, g in zip(p, ok)])
-    k = int(np.argmax(s >= s.max() - 0.1))
+    idx = np.flatnonzero(ok)
+    end = p[idx[-1], :2]
+    away = np.hypot(p[idx, 0] - end[0], p[idx, 1] - end[1]) > STALL_RADIUS
+    k = idx[0] if not away.any() else idx[min(int(np.flatnonzero(away)[-1]) + 1, idx.size - 1)]
     return float(log.t[k])
 
 
