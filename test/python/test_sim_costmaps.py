@@ -136,11 +136,13 @@ def test_standing_tracks_mark_their_disc_and_the_next_scan_clears_what_it_sees()
     young = SimpleNamespace(x=3.5, y=1.0, vx=0.0, vy=0.0, radius=0.2, standing=True, age=0.5)
     nan = SimpleNamespace(x=float("nan"), y=3.0, vx=0.0, vy=0.0, radius=0.2, standing=True, age=2.0)
     noflag = SimpleNamespace(x=3.0, y=3.0, vx=0.0, vy=0.0, radius=0.2, age=2.0)
-    cm.mark_standing_tracks([bin_, walker, young, nan, noflag], 1.0)
+    fast = SimpleNamespace(x=3.5, y=3.5, vx=0.3, vy=0.0, radius=0.2, standing=True, age=2.0)
+    cm.mark_standing_tracks([bin_, walker, young, nan, noflag, fast], 1.0, 0.15)
     m = cm.master()
     assert m[50, 40] == 254 and m[50, 43] == 254 and m[53, 40] == 254   # centre, +x and +y edge
     assert m[50, 45] == 0                                               # beyond the radius
     assert m[20, 20] == 0 and m[60, 60] == 0 and m[20, 70] == 0         # walker, no flag, young
+    assert m[70, 70] == 0                                               # held standing, 0.3 m/s
     disc = int((m == 254).sum()) - 1                                    # less the map's own cell
     assert abs(disc - math.pi * 4 ** 2) < 12                            # a 0.2 m disc at 0.05 m
     costs, origin = cm.local_window((2.0, 2.5, 0.0))

@@ -253,7 +253,8 @@ class NavCore:
     def add_scan(self, ranges, angle_min, angle_increment, sensor_pose, stamp, range_min=0.0):
         """Obstacle layer and tracker update from one scan (sensor pose in the map frame)."""
         if self.track_layer:   # the tracks so far; this scan's ray-tracing clears what it sees
-            self.costmaps.mark_standing_tracks(self.tracks, self.tracker.params.moving_min_age)
+            tp = self.tracker.params
+            self.costmaps.mark_standing_tracks(self.tracks, tp.moving_min_age, tp.moving_speed_on)
         self.costmaps.update_scan(ranges, angle_min, angle_increment, sensor_pose, range_min)
         self.tracks = self.tracker.update(np.asarray(ranges, dtype=np.float32), angle_min,
                                           angle_increment, sensor_pose, stamp, self.static_costmap)

@@ -232,11 +232,12 @@ class OrchardCostmaps:
     def reset_obstacles(self):
         self.obstacle[:] = FREE
 
-    def mark_standing_tracks(self, tracks, min_age: float = 0.0):
+    def mark_standing_tracks(self, tracks, min_age: float = 0.0, max_speed: float = math.inf):
         """Marks the discs (centre, ``radius``) of the ``tracks`` the tracker holds standing
-        (``standing`` True) and that are at least ``min_age`` [s] old (the tracker's
-        moving_min_age: a younger track stands by default, not by evidence, and a walker first
-        seen is one) lethal in the obstacle layer, at the tracker's range (farther than a scan
+        (``standing`` True), at least ``min_age`` [s] old and slower than ``max_speed`` [m/s]
+        (the tracker's moving_min_age and moving_speed_on: a younger track stands by default,
+        not by evidence, and a walker first seen is one; a walker's disc in the costmap put the
+        robot in the person's way) lethal in the obstacle layer, at the tracker's range (farther than a scan
         marks: the planners learn an object's extent while there is still room to choose its
         side); moving and non-finite tracks are left out. Called before a scan's ``update_scan``, whose
         ray-tracing clears the cells of the disc it sees through (a centre or radius that is a
@@ -244,6 +245,8 @@ class OrchardCostmaps:
         (``standing_track_layer_on``)."""
         for o in tracks or ():
             if not getattr(o, "standing", False) or not float(getattr(o, "age", 0.0)) >= min_age:
+                continue
+            if not math.hypot(float(o.vx), float(o.vy)) < max_speed:
                 continue
             x, y, r = float(o.x), float(o.y), float(o.radius)
             if not all(math.isfinite(v) for v in (x, y, r)) or r <= 0.0:

@@ -151,6 +151,7 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
     cms = OrchardCostmaps(world.static_costs(), (0.0, 0.0), config.costmap, (hl, hw))
     track_layer = standing_track_layer_on(config.costmap, planner_params)
     track_min_age = _tracker_param(planner_params, "moving_min_age")
+    track_max_speed = _tracker_param(planner_params, "moving_speed_on")
     P = planners if planners is not None else DefaultPlanners(planner_params)
     P.reset()
 
@@ -276,7 +277,7 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
             od = odom_hist.at(bt)
             beams = compose(compose(sp[None, :], relative(od[0], od)), mount[None, :])
             if track_layer:   # the tracks so far; this scan's ray-tracing clears what it sees
-                cms.mark_standing_tracks(tracks, track_min_age)
+                cms.mark_standing_tracks(tracks, track_min_age, track_max_speed)
             cms.update_scan(sc.ranges, sc.angle_min, sc.angle_increment, beams, sc.range_min)
             tracks = P.track(sc, laser, cms.static_costmap)
             if record:
