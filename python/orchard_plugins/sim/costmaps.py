@@ -28,6 +28,7 @@ from typing import Optional, Tuple
 import numpy as np
 
 from .. import _core
+from ..maps import rasterize_discs
 
 __all__ = ["CostmapSpec", "OrchardCostmaps", "standing_track_layer_on", "LETHAL", "INSCRIBED", "FREE"]
 
@@ -243,17 +244,20 @@ class OrchardCostmaps:
         ray-tracing clears the cells of the disc it sees through (a centre or radius that is a
         little off costs nothing where the lidar can look); the caller decides whether it is on
         (``standing_track_layer_on``)."""
+        discs = []
         for o in tracks or ():
             if not getattr(o, "standing", False) or not float(getattr(o, "age", 0.0)) >= min_age:
                 continue
             if not math.hypot(float(o.vx), float(o.vy)) < max_speed:
                 continue
             x, y, r = float(o.x), float(o.y), float(o.radius)
-            if not all(math.isfinite(v) for v in (x, y, r)) or r <= 0.0:
-                continue
-            win, inside = self._disc(x, y, r)
-            if win is not None:
-                self.obstacle[win][inside] = LETHAL
+            if all(math.isfinite(v) for v in (x, y, r)) and r > 0.0:
+                discs.append((x, y, r))
+        if discs:   # the maps' rasteriser, marking in place (cells whose centre is in a disc)
+            d = np.asarray(discs)
+            h, w = self.obstacle.shape
+            rasterize_discs(d[:, :2], d[:, 2], w * self.res, h * self.res, self.res, self.origin,
+                            cover="centre", out=self.obstacle)
 
     def _disc(self, x: float, y: float, r: float):
         """(the grid window around the disc (x, y, r) as a slice pair, the mask of the cells
