@@ -8,7 +8,7 @@ import pytest
 
 from orchard_plugins.sim import (EpisodeConfig, ObstacleSpec, OrchardSpec, OrchardWorld,
                                  StaticObject, build_world, run_episode)
-from orchard_plugins.sim.costmaps import LETHAL, OrchardCostmaps
+from orchard_plugins.costmaps import LETHAL, OrchardCostmaps
 from orchard_plugins.sim.ground_truth import GroundTruthPerception
 
 

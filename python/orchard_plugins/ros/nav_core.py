@@ -4,8 +4,8 @@ takes between them (goal validation, when to plan again). ``nav_node`` wraps it 
 ROS interface; tests drive it directly too.
 
 Every algorithm here is the core's (through ``orchard_plugins``' Python front ends) or the
-simulator's costmap layers (``orchard_plugins.sim.costmaps``, costmap_2d's layers on numpy
-arrays with the core's inflation): this module only wires them.
+costmap layers (``orchard_plugins.costmaps``, costmap_2d's layers on numpy arrays with the
+core's inflation, which the simulator uses too): this module only wires them.
 """
 from __future__ import annotations
 
@@ -18,7 +18,7 @@ import numpy as np
 
 from .. import global_planner as gp
 from .. import local_planner as lp
-from ..sim.costmaps import INSCRIBED, CostmapSpec, OrchardCostmaps, standing_track_layer_on
+from ..costmaps import INSCRIBED, CostmapSpec, OrchardCostmaps, standing_track_layer_on
 
 __all__ = ["NavParams", "GoalCheck", "NavCore", "PlanningGate", "footprint_half_sizes", "costmap_spec_from_params",
            "split_planner_params"]

@@ -5,7 +5,7 @@ The simulator knows nothing of what the planners will do: they see only the simu
 odometry and the localisation estimate. See docs/simulator.md for every model and parameter.
 """
 from .collision import step_clearances, world_clearances
-from .costmaps import CostmapSpec, OrchardCostmaps
+from ..costmaps import CostmapSpec, OrchardCostmaps
 from .episode import OUTCOMES, EpisodeConfig, EpisodeLog
 from .lidar import Lidar, LidarSpec, Scan
 from .loop import build_world, run_episode

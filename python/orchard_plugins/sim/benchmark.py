@@ -20,7 +20,7 @@ from typing import List, Optional
 import numpy as np
 
 from .planners import DefaultPlanners
-from .costmaps import CostmapSpec, OrchardCostmaps
+from ..costmaps import CostmapSpec, OrchardCostmaps
 from .episode import EpisodeConfig
 from .lidar import Lidar, LidarSpec
 from .collision import step_clearances

@@ -7,7 +7,7 @@ from typing import Any, Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 
-from .costmaps import CostmapSpec
+from ..costmaps import CostmapSpec
 from .ground_truth import PERCEPTIONS
 from .lidar import LidarSpec
 from .obstacles import ObstacleSpec

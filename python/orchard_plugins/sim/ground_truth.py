@@ -26,7 +26,7 @@ from typing import List, Sequence
 
 import numpy as np
 
-from .costmaps import LETHAL
+from ..costmaps import LETHAL
 from .geometry import rect_box_clearance, rect_disc_clearance
 from .world import rasterize_static
 

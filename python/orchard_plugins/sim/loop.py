@@ -22,7 +22,7 @@ from typing import Callable, List, Optional
 import numpy as np
 
 from ..se2 import compose, relative, wrap_angle
-from .costmaps import OrchardCostmaps, make_costmap, standing_track_layer_on
+from ..costmaps import OrchardCostmaps, make_costmap, standing_track_layer_on
 from .episode import EpisodeConfig, EpisodeLog
 from .ground_truth import GroundTruthPerception
 from .collision import step_clearances

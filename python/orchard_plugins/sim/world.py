@@ -286,7 +286,7 @@ class OrchardWorld:
 
     def to_costmap(self):
         """The static layer as the global planner's ``orchard_plugins.Costmap`` (not inflated)."""
-        from .costmaps import make_costmap
+        from ..costmaps import make_costmap
         return make_costmap(self.static_costs(), self.resolution, (0.0, 0.0))
 
     def write_map(self, directory: str, name: str = "orchard", occupied_thresh: float = 0.65,

@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from orchard_plugins.sim import CostmapSpec, OrchardCostmaps
+from orchard_plugins.costmaps import CostmapSpec, OrchardCostmaps
 
 
 def _cms(**kw):
@@ -162,7 +162,7 @@ def test_standing_tracks_mark_their_disc_and_the_next_scan_clears_what_it_sees()
 
 
 def test_standing_track_layer_switch_follows_the_preset_unless_set():
-    from orchard_plugins.sim.costmaps import standing_track_layer_on
+    from orchard_plugins.costmaps import standing_track_layer_on
     assert standing_track_layer_on(CostmapSpec(), None)
     assert standing_track_layer_on(CostmapSpec(), {"local": {"preset": "improved"}})
     assert not standing_track_layer_on(CostmapSpec(), {"local": {"preset": "traditional"}})

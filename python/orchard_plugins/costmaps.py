@@ -1,4 +1,6 @@
-"""Costmaps built the way costmap_2d builds them, vectorised with numpy.
+"""costmap_2d's layers on numpy: costmaps built the way costmap_2d builds them, used by the
+simulator (``orchard_plugins.sim``) and by the navigation node on the robot
+(``orchard_plugins.ros.nav_core``).
 
 * static layer: the map (254 on occupied cells, 0 elsewhere);
 * obstacle layer: from laser scans, ``ObstacleLayer`` style: each scan first clears the cells
@@ -27,8 +29,8 @@ from typing import Optional, Tuple
 
 import numpy as np
 
-from .. import _core
-from ..maps import rasterize_discs
+from . import _core
+from .maps import rasterize_discs
 
 __all__ = ["CostmapSpec", "OrchardCostmaps", "standing_track_layer_on", "LETHAL", "INSCRIBED", "FREE"]
 
@@ -39,7 +41,7 @@ FREE, INSCRIBED, LETHAL, UNKNOWN = 0, 253, 254, 255
 # ------------------------------------------------------- the planners' Costmap, the core's inflation
 def make_costmap(costs: np.ndarray, resolution: float, origin):
     """The planners' ``orchard_plugins.Costmap`` over a uint8 cost array (no copy)."""
-    from ..global_planner import Costmap
+    from .global_planner import Costmap
     return Costmap(costs, resolution, origin)
 
 
