@@ -16,11 +16,18 @@ LatchedStop::Decision LatchedStop::decide(ThreatLevel level, const Pose2D& pose,
   // While warned, the robot stops at the last point where stopping is still safe (one more
   // period of motion would put the stopped robot in the obstacle's way).
   // A stop, once commanded, holds until the threat is over (re-deciding on a still
-  // decelerating robot would release it in the obstacle's way).
+  // decelerating robot would release it in the obstacle's way), and after that while moving on
+  // would put the robot in a moving track's way: eq. 10 falls to 0 once the crosser's (under-
+  // estimated) entry into the robot's corridor lies beyond threat_horizon, and a robot that
+  // creeps on then meets the crosser halfway across the alley.
   Decision d;
+  const bool was_latched = latched_;
   if (level == ThreatLevel::kNone) latched_ = false;
   bool stop_now = level == ThreatLevel::kStop || latched_;
-  if (level != ThreatLevel::kNone) {
+  if (level != ThreatLevel::kNone || was_latched) {
+    // Held past the threat: only tracks the tracker holds moving count (a bin's wander must
+    // not hold the robot), and only while stopping here is itself safe.
+    const bool holding = level == ThreatLevel::kNone;
     // Every obstacle that could walk into the stopped robot counts, not only the top threat:
     // the raised level outlives the threat that raised it (hysteresis), and T falls to 0 once
     // the robot's own speed takes it off the collision course.
@@ -33,8 +40,9 @@ LatchedStop::Decision LatchedStop::decide(ThreatLevel level, const Pose2D& pose,
     for (std::size_t i = 0; i < obstacles.size(); ++i) {
       const Obstacle& o = obstacles[i];
       if (!o.finite()) continue;
-      const bool relevant =
-          static_cast<int>(i) == threat_obstacle || (p.use_terminal_check && isMovingTrack(o, p.moving_speed_min));
+      const bool relevant = holding ? p.use_terminal_check && !o.standing && isMovingTrack(o, p.moving_speed_min)
+                                    : static_cast<int>(i) == threat_obstacle ||
+                                          (p.use_terminal_check && isMovingTrack(o, p.moving_speed_min));
       if (!relevant) continue;
       if (!stopIsSafe(pose, v, o, fp, p)) d.stop_unsafe = true;
       else if (!stopIsSafe(next, v_next, o, fp, p)) next_unsafe = true;

@@ -121,6 +121,42 @@ TEST(LatchedStop, StopHoldsUntilTheThreatLevelIsNone) {
   EXPECT_FALSE(latch.latched());
 }
 
+TEST(LatchedStop, StopHoldsPastTheThreatWhileMovingOnMeetsAMovingTrack) {
+  DWAParams p;
+  const Footprint fp = rectangle(p);
+  const double v_next = p.warn_speed_ratio * p.target_vel_x;
+  const Pose2D here(0, 0, 0), next(v_next * p.controller_period, 0.0, 0.0);
+  // A crosser 1 m to the left, walking toward the robot's line, placed where the stopped robot
+  // is clear of it but would not be after creeping on for one more period.
+  double x_hold = -1.0;
+  for (double x = 0.2; x <= 1.5 && x_hold < 0.0; x += 0.005) {
+    const Obstacle c(x, 1.0, 0.0, -0.2, 0.2);
+    if (stopIsSafe(here, 0.0, c, fp, p) && !stopIsSafe(next, v_next, c, fp, p)) x_hold = x;
+  }
+  ASSERT_GT(x_hold, 0.0);
+  Obstacle crosser(x_hold, 1.0, 0.0, -0.2, 0.2);
+  LatchedStop latch;
+  ASSERT_TRUE(latch.decide(ThreatLevel::kStop, here, 0.0, {crosser}, 0, fp, p).stop);
+  // The threat level is back to none (eq. 10 no longer sees a collision course), but moving on
+  // would meet the crosser: the stop holds.
+  LatchedStop::Decision d = latch.decide(ThreatLevel::kNone, here, 0.0, {crosser}, -1, fp, p);
+  EXPECT_TRUE(d.stop);
+  EXPECT_TRUE(latch.latched());
+  // A track the tracker holds standing does not hold it (a bin's wandering centre).
+  LatchedStop bin_latch;
+  ASSERT_TRUE(bin_latch.decide(ThreatLevel::kStop, here, 0.0, {crosser}, 0, fp, p).stop);
+  Obstacle bin = crosser;
+  bin.standing = true;
+  EXPECT_FALSE(bin_latch.decide(ThreatLevel::kNone, here, 0.0, {bin}, -1, fp, p).stop);
+  // The crosser past the robot's line and walking away: released.
+  const Obstacle past(x_hold, -1.2, 0.0, -0.2, 0.2);
+  d = latch.decide(ThreatLevel::kNone, here, 0.0, {past}, -1, fp, p);
+  EXPECT_FALSE(d.stop);
+  EXPECT_FALSE(latch.latched());
+  // Not latched: a level of none never stops the robot, whatever the tracks.
+  EXPECT_FALSE(latch.decide(ThreatLevel::kNone, here, 0.0, {crosser}, -1, fp, p).stop);
+}
+
 TEST(LatchedStop, NoStopWhereStoppingIsInTheObstaclesWay) {
   DWAParams p;
   const Footprint fp = rectangle(p);

@@ -1,6 +1,7 @@
 // The emergency stop of the lateral braking (eq. 10's hierarchy): when to stop, and the latch
 // that holds a stop, once commanded, until the threat level is back to none (re-deciding on a
-// still decelerating robot would release it in the obstacle's way). As base_local_planner's
+// still decelerating robot would release it in the obstacle's way) and moving on is clear of
+// every moving track. As base_local_planner's
 // LatchedStopRotateController holds its goal stop.
 #pragma once
 
