@@ -12,7 +12,7 @@ void LaneChoice::reset() {
 }
 
 double LaneChoice::room(const GlobalPath& path, double s0, double s1, double side, const DistanceField& field,
-                        const LaneChoiceParams& p) const {
+                        const LaneChoiceParams& p, double clearance) const {
   // Largest shift (0.05 m steps) toward `side` at which every sample of [s0, s1] keeps the
   // static clearance; shifts must be reachable through smaller ones (no jumping over a trunk).
   double best = 0.0;
@@ -21,7 +21,7 @@ double LaneChoice::room(const GlobalPath& path, double s0, double s1, double sid
     for (double s = s0; s <= s1 + 1e-9; s += 0.1) {
       const PathPoint q = path.at(s);
       const double nx = -std::sin(q.tangent_yaw), ny = std::cos(q.tangent_yaw);
-      if (field.distanceAt(q.x + side * off * nx, q.y + side * off * ny) < p.static_clearance) return best;
+      if (field.distanceAt(q.x + side * off * nx, q.y + side * off * ny) < clearance) return best;
     }
     best = off;
   }
@@ -59,6 +59,21 @@ const LaneChoice::Decision& LaneChoice::update(const GlobalPath& path, double s_
     }
   }
   if (!best.active) {
+    Decision sd;
+    int sside = 0;
+    if (p.standing_gap > 0.0 && standingDecision(path, s_robot, tracks, field, p, sd, sside)) {
+      const Obstacle& so = tracks[static_cast<std::size_t>(sd.track)];
+      const int id = so.id >= 0 ? so.id : -1;
+      // The same track on the same side: the ramp keeps its start and the shift never shrinks.
+      if (d_.active && d_.standing && held_id_ == id && side_ == sside) {
+        sd.s_start = d_.s_start;
+        if (std::fabs(sd.offset) < std::fabs(d_.offset)) sd.offset = d_.offset;
+      }
+      d_ = sd;
+      side_ = sside;
+      held_id_ = id;
+      return d_;
+    }
     // The track passed (or is lost): the shift ramps out behind the held end.
     if (d_.active && s_robot > d_.s_end + p.ramp_length) reset();
     else if (d_.active) d_.track = -1;
@@ -70,7 +85,8 @@ const LaneChoice::Decision& LaneChoice::update(const GlobalPath& path, double s_
   const double need_right = std::min(0.0, best_lat - reach);  // shift (<= 0) to pass on the right
   const double need_left = std::max(0.0, best_lat + reach);   // shift (>= 0) to pass on the left
   const double s0 = s_robot + 0.3, s1 = s_robot + 1.6;        // within the local costmap
-  const double room_r = room(path, s0, s1, -1.0, field, p), room_l = room(path, s0, s1, 1.0, field, p);
+  const double room_r = room(path, s0, s1, -1.0, field, p, p.static_clearance),
+               room_l = room(path, s0, s1, 1.0, field, p, p.static_clearance);
   const bool fits_r = -need_right <= room_r + 1e-9, fits_l = need_left <= room_l + 1e-9;
   int side;
   const int id = o.id >= 0 ? o.id : -1;
@@ -93,6 +109,47 @@ const LaneChoice::Decision& LaneChoice::update(const GlobalPath& path, double s_
   side_ = side;
   held_id_ = id;
   return d_;
+}
+
+bool LaneChoice::standingDecision(const GlobalPath& path, double s_robot, const std::vector<Obstacle>& tracks,
+                                  const DistanceField& field, const LaneChoiceParams& p, Decision& out,
+                                  int& side) const {
+  // The first standing track ahead whose disc is beside the footprint's corridor along the path
+  // but closer than standing_gap to it. One whose disc reaches into the corridor is in the way,
+  // not beside it: the planners go around it or re-route (the shift would fight the detour).
+  int best = -1;
+  double best_s = 0.0, best_lat = 0.0;
+  for (std::size_t i = 0; i < tracks.size(); ++i) {
+    const Obstacle& o = tracks[i];
+    if (!o.finite()) continue;
+    if (!o.standing && std::hypot(o.vx, o.vy) >= p.speed_min) continue;
+    const PathProjection pr = path.project(o.x, o.y, s_robot, 0.5, p.standing_distance + 1.0);
+    if (!pr.valid || pr.s <= s_robot || pr.s - s_robot > p.standing_distance) continue;
+    const double gap = std::fabs(pr.lateral_error) - p.half_width - o.radius;
+    if (gap < 0.0 || gap >= p.standing_gap) continue;
+    if (best >= 0 && pr.s >= best_s) continue;
+    best = static_cast<int>(i);
+    best_s = pr.s;
+    best_lat = pr.lateral_error;
+  }
+  if (best < 0) return false;
+  const Obstacle& o = tracks[static_cast<std::size_t>(best)];
+  side = best_lat > 0.0 ? -1 : 1;  // away from it
+  const double need = p.standing_gap - (std::fabs(best_lat) - p.half_width - o.radius);
+  const double s0 = s_robot + 0.3, s1 = std::max(s0, std::min(best_s + 0.5, s_robot + 1.6));  // within the local costmap
+  // Room for the person is not taken from the trunks: a robot squeezed against a tree row
+  // crawls (the clearance critic), so this shift keeps standing_static_gap to every lethal cell.
+  const double r = room(path, s0, s1, static_cast<double>(side), field, p, p.half_width + p.standing_static_gap);
+  if (r <= 0.0) return false;
+  out = Decision();
+  out.active = true;
+  out.standing = true;
+  out.offset = side * std::min(need, r);
+  out.s_start = s_robot;
+  out.s_end = best_s + p.pass_length;
+  out.t_meet = (best_s - s_robot) / std::max(p.nominal_speed, 1e-3);
+  out.track = best;
+  return true;
 }
 
 double LaneChoice::offsetAt(double s, const LaneChoiceParams& p) const {

@@ -7,6 +7,13 @@
 // the person is there, and the robot moves over early enough (the rollout alone sees the person
 // only 2 s ahead, too late to change lanes at walking speeds). Velocity obstacles and TEB's
 // homotopy classes make the same choice (which side to pass on) ahead of the local optimisation.
+//
+// A standing track beside the path (a person waiting in an inter-tree gap, a bin at the alley's
+// edge) is given room the same way: the reference moves away from it, to `standing_gap` between
+// the footprint's side and its disc, before the robot comes level with it. A person who steps
+// out is seen to move only about half a second after they start (a standing track's filtered
+// velocity lags the step), and from a standing start they then need longer to reach the
+// robot's side: long enough for the DWA to stop short or pass ahead (dwa/threat.h).
 #pragma once
 
 #include <cmath>
@@ -29,6 +36,9 @@ struct LaneChoiceParams {
   double nominal_speed = 0.3;  ///< [m/s] the robot's speed for the meeting prediction
   double ramp_length = 1.5;    ///< [m] the shift grows from 0 to full over this much path
   double pass_length = 1.0;    ///< [m] the full shift lasts this far past the track, then ramps back
+  double standing_gap = 0.0;   ///< [m] wanted gap beside a standing track's disc (0: standing tracks ignored)
+  double standing_distance = 4.0;  ///< [m] standing tracks at most this far ahead along the path are given room
+  double standing_static_gap = 0.4;   ///< [m] that shift keeps the footprint's side this far from lethal cells
 };
 
 /// Chooses and holds a sideways shift of the reference path for the oncoming track that meets
@@ -42,6 +52,7 @@ class LaneChoice {
     double s_end = 0.0;      ///< [m] arc length where the full shift ends (ramp out after it)
     double t_meet = 0.0;     ///< [s] predicted time to the meeting
     int track = -1;          ///< index of the track in the input
+    bool standing = false;   ///< the shift gives room to a standing track (not an oncoming one)
   };
 
   void reset();
@@ -63,8 +74,13 @@ class LaneChoice {
   bool shifted(const GlobalPath& path, const LaneChoiceParams& p, GlobalPath& out);
 
  private:
+  /// Largest shift toward `side` (at most max_offset) keeping `clearance` from lethal cells.
   double room(const GlobalPath& path, double s0, double s1, double side, const DistanceField& field,
-              const LaneChoiceParams& p) const;
+              const LaneChoiceParams& p, double clearance) const;
+  /// The standing track beside the path ahead that the robot passes first (index, or -1) and
+  /// the shift that gives it room; no oncoming track is active.
+  bool standingDecision(const GlobalPath& path, double s_robot, const std::vector<Obstacle>& tracks,
+                        const DistanceField& field, const LaneChoiceParams& p, Decision& out, int& side) const;
   Decision d_;
   int side_ = 0;          ///< held side (-1 right, +1 left) of the held track
   int held_id_ = -2;      ///< track id the side is held for

@@ -338,6 +338,12 @@ void defineLocalPlanner(py::module& m) {
       .def_readwrite("lane_horizon", &DWAParams::lane_horizon, "[s] an oncoming track meeting the robot within this shifts the reference aside")
       .def_readwrite("lane_margin", &DWAParams::lane_margin, "[m] wanted gap between the footprint's side and the oncoming track's disc")
       .def_readwrite("lane_max_offset", &DWAParams::lane_max_offset, "[m] largest sideways shift of the reference")
+      .def_readwrite("lane_standing_gap", &DWAParams::lane_standing_gap,
+                     "[m] wanted gap between the footprint's side and a standing track's disc beside the path (0: off)")
+      .def_readwrite("lane_standing_distance", &DWAParams::lane_standing_distance,
+                     "[m] standing tracks at most this far ahead along the path are given that room")
+      .def_readwrite("lane_standing_static_gap", &DWAParams::lane_standing_static_gap,
+                     "[m] that shift keeps the footprint's side this far from lethal cells")
       .def_readwrite("escape_no_progress_time", &DWAParams::escape_no_progress_time, "[s] without progress before escaping")
       .def_readwrite("escape_progress_distance", &DWAParams::escape_progress_distance, "[m] path progress that counts")
       .def_readwrite("escape_braking_distance", &DWAParams::escape_braking_distance, "[m] max braking distance of the escape velocity")

@@ -62,7 +62,8 @@ std::string DWAParams::validate() const {
       replan_lateral_error, local_goal_margin, threat_alpha, threat_warn_on, threat_warn_off,
       threat_stop_on, threat_stop_off, threat_hold_time, threat_range, threat_horizon, emergency_decel,
       threat_min_lateral, warn_speed_ratio, obstacle_margin, moving_speed_min, prediction_margin_rate,
-      lane_horizon, lane_margin, lane_max_offset, escape_no_progress_time, escape_progress_distance,
+      lane_horizon, lane_margin, lane_max_offset, lane_standing_gap, lane_standing_distance,
+      lane_standing_static_gap, escape_no_progress_time, escape_progress_distance,
       escape_braking_distance, escape_min_vel, escape_hold_time, rotate_heading_threshold,
       rotate_exit_threshold};
   for (double x : finite_fields) {
@@ -106,6 +107,8 @@ std::string DWAParams::validate() const {
   if (warn_speed_ratio < 0.0 || warn_speed_ratio > 1.0) err << "warn_speed_ratio must be in [0, 1]; ";
   if (lane_horizon <= 0.0 || lane_margin < 0.0 || lane_max_offset < 0.0)
     err << "lane_horizon > 0, lane_margin >= 0 and lane_max_offset >= 0 required; ";
+  if (lane_standing_gap < 0.0 || lane_standing_distance <= 0.0 || lane_standing_static_gap < 0.0)
+    err << "lane_standing_gap >= 0, lane_standing_distance > 0 and lane_standing_static_gap >= 0 required; ";
   if (escape_no_progress_time <= 0.0 || escape_hold_time <= 0.0 || escape_progress_distance <= 0.0)
     err << "escape times and progress distance must be > 0; ";
   if (escape_braking_distance < 0.0 || escape_min_vel < 0.0 || escape_min_vel > max_vel_x)
@@ -121,6 +124,9 @@ LaneChoiceParams DWAParams::laneChoice() const {
   l.horizon = lane_horizon;
   l.margin = lane_margin;
   l.max_offset = lane_max_offset;
+  l.standing_gap = lane_standing_gap;
+  l.standing_distance = lane_standing_distance;
+  l.standing_static_gap = lane_standing_static_gap;
   l.half_width = 0.5 * footprint_width + footprint_padding;
   l.static_clearance = l.half_width + 0.05;  // 0.05 m to every surface on the shifted reference
   l.speed_min = moving_speed_min;

@@ -137,3 +137,101 @@ TEST(LaneChoice, DWAMovesAsideBeforeTheRolloutSeesTheWalker) {
   ASSERT_TRUE(DWAParams::preset("traditional", trad));
   EXPECT_FALSE(trad.use_lane_choice);
 }
+
+namespace {
+Obstacle standingAt(double x, double y, int id = 11) {
+  Obstacle o(x, y, 0.02, -0.01, 0.2);  // a standing track's wander
+  o.standing = true;
+  o.id = id;
+  return o;
+}
+LaneChoiceParams withStandingGap(double gap = 0.8) {
+  LaneChoiceParams p;
+  p.standing_gap = gap;
+  return p;
+}
+}  // namespace
+
+TEST(LaneChoice, StandingTrackBesideThePathGetsRoomBeforeTheRobotIsLevel) {
+  Alley a;
+  LaneChoice lc;
+  LaneChoiceParams p = withStandingGap();
+  p.standing_static_gap = 0.0;  // room as far as the walls allow (max_offset)
+  // A person waiting 0.7 m right of the path, 2 m ahead of the robot (s = 2 is x = 0).
+  const auto& d = lc.update(a.path, 2.0, {standingAt(2.0, -0.7)}, a.field, p);
+  ASSERT_TRUE(d.active);
+  EXPECT_TRUE(d.standing);
+  // Away from it (left), to standing_gap between the footprint's side and its disc.
+  EXPECT_NEAR(d.offset, p.standing_gap - (0.7 - p.half_width - 0.2), 1e-9);
+  EXPECT_NEAR(lc.offsetAt(2.0 + p.ramp_length, p), d.offset, 1e-12);
+  EXPECT_NEAR(d.s_end, 4.0 + p.pass_length, 1e-6);
+  // Held while the robot comes level with it and passes (the track then behind: none ahead),
+  // then ramped out.
+  EXPECT_TRUE(lc.update(a.path, 3.9, {standingAt(2.0, -0.7)}, a.field, p).active);
+  EXPECT_TRUE(lc.update(a.path, 4.5, {standingAt(2.0, -0.7)}, a.field, p).active);
+  EXPECT_NEAR(lc.offsetAt(4.5, p), d.offset, 1e-12);
+  EXPECT_FALSE(lc.update(a.path, 4.0 + p.pass_length + p.ramp_length + 0.1, {standingAt(2.0, -0.7)}, a.field, p)
+                   .active);
+}
+
+TEST(LaneChoice, StandingTrackRoomIsLimitedByTheStaticMap) {
+  // The left wall 1.0 m from the path: the footprint's side keeps standing_static_gap from it.
+  Alley a(1.0, -1.5);
+  LaneChoice lc;
+  LaneChoiceParams p = withStandingGap();
+  const auto& d = lc.update(a.path, 2.0, {standingAt(3.0, -0.6)}, a.field, p);
+  ASSERT_TRUE(d.active);
+  EXPECT_GT(d.offset, 0.0);
+  EXPECT_LE(d.offset + p.half_width + p.standing_static_gap, 1.0 + 1e-9);
+  EXPECT_GE(d.offset + p.half_width + p.standing_static_gap, 1.0 - 0.05 - 1e-9);  // 0.05 m steps
+  EXPECT_LT(d.offset, p.standing_gap - (0.6 - p.half_width - 0.2));
+  // Closer to the wall than that already: no shift at all.
+  Alley tight(0.45, -1.5);
+  LaneChoice lc2;
+  EXPECT_FALSE(lc2.update(tight.path, 2.0, {standingAt(3.0, -0.6)}, tight.field, p).active);
+}
+
+TEST(LaneChoice, StandingTracksOnThePathFarAsideOrFarAheadAreIgnored) {
+  Alley a;
+  LaneChoice lc;
+  LaneChoiceParams p = withStandingGap();
+  EXPECT_FALSE(lc.update(a.path, 2.0, {standingAt(3.0, 0.02)}, a.field, p).active);   // on the path
+  EXPECT_FALSE(lc.update(a.path, 2.0, {standingAt(3.0, -0.4)}, a.field, p).active);   // its disc in the corridor
+  EXPECT_FALSE(lc.update(a.path, 2.0, {standingAt(3.0, 1.9)}, a.field, p).active);    // room enough already
+  EXPECT_FALSE(lc.update(a.path, 2.0, {standingAt(6.5, -0.7)}, a.field, p).active);   // beyond standing_distance
+  EXPECT_FALSE(lc.update(a.path, 2.0, {standingAt(-1.0, -0.7)}, a.field, p).active);  // behind
+  p.standing_gap = 0.0;  // off
+  EXPECT_FALSE(lc.update(a.path, 2.0, {standingAt(3.0, -0.7)}, a.field, p).active);
+}
+
+TEST(LaneChoice, AnOncomingWalkerComesBeforeAStandingTrack) {
+  Alley a;
+  LaneChoice lc;
+  LaneChoiceParams p = withStandingGap();
+  // A standing track on the left would move the reference right; the walker on the right,
+  // meeting the robot first, moves it left.
+  const auto& d = lc.update(a.path, 2.0, {standingAt(3.0, 0.7), walker(5.0, -0.4, -0.4)}, a.field, p);
+  ASSERT_TRUE(d.active);
+  EXPECT_FALSE(d.standing);
+  EXPECT_GT(d.offset, 0.0);
+}
+
+TEST(LaneChoice, DWASteersAwayFromAStandingTrackBesideThePath) {
+  Scene s;
+  std::vector<Obstacle> obs{standingAt(2.0, -0.65)};
+  DWAParams on;
+  DWAParams off;
+  off.lane_standing_gap = 0.0;
+  ImprovedDWA with(on), without(off);
+  DWAResult r1, r2;
+  with.compute(s.grid, Pose2D(0, 0, 0), 0.3, 0.0, s.path.data(), s.n(), obs, r1);
+  without.compute(s.grid, Pose2D(0, 0, 0), 0.3, 0.0, s.path.data(), s.n(), obs, r2);
+  ASSERT_FALSE(r1.trajectory.empty());
+  ASSERT_FALSE(r2.trajectory.empty());
+  EXPECT_GT(r1.w, 0.0) << r1.reason;  // turning left, away from it
+  EXPECT_GT(r1.trajectory.back().y, r2.trajectory.back().y + 0.02);
+  EXPECT_NE(r1.mode, DWAMode::kReplan);
+  DWAParams bad;
+  bad.lane_standing_gap = -0.1;
+  EXPECT_NE(bad.validate().find("lane_standing_gap"), std::string::npos);
+}

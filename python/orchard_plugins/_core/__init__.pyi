@@ -1398,6 +1398,30 @@ class DWAParams:
     def lane_max_offset(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def lane_standing_gap(self) -> float:
+        """
+        [m] wanted gap between the footprint's side and a standing track's disc beside the path (0: off)
+        """
+    @lane_standing_gap.setter
+    def lane_standing_gap(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def lane_standing_distance(self) -> float:
+        """
+        [m] standing tracks at most this far ahead along the path are given that room
+        """
+    @lane_standing_distance.setter
+    def lane_standing_distance(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def lane_standing_static_gap(self) -> float:
+        """
+        [m] that shift keeps the footprint's side this far from lethal cells
+        """
+    @lane_standing_static_gap.setter
+    def lane_standing_static_gap(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def use_lane_choice(self) -> bool:
         """
         shift the reference away from an oncoming track's corridor
