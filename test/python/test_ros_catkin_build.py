@@ -3,6 +3,7 @@ Python module, the node wrappers and the dynamic_reconfigure configs of the plug
 plugins and their gtests (test/ros_cpp) are skipped cleanly (no navigation stack)."""
 import os
 import pathlib
+import re
 import shutil
 import subprocess
 import sys
@@ -72,4 +73,7 @@ def test_catkin_make_builds_the_package(tmp_path):
         gen = subprocess.run(["bash", "-c", f"source devel/setup.bash && {sys.executable} -c '{script}'"],
                              cwd=tmp_path, env=env, capture_output=True, text=True, timeout=120)
         assert gen.returncode == 0, gen.stdout + gen.stderr
-        assert gen.stdout.split() == ["18", "67"], gen.stdout  # fields of the two .cfg files
+        # every field of the two .cfg files (one `<group>.add("name", ...)` line each)
+        n_cfg = [len(re.findall(r'^\w+\.add\("', (ROOT / "cfg" / f"{name}.cfg").read_text(), re.M))
+                 for name in ("ImprovedAStarPlanner", "ImprovedDWAPlanner")]
+        assert gen.stdout.split() == [str(n) for n in n_cfg], gen.stdout
