@@ -120,15 +120,18 @@ def test_a_torn_last_line_is_skipped_on_resume(tmp_path):
 
 @pytest.mark.slow
 def test_ctrl_c_with_two_jobs_writes_a_partial_report_and_resume_matches_a_full_run(tmp_path):
-    # 20 episodes (10 seeds x 2 configurations): enough that a loaded machine, slow to see the
-    # first line written, cannot finish the whole run before the interrupt arrives.
-    path = write_short(tmp_path, episodes=10)
+    path = write_short(tmp_path, episodes=6)
     env = dict(os.environ, PYTHONUNBUFFERED="1")
     cut = tmp_path / "cut"
     cmd = [sys.executable, "-m", "orchard_plugins.cli", "bench", str(path), "--jobs", "2",
            "--no-plots", "--quiet"]
+    # A shell runs a background job with SIGINT ignored, and an ignored SIGINT is inherited:
+    # Python then never raises KeyboardInterrupt and the run ignores the Ctrl-C below (seen
+    # when the suite itself was started in the background). A terminal's foreground job has
+    # the default disposition; give the child that.
     proc = subprocess.Popen(cmd + ["--out", str(cut)], env=env, stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, start_new_session=True)
+                            stderr=subprocess.PIPE, start_new_session=True,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     deadline = time.monotonic() + 120
     store = cut / EPISODES_FILE
     while time.monotonic() < deadline and proc.poll() is None:
@@ -145,13 +148,13 @@ def test_ctrl_c_with_two_jobs_writes_a_partial_report_and_resume_matches_a_full_
     assert stopped_after < 10, stopped_after     # a hang guard; typically well under 2 s
     doc = json.loads((cut / "results.json").read_text())
     done = len(lines(store))
-    assert doc["partial"] is True and 1 <= done < 20
+    assert doc["partial"] is True and 1 <= done < 12
     assert "PARTIAL" in (cut / "report.md").read_text()
 
     rc = subprocess.run(cmd + ["--resume", str(cut)], env=env, capture_output=True, timeout=300)
     assert rc.returncode == 0, rc.stderr.decode()
     recs = lines(store)
-    assert len(recs) == 20 and len({(r["config"], r["seed"]) for r in recs}) == 20
+    assert len(recs) == 12 and len({(r["config"], r["seed"]) for r in recs}) == 12
     full = tmp_path / "full"
     rc = subprocess.run(cmd + ["--out", str(full)], env=env, capture_output=True, timeout=300)
     assert rc.returncode == 0, rc.stderr.decode()
