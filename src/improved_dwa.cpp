@@ -46,14 +46,28 @@ void ImprovedDWA::setPath(const double* path, std::size_t n) {
   const bool same = path_raw_.size() == m &&
                     (m == 0 || std::memcmp(path_raw_.data(), path, m * sizeof(double)) == 0);
   if (same) return;
-  path_raw_.assign(path, path + m);
   const double s_old = have_projection_ ? last_s_ : 0.0;
-  path_.set(path_raw_.data(), n);
-  // A re-plan starts at the robot (where the last cycle saw it): a held lane decision moves to
-  // the new arc lengths.
+  const bool had_path = !path_.empty();
+  const Pose2D old_goal = had_path ? path_.goal() : Pose2D();
   const Pose2D& robot = sampler_.context().robot;
+  const double old_yaw = had_path && have_projection_ ? path_.at(s_old).tangent_yaw : 0.0;
+  path_raw_.assign(path, path + m);
+  path_.set(path_raw_.data(), n);
   const PathProjection np = path_.project(robot.x, robot.y);
-  lane_.rebase(s_old - (np.valid ? np.s : 0.0));
+  // A re-plan to the same goal, leaving the robot the same way, starts at the robot (where the
+  // last cycle saw it): a held lane decision moves to the new arc lengths. A path to another goal,
+  // or one that leaves the robot the other way (turning back to another alley), is another
+  // lane: the held side of the old one would be the wrong side of it, and with the track
+  // gone its shift never ramps out while the robot stands (the reference stays off the path, its
+  // lateral error above the re-plan threshold, and every re-plan gives the same answer).
+  const Pose2D new_goal = path_.goal();
+  const bool same_goal = had_path && std::hypot(new_goal.x - old_goal.x, new_goal.y - old_goal.y) < 1e-3 &&
+                         std::fabs(normalizeAngle(new_goal.yaw - old_goal.yaw)) < 1e-3;
+  const bool same_way = have_projection_ && np.valid && std::cos(np.tangent_yaw - old_yaw) > 0.0;
+  if (same_goal && same_way)
+    lane_.rebase(s_old - np.s);
+  else
+    lane_.reset();
   // A new plan: the sub-goal, projection and progress start over.
   sub_goal_.reset();
   have_projection_ = false;

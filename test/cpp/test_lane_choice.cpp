@@ -235,3 +235,41 @@ TEST(LaneChoice, DWASteersAwayFromAStandingTrackBesideThePath) {
   bad.lane_standing_gap = -0.1;
   EXPECT_NE(bad.validate().find("lane_standing_gap"), std::string::npos);
 }
+
+TEST(LaneChoice, ANewGoalOrATurnBackDropsTheHeldShiftAReplanKeepsIt) {
+  // The shift for a standing track on the right is held after the track is lost (it ramps out
+  // behind the track). A re-plan to the same goal the same way keeps it; a path to another goal,
+  // or back the other way, is another lane: its reference is the path itself. (Held across a
+  // turn-back, the left of the old path was the right of the new one, the robot's lateral
+  // error to it stood above the re-plan threshold, and every re-plan gave the same path: the
+  // standalone navigation node aborted each goal after controller_patience.)
+  Scene s;
+  std::vector<Obstacle> obs{standingAt(2.0, -0.65)};
+  auto path_from = [](double x0, double x1) {
+    std::vector<double> p;
+    const int n = static_cast<int>(std::lround(std::fabs(x1 - x0) / 0.05));
+    const double yaw = x1 > x0 ? 0.0 : M_PI;
+    for (int i = 0; i <= n; ++i) {
+      p.push_back(x0 + (x1 - x0) * i / n);
+      p.push_back(0.0);
+      p.push_back(yaw);
+    }
+    return p;
+  };
+  auto shifted = [&](const std::vector<double>& replan, bool reversed) {
+    ImprovedDWA dwa{DWAParams()};
+    DWAResult r;
+    dwa.compute(s.grid, Pose2D(0, 0, 0), 0.3, 0.0, s.path.data(), s.n(), obs, r);
+    EXPECT_GT(r.sub_goal.y, 0.05) << "the standing track's room: " << r.reason;
+    const std::vector<Obstacle> none;
+    dwa.compute(s.grid, Pose2D(0, 0, reversed ? M_PI : 0.0), 0.0, 0.0, replan.data(), replan.size() / 3, none, r);
+    EXPECT_NE(r.mode, DWAMode::kReplan) << r.reason;
+    return r.sub_goal.y;
+  };
+  std::vector<double> same = path_from(0.01, 10.0);  // a re-plan: another start, the same goal
+  EXPECT_GT(shifted(same, false), 0.05);
+  std::vector<double> other = path_from(0.0, 6.0);   // another goal ahead
+  EXPECT_NEAR(shifted(other, false), 0.0, 1e-6);
+  std::vector<double> back = path_from(0.0, -1.9);   // a turn back
+  EXPECT_NEAR(shifted(back, true), 0.0, 1e-6);
+}

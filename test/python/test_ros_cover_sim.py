@@ -129,7 +129,8 @@ def test_cover_node_covers_block_killed_and_resumed(roscore, rospy_node, tmp_pat
         assert cover.proc.returncode == 0, log
         assert "resuming, passes done [0]" in log, log
         d = _progress(progress)
-        assert sorted(d["done"]) == [0, 1, 2, 3] and d["failed"] == [] and d["skipped"] == [], d
+        assert sorted(d["done"]) == [0, 1, 2, 3] and d["failed"] == [] and d["skipped"] == [], \
+            f"{d}\n{log}\nnavigation:\n{sim.tail()}"
         second = goals[len(first):]
         # first run: pass 0 entry and exit, pass 1 entry and exit (interrupted); the restart
         # drives pass 1 again (the interrupted pass), then passes 2 and 3, each once
