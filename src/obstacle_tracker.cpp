@@ -89,7 +89,7 @@ void ObstacleTracker::predict(double dt) {
 }
 
 void ObstacleTracker::extractClusters(const float* ranges, int n, double angle_min,
-                                      double angle_increment, const Pose2D& sp,
+                                      double angle_increment, const Pose2D* poses, bool per_beam,
                                       TrackerResult& out) {
   points_.clear();
   point_beam_.clear();
@@ -103,6 +103,8 @@ void ObstacleTracker::extractClusters(const float* ranges, int n, double angle_m
   for (int i = 0; i < n; ++i) {
     const double r = ranges[i];
     if (!std::isfinite(r) || r < params_.range_min || r > params_.range_max) continue;
+    const Pose2D& sp = poses[per_beam ? i : 0];
+    if (per_beam && !sp.finite()) continue;
     ++out.n_points;
     const double a = sp.yaw + angle_min + i * angle_increment;
     const double px = sp.x + r * std::cos(a), py = sp.y + r * std::sin(a);
@@ -158,6 +160,8 @@ void ObstacleTracker::extractClusters(const float* ranges, int n, double angle_m
     const double radius =
         std::max(params_.min_radius, 0.5 * (extent + mean_range * std::fabs(angle_increment)));
     if (radius > params_.max_cluster_radius) return;  // a wall or hedge, not an object
+    // The beam direction at the middle return (where the laser was when it saw the object).
+    const Pose2D& sp = poses[per_beam ? point_beam_[idx[idx.size() / 2]] : 0];
     Eigen::Vector2d away(mean.x() - sp.x, mean.y() - sp.y);
     const double nrm = away.norm();
     away = nrm > 1e-9 ? Eigen::Vector2d(away / nrm) : Eigen::Vector2d(1.0, 0.0);
@@ -234,6 +238,18 @@ void ObstacleTracker::classify(Track& t, double stamp, double dt) const {
 TrackerResult ObstacleTracker::update(const float* ranges, int n, double angle_min,
                                       double angle_increment, const Pose2D& sensor_pose,
                                       double stamp, const GridView& static_map) {
+  return updateFrom(ranges, n, angle_min, angle_increment, &sensor_pose, false, stamp, static_map);
+}
+
+TrackerResult ObstacleTracker::update(const float* ranges, int n, double angle_min,
+                                      double angle_increment, const Pose2D* beam_poses,
+                                      double stamp, const GridView& static_map) {
+  return updateFrom(ranges, n, angle_min, angle_increment, beam_poses, true, stamp, static_map);
+}
+
+TrackerResult ObstacleTracker::updateFrom(const float* ranges, int n, double angle_min,
+                                          double angle_increment, const Pose2D* poses, bool per_beam,
+                                          double stamp, const GridView& static_map) {
   const auto t0 = std::chrono::steady_clock::now();
   TrackerResult out;
   auto finish = [&](TrackerStatus st, const std::string& why) {
@@ -251,7 +267,10 @@ TrackerResult ObstacleTracker::update(const float* ranges, int n, double angle_m
   if (ranges == nullptr || n <= 0) return finish(TrackerStatus::kInvalidScan, "empty scan");
   if (!std::isfinite(angle_min) || !std::isfinite(angle_increment) || angle_increment == 0.0)
     return finish(TrackerStatus::kInvalidScan, "angle_min / angle_increment not finite or zero increment");
-  if (!sensor_pose.finite()) return finish(TrackerStatus::kInvalidPose, "sensor pose is not finite");
+  if (poses == nullptr) return finish(TrackerStatus::kInvalidPose, "no sensor pose");
+  if (!per_beam && !poses[0].finite()) return finish(TrackerStatus::kInvalidPose, "sensor pose is not finite");
+  if (per_beam && std::none_of(poses, poses + n, [](const Pose2D& q) { return q.finite(); }))
+    return finish(TrackerStatus::kInvalidPose, "no beam's sensor pose is finite");
   if (!std::isfinite(stamp)) return finish(TrackerStatus::kStaleStamp, "stamp is not finite");
   if (have_stamp_ && stamp <= last_stamp_)
     return finish(TrackerStatus::kStaleStamp, "stamp not after the previous scan");
@@ -271,7 +290,7 @@ TrackerResult ObstacleTracker::update(const float* ranges, int n, double angle_m
   last_stamp_ = stamp;
   have_stamp_ = true;
 
-  extractClusters(ranges, n, angle_min, angle_increment, sensor_pose, out);
+  extractClusters(ranges, n, angle_min, angle_increment, poses, per_beam, out);
 
   // Gated global-nearest-neighbour association (greedy on the Mahalanobis distance).
   std::vector<std::tuple<double, std::size_t, std::size_t>>& pairs = pair_scratch_;

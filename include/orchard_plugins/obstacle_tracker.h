@@ -130,6 +130,15 @@ class ObstacleTracker {
   /// not after the previous one leaves the tracks untouched and reports the status.
   TrackerResult update(const float* ranges, int n, double angle_min, double angle_increment,
                        const Pose2D& sensor_pose, double stamp, const GridView& static_map);
+  /// The same with one sensor pose per beam (`beam_poses[i]` for `ranges[i]`, n of them): the
+  /// scan projected at each beam's time, as laser_geometry's high-fidelity projection does for
+  /// costmap_2d. A laser turning with the robot sweeps its revolution from a changing pose; one
+  /// pose for the whole scan moves the far returns of a trunk off the trunk by up to range x
+  /// the turn during the scan (0.5 m at 4 m for a 0.9 rad/s turn and a 0.15 s revolution), and
+  /// the returns that leave the static margin are tracked as obstacles that are not there.
+  /// Beams with a non-finite pose are no returns; none finite is an invalid pose.
+  TrackerResult update(const float* ranges, int n, double angle_min, double angle_increment,
+                       const Pose2D* beam_poses, double stamp, const GridView& static_map);
 
  private:
   struct Track {
@@ -166,8 +175,11 @@ class ObstacleTracker {
     double first_stamp;
   };
   void predict(double dt);
+  /// `poses`: one pose (per_beam false) or n (one per beam).
+  TrackerResult updateFrom(const float* ranges, int n, double angle_min, double angle_increment,
+                           const Pose2D* poses, bool per_beam, double stamp, const GridView& static_map);
   void extractClusters(const float* ranges, int n, double angle_min, double angle_increment,
-                       const Pose2D& sensor_pose, TrackerResult& out);
+                       const Pose2D* poses, bool per_beam, TrackerResult& out);
   Obstacle toObstacle(const Track& t, double stamp) const;
   /// The standing test of a track just updated at `stamp` (dt since its previous update).
   void classify(Track& t, double stamp, double dt) const;

@@ -9,6 +9,8 @@ C++; this module only converts arguments and checks parameter names.
                       global_path=poses_n_by_3, obstacles=[Obstacle(x, y, vx, vy, radius)])
     cmd.v, cmd.w, cmd.mode, cmd.trajectory, cmd.scores, cmd.compute_ms
 """
+import numpy as np
+
 from . import _core
 from ._params import set_param
 
@@ -30,6 +32,7 @@ __all__ = [
     "braking_distance",
     "replan_needed",
     "goal_reached",
+    "beam_poses",
     "DWA_PARAM_NAMES",
     "TRACKER_PARAM_NAMES",
     "DWA_MODES",
@@ -156,6 +159,15 @@ class ImprovedDWA:
         return self._core.escape_velocity(float(remaining_path))
 
 
+def beam_poses(first, last, n: int) -> np.ndarray:
+    """(n, 3) laser poses of one scan's beams: from the first beam's pose (at the scan's stamp)
+    to the last beam's (at stamp + (n - 1) * time_increment), x and y linearly, the yaw along the
+    shorter arc (laser_geometry's high-fidelity projection). For ``ObstacleTracker.update`` and
+    the costmaps' ``update_scan``: a laser turning with the robot then puts every return where
+    it was taken."""
+    return _core.beam_poses(_pose3(first, "first"), _pose3(last, "last"), int(n))
+
+
 class ObstacleTracker:
     """Laser scans -> constant-velocity obstacle tracks (``Obstacle`` objects, map frame).
 
@@ -182,6 +194,9 @@ class ObstacleTracker:
     def update(self, ranges, angle_min, angle_increment, sensor_pose, stamp, static_costmap=None):
         """One scan; returns the confirmed tracks (list of Obstacle with id, age, covariance).
 
+        ``sensor_pose``: the laser's pose in the map frame, (x, y, yaw), or one per beam, an
+        (N, 3) array for the N ranges (the scan projected at each beam's time: a laser turning
+        with the robot then puts every return where it was, see ``beam_poses``).
         ``static_costmap`` (an orchard_plugins.Costmap or None) removes returns on mapped
         obstacles; its distance field is cached by content. ``self.last_result`` holds the
         status, reason and counts of this update (a NaN pose or an old stamp leaves the tracks
@@ -191,7 +206,13 @@ class ObstacleTracker:
             costs, resolution, origin = None, 0.05, (0.0, 0.0)
         else:
             costs, resolution, origin = _grid_of(static_costmap)
-        pose = _pose3(sensor_pose, "sensor_pose")
+        if np.ndim(sensor_pose) == 2:
+            pose = np.asarray(sensor_pose, dtype=float)
+            if pose.shape != (np.size(ranges), 3):
+                raise ValueError(f"sensor_pose must be (x, y, yaw) or ({np.size(ranges)}, 3) beam poses, "
+                                 f"got shape {pose.shape}")
+        else:
+            pose = _pose3(sensor_pose, "sensor_pose")
         result = self._core.update(ranges, float(angle_min), float(angle_increment), pose,
                                    float(stamp), costs, resolution, origin)
         self.last_result = result

@@ -8,6 +8,7 @@
 
 #include "call_lock.h"
 #include "grid_array.h"
+#include "pose_array.h"
 #include "orchard_plugins/improved_astar.h"
 #include "orchard_plugins/path_smoother.h"
 
@@ -47,16 +48,6 @@ std::vector<PathSmoother::Vec2> pointsFromArray(const py::array& pts) {
   return v;
 }
 
-py::array posesCopy(const std::vector<Pose2D>& poses) {
-  py::array_t<double> a({static_cast<py::ssize_t>(poses.size()), static_cast<py::ssize_t>(3)});
-  auto m = a.mutable_unchecked<2>();
-  for (std::size_t i = 0; i < poses.size(); ++i) {
-    m(i, 0) = poses[i].x;
-    m(i, 1) = poses[i].y;
-    m(i, 2) = poses[i].yaw;
-  }
-  return a;
-}
 }  // namespace
 
 void defineGlobalPlanner(py::module& m) {
@@ -226,7 +217,7 @@ void defineGlobalPlanner(py::module& m) {
         const auto pts = pointsFromArray(points);
         SmoothStats st;
         const auto poses = lockedNoGil(df, [&]() { return PathSmoother(p).smooth(pts, goal_yaw, df, &st); });
-        return py::make_tuple(posesCopy(poses), st);
+        return py::make_tuple(posesArray(poses), st);
       },
       py::arg("points"), py::arg("goal_yaw"), py::arg("distance_field"), py::arg("params") = SmootherParams(),
       "Eq. 7 smoothing of an (N, 2) float64 polyline against a DistanceField -> ((M, 3) poses, SmoothStats)");

@@ -14,10 +14,12 @@
 
 #include "call_lock.h"
 #include "grid_array.h"
+#include "pose_array.h"
 #include "orchard_plugins/fusion.h"
 #include "orchard_plugins/improved_dwa.h"
 #include "orchard_plugins/kinematics.h"
 #include "orchard_plugins/obstacle_tracker.h"
+#include "orchard_plugins/scan_projection.h"
 
 namespace py = pybind11;
 
@@ -53,16 +55,6 @@ py::array_t<double, py::array::c_style> pathArray(const py::object& obj) {
   return out;
 }
 
-py::array_t<double> posesArray(const std::vector<TrajPose>& poses) {
-  py::array_t<double> a(std::vector<py::ssize_t>{static_cast<py::ssize_t>(poses.size()), 3});
-  auto m = a.mutable_unchecked<2>();
-  for (std::size_t i = 0; i < poses.size(); ++i) {
-    m(i, 0) = poses[i].x;
-    m(i, 1) = poses[i].y;
-    m(i, 2) = poses[i].yaw;
-  }
-  return a;
-}
 
 const char* threatName(ThreatLevel t) {
   switch (t) {
@@ -191,6 +183,15 @@ void defineLocalPlanner(py::module& m) {
       py::arg("yaw_goal_tolerance") = 0.3);
 
   // ---------------------------------------------------------------- obstacles and tracker
+  m.def(
+      "beam_poses",
+      [](Pose3 first, Pose3 last, int n) {
+        return posesArray(beamPoses(Pose2D(std::get<0>(first), std::get<1>(first), std::get<2>(first)),
+                                    Pose2D(std::get<0>(last), std::get<1>(last), std::get<2>(last)), n));
+      },
+      py::arg("first"), py::arg("last"), py::arg("n"),
+      "(n, 3) laser poses of a scan's beams, interpolated from the first beam's to the last's "
+      "(x, y linearly, the yaw along the shorter arc), as laser_geometry's high-fidelity projection");
   py::class_<Obstacle>(m, "Obstacle", "A disc obstacle with a constant velocity (map frame)")
       .def(py::init<>())
       .def(py::init<double, double, double, double, double>(), py::arg("x"), py::arg("y"),
@@ -261,11 +262,27 @@ void defineLocalPlanner(py::module& m) {
       .def(
           "update",
           [](ObstacleTracker& self, const py::object& ranges_obj, double angle_min,
-             double angle_increment, Pose3 sensor_pose, double stamp, const py::object& static_costs,
+             double angle_increment, const py::object& sensor_pose, double stamp, const py::object& static_costs,
              double resolution, Origin origin) {
             auto ranges = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(ranges_obj);
             if (!ranges || ranges.ndim() != 1)
               throw py::value_error("ranges must be a 1-D array of numbers");
+            const auto n = static_cast<std::size_t>(ranges.shape(0));
+            // One pose (x, y, yaw), or one per beam: an (N, 3) array for the N ranges.
+            std::vector<Pose2D> beams;
+            Pose2D sp;
+            auto arr = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(sensor_pose);
+            if (arr && arr.ndim() == 2) {
+              if (arr.shape(1) != 3 || static_cast<std::size_t>(arr.shape(0)) != n)
+                throw py::value_error("sensor_pose must be (x, y, yaw) or an (N, 3) array of one pose per "
+                                      "beam for the N ranges");
+              auto a = arr.unchecked<2>();
+              beams.reserve(n);
+              for (std::size_t i = 0; i < n; ++i) beams.emplace_back(a(i, 0), a(i, 1), a(i, 2));
+            } else {
+              const Pose3 p = sensor_pose.cast<Pose3>();
+              sp = Pose2D(std::get<0>(p), std::get<1>(p), std::get<2>(p));
+            }
             GridView g;
             py::array costs;
             if (!static_costs.is_none()) {
@@ -273,16 +290,17 @@ void defineLocalPlanner(py::module& m) {
               if (!costs) throw py::value_error("static costs must be a uint8 array");
               g = gridFromArray(costs, resolution, origin, "static_costmap.costs");
             }
-            const Pose2D sp(std::get<0>(sensor_pose), std::get<1>(sensor_pose), std::get<2>(sensor_pose));
             return lockedNoGil(self, [&]() {
-              return self.update(ranges.data(), static_cast<int>(ranges.shape(0)), angle_min,
-                                 angle_increment, sp, stamp, g);
+              if (!beams.empty())
+                return self.update(ranges.data(), static_cast<int>(n), angle_min, angle_increment,
+                                   beams.data(), stamp, g);
+              return self.update(ranges.data(), static_cast<int>(n), angle_min, angle_increment, sp, stamp, g);
             });
           },
           py::arg("ranges"), py::arg("angle_min"), py::arg("angle_increment"), py::arg("sensor_pose"),
           py::arg("stamp"), py::arg("static_costs") = py::none(), py::arg("resolution") = 0.05,
           py::arg("origin") = Origin(0.0, 0.0),
-          "One scan. Thread-safe: concurrent updates of one tracker run one after the other (in "
+          "One scan, from one sensor pose (x, y, yaw) or one per beam ((N, 3)). Thread-safe: concurrent updates of one tracker run one after the other (in "
           "whatever order the threads get there); separate trackers run in parallel.");
 
   // ---------------------------------------------------------------- improved DWA

@@ -14,6 +14,7 @@
 #include <mbf_msgs/ExePathResult.h>
 #endif
 
+#include "orchard_plugins/scan_projection.h"
 #include "ros_params.h"
 #include "ros_utils.h"
 
@@ -270,6 +271,20 @@ void ImprovedDWAPlanner::scanCallback(const sensor_msgs::LaserScan::ConstPtr& sc
     return;
   }
   const Pose2D sensor_pose = ru::pose2DOf(ts.transform);
+  const int n = static_cast<int>(scan->ranges.size());
+  // The laser at its last beam too (the stamp is the first beam's), every beam projected from
+  // where it was taken, as the obstacle layer's high-fidelity projection does: a robot turning
+  // during the revolution otherwise tracks its far trunks as obstacles beside them.
+  std::vector<Pose2D> beams;
+  if (n > 1 && std::isfinite(scan->time_increment) && scan->time_increment != 0.0f) {
+    const ros::Time end = scan->header.stamp + ros::Duration((n - 1) * static_cast<double>(scan->time_increment));
+    try {
+      if (tf_->canTransform(frame, sensor, end))
+        beams = beamPoses(sensor_pose, ru::pose2DOf(tf_->lookupTransform(frame, sensor, end).transform), n);
+    } catch (const tf2::TransformException&) {
+      beams.clear();  // the scan's one pose
+    }
+  }
   // An upside-down laser (its z axis pointing down) sweeps the other way round.
   const geometry_msgs::Quaternion& q = ts.transform.rotation;
   const bool flipped = 1.0 - 2.0 * (q.x * q.x + q.y * q.y) < 0.0;
@@ -281,12 +296,15 @@ void ImprovedDWAPlanner::scanCallback(const sensor_msgs::LaserScan::ConstPtr& sc
     ranges = reversed.data();
     angle_min = -(scan->angle_min + (static_cast<double>(scan->ranges.size()) - 1.0) *
                                         scan->angle_increment);
+    std::reverse(beams.begin(), beams.end());
   }
   std::lock_guard<std::mutex> guard(tracks_mutex_);
   const TrackerResult r =
-      src.tracker->update(ranges, static_cast<int>(scan->ranges.size()), angle_min,
-                          scan->angle_increment, sensor_pose, scan->header.stamp.toSec(),
-                          static_map_);
+      beams.empty()
+          ? src.tracker->update(ranges, n, angle_min, scan->angle_increment, sensor_pose,
+                                scan->header.stamp.toSec(), static_map_)
+          : src.tracker->update(ranges, n, angle_min, scan->angle_increment, beams.data(),
+                                scan->header.stamp.toSec(), static_map_);
   if (r.status != TrackerStatus::kOk) {
     ROS_WARN_THROTTLE(2.0, "ImprovedDWAPlanner %s: tracker (%s): %s", name_.c_str(),
                       trackerStatusName(r.status), r.reason.c_str());

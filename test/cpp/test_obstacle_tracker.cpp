@@ -130,6 +130,73 @@ TEST(ObstacleTracker, MappedTrunksAreDroppedUnmappedOnesAreTracked) {
   }
 }
 
+namespace {
+/// A scan swept while the laser turns on the spot at `w` [rad/s]: beam i leaves at time
+/// i * dt from yaw0 + w i dt (360 beams in `period` s), from (x, y). `poses`: each beam's pose.
+std::vector<float> turningScan(double x, double y, double yaw0, double w, double period,
+                               const std::vector<Disc>& discs, std::mt19937& rng, std::vector<Pose2D>& poses) {
+  std::vector<float> r(360);
+  poses.clear();
+  std::normal_distribution<double> n01(0.0, 1.0);
+  for (int i = 0; i < 360; ++i) {
+    const Pose2D p(x, y, yaw0 + w * i * period / 360.0);
+    poses.push_back(p);
+    double d = castRay(x, y, p.yaw - kPi + i * (2.0 * kPi / 360.0), discs);
+    if (std::isfinite(d)) d += n01(rng) * std::max(0.005, 0.01 * d);
+    r[i] = (std::isfinite(d) && d < 12.0) ? static_cast<float>(d) : std::numeric_limits<float>::infinity();
+  }
+  return r;
+}
+}  // namespace
+
+TEST(ObstacleTracker, ATurningLaserProjectedBeamByBeamLeavesMappedTrunksAlone) {
+  // The robot turns on the spot at 0.9 rad/s in the orchard alley; a revolution takes 0.15 s.
+  // One pose for the scan (the first beam's) puts the far trunks' returns beside the trunks,
+  // out of the static margin: tracks of obstacles that are not there. The beams' own poses put
+  // every return on its trunk.
+  Orchard o;
+  std::mt19937 rng(5);
+  ObstacleTracker single, per_beam;
+  std::vector<Pose2D> poses;
+  std::size_t ghosts = 0;
+  int dynamic_single = 0, dynamic_per_beam = 0;  // returns off the map's trunks
+  TrackerResult a, b;
+  for (int k = 0; k < 20; ++k) {
+    const double t = k * 0.15;
+    const auto r = turningScan(3.0, 0.0, 0.9 * t, 0.9, 0.15, o.trunks, rng, poses);
+    a = single.update(r.data(), 360, -kPi, 2.0 * kPi / 360.0, poses.front(), t, o.grid);
+    b = per_beam.update(r.data(), 360, -kPi, 2.0 * kPi / 360.0, poses.data(), t, o.grid);
+    ASSERT_EQ(b.status, TrackerStatus::kOk) << b.reason;
+    ghosts = std::max(ghosts, a.tracks.size());
+    EXPECT_EQ(b.tracks.size(), 0u) << k;
+    EXPECT_EQ(b.n_points, a.n_points);
+    dynamic_single += a.n_dynamic_points;
+    dynamic_per_beam += b.n_dynamic_points;  // a far trunk's edge in the range noise, now and then
+  }
+  EXPECT_GT(ghosts, 0u) << "a single pose should leave returns off the trunks";
+  EXPECT_LT(10 * dynamic_per_beam, dynamic_single);
+  // An unmapped object is still tracked from a turning laser, where it is.
+  ObstacleTracker bin;
+  std::vector<Disc> scene = o.trunks;
+  scene.push_back({5.0, 0.3, 0.25});
+  for (int k = 0; k < 6; ++k) {
+    const double t = k * 0.15;
+    const auto r = turningScan(3.0, 0.0, 0.9 * t, 0.9, 0.15, scene, rng, poses);
+    b = bin.update(r.data(), 360, -kPi, 2.0 * kPi / 360.0, poses.data(), t, o.grid);
+  }
+  ASSERT_EQ(b.tracks.size(), 1u);
+  EXPECT_NEAR(b.tracks[0].x, 5.0, 0.1);
+  EXPECT_NEAR(b.tracks[0].y, 0.3, 0.1);
+  // Bad beam poses: a non-finite one drops its beam; none finite is an invalid pose.
+  const auto r = turningScan(3.0, 0.0, 0.0, 0.9, 0.15, scene, rng, poses);
+  for (Pose2D& p : poses) p.x = std::nan("");
+  b = bin.update(r.data(), 360, -kPi, 2.0 * kPi / 360.0, poses.data(), 10.0, o.grid);
+  EXPECT_EQ(b.status, TrackerStatus::kInvalidPose);
+  EXPECT_EQ(b.tracks.size(), 1u);  // kept
+  b = bin.update(r.data(), 360, -kPi, 2.0 * kPi / 360.0, static_cast<const Pose2D*>(nullptr), 10.1, o.grid);
+  EXPECT_EQ(b.status, TrackerStatus::kInvalidPose);
+}
+
 TEST(ObstacleTracker, BirthAfterNHitsDeathAfterMMisses) {
   ObstacleTrackerParams p;
   p.birth_hits = 3;

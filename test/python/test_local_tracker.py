@@ -160,3 +160,46 @@ def test_tracks_feed_the_dwa():
     cmd = ImprovedDWA().compute(Grid(np.zeros((80, 80), np.uint8), 0.05, (-2, -2)), (0, 0, 0),
                                 (0.3, 0), path, tracks)
     assert cmd.threat > 0.0 and cmd.mode in ("warn", "stop")
+
+
+def test_a_turning_laser_projected_beam_by_beam_tracks_no_trunks():
+    """The robot turns on the spot at 0.9 rad/s, a revolution takes 0.15 s: from the scan's one
+    pose the far trunks' returns fall beside the trunks and are tracked; from each beam's pose
+    (``beam_poses`` from the first beam's pose to the last's) none is."""
+    from orchard_plugins.local_planner import beam_poses
+    rng = np.random.default_rng(4)
+    grid = trunk_map(TRUNKS)
+    single, per_beam = ObstacleTracker(), ObstacleTracker()
+    w, period = 0.9, 0.15
+    ghosts = 0
+    dynamic = [0, 0]   # returns off the map's trunks: one pose, per-beam poses
+    for k in range(20):
+        t = k * period
+        first, last = (3.0, 0.0, w * t), (3.0, 0.0, w * (t + period * (N_BEAMS - 1) / N_BEAMS))
+        poses = beam_poses(first, last, N_BEAMS)
+        assert poses.shape == (N_BEAMS, 3)
+        # each beam cast from its own pose: the beam i of a scan from poses[i]
+        ranges = np.array([cast(tuple(p), TRUNKS, rng)[i] for i, p in enumerate(poses)], np.float32)
+        ghosts = max(ghosts, len(single.update(ranges, ANGLE_MIN, INC, first, t, grid)))
+        assert per_beam.update(ranges, ANGLE_MIN, INC, poses, t, grid) == []
+        assert per_beam.last_result.status == "ok"
+        dynamic[0] += single.last_result.n_dynamic_points
+        dynamic[1] += per_beam.last_result.n_dynamic_points  # a far trunk's edge in the noise
+    assert ghosts > 0
+    assert 10 * dynamic[1] < dynamic[0], dynamic
+    with pytest.raises(ValueError):   # one pose per beam, or one pose
+        per_beam.update(ranges, ANGLE_MIN, INC, poses[:-1], 10.0, grid)
+    bad = poses.copy()
+    bad[:, 0] = np.nan
+    per_beam.update(ranges, ANGLE_MIN, INC, bad, 10.0, grid)
+    assert per_beam.last_result.status == "invalid_pose"
+
+
+def test_beam_poses_take_the_shorter_arc_and_check_their_input():
+    from orchard_plugins.local_planner import beam_poses
+    p = beam_poses((0.0, 0.0, 3.1), (0.2, 0.0, -3.1), 3)
+    assert p[1, 0] == pytest.approx(0.1)
+    assert abs(p[1, 2]) == pytest.approx(math.pi)
+    assert beam_poses((0, 0, 0), (1, 1, 1), 0).shape == (0, 3)
+    with pytest.raises(ValueError):
+        beam_poses((0, 0), (1, 1, 1), 3)

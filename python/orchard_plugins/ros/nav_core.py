@@ -251,7 +251,8 @@ class NavCore:
 
     # ------------------------------------------------------------------ sensing
     def add_scan(self, ranges, angle_min, angle_increment, sensor_pose, stamp, range_min=0.0):
-        """Obstacle layer and tracker update from one scan (sensor pose in the map frame)."""
+        """Obstacle layer and tracker update from one scan: the laser's pose in the map frame,
+        (x, y, yaw), or one per beam ((N, 3), ``local_planner.beam_poses``)."""
         if self.track_layer:   # the tracks so far; this scan's ray-tracing clears what it sees
             tp = self.tracker.params
             self.costmaps.mark_standing_tracks(self.tracks, tp.moving_min_age, tp.moving_speed_on)

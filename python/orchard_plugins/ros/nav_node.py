@@ -33,6 +33,7 @@ from typing import Optional
 import numpy as np
 
 from ..global_planner import PlanningError
+from ..local_planner import beam_poses
 from ..se2 import compose, quaternion_from_yaw
 from .nav_core import (REPLAN_CAUSES, NavCore, NavParams, PlanningGate, costmap_spec_from_params,
                        footprint_half_sizes)
@@ -135,6 +136,15 @@ class NavNode:
         pose = self._lookup(msg.header.frame_id, msg.header.stamp)
         if pose is None:
             return
+        # The laser at its last beam too (the stamp is the first beam's): every beam projected
+        # from where it was taken, as costmap_2d's high-fidelity projection does. A robot
+        # turning during the revolution otherwise marks and tracks its far trunks beside them.
+        n = len(msg.ranges)
+        if n > 1 and math.isfinite(msg.time_increment) and msg.time_increment != 0.0:
+            end = self._lookup(msg.header.frame_id,
+                               msg.header.stamp + rospy.Duration.from_sec((n - 1) * msg.time_increment))
+            if end is not None:
+                pose = beam_poses(pose, end, n)
         with self.lock:
             res = self.core.add_scan(np.asarray(msg.ranges, dtype=np.float32), msg.angle_min,
                                      msg.angle_increment, pose, msg.header.stamp.to_sec(),

@@ -269,17 +269,18 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
             sp = est_at(sc.stamp)
             lm = config.lidar
             mount = np.array([lm.mount_x, lm.mount_y, lm.mount_yaw])
-            laser = tuple(compose(sp[None, :], mount[None, :])[0])
             # Per-beam laser poses as the TF tree gives them (laser_geometry's high-fidelity
             # projection that costmap_2d uses): the map pose at the stamp moved by the odometry
-            # between the stamp and each beam's time.
+            # between the stamp and each beam's time. The costmaps and the tracker both take
+            # them: with the scan's one pose, a turning robot's far returns miss their trunks
+            # and are tracked as obstacles that are not there.
             bt = sc.stamp + np.arange(sc.ranges.size) * sc.time_increment
             od = odom_hist.at(bt)
             beams = compose(compose(sp[None, :], relative(od[0], od)), mount[None, :])
             if track_layer:   # the tracks so far; this scan's ray-tracing clears what it sees
                 cms.mark_standing_tracks(tracks, track_min_age, track_max_speed)
             cms.update_scan(sc.ranges, sc.angle_min, sc.angle_increment, beams, sc.range_min)
-            tracks = P.track(sc, laser, cms.static_costmap)
+            tracks = P.track(sc, beams, cms.static_costmap)
             if record:
                 scans_log.append((sc.stamp, sc.ranges.copy()))
         if truth is not None and record:

@@ -108,8 +108,10 @@ class DefaultPlanners:
         return bool(self.global_planner.check_path(master_costmap, path, pose, distance, skip + c).blocked)
 
     def track(self, scan, sensor_pose, static_costmap):
+        """One scan into the tracker; ``sensor_pose``: the laser's (x, y, yaw) or one per beam (N, 3)."""
+        sp = np.asarray(sensor_pose, dtype=float)
         tracks = self.tracker.update(scan.ranges, scan.angle_min, scan.angle_increment,
-                                     tuple(map(float, sensor_pose)), scan.stamp, static_costmap)
+                                     sp if sp.ndim == 2 else tuple(map(float, sp)), scan.stamp, static_costmap)
         return list(tracks)
 
     def tracks_array(self, tracks) -> np.ndarray:
