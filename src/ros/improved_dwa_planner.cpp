@@ -276,13 +276,15 @@ void ImprovedDWAPlanner::scanCallback(const sensor_msgs::LaserScan::ConstPtr& sc
   // where it was taken, as the obstacle layer's high-fidelity projection does: a robot turning
   // during the revolution otherwise tracks its far trunks as obstacles beside them.
   std::vector<Pose2D> beams;
-  if (n > 1 && std::isfinite(scan->time_increment) && scan->time_increment != 0.0f) {
-    const ros::Time end = scan->header.stamp + ros::Duration((n - 1) * static_cast<double>(scan->time_increment));
+  // (A negative time_increment, a laser sweeping clockwise, ends before the stamp: not before 0.)
+  const double end_s = scan->header.stamp.toSec() + (n - 1) * static_cast<double>(scan->time_increment);
+  if (n > 1 && std::isfinite(end_s) && scan->time_increment != 0.0f && end_s > 0.0) {
     try {
+      const ros::Time end(end_s);
       if (tf_->canTransform(frame, sensor, end))
         beams = beamPoses(sensor_pose, ru::pose2DOf(tf_->lookupTransform(frame, sensor, end).transform), n);
-    } catch (const tf2::TransformException&) {
-      beams.clear();  // the scan's one pose
+    } catch (const std::exception&) {  // tf2::TransformException, or a time out of range
+      beams.clear();                    // the scan's one pose
     }
   }
   // An upside-down laser (its z axis pointing down) sweeps the other way round.

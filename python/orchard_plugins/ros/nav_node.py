@@ -38,7 +38,7 @@ from ..se2 import compose, quaternion_from_yaw
 from .nav_core import (REPLAN_CAUSES, NavCore, NavParams, PlanningGate, costmap_spec_from_params,
                        footprint_half_sizes)
 
-__all__ = ["NavNode", "main"]
+__all__ = ["NavNode", "laser_poses", "main"]
 
 DEFAULT_FOOTPRINT = [[0.30, 0.25], [0.30, -0.25], [-0.30, -0.25], [-0.30, 0.25]]
 
@@ -55,6 +55,28 @@ def _name(value) -> str:
 def _planar(transform):
     t = transform.transform
     return (t.translation.x, t.translation.y, _yaw(t.rotation))
+
+
+def laser_poses(msg, lookup):
+    """The laser's pose for a sensor_msgs/LaserScan ``msg`` from ``lookup(frame, stamp)`` (a
+    planar pose in the global frame, or None): the (N, 3) poses of its N beams, interpolated from
+    the pose at the stamp (the first beam) to the pose at the last beam's time (stamp + (N - 1)
+    time_increment), as costmap_2d's high-fidelity projection does; the stamp's one pose when
+    time_increment is 0 or not finite or the last beam's pose is not known; None without a pose
+    at the stamp. Why: a robot turning during the revolution otherwise marks and tracks its far
+    trunks beside them. A negative time_increment (a laser sweeping the other way) ends before
+    the stamp, not before 0 (which rospy.Time refuses)."""
+    import rospy
+    pose = lookup(msg.header.frame_id, msg.header.stamp)
+    if pose is None:
+        return None
+    n = len(msg.ranges)
+    end_s = msg.header.stamp.to_sec() + (n - 1) * msg.time_increment
+    if n > 1 and math.isfinite(end_s) and msg.time_increment != 0.0 and end_s > 0.0:
+        end = lookup(msg.header.frame_id, rospy.Time.from_sec(end_s))
+        if end is not None:
+            return beam_poses(pose, end, n)
+    return pose
 
 
 class NavNode:
@@ -133,18 +155,9 @@ class NavNode:
         self.last_scan = rospy.get_rostime()
         if self.core is None:
             return
-        pose = self._lookup(msg.header.frame_id, msg.header.stamp)
+        pose = laser_poses(msg, self._lookup)
         if pose is None:
             return
-        # The laser at its last beam too (the stamp is the first beam's): every beam projected
-        # from where it was taken, as costmap_2d's high-fidelity projection does. A robot
-        # turning during the revolution otherwise marks and tracks its far trunks beside them.
-        n = len(msg.ranges)
-        if n > 1 and math.isfinite(msg.time_increment) and msg.time_increment != 0.0:
-            end = self._lookup(msg.header.frame_id,
-                               msg.header.stamp + rospy.Duration.from_sec((n - 1) * msg.time_increment))
-            if end is not None:
-                pose = beam_poses(pose, end, n)
         with self.lock:
             res = self.core.add_scan(np.asarray(msg.ranges, dtype=np.float32), msg.angle_min,
                                      msg.angle_increment, pose, msg.header.stamp.to_sec(),
