@@ -8,7 +8,7 @@ import numpy.typing
 import typing
 from . import rplidar
 from . import base
-__all__: list[str] = ['AStarParams', 'COST_FREE', 'COST_INSCRIBED', 'COST_LETHAL', 'COST_UNKNOWN', 'DWAParams', 'DWAResult', 'DistanceField', 'DynamicWindow', 'Footprint', 'FusionParams', 'GlobalPath', 'Heuristic', 'ImprovedAStar', 'ImprovedDWA', 'InflationParams', 'KinematicLimits', 'Obstacle', 'ObstacleTracker', 'ObstacleTrackerParams', 'PathCheckResult', 'PathPoint', 'PathProjection', 'PlanResult', 'PlanStatus', 'RollingSubGoal', 'SmoothStats', 'SmootherParams', 'TrackerResult', 'WheelCommandStatus', 'WheelSpeeds', 'base', 'braking_distance', 'dynamic_window', 'goal_reached', 'inflate_costs', 'integrate_arc', 'integrate_wheel_travel', 'plan_status_name', 'polygon_radii', 'propagate', 'replan_needed', 'rplidar', 'simplify_path', 'smooth_path', 'twist_from_wheel_speeds', 'wheel_speeds_from_twist']
+__all__: list[str] = ['AStarParams', 'COST_FREE', 'COST_INSCRIBED', 'COST_LETHAL', 'COST_UNKNOWN', 'DWAParams', 'DWAResult', 'DistanceField', 'DynamicWindow', 'Footprint', 'FusionParams', 'GlobalPath', 'Heuristic', 'ImprovedAStar', 'ImprovedDWA', 'InflationParams', 'KinematicLimits', 'Obstacle', 'ObstacleTracker', 'ObstacleTrackerParams', 'PathCheckResult', 'PathPoint', 'PathProjection', 'PlanResult', 'PlanStatus', 'RollingSubGoal', 'SmoothStats', 'SmootherParams', 'TrackerResult', 'WheelCommandStatus', 'WheelSpeeds', 'base', 'beam_poses', 'braking_distance', 'dynamic_window', 'goal_reached', 'inflate_costs', 'integrate_arc', 'integrate_wheel_travel', 'plan_status_name', 'polygon_radii', 'propagate', 'replan_needed', 'rplidar', 'simplify_path', 'smooth_path', 'twist_from_wheel_speeds', 'wheel_speeds_from_twist']
 class DistanceField:
     """
     Exact Euclidean distance [m] of every cell centre to the nearest obstacle cell centre (Felzenszwalb-Huttenlocher), cached by content.
@@ -285,14 +285,6 @@ class AStarParams:
     def corner_fraction(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
-    def path_check_clearance(self) -> float:
-        """
-        [m] blocked-path test clearance (check_path); 0 = lethal cells only
-        """
-    @path_check_clearance.setter
-    def path_check_clearance(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
     def default_tolerance(self) -> float:
         """
         [m] goal tolerance
@@ -371,6 +363,14 @@ class AStarParams:
         """
     @max_expansions.setter
     def max_expansions(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def path_check_clearance(self) -> float:
+        """
+        [m] blocked-path test clearance (check_path); 0 = lethal cells only
+        """
+    @path_check_clearance.setter
+    def path_check_clearance(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def r_safe(self) -> float:
@@ -472,38 +472,6 @@ class SmoothStats:
     @property
     def vertices(self) -> int:
         ...
-class PathCheckResult:
-    """
-    Outcome of ImprovedAStar.check_path
-    """
-    def __repr__(self) -> str:
-        ...
-    @property
-    def blocked(self) -> bool:
-        ...
-    @property
-    def blocked_s(self) -> float:
-        """
-        [m] along the path from the robot's nearest pose
-        """
-    @property
-    def blocked_x(self) -> float:
-        """
-        [m]
-        """
-    @property
-    def blocked_y(self) -> float:
-        """
-        [m]
-        """
-    @property
-    def checked(self) -> int:
-        ...
-    @property
-    def min_clearance(self) -> float:
-        """
-        [m]
-        """
 class PlanResult:
     """
     Outcome of ImprovedAStar.plan
@@ -561,6 +529,38 @@ class PlanResult:
     @property
     def status(self) -> PlanStatus:
         ...
+class PathCheckResult:
+    """
+    Outcome of ImprovedAStar.check_path
+    """
+    def __repr__(self) -> str:
+        ...
+    @property
+    def blocked(self) -> bool:
+        ...
+    @property
+    def blocked_s(self) -> float:
+        """
+        [m] along the path from the robot's nearest pose
+        """
+    @property
+    def blocked_x(self) -> float:
+        """
+        [m]
+        """
+    @property
+    def blocked_y(self) -> float:
+        """
+        [m]
+        """
+    @property
+    def checked(self) -> int:
+        ...
+    @property
+    def min_clearance(self) -> float:
+        """
+        [m]
+        """
 class ImprovedAStar:
     """
     8-connected improved A* (eq. 5-6) + eq. 7 smoothing
@@ -568,13 +568,13 @@ class ImprovedAStar:
     bytes_per_cell: typing.ClassVar[int] = 13
     def __init__(self, params: AStarParams = ...) -> None:
         ...
-    def plan(self, costs: numpy.ndarray, resolution: typing.SupportsFloat | typing.SupportsIndex, origin: tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex], start: tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex], goal: tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex]) -> PlanResult:
-        """
-        Plans on a 2-D uint8 cost array (rows = y); never raises for a bad start/goal/map: see status. Thread-safe: concurrent calls on one planner run one after the other (its buffers are per object); separate planners run in parallel.
-        """
     def check_path(self, costs: numpy.ndarray, resolution: typing.SupportsFloat | typing.SupportsIndex, origin: tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex], path: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], x: typing.SupportsFloat | typing.SupportsIndex, y: typing.SupportsFloat | typing.SupportsIndex, skip: typing.SupportsFloat | typing.SupportsIndex, distance: typing.SupportsFloat | typing.SupportsIndex) -> PathCheckResult:
         """
         Would this planner still make `path`: every point of the stretch [skip, skip + distance] m after the pose nearest (x, y) at least path_check_clearance from a lethal cell (0: not on a lethal cell)?
+        """
+    def plan(self, costs: numpy.ndarray, resolution: typing.SupportsFloat | typing.SupportsIndex, origin: tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex], start: tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex], goal: tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex]) -> PlanResult:
+        """
+        Plans on a 2-D uint8 cost array (rows = y); never raises for a bad start/goal/map: see status. Thread-safe: concurrent calls on one planner run one after the other (its buffers are per object); separate planners run in parallel.
         """
     @property
     def distance_field(self) -> DistanceField:
@@ -593,6 +593,61 @@ class ImprovedAStar:
     @params.setter
     def params(self, arg1: AStarParams) -> None:
         ...
+class Footprint:
+    """
+    Robot outline in base_link: a polygon (convex or not), a circle (radius > 0) or the length x width rectangle, with its covering circles
+    """
+    def __init__(self, polygon: collections.abc.Sequence[tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex]] = [], radius: typing.SupportsFloat | typing.SupportsIndex = 0.0, length: typing.SupportsFloat | typing.SupportsIndex = 0.6, width: typing.SupportsFloat | typing.SupportsIndex = 0.5, padding: typing.SupportsFloat | typing.SupportsIndex = 0.02, circle_spacing: typing.SupportsFloat | typing.SupportsIndex = 0.25) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def clearance(self, field: DistanceField, pose: tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex]) -> float:
+        """
+        [m] min over the covering circles of field distance - radius (negative = collision)
+        """
+    def collides(self, field: DistanceField, pose: tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex], margin: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> bool:
+        """
+        clearance() < margin
+        """
+    def distance_to(self, pose: tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex], point: tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex]) -> float:
+        """
+        [m] distance of a world point to the footprint at pose (0 inside)
+        """
+    @property
+    def circle_radius(self) -> float:
+        """
+        [m] radius of the covering circles
+        """
+    @property
+    def circles(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        (n, 2) covering circle centres in base_link [m]
+        """
+    @property
+    def circular(self) -> bool:
+        """
+        the shape is one circle
+        """
+    @property
+    def circumscribed_radius(self) -> float:
+        """
+        [m] farthest outline point
+        """
+    @property
+    def inscribed_radius(self) -> float:
+        """
+        [m] nearest outline edge to base_link
+        """
+    @property
+    def padding(self) -> float:
+        """
+        [m] clearance a rollout must keep
+        """
+    @property
+    def vertices(self) -> list[tuple[float, float]]:
+        """
+        outline polygon [m] (empty for a circle)
+        """
 class KinematicLimits:
     """
     Speed and acceleration limits
@@ -683,61 +738,6 @@ class DynamicWindow:
     @w_min.setter
     def w_min(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
-class Footprint:
-    """
-    Robot outline in base_link: a polygon (convex or not), a circle (radius > 0) or the length x width rectangle, with its covering circles
-    """
-    def __init__(self, polygon: collections.abc.Sequence[tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex]] = [], radius: typing.SupportsFloat | typing.SupportsIndex = 0.0, length: typing.SupportsFloat | typing.SupportsIndex = 0.6, width: typing.SupportsFloat | typing.SupportsIndex = 0.5, padding: typing.SupportsFloat | typing.SupportsIndex = 0.02, circle_spacing: typing.SupportsFloat | typing.SupportsIndex = 0.25) -> None:
-        ...
-    def __repr__(self) -> str:
-        ...
-    def clearance(self, field: DistanceField, pose: tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex]) -> float:
-        """
-        [m] min over the covering circles of field distance - radius (negative = collision)
-        """
-    def collides(self, field: DistanceField, pose: tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex], margin: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> bool:
-        """
-        clearance() < margin
-        """
-    def distance_to(self, pose: tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex], point: tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex]) -> float:
-        """
-        [m] distance of a world point to the footprint at pose (0 inside)
-        """
-    @property
-    def circle_radius(self) -> float:
-        """
-        [m] radius of the covering circles
-        """
-    @property
-    def circles(self) -> numpy.typing.NDArray[numpy.float64]:
-        """
-        (n, 2) covering circle centres in base_link [m]
-        """
-    @property
-    def circular(self) -> bool:
-        """
-        the shape is one circle
-        """
-    @property
-    def circumscribed_radius(self) -> float:
-        """
-        [m] farthest outline point
-        """
-    @property
-    def inscribed_radius(self) -> float:
-        """
-        [m] nearest outline edge to base_link
-        """
-    @property
-    def padding(self) -> float:
-        """
-        [m] clearance a rollout must keep
-        """
-    @property
-    def vertices(self) -> list[tuple[float, float]]:
-        """
-        outline polygon [m] (empty for a circle)
-        """
 class FusionParams:
     """
     Closed-loop parameters (sub-goal, re-plan, goal)
@@ -1257,9 +1257,9 @@ class ObstacleTracker:
         ...
     def set_params(self, params: ObstacleTrackerParams) -> str:
         ...
-    def update(self, ranges: typing.Any, angle_min: typing.SupportsFloat | typing.SupportsIndex, angle_increment: typing.SupportsFloat | typing.SupportsIndex, sensor_pose: tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex], stamp: typing.SupportsFloat | typing.SupportsIndex, static_costs: typing.Any = None, resolution: typing.SupportsFloat | typing.SupportsIndex = 0.05, origin: tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex] = (0.0, 0.0)) -> TrackerResult:
+    def update(self, ranges: typing.Any, angle_min: typing.SupportsFloat | typing.SupportsIndex, angle_increment: typing.SupportsFloat | typing.SupportsIndex, sensor_pose: typing.Any, stamp: typing.SupportsFloat | typing.SupportsIndex, static_costs: typing.Any = None, resolution: typing.SupportsFloat | typing.SupportsIndex = 0.05, origin: tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex] = (0.0, 0.0)) -> TrackerResult:
         """
-        One scan. Thread-safe: concurrent updates of one tracker run one after the other (in whatever order the threads get there); separate trackers run in parallel.
+        One scan, from one sensor pose (x, y, yaw) or one per beam ((N, 3)). Thread-safe: concurrent updates of one tracker run one after the other (in whatever order the threads get there); separate trackers run in parallel.
         """
     @property
     def params(self) -> ObstacleTrackerParams:
@@ -1340,102 +1340,6 @@ class DWAParams:
         """
     @emergency_decel.setter
     def emergency_decel(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def moving_speed_min(self) -> float:
-        """
-        [m/s] slower tracks count as standing for the terminal check
-        """
-    @moving_speed_min.setter
-    def moving_speed_min(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def obstacle_margin(self) -> float:
-        """
-        [m] added to a moving track's radius (size / velocity error)
-        """
-    @obstacle_margin.setter
-    def obstacle_margin(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def prediction_margin_rate(self) -> float:
-        """
-        [m/s] growth of that margin with the prediction time (velocity error)
-        """
-    @prediction_margin_rate.setter
-    def prediction_margin_rate(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def use_pass_ahead(self) -> bool:
-        """
-        accelerating candidates when no constant-speed sample is admissible
-        """
-    @use_pass_ahead.setter
-    def use_pass_ahead(self, arg0: bool) -> None:
-        ...
-    @property
-    def lane_horizon(self) -> float:
-        """
-        [s] an oncoming track meeting the robot within this shifts the reference aside
-        """
-    @lane_horizon.setter
-    def lane_horizon(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def lane_margin(self) -> float:
-        """
-        [m] wanted gap between the footprint's side and the oncoming track's disc
-        """
-    @lane_margin.setter
-    def lane_margin(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def lane_max_offset(self) -> float:
-        """
-        [m] largest sideways shift of the reference
-        """
-    @lane_max_offset.setter
-    def lane_max_offset(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def lane_standing_gap(self) -> float:
-        """
-        [m] wanted gap between the footprint's side and a standing track's disc beside the path (0: off)
-        """
-    @lane_standing_gap.setter
-    def lane_standing_gap(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def lane_standing_distance(self) -> float:
-        """
-        [m] standing tracks at most this far ahead along the path are given that room
-        """
-    @lane_standing_distance.setter
-    def lane_standing_distance(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def lane_standing_static_gap(self) -> float:
-        """
-        [m] that shift keeps the footprint's side this far from lethal cells
-        """
-    @lane_standing_static_gap.setter
-    def lane_standing_static_gap(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def use_lane_choice(self) -> bool:
-        """
-        shift the reference away from an oncoming track's corridor
-        """
-    @use_lane_choice.setter
-    def use_lane_choice(self, arg0: bool) -> None:
-        ...
-    @property
-    def use_terminal_check(self) -> bool:
-        """
-        a rollout must end where braking or driving on is clear of moving tracks
-        """
-    @use_terminal_check.setter
-    def use_terminal_check(self, arg0: bool) -> None:
         ...
     @property
     def escape_braking_distance(self) -> float:
@@ -1534,6 +1438,54 @@ class DWAParams:
     def heading_weight(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def lane_horizon(self) -> float:
+        """
+        [s] an oncoming track meeting the robot within this shifts the reference aside
+        """
+    @lane_horizon.setter
+    def lane_horizon(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def lane_margin(self) -> float:
+        """
+        [m] wanted gap between the footprint's side and the oncoming track's disc
+        """
+    @lane_margin.setter
+    def lane_margin(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def lane_max_offset(self) -> float:
+        """
+        [m] largest sideways shift of the reference
+        """
+    @lane_max_offset.setter
+    def lane_max_offset(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def lane_standing_distance(self) -> float:
+        """
+        [m] standing tracks at most this far ahead along the path are given that room
+        """
+    @lane_standing_distance.setter
+    def lane_standing_distance(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def lane_standing_gap(self) -> float:
+        """
+        [m] wanted gap between the footprint's side and a standing track's disc beside the path (0: off)
+        """
+    @lane_standing_gap.setter
+    def lane_standing_gap(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def lane_standing_static_gap(self) -> float:
+        """
+        [m] that shift keeps the footprint's side this far from lethal cells
+        """
+    @lane_standing_static_gap.setter
+    def lane_standing_static_gap(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def lateral_clearance(self) -> float:
         """
         [m] eq. 9 tolerant range of lateral obstacles
@@ -1582,6 +1534,22 @@ class DWAParams:
     def min_vel_x(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def moving_speed_min(self) -> float:
+        """
+        [m/s] slower tracks count as standing for the terminal check
+        """
+    @moving_speed_min.setter
+    def moving_speed_min(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def obstacle_margin(self) -> float:
+        """
+        [m] added to a moving track's radius (size / velocity error)
+        """
+    @obstacle_margin.setter
+    def obstacle_margin(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def path_alignment_weight(self) -> float:
         """
         improved only (use_path_alignment)
@@ -1604,6 +1572,14 @@ class DWAParams:
         """
     @path_distance_weight.setter
     def path_distance_weight(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def prediction_margin_rate(self) -> float:
+        """
+        [m/s] growth of that margin with the prediction time (velocity error)
+        """
+    @prediction_margin_rate.setter
+    def prediction_margin_rate(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def publish_samples(self) -> bool:
@@ -1742,12 +1718,28 @@ class DWAParams:
     def use_conflict_cone(self, arg0: bool) -> None:
         ...
     @property
+    def use_lane_choice(self) -> bool:
+        """
+        shift the reference away from an oncoming track's corridor
+        """
+    @use_lane_choice.setter
+    def use_lane_choice(self, arg0: bool) -> None:
+        ...
+    @property
     def use_lateral_braking(self) -> bool:
         """
         eq. 10 warn / stop
         """
     @use_lateral_braking.setter
     def use_lateral_braking(self, arg0: bool) -> None:
+        ...
+    @property
+    def use_pass_ahead(self) -> bool:
+        """
+        accelerating candidates when no constant-speed sample is admissible
+        """
+    @use_pass_ahead.setter
+    def use_pass_ahead(self, arg0: bool) -> None:
         ...
     @property
     def use_path_alignment(self) -> bool:
@@ -1780,6 +1772,14 @@ class DWAParams:
         """
     @use_rotate_in_place.setter
     def use_rotate_in_place(self, arg0: bool) -> None:
+        ...
+    @property
+    def use_terminal_check(self) -> bool:
+        """
+        a rollout must end where braking or driving on is clear of moving tracks
+        """
+    @use_terminal_check.setter
+    def use_terminal_check(self, arg0: bool) -> None:
         ...
     @property
     def use_window_expansion(self) -> bool:
@@ -2046,6 +2046,10 @@ class WheelSpeeds:
     @property
     def status(self) -> WheelCommandStatus:
         ...
+def beam_poses(first: tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex], last: tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex], n: typing.SupportsInt | typing.SupportsIndex) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    (n, 3) laser poses of a scan's beams, interpolated from the first beam's to the last's (x, y linearly, the yaw along the shorter arc), as laser_geometry's high-fidelity projection
+    """
 def braking_distance(v: typing.SupportsFloat | typing.SupportsIndex, a: typing.SupportsFloat | typing.SupportsIndex) -> float:
     """
     [m] v^2 / 2a
@@ -2084,7 +2088,7 @@ def simplify_path(points: numpy.ndarray, distance_field: DistanceField, params: 
     """
     Line-of-sight simplification of an (N, 2) polyline (the smoother's step 1)
     """
-def smooth_path(points: numpy.ndarray, goal_yaw: typing.SupportsFloat | typing.SupportsIndex, distance_field: DistanceField, params: SmootherParams = ...) -> tuple[numpy.ndarray, SmoothStats]:
+def smooth_path(points: numpy.ndarray, goal_yaw: typing.SupportsFloat | typing.SupportsIndex, distance_field: DistanceField, params: SmootherParams = ...) -> tuple[numpy.typing.NDArray[numpy.float64], SmoothStats]:
     """
     Eq. 7 smoothing of an (N, 2) float64 polyline against a DistanceField -> ((M, 3) poses, SmoothStats)
     """
