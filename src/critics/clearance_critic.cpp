@@ -98,6 +98,27 @@ double ClearanceCritic::rangeFor(double ux, double uy, const TrajPose& p, double
   return lateral_clearance;
 }
 
+double ClearanceCritic::staticCost(const TrajPose& p, int j, double c, double v) const {
+  // Direction to the nearest lethal cell: minus the distance field's gradient at circle j.
+  double ux = 0.0, uy = 0.0;
+  if (use_conflict_cone) {
+    const Footprint& fp = *fp_;
+    const double wx = p.x + p.c * fp.cx[j] - p.s * fp.cy[j];
+    const double wy = p.y + p.s * fp.cx[j] + p.c * fp.cy[j];
+    const int ix = static_cast<int>((wx - ox_) * inv_res_), iy = static_cast<int>((wy - oy_) * inv_res_);
+    const double gx = field_->distance(ix + 1, iy) - field_->distance(ix - 1, iy);
+    const double gy = field_->distance(ix, iy + 1) - field_->distance(ix, iy - 1);
+    const double gn = std::hypot(gx, gy);
+    if (gn > 1e-9) {
+      ux = -gx / gn;
+      uy = -gy / gn;
+    }
+  }
+  const double closing = v * (p.c * ux + p.s * uy);
+  const double range = rangeFor(ux, uy, p, closing);
+  return (range > 0.0 && c < range) ? 1.0 - c / range : 0.0;
+}
+
 double ClearanceCritic::score(const Trajectory& traj, const CriticContext& /*ctx*/) {
   double worst = 0.0;
   double min_clear = 1e9;
@@ -125,25 +146,7 @@ double ClearanceCritic::score(const Trajectory& traj, const CriticContext& /*ctx
         return -1.0;
       }
       min_clear = std::min(min_clear, c);
-      if (!reject_only) {
-        // Direction to the nearest lethal cell: minus the distance field's gradient at circle j.
-        double ux = 0.0, uy = 0.0;
-        if (use_conflict_cone) {
-          const double wx = p.x + p.c * fp.cx[j] - p.s * fp.cy[j];
-          const double wy = p.y + p.s * fp.cx[j] + p.c * fp.cy[j];
-          const int ix = static_cast<int>((wx - ox_) * inv_res_), iy = static_cast<int>((wy - oy_) * inv_res_);
-          const double gx = field_->distance(ix + 1, iy) - field_->distance(ix - 1, iy);
-          const double gy = field_->distance(ix, iy + 1) - field_->distance(ix, iy - 1);
-          const double gn = std::hypot(gx, gy);
-          if (gn > 1e-9) {
-            ux = -gx / gn;
-            uy = -gy / gn;
-          }
-        }
-        const double closing = traj.v * (p.c * ux + p.s * uy);
-        const double range = rangeFor(ux, uy, p, closing);
-        if (range > 0.0 && c < range) worst = std::max(worst, 1.0 - c / range);
-      }
+      if (!reject_only) worst = std::max(worst, staticCost(p, j, c, traj.v));
     }
     // Tracked obstacles at the same future time t_k (constant-velocity prediction).
     const double t = (k + 1) * traj.dt;
@@ -168,6 +171,24 @@ double ClearanceCritic::score(const Trajectory& traj, const CriticContext& /*ctx
         const double range = rangeFor(ux, uy, p, closing);
         if (range > 0.0 && c < range) worst = std::max(worst, 1.0 - c / range);
       }
+    }
+  }
+  // A rollout that stops short of the common arc length: continued at its end speed and turn
+  // rate, for the static cost only (beyond the horizon nothing is rejected: contact costs 1).
+  const double travelled = 0.5 * (std::fabs(traj.v) + std::fabs(traj.v_end)) * traj.n * traj.dt;
+  if (!reject_only && use_conflict_cone && common_arc > travelled && d_ && traj.n > 0 && traj.v_end > 1e-3) {
+    const double ds = 1.0 / inv_res_;
+    const double kappa = traj.w / traj.v_end;
+    TrajPose p = traj.end();
+    for (double s = ds; s <= common_arc - travelled + 1e-9 && worst < 1.0; s += ds) {
+      p.yaw += kappa * ds;
+      p.c = std::cos(p.yaw);
+      p.s = std::sin(p.yaw);
+      p.x += ds * p.c;
+      p.y += ds * p.s;
+      int j = 0;
+      const double c = staticClearance(p, &j);
+      worst = c < fp.padding ? 1.0 : std::max(worst, staticCost(p, j, c, traj.v_end));
     }
   }
   if (terminal_check && traj.n > 0 && !terminalSafe(traj)) {

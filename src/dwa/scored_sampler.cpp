@@ -31,6 +31,8 @@ void ScoredSampler::configure(const DWAParams& p, int steps) {
   clearance_.forward_clearance = p.forward_clearance;
   clearance_.closing_gain = p.closing_gain;
   clearance_.lateral_clearance = p.lateral_clearance;
+  // Static cost over at least the operating speed's rollout (see ClearanceCritic::common_arc).
+  clearance_.common_arc = p.use_conflict_cone ? p.target_vel_x * p.sim_time : 0.0;
   clearance_.terminal_check = p.use_terminal_check;
   clearance_.terminal_horizon = p.threat_horizon;
   clearance_.brake_decel = p.emergency_decel;

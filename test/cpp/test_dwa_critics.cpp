@@ -181,3 +181,39 @@ TEST(ClearanceCritic, MovingObstaclesAreCheckedAtTheSameFutureTime) {
   c.prepare(s.ctx);
   EXPECT_GE(c.score(single(poses, 0.5), s.ctx), 0.0);
 }
+
+TEST(ClearanceCritic, ASlowRolloutCostsWhatAFastOneDoesOverTheCommonArc) {
+  // A trunk 1.1 m ahead, in the forward cone. Over its own 2 s a rollout at 0.05 m/s ends
+  // 0.1 m out and sees the trunk at ~0.7 m: beyond its range, no cost; one at 0.3 m/s ends at
+  // 0.6 m and pays. Without a common arc the slowest rollout is the cheapest and the DWA slows
+  // to a standstill before a trunk its path turns past; continued to the common arc (0.6 m),
+  // the slow rollout pays what the fast one does (at its own, lower, closing speed).
+  Scene s;
+  s.lethalAt(1.1, 0.0);
+  s.prepare();
+  auto rollout = [](double v, std::vector<TrajPose>& poses) {
+    poses.clear();
+    for (int k = 1; k <= 20; ++k) poses.push_back(tp(v * 0.1 * k, 0.0, 0.0));
+    Trajectory t = single(poses, v);
+    t.v_end = v;
+    return t;
+  };
+  std::vector<TrajPose> ps, pf;
+  const Trajectory slow = rollout(0.05, ps), fast = rollout(0.3, pf);
+  ClearanceCritic horizon, common;
+  for (ClearanceCritic* c : {&horizon, &common}) {
+    c->use_conflict_cone = true;
+    c->prepare(s.ctx);
+  }
+  common.common_arc = 0.6;
+  EXPECT_DOUBLE_EQ(horizon.score(slow, s.ctx), 0.0);
+  const double fast_cost = horizon.score(fast, s.ctx);
+  EXPECT_GT(fast_cost, 0.2);
+  EXPECT_DOUBLE_EQ(common.score(fast, s.ctx), fast_cost);  // already that long: unchanged
+  const double slow_cost = common.score(slow, s.ctx);
+  EXPECT_GT(slow_cost, 0.5 * fast_cost);
+  EXPECT_LT(slow_cost, fast_cost);  // the closing speed's share of the range stays its own
+  // Standing still (v 0) and escape scoring (reject only) are not continued.
+  std::vector<TrajPose> p0;
+  EXPECT_DOUBLE_EQ(common.score(rollout(0.0, p0), s.ctx), 0.0);
+}

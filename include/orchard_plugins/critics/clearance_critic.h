@@ -35,6 +35,12 @@ class ClearanceCritic : public TrajectoryCritic {
   double moving_speed_min = 0.1;     ///< [m/s] tracks at least this fast are "moving"
   double moving_margin = 0.0;        ///< [m] added to a moving track's radius
   double moving_margin_rate = 0.0;   ///< [m/s] and this much per second of prediction
+  /// [m] with the conflict cone: a rollout shorter than this is continued (same speed and turn
+  /// rate) to this arc length for the static cost, so a slow rollout that stops short of a trunk
+  /// the path turns past costs what a fast one does (0: off). Without it the cheapest rollout
+  /// near such a trunk is the slowest, and the robot slows to a standstill with every sample
+  /// admissible.
+  double common_arc = 0.0;
 
   const char* name() const override { return "clearance"; }
   bool canReject() const override { return true; }
@@ -48,6 +54,9 @@ class ClearanceCritic : public TrajectoryCritic {
  private:
   double interpolate(double wx, double wy) const;
   double rangeFor(double ux, double uy, const TrajPose& p, double closing) const;
+  /// The conflict-cone cost (1 - c / range, 0 beyond the range) of the static obstacle nearest
+  /// footprint circle j of pose p at clearance c, for a robot at speed v.
+  double staticCost(const TrajPose& p, int j, double c, double v) const;
   /// False when neither continuation after the trajectory's end is clear of the moving tracks.
   bool terminalSafe(const Trajectory& traj) const;
 
