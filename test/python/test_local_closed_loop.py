@@ -151,7 +151,9 @@ def narrow_gap_world(half_gap=0.36):
 
 
 def test_narrow_gap_traditional_deadlocks_window_expansion_passes():
-    w = narrow_gap_world()
+    # 0.07 m each side of the footprint: the traditional DWA and the improved one without the
+    # window expansion stall before the gap; the expansion's escape takes the robot through.
+    w = narrow_gap_world(0.32)
     path = straight(0.0, 5.0)
     trad = closed_loop(ImprovedDWA(preset="traditional"), w, path, (0.0, 0.0, 0.0), 400)
     assert trad[-1]["mode"] != "goal_reached" and trad[-1]["x"] < 2.0  # stuck before the gap
@@ -160,6 +162,20 @@ def test_narrow_gap_traditional_deadlocks_window_expansion_passes():
     imp = closed_loop(ImprovedDWA(), w, path, (0.0, 0.0, 0.0), 400)
     assert imp[-1]["mode"] == "goal_reached"
     assert "escape" in [r["mode"] for r in imp]
+
+
+def test_a_gap_with_room_is_driven_through_without_stalling():
+    # 0.11 m each side: the clearance critic's common arc keeps the improved DWA moving, with no
+    # escape needed (scored over its own horizon only, the slowest rollout was the cheapest
+    # before the gap and the robot without the window expansion stood there); the traditional
+    # DWA still stalls.
+    w = narrow_gap_world(0.36)
+    path = straight(0.0, 5.0)
+    trad = closed_loop(ImprovedDWA(preset="traditional"), w, path, (0.0, 0.0, 0.0), 400)
+    assert trad[-1]["mode"] != "goal_reached" and trad[-1]["x"] < 2.0
+    no_exp = closed_loop(ImprovedDWA(use_window_expansion=False), w, path, (0.0, 0.0, 0.0), 400)
+    assert no_exp[-1]["mode"] == "goal_reached"
+    assert "escape" not in [r["mode"] for r in no_exp]
 
 
 def test_detour_beyond_replan_lateral_error_raises_replan():
