@@ -99,7 +99,11 @@ void ImprovedAStarPlanner::initialize(std::string name, costmap_2d::Costmap2DROS
     boost::recursive_mutex::scoped_lock lock(dyn_mutex_);
     dyn_server_->updateConfig(ros_params::toConfig(params_));
   }
-  dyn_server_->setCallback(boost::bind(&ImprovedAStarPlanner::reconfigure, this, _1, _2));
+  // A lambda, not boost::bind's _1 / _2 (global only when some header includes the deprecated
+  // <boost/bind.hpp>).
+  const dynamic_reconfigure::Server<ImprovedAStarPlannerConfig>::CallbackType cb =
+      [this](ImprovedAStarPlannerConfig& config, uint32_t level) { reconfigure(config, level); };
+  dyn_server_->setCallback(cb);
 #endif
   initialized_ = true;
   ROS_INFO("ImprovedAStarPlanner %s: frame %s, r_safe %.2f m, l3 %.2f, alpha %.1f /m, "

@@ -72,8 +72,9 @@ void ImprovedDWAPlanner::initialize(std::string name, tf2_ros::Buffer* tf,
     src->tracker.reset(new ObstacleTracker());
     const std::string err = src->tracker->setParams(tracker_params_);
     if (!err.empty()) ROS_ERROR("ImprovedDWAPlanner %s: tracker/: %s", name.c_str(), err.c_str());
-    src->sub = gnh.subscribe<sensor_msgs::LaserScan>(
-        topics[i], 2, boost::bind(&ImprovedDWAPlanner::scanCallback, this, _1, i));
+    const boost::function<void(const sensor_msgs::LaserScan::ConstPtr&)> on_scan =
+        [this, i](const sensor_msgs::LaserScan::ConstPtr& scan) { scanCallback(scan, i); };
+    src->sub = gnh.subscribe<sensor_msgs::LaserScan>(topics[i], 2, on_scan);
     lasers_.push_back(std::move(src));
   }
   if (!map_topic.empty()) {
@@ -93,7 +94,11 @@ void ImprovedDWAPlanner::initialize(std::string name, tf2_ros::Buffer* tf,
     boost::recursive_mutex::scoped_lock lock(dyn_mutex_);
     dyn_server_->updateConfig(ros_params::toConfig(params_));
   }
-  dyn_server_->setCallback(boost::bind(&ImprovedDWAPlanner::reconfigure, this, _1, _2));
+  // A lambda, not boost::bind's _1 / _2 (global only when some header includes the deprecated
+  // <boost/bind.hpp>).
+  const dynamic_reconfigure::Server<ImprovedDWAPlannerConfig>::CallbackType cb =
+      [this](ImprovedDWAPlannerConfig& config, uint32_t level) { reconfigure(config, level); };
+  dyn_server_->setCallback(cb);
 #endif
   initialized_ = true;
   ROS_INFO("ImprovedDWAPlanner %s: frame %s, target %.2f m/s, lookahead %.2f m, re-plan at %.2f m "
