@@ -206,13 +206,8 @@ class ObstacleTracker:
             costs, resolution, origin = None, 0.05, (0.0, 0.0)
         else:
             costs, resolution, origin = _grid_of(static_costmap)
-        if np.ndim(sensor_pose) == 2:
-            pose = np.asarray(sensor_pose, dtype=float)
-            if pose.shape != (np.size(ranges), 3):
-                raise ValueError(f"sensor_pose must be (x, y, yaw) or ({np.size(ranges)}, 3) beam poses, "
-                                 f"got shape {pose.shape}")
-        else:
-            pose = _pose3(sensor_pose, "sensor_pose")
+        # beam poses go to the core as they are (it checks their shape against the ranges)
+        pose = sensor_pose if np.ndim(sensor_pose) == 2 else _pose3(sensor_pose, "sensor_pose")
         result = self._core.update(ranges, float(angle_min), float(angle_increment), pose,
                                    float(stamp), costs, resolution, origin)
         self.last_result = result

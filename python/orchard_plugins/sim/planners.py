@@ -109,9 +109,8 @@ class DefaultPlanners:
 
     def track(self, scan, sensor_pose, static_costmap):
         """One scan into the tracker; ``sensor_pose``: the laser's (x, y, yaw) or one per beam (N, 3)."""
-        sp = np.asarray(sensor_pose, dtype=float)
         tracks = self.tracker.update(scan.ranges, scan.angle_min, scan.angle_increment,
-                                     sp if sp.ndim == 2 else tuple(map(float, sp)), scan.stamp, static_costmap)
+                                     sensor_pose, scan.stamp, static_costmap)
         return list(tracks)
 
     def tracks_array(self, tracks) -> np.ndarray:
