@@ -60,6 +60,7 @@ ImprovedDWAPlanner:
   lane_horizon: 12.0                # [s] an oncoming track meeting the robot within this shifts the reference aside
   lane_margin: 0.2                  # [m] wanted gap between the footprint's side and the oncoming track's disc
   lane_max_offset: 0.6              # [m] largest sideways shift of the reference
+  lane_min_travel: 0.8              # [m] an oncoming track shifts the reference only after coming this far toward the robot since first seen (0: its velocity alone)
   lane_standing_gap: 0.8            # [m] wanted gap between the footprint's side and a standing track's disc beside the path (0: off)
   lane_standing_distance: 4.0       # [m] standing tracks at most this far ahead along the path are given that room
   lane_standing_static_gap: 0.4     # [m] that shift keeps the footprint's side this far from lethal cells

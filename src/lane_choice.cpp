@@ -2,13 +2,41 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace orchard_plugins {
+
+namespace {
+// Closer than `clearance` to a lethal cell of the local costmap; a point beyond the costmap is
+// not (nothing is known there, and the shift is checked again as the costmap rolls over it).
+bool tooClose(const DistanceField& field, double x, double y, double clearance) {
+  const double u = (x - field.originX()) / field.resolution(), v = (y - field.originY()) / field.resolution();
+  if (!(u >= 0.0 && v >= 0.0 && u < field.width() && v < field.height())) return false;
+  return field.distanceAt(x, y) < clearance;
+}
+}  // namespace
 
 void LaneChoice::reset() {
   d_ = Decision();
   side_ = 0;
   held_id_ = -2;
+}
+
+void LaneChoice::noteTracks(const std::vector<Obstacle>& tracks) {
+  seen_buf_.clear();
+  for (const Obstacle& o : tracks) {
+    if (o.id < 0 || !o.finite()) continue;
+    auto it = std::find_if(first_seen_.begin(), first_seen_.end(), [&](const FirstSeen& f) { return f.id == o.id; });
+    seen_buf_.push_back(it != first_seen_.end() ? *it : FirstSeen{o.id, o.x, o.y});
+  }
+  first_seen_.swap(seen_buf_);
+}
+
+double LaneChoice::travelToward(const Obstacle& o, double tx, double ty) const {
+  if (o.id < 0) return std::numeric_limits<double>::infinity();
+  for (const FirstSeen& f : first_seen_)
+    if (f.id == o.id) return -((o.x - f.x) * tx + (o.y - f.y) * ty);
+  return 0.0;
 }
 
 double LaneChoice::room(const GlobalPath& path, double s0, double s1, double side, const DistanceField& field,
@@ -21,7 +49,7 @@ double LaneChoice::room(const GlobalPath& path, double s0, double s1, double sid
     for (double s = s0; s <= s1 + 1e-9; s += 0.1) {
       const PathPoint q = path.at(s);
       const double nx = -std::sin(q.tangent_yaw), ny = std::cos(q.tangent_yaw);
-      if (field.distanceAt(q.x + side * off * nx, q.y + side * off * ny) < clearance) return best;
+      if (tooClose(field, q.x + side * off * nx, q.y + side * off * ny, clearance)) return best;
     }
     best = off;
   }
@@ -34,6 +62,7 @@ const LaneChoice::Decision& LaneChoice::update(const GlobalPath& path, double s_
   Decision best;
   best.t_meet = 1e300;
   double best_lat = 0.0;
+  noteTracks(tracks);
   if (!path.empty() && std::isfinite(s_robot)) {
     for (std::size_t i = 0; i < tracks.size(); ++i) {
       const Obstacle& o = tracks[i];
@@ -47,6 +76,11 @@ const LaneChoice::Decision& LaneChoice::update(const GlobalPath& path, double s_
       if (along > -p.speed_min) continue;
       // Mostly along the path (a walker, not a crosser: those the DWA's threat logic handles).
       if (std::fabs(along) < 0.7 * speed) continue;
+      // And seen to come: the velocity of a young or far track is not evidence enough. Two
+      // bins 10 m ahead, seen as one cluster and then two, gave a track with 0.3-0.9 m/s
+      // toward the robot whose centre only wandered by a few tenths of a metre; taken as a
+      // walker, it shifted the reference against a tree row for as long as it was held.
+      if (p.min_travel > 0.0 && travelToward(o, tx, ty) < p.min_travel) continue;
       const double reach = p.half_width + o.radius + p.margin;
       if (std::fabs(pr.lateral_error) > reach + p.max_offset) continue;  // far enough aside already
       const double t_meet = (pr.s - s_robot) / (p.nominal_speed - along);
@@ -61,21 +95,32 @@ const LaneChoice::Decision& LaneChoice::update(const GlobalPath& path, double s_
   if (!best.active) {
     Decision sd;
     int sside = 0;
-    if (p.standing_gap > 0.0 && standingDecision(path, s_robot, tracks, field, p, sd, sside)) {
+    const Standing st = p.standing_gap > 0.0 ? standingDecision(path, s_robot, tracks, field, p, sd, sside)
+                                             : Standing::kNone;
+    if (st == Standing::kDecided) {
       const Obstacle& so = tracks[static_cast<std::size_t>(sd.track)];
       const int id = so.id >= 0 ? so.id : -1;
-      // The same track on the same side: the ramp keeps its start and the shift never shrinks.
+      // The same track on the same side: the ramp keeps its start and the shift does not shrink
+      // (while it has the room).
       if (d_.active && d_.standing && held_id_ == id && side_ == sside) {
         sd.s_start = d_.s_start;
-        if (std::fabs(sd.offset) < std::fabs(d_.offset)) sd.offset = d_.offset;
+        if (std::fabs(sd.offset) < std::fabs(d_.offset)) sd.offset = sside * std::min(std::fabs(d_.offset), sd.room);
       }
       d_ = sd;
       side_ = sside;
       held_id_ = id;
       return d_;
     }
+    // A held shift that has lost its room is dropped, not held: a standing one when the first
+    // standing track ahead has none (another object on the side it moves to has come into
+    // view), any one whose shifted reference now passes closer to lethal cells than it was
+    // chosen to (its track lost or no longer oncoming, the robot not getting past its end).
+    // Held, it moved the reference into that object, the DWA followed it there and every
+    // re-plan from the wedged pose was measured against the shifted reference (0.4-0.5 m of
+    // lateral error on a fresh plan: a re-plan storm until the episode's time ran out).
+    if (d_.active && ((st == Standing::kNoRoom && d_.standing) || !heldHasRoom(path, s_robot, field, p))) reset();
     // The track passed (or is lost): the shift ramps out behind the held end.
-    if (d_.active && s_robot > d_.s_end + p.ramp_length) reset();
+    else if (d_.active && s_robot > d_.s_end + p.ramp_length) reset();
     else if (d_.active) d_.track = -1;
     return d_;
   }
@@ -111,9 +156,9 @@ const LaneChoice::Decision& LaneChoice::update(const GlobalPath& path, double s_
   return d_;
 }
 
-bool LaneChoice::standingDecision(const GlobalPath& path, double s_robot, const std::vector<Obstacle>& tracks,
-                                  const DistanceField& field, const LaneChoiceParams& p, Decision& out,
-                                  int& side) const {
+LaneChoice::Standing LaneChoice::standingDecision(const GlobalPath& path, double s_robot,
+                                                  const std::vector<Obstacle>& tracks, const DistanceField& field,
+                                                  const LaneChoiceParams& p, Decision& out, int& side) const {
   // The first standing track ahead whose disc is beside the footprint's corridor along the path
   // but closer than standing_gap to it. One whose disc reaches into the corridor is in the way,
   // not beside it: the planners go around it or re-route (the shift would fight the detour).
@@ -132,23 +177,60 @@ bool LaneChoice::standingDecision(const GlobalPath& path, double s_robot, const 
     best_s = pr.s;
     best_lat = pr.lateral_error;
   }
-  if (best < 0) return false;
+  if (best < 0) return Standing::kNone;
   const Obstacle& o = tracks[static_cast<std::size_t>(best)];
   side = best_lat > 0.0 ? -1 : 1;  // away from it
   const double need = p.standing_gap - (std::fabs(best_lat) - p.half_width - o.radius);
   const double s0 = s_robot + 0.3, s1 = std::max(s0, std::min(best_s + 0.5, s_robot + 1.6));  // within the local costmap
   // Room for the person is not taken from the trunks: a robot squeezed against a tree row
   // crawls (the clearance critic), so this shift keeps standing_static_gap to every lethal cell.
-  const double r = room(path, s0, s1, static_cast<double>(side), field, p, p.half_width + p.standing_static_gap);
-  if (r <= 0.0) return false;
+  double r = room(path, s0, s1, static_cast<double>(side), field, p, p.half_width + p.standing_static_gap);
+  // The shift holds from the ramp to past the track, further than the local costmap may reach:
+  // every other standing track on the side it moves to, along that stretch, bounds it the same
+  // way (a bin on the left of the path and a second one beyond it on the right: the shift away
+  // from the second must not carry the robot into the first).
+  const double s_hold = best_s + p.pass_length + p.ramp_length;
+  for (std::size_t i = 0; i < tracks.size() && r > 0.0; ++i) {
+    const Obstacle& q = tracks[i];
+    if (static_cast<int>(i) == best || !q.finite()) continue;
+    if (!q.standing && std::hypot(q.vx, q.vy) >= p.speed_min) continue;
+    const PathProjection pq = path.project(q.x, q.y, s_robot, 0.5, s_hold - s_robot + 1.0);
+    if (!pq.valid || pq.s <= s_robot || pq.s > s_hold) continue;
+    if (pq.lateral_error * side <= 0.0) continue;  // on the other side: the shift moves away from it
+    r = std::min(r, std::fabs(pq.lateral_error) - q.radius - p.half_width - p.standing_static_gap);
+  }
+  if (r <= 0.0) return Standing::kNoRoom;
   out = Decision();
   out.active = true;
   out.standing = true;
   out.offset = side * std::min(need, r);
+  out.room = r;
   out.s_start = s_robot;
   out.s_end = best_s + p.pass_length;
   out.t_meet = (best_s - s_robot) / std::max(p.nominal_speed, 1e-3);
   out.track = best;
+  return Standing::kDecided;
+}
+
+bool LaneChoice::heldHasRoom(const GlobalPath& path, double s_robot, const DistanceField& field,
+                             const LaneChoiceParams& p) const {
+  if (!d_.active || d_.offset == 0.0) return true;
+  // The stretch within the local costmap ahead, one 0.05 m room step of slack (the room is found
+  // in those steps), and the hard clearance: the footprint's side 0.05 m from every lethal cell.
+  // Not a standing shift's standing_static_gap: that sizes the shift where it is chosen, and
+  // measured again along the alley it dropped shifts for a person waiting in a tree gap at the
+  // next trunks, just as the person stepped out (S3: the reference swung back to the person's
+  // side).
+  const double s0 = s_robot + 0.3, s1 = s_robot + 1.6;
+  const double clearance = p.static_clearance;
+  for (double s = s0; s <= s1 + 1e-9; s += 0.1) {
+    const double off = offsetAt(s, p);
+    if (std::fabs(off) <= 0.05) continue;
+    const PathPoint q = path.at(s);
+    const double nx = -std::sin(q.tangent_yaw), ny = std::cos(q.tangent_yaw);
+    const double shrink = off > 0.0 ? off - 0.05 : off + 0.05;
+    if (tooClose(field, q.x + shrink * nx, q.y + shrink * ny, clearance)) return false;
+  }
   return true;
 }
 

@@ -33,6 +33,10 @@ struct LaneChoiceParams {
   double half_width = 0.27;    ///< [m] footprint half width plus padding
   double static_clearance = 0.33;  ///< [m] the shifted reference keeps this from lethal cells
   double speed_min = 0.1;      ///< [m/s] slower tracks are not oncoming walkers
+  /// [m] a tracked obstacle is oncoming only once it has come this far toward the robot along
+  /// the path since it was first seen (0: its velocity alone decides; obstacles without a track
+  /// id are always taken at their velocity)
+  double min_travel = 0.8;
   double nominal_speed = 0.3;  ///< [m/s] the robot's speed for the meeting prediction
   double ramp_length = 1.5;    ///< [m] the shift grows from 0 to full over this much path
   double pass_length = 1.0;    ///< [m] the full shift lasts this far past the track, then ramps back
@@ -53,6 +57,7 @@ class LaneChoice {
     double t_meet = 0.0;     ///< [s] predicted time to the meeting
     int track = -1;          ///< index of the track in the input
     bool standing = false;   ///< the shift gives room to a standing track (not an oncoming one)
+    double room = 0.0;       ///< [m] a standing shift's largest size that keeps its static gaps
   };
 
   void reset();
@@ -77,13 +82,35 @@ class LaneChoice {
   /// Largest shift toward `side` (at most max_offset) keeping `clearance` from lethal cells.
   double room(const GlobalPath& path, double s0, double s1, double side, const DistanceField& field,
               const LaneChoiceParams& p, double clearance) const;
-  /// The standing track beside the path ahead that the robot passes first (index, or -1) and
-  /// the shift that gives it room; no oncoming track is active.
-  bool standingDecision(const GlobalPath& path, double s_robot, const std::vector<Obstacle>& tracks,
-                        const DistanceField& field, const LaneChoiceParams& p, Decision& out, int& side) const;
+  /// What standingDecision found.
+  enum class Standing { kNone, kDecided, kNoRoom };
+  /// The standing track beside the path ahead that the robot passes first and the shift that
+  /// gives it room (kDecided, into `out`); kNoRoom when that track is there but no shift toward
+  /// the free side keeps the static gap to the trunks and to the other standing tracks along the
+  /// stretch the shift holds over; kNone when there is no such track. No oncoming track is active.
+  Standing standingDecision(const GlobalPath& path, double s_robot, const std::vector<Obstacle>& tracks,
+                            const DistanceField& field, const LaneChoiceParams& p, Decision& out,
+                            int& side) const;
+  /// The held shift still keeps, along the stretch of the local costmap ahead of s_robot, the
+  /// footprint's side 0.05 m from every lethal cell (static_clearance; one 0.05 m room step of
+  /// slack).
+  bool heldHasRoom(const GlobalPath& path, double s_robot, const DistanceField& field,
+                   const LaneChoiceParams& p) const;
   Decision d_;
   int side_ = 0;          ///< held side (-1 right, +1 left) of the held track
   int held_id_ = -2;      ///< track id the side is held for
+  /// Where each track in view was first seen (min_travel); a track out of view is forgotten.
+  struct FirstSeen {
+    int id;
+    double x, y;
+  };
+  std::vector<FirstSeen> first_seen_;
+  std::vector<FirstSeen> seen_buf_;
+  /// Updates first_seen_ with this cycle's tracks.
+  void noteTracks(const std::vector<Obstacle>& tracks);
+  /// Distance [m] the track has come along (tx, ty) since first seen, toward -(tx, ty);
+  /// +infinity for a track without an id.
+  double travelToward(const Obstacle& o, double tx, double ty) const;
   std::vector<double> buf_;
 };
 

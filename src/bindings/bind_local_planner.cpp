@@ -356,6 +356,8 @@ void defineLocalPlanner(py::module& m) {
       .def_readwrite("lane_horizon", &DWAParams::lane_horizon, "[s] an oncoming track meeting the robot within this shifts the reference aside")
       .def_readwrite("lane_margin", &DWAParams::lane_margin, "[m] wanted gap between the footprint's side and the oncoming track's disc")
       .def_readwrite("lane_max_offset", &DWAParams::lane_max_offset, "[m] largest sideways shift of the reference")
+      .def_readwrite("lane_min_travel", &DWAParams::lane_min_travel,
+                     "[m] an oncoming track shifts the reference only after coming this far toward the robot since first seen (0: its velocity alone)")
       .def_readwrite("lane_standing_gap", &DWAParams::lane_standing_gap,
                      "[m] wanted gap between the footprint's side and a standing track's disc beside the path (0: off)")
       .def_readwrite("lane_standing_distance", &DWAParams::lane_standing_distance,

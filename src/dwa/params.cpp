@@ -62,7 +62,7 @@ std::string DWAParams::validate() const {
       replan_lateral_error, local_goal_margin, threat_alpha, threat_warn_on, threat_warn_off,
       threat_stop_on, threat_stop_off, threat_hold_time, threat_range, threat_horizon, emergency_decel,
       threat_min_lateral, warn_speed_ratio, obstacle_margin, moving_speed_min, prediction_margin_rate,
-      lane_horizon, lane_margin, lane_max_offset, lane_standing_gap, lane_standing_distance,
+      lane_horizon, lane_margin, lane_max_offset, lane_min_travel, lane_standing_gap, lane_standing_distance,
       lane_standing_static_gap, escape_no_progress_time, escape_progress_distance,
       escape_braking_distance, escape_min_vel, escape_hold_time, rotate_heading_threshold,
       rotate_exit_threshold};
@@ -105,8 +105,8 @@ std::string DWAParams::validate() const {
   if (obstacle_margin < 0.0 || moving_speed_min < 0.0 || prediction_margin_rate < 0.0)
     err << "obstacle_margin, moving_speed_min and prediction_margin_rate must be >= 0; ";
   if (warn_speed_ratio < 0.0 || warn_speed_ratio > 1.0) err << "warn_speed_ratio must be in [0, 1]; ";
-  if (lane_horizon <= 0.0 || lane_margin < 0.0 || lane_max_offset < 0.0)
-    err << "lane_horizon > 0, lane_margin >= 0 and lane_max_offset >= 0 required; ";
+  if (lane_horizon <= 0.0 || lane_margin < 0.0 || lane_max_offset < 0.0 || lane_min_travel < 0.0)
+    err << "lane_horizon > 0, lane_margin >= 0, lane_max_offset >= 0 and lane_min_travel >= 0 required; ";
   if (lane_standing_gap < 0.0 || lane_standing_distance <= 0.0 || lane_standing_static_gap < 0.0)
     err << "lane_standing_gap >= 0, lane_standing_distance > 0 and lane_standing_static_gap >= 0 required; ";
   if (escape_no_progress_time <= 0.0 || escape_hold_time <= 0.0 || escape_progress_distance <= 0.0)
@@ -124,6 +124,7 @@ LaneChoiceParams DWAParams::laneChoice() const {
   l.horizon = lane_horizon;
   l.margin = lane_margin;
   l.max_offset = lane_max_offset;
+  l.min_travel = lane_min_travel;
   l.standing_gap = lane_standing_gap;
   l.standing_distance = lane_standing_distance;
   l.standing_static_gap = lane_standing_static_gap;

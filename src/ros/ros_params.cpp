@@ -72,6 +72,7 @@ DWAParams loadDWAParams(const ros::NodeHandle& nh) {
   ORCHARD_LOAD(p, lane_horizon);
   ORCHARD_LOAD(p, lane_margin);
   ORCHARD_LOAD(p, lane_max_offset);
+  ORCHARD_LOAD(p, lane_min_travel);
   ORCHARD_LOAD(p, lane_standing_gap);
   ORCHARD_LOAD(p, lane_standing_distance);
   ORCHARD_LOAD(p, lane_standing_static_gap);
@@ -168,7 +169,7 @@ const char* heuristicName(Heuristic h) {
   X(threat_horizon) X(threat_min_lateral) X(warn_speed_ratio) X(emergency_decel)                \
   X(obstacle_margin) X(moving_speed_min) X(prediction_margin_rate)                              \
   X(lane_horizon) X(lane_margin) X(lane_max_offset) X(lane_standing_gap) X(lane_standing_distance) \
-  X(lane_standing_static_gap)                                                                   \
+  X(lane_standing_static_gap) X(lane_min_travel)                                               \
   X(escape_no_progress_time) X(escape_progress_distance) X(escape_braking_distance)             \
   X(escape_min_vel) X(escape_hold_time) X(rotate_heading_threshold) X(rotate_exit_threshold)    \
   X(use_rolling_subgoal) X(use_path_alignment) X(use_conflict_cone) X(use_lateral_braking)      \

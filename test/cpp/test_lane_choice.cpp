@@ -38,6 +38,13 @@ struct Alley {
     path.set(p.data(), p.size() / 3);
   }
 };
+// The tests of the decision itself take a track at its velocity (min_travel 0); the travel
+// test has its own (SeenToComeBeforeItIsOncoming).
+LaneChoiceParams atVelocity() {
+  LaneChoiceParams p;
+  p.min_travel = 0.0;
+  return p;
+}
 Obstacle walker(double x, double y, double vx) {
   Obstacle o(x, y, vx, 0.0, 0.25);
   o.id = 7;
@@ -48,7 +55,7 @@ Obstacle walker(double x, double y, double vx) {
 TEST(LaneChoice, OncomingWalkerOnTheLeftShiftsTheReferenceRight) {
   Alley a;
   LaneChoice lc;
-  LaneChoiceParams p;
+  LaneChoiceParams p = atVelocity();
   // Robot at s = 2 (x = 0); walker 5 m ahead, 0.4 m left, walking toward the robot at 0.4 m/s.
   const auto& d = lc.update(a.path, 2.0, {walker(5.0, 0.4, -0.4)}, a.field, p);
   ASSERT_TRUE(d.active);
@@ -71,7 +78,7 @@ TEST(LaneChoice, NoRoomOnTheFreeSidePassesOnTheOther) {
   // A wall 0.5 m right of the path: the shifted reference cannot go right; walker at -0.1.
   Alley a(1.5, -0.5);
   LaneChoice lc;
-  LaneChoiceParams p;
+  LaneChoiceParams p = atVelocity();
   const auto& d = lc.update(a.path, 2.0, {walker(5.0, -0.1, -0.4)}, a.field, p);
   ASSERT_TRUE(d.active);
   EXPECT_GT(d.offset, 0.0);
@@ -80,7 +87,7 @@ TEST(LaneChoice, NoRoomOnTheFreeSidePassesOnTheOther) {
 TEST(LaneChoice, HoldsTheSideUntilThePassThenRampsOut) {
   Alley a;
   LaneChoice lc;
-  LaneChoiceParams p;
+  LaneChoiceParams p = atVelocity();
   const double off = lc.update(a.path, 2.0, {walker(5.0, 0.05, -0.4)}, a.field, p).offset;
   // The walker drifts over the centre line: the chosen side is kept.
   for (int k = 0; k < 10; ++k) {
@@ -93,10 +100,88 @@ TEST(LaneChoice, HoldsTheSideUntilThePassThenRampsOut) {
   EXPECT_FALSE(lc.update(a.path, 30.0, {}, a.field, p).active);
 }
 
+TEST(LaneChoice, SeenToComeBeforeItIsOncoming) {
+  // A track's velocity is not enough: it must have come min_travel toward the robot since it
+  // was first seen. A far pair of bins seen as one cluster, then two, is a track whose centre
+  // jumps back and forth by a few tenths of a metre with 0.3-0.9 m/s "toward the robot".
+  Alley a;
+  LaneChoiceParams p;
+  ASSERT_DOUBLE_EQ(p.min_travel, 0.8);
+  LaneChoice wander;
+  for (int k = 0; k < 60; ++k) {
+    const double x = 5.0 - ((k / 5) % 2 ? 0.35 : 0.0);  // jumps 0.35 m toward the robot and back
+    ASSERT_FALSE(wander.update(a.path, 2.0, {walker(x, 0.4, -0.6)}, a.field, p).active) << k;
+  }
+  // A walker at 0.4 m/s, one update every 0.1 s: oncoming once it has come 0.8 m (20 updates).
+  LaneChoice lc;
+  int first = -1;
+  for (int k = 0; k < 40 && first < 0; ++k)
+    if (lc.update(a.path, 2.0, {walker(8.0 - 0.04 * k, 0.4, -0.4)}, a.field, p).active) first = k;
+  EXPECT_NEAR(first, 20, 1);  // 0.8 m in 0.04 m steps (rounding)
+  EXPECT_LT(lc.decision().offset, 0.0);
+  // Out of view, it is forgotten: seen again, it must come 0.8 m again.
+  LaneChoice again;
+  for (int k = 0; k <= 21; ++k) again.update(a.path, 2.0, {walker(8.0 - 0.04 * k, 0.4, -0.4)}, a.field, p);
+  ASSERT_TRUE(again.decision().active);
+  again.reset();
+  again.update(a.path, 2.0, {}, a.field, p);
+  EXPECT_FALSE(again.update(a.path, 2.0, {walker(7.0, 0.4, -0.4)}, a.field, p).active);
+  // An obstacle without a track id (given by hand) is taken at its velocity.
+  Obstacle hand = walker(5.0, 0.4, -0.4);
+  hand.id = -1;
+  LaneChoice byhand;
+  EXPECT_TRUE(byhand.update(a.path, 2.0, {hand}, a.field, p).active);
+}
+
+TEST(LaneChoice, AHeldShiftThatLostItsRoomIsDropped) {
+  // An oncoming track shifts the reference left; it is then lost (the shift would be held to
+  // past where it was) and an object appears on the left of the path ahead, in the shifted
+  // lane: the held shift is dropped, not driven into the object.
+  Alley a;
+  LaneChoiceParams p = atVelocity();
+  LaneChoice lc;
+  ASSERT_GT(lc.update(a.path, 2.0, {walker(5.0, -0.3, -0.4)}, a.field, p).offset, 0.2);
+  EXPECT_TRUE(lc.update(a.path, 2.0, {}, a.field, p).active);  // lost: held
+  Alley blocked;
+  for (int ix = 60; ix < 68; ++ix)    // x in [1.0, 1.4): 1.0-1.4 m ahead of the robot at x = 0
+    for (int iy = 48; iy < 56; ++iy)  // y in [0.4, 0.8)
+      blocked.cells[static_cast<std::size_t>(iy * 80 + ix)] = cost::kLethal;
+  blocked.field.update(blocked.grid);
+  EXPECT_TRUE(lc.update(a.path, 2.0, {}, a.field, p).active);  // still held on the free alley
+  EXPECT_FALSE(lc.update(blocked.path, 2.0, {}, blocked.field, p).active);
+}
+
+TEST(LaneChoice, AStandingShiftDoesNotCarryTheRobotIntoAnotherStandingTrack) {
+  // Bin A 1.5 m ahead, 0.55 m left of the path (beside it); bin B 3 m ahead, 0.55 m right.
+  // A shift away from A (right) would run into B's lane: bounded by B, here to nothing.
+  Alley a;
+  LaneChoiceParams p = atVelocity();
+  p.standing_gap = 0.8;
+  p.standing_static_gap = 0.0;
+  Obstacle bin_a(1.5, 0.55, 0.0, 0.0, 0.2), bin_b(3.0, -0.55, 0.0, 0.0, 0.2);
+  bin_a.standing = bin_b.standing = true;
+  bin_a.id = 1;
+  bin_b.id = 2;
+  LaneChoice alone;
+  ASSERT_TRUE(alone.update(a.path, 2.0, {bin_a}, a.field, p).active);  // A alone: shifted right
+  EXPECT_LT(alone.decision().offset, -0.1);
+  LaneChoice both;
+  // B allows |shift| <= 0.55 - 0.2 - half_width = 0.08 m.
+  const double bound = 0.55 - 0.2 - p.half_width;
+  const auto& d = both.update(a.path, 2.0, {bin_a, bin_b}, a.field, p);
+  ASSERT_TRUE(d.active);
+  EXPECT_NEAR(d.offset, -bound, 1e-9);
+  // Held shifted for A, B coming into view: the held shift shrinks to B's bound.
+  EXPECT_NEAR(alone.update(a.path, 2.0, {bin_a, bin_b}, a.field, p).offset, -bound, 1e-9);
+  // B further into the shifted side: no room at all, the held shift is dropped.
+  bin_b.y = -0.4;
+  EXPECT_FALSE(alone.update(a.path, 2.0, {bin_a, bin_b}, a.field, p).active);
+}
+
 TEST(LaneChoice, CrossersStandingObjectsAndFarTracksAreIgnored) {
   Alley a;
   LaneChoice lc;
-  LaneChoiceParams p;
+  LaneChoiceParams p = atVelocity();
   Obstacle crosser(3.0, 0.8, 0.0, -0.3, 0.2);
   Obstacle standing(3.0, 0.3, -0.03, 0.0, 0.2);
   Obstacle same_way(3.0, 0.3, 0.4, 0.0, 0.25);
@@ -119,6 +204,7 @@ TEST(LaneChoice, DWAMovesAsideBeforeTheRolloutSeesTheWalker) {
   Scene s;
   std::vector<Obstacle> obs{walker(4.5, 0.35, -0.4)};
   DWAParams on;
+  on.lane_min_travel = 0.0;  // one cycle: the walker at its velocity
   DWAParams off;
   off.use_lane_choice = false;
   ImprovedDWA with(on), without(off);
@@ -146,7 +232,7 @@ Obstacle standingAt(double x, double y, int id = 11) {
   return o;
 }
 LaneChoiceParams withStandingGap(double gap = 0.8) {
-  LaneChoiceParams p;
+  LaneChoiceParams p = atVelocity();
   p.standing_gap = gap;
   return p;
 }

@@ -80,6 +80,7 @@ struct DWAParams {
   double lane_horizon = 12.0;         ///< [s] an oncoming track meeting the robot within this shifts the reference aside
   double lane_margin = 0.2;           ///< [m] wanted gap between the footprint's side and the oncoming track's disc
   double lane_max_offset = 0.6;       ///< [m] largest sideways shift of the reference
+  double lane_min_travel = 0.8;       ///< [m] an oncoming track shifts the reference only after coming this far toward the robot since first seen (0: its velocity alone)
   double lane_standing_gap = 0.8;     ///< [m] wanted gap between the footprint's side and a standing track's disc beside the path (0: off)
   double lane_standing_distance = 4.0;  ///< [m] standing tracks at most this far ahead along the path are given that room
   double lane_standing_static_gap = 0.4;   ///< [m] that shift keeps the footprint's side this far from lethal cells

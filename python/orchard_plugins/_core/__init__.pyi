@@ -1462,6 +1462,14 @@ class DWAParams:
     def lane_max_offset(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def lane_min_travel(self) -> float:
+        """
+        [m] an oncoming track shifts the reference only after coming this far toward the robot since first seen (0: its velocity alone)
+        """
+    @lane_min_travel.setter
+    def lane_min_travel(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def lane_standing_distance(self) -> float:
         """
         [m] standing tracks at most this far ahead along the path are given that room
