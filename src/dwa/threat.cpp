@@ -70,9 +70,14 @@ bool stopIsSafe(const Pose2D& pose, double v, const Obstacle& o, const Footprint
   const double margin = fp.padding + (pad ? p.obstacle_margin : 0.0);
   const double len = speed * p.threat_horizon;
   const int n = std::max(1, static_cast<int>(std::ceil(len / 0.05)));
+  // The prediction's spread grows with the track's own velocity uncertainty where that is larger
+  // than prediction_margin_rate (a person who has just stepped out of a tree gap: 0.1 m/s 1-sigma,
+  // twice the rate; the stop decided on the mean ended with the robot's nose in their lane).
+  const double sv = std::sqrt(std::max(0.0, 0.5 * (o.covariance(2, 2) + o.covariance(3, 3))));
+  const double rate = std::max(p.prediction_margin_rate, std::isfinite(sv) ? sv : 0.0);
   for (int i = 0; i <= n; ++i) {
     const double t = p.threat_horizon * i / n;
-    const double grow = pad ? p.prediction_margin_rate * t : 0.0;
+    const double grow = pad ? rate * t : 0.0;
     if (fp.distanceTo(stop, o.x + o.vx * t, o.y + o.vy * t) <= o.radius + margin + grow) return false;
   }
   return true;

@@ -94,6 +94,32 @@ TEST(LateralThreat, FreeFunctionsMatchTheStopGeometry) {
   EXPECT_TRUE(stopClearOfMovingTracks(Pose2D(0, 0, 0), 0.0, {Obstacle(0.0, 0.5, 0, 0, 0.2)}, fp, p, false));
 }
 
+TEST(Threat, AStopIsJudgedWithTheTracksOwnVelocityUncertainty) {
+  // A person stepping out of a tree gap ahead, walking across the robot's line, tracked with a
+  // 0.1 m/s velocity sigma (twice prediction_margin_rate). Where a stop clears the mean path
+  // only by less than that spread, it is not safe; with a certain track it is as before, and
+  // an uncertain track never makes a stop safer.
+  DWAParams p;
+  const Footprint fp = rectangle(p);
+  int tighter = 0;
+  for (double x = 0.3; x <= 1.2; x += 0.01) {
+    Obstacle sure(x, -1.5, 0.0, 0.25, 0.2);
+    Obstacle unsure = sure;
+    unsure.covariance(2, 2) = unsure.covariance(3, 3) = 0.1 * 0.1;
+    const bool safe_sure = stopIsSafe(Pose2D(0, 0, 0), 0.0, sure, fp, p);
+    const bool safe_unsure = stopIsSafe(Pose2D(0, 0, 0), 0.0, unsure, fp, p);
+    EXPECT_FALSE(safe_unsure && !safe_sure) << x;
+    if (safe_sure && !safe_unsure) ++tighter;
+  }
+  EXPECT_GE(tighter, 5);  // the uncertain track needs 0.05 m or more of extra room
+  // The nominal check (no margins) ignores it.
+  Obstacle unsure(0.6, -1.5, 0.0, 0.25, 0.2);
+  unsure.covariance(2, 2) = unsure.covariance(3, 3) = 0.1 * 0.1;
+  Obstacle sure = unsure;
+  sure.covariance.setZero();
+  EXPECT_EQ(stopIsSafe(Pose2D(0, 0, 0), 0.0, unsure, fp, p, true), stopIsSafe(Pose2D(0, 0, 0), 0.0, sure, fp, p, true));
+}
+
 // ------------------------------------------------------------------------------------------
 TEST(LatchedStop, StopHoldsUntilTheThreatLevelIsNone) {
   DWAParams p;
