@@ -7,6 +7,9 @@
 namespace orchard_plugins {
 
 namespace {
+// [s] a meeting closer than this keeps the side held for it: flip-flopping mid-pass is worse
+// than a tight pass.
+constexpr double kSideSwitchTime = 4.0;
 // Closer than `clearance` to a lethal cell of the local costmap; a point beyond the costmap is
 // not (nothing is known there, and the shift is checked again as the costmap rolls over it).
 bool tooClose(const DistanceField& field, double x, double y, double clearance) {
@@ -66,20 +69,30 @@ const LaneChoice::Decision& LaneChoice::update(const GlobalPath& path, double s_
   if (!path.empty() && std::isfinite(s_robot)) {
     for (std::size_t i = 0; i < tracks.size(); ++i) {
       const Obstacle& o = tracks[i];
-      if (!o.finite() || o.standing) continue;  // a bin's wandering centre is no oncoming walker
+      if (!o.finite()) continue;
       const double speed = std::hypot(o.vx, o.vy);
-      if (speed < p.speed_min) continue;
+      // A bin's wandering centre is no oncoming walker; a person who has come toward the robot
+      // and stands is one that pauses (below).
+      const bool slow = o.standing || speed < p.speed_min;
+      if (slow && !(p.min_travel > 0.0 && o.id >= 0)) continue;
       const PathProjection pr = path.project(o.x, o.y, s_robot, 0.5, p.horizon * (p.nominal_speed + 1.0) + 2.0);
       if (!pr.valid || pr.s <= s_robot) continue;
       const double tx = std::cos(pr.tangent_yaw), ty = std::sin(pr.tangent_yaw);
-      const double along = o.vx * tx + o.vy * ty;  // < 0: toward the robot
-      if (along > -p.speed_min) continue;
-      // Mostly along the path (a walker, not a crosser: those the DWA's threat logic handles).
-      if (std::fabs(along) < 0.7 * speed) continue;
+      double along = o.vx * tx + o.vy * ty;  // < 0: toward the robot
+      if (slow) {
+        along = 0.0;
+      } else {
+        if (along > -p.speed_min) continue;
+        // Mostly along the path (a walker, not a crosser: those the DWA's threat logic handles).
+        if (std::fabs(along) < 0.7 * speed) continue;
+      }
       // And seen to come: the velocity of a young or far track is not evidence enough. Two
       // bins 10 m ahead, seen as one cluster and then two, gave a track with 0.3-0.9 m/s
       // toward the robot whose centre only wandered by a few tenths of a metre; taken as a
-      // walker, it shifted the reference against a tree row for as long as it was held.
+      // walker, it shifted the reference against a tree row for as long as it was held. A
+      // walker who stops and goes is seen to come over the pauses too (the tracker keeps its id
+      // through a start); while they stand, the meeting is the robot's alone to make and the
+      // side is chosen on the standing estimate, the steadiest there is.
       if (p.min_travel > 0.0 && travelToward(o, tx, ty) < p.min_travel) continue;
       const double reach = p.half_width + o.radius + p.margin;
       if (std::fabs(pr.lateral_error) > reach + p.max_offset) continue;  // far enough aside already
@@ -140,7 +153,16 @@ const LaneChoice::Decision& LaneChoice::update(const GlobalPath& path, double s_
   // than a tight pass).
   const bool held = held_id_ == id && side_ != 0;
   const bool fits_held = side_ < 0 ? fits_r : fits_l, fits_other = side_ < 0 ? fits_l : fits_r;
-  if (held && (fits_held || !fits_other || best.t_meet < 4.0)) side = side_;
+  // Neither side fitting (a person near the centre of a narrow alley), the held side is the one
+  // that was short by less when it was chosen, on a lateral estimate from far away (about 0.1 m
+  // of bearing noise at 6 m). While the meeting is still kSideSwitchTime off, the other side
+  // is taken once it is short by kSideHysteresis less (the estimate moved 0.1 m across): the
+  // choice follows the estimate as it firms up, without flip-flopping on its noise.
+  constexpr double kSideHysteresis = 0.2;  // [m]
+  const double short_r = std::max(0.0, -need_right - room_r), short_l = std::max(0.0, need_left - room_l);
+  const double short_held = side_ < 0 ? short_r : short_l, short_other = side_ < 0 ? short_l : short_r;
+  const bool other_better = !fits_held && (fits_other || short_other + kSideHysteresis < short_held);
+  if (held && (!other_better || best.t_meet < kSideSwitchTime)) side = side_;
   else if (fits_r && fits_l) side = (-need_right <= need_left) ? -1 : 1;  // the smaller move
   else if (fits_r) side = -1;
   else if (fits_l) side = 1;

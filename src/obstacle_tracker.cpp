@@ -206,7 +206,7 @@ void ObstacleTracker::classify(Track& t, double stamp, double dt) const {
   const double speed = t.x.tail<2>().norm();
   const Eigen::Vector2d pos = t.x.head<2>();
   if (t.standing) {
-    const bool old_enough = stamp - t.first_stamp >= params_.moving_min_age - 1e-9;
+    const bool old_enough = stamp - t.speed_trust_stamp >= params_.moving_min_age - 1e-9;
     t.fast_updates = old_enough && speed >= params_.moving_speed_on ? t.fast_updates + 1 : 0;
     if (t.fast_updates >= params_.moving_confirm_scans ||
         (pos - t.anchor).norm() >= params_.moving_displacement) {
@@ -328,6 +328,43 @@ TrackerResult ObstacleTracker::updateFrom(const float* ranges, int n, double ang
     if (t.hits >= params_.birth_hits) t.confirmed = true;
     classify(t, stamp, dt_scan);
   }
+  // A start: a person who stood long enough for the filter to be sure of where they are (small
+  // position and velocity covariance) and then walks off leaves the Mahalanobis gate within a
+  // few scans. Born again as a new track, they would lose their identity at every start (a
+  // stop-and-go walker came toward the robot as five tracks in 15 s, none of them seen to come
+  // far enough for the lane choice to move aside). A confirmed track that found no cluster this
+  // scan takes the nearest unmatched one within rebirth_distance of its prediction: the filter
+  // restarts from it as at a birth (the old velocity kept as a prior with the birth's sigma),
+  // the id, age and standing state stay, and the speed test waits moving_min_age again (the
+  // restarted velocity is a young track's, mostly noise for a bin whose centre jumped).
+  const double sv0 = params_.initial_velocity_sigma;
+  for (std::size_t ci = 0; ci < clusters_.size(); ++ci) {
+    if (c_used[ci]) continue;
+    std::size_t best_t = tracks_.size();
+    double best_d = params_.rebirth_distance;
+    for (std::size_t ti = 0; ti < tracks_.size(); ++ti) {
+      const Track& t = tracks_[ti];
+      if (t_used[ti] || !t.confirmed) continue;
+      const double d = (clusters_[ci].centre(t.radius) - t.x.head<2>()).norm();
+      if (d <= best_d) {
+        best_d = d;
+        best_t = ti;
+      }
+    }
+    if (best_t == tracks_.size()) continue;
+    t_used[best_t] = c_used[ci] = 1;
+    Track& t = tracks_[best_t];
+    t.radius += (clusters_[ci].radius - t.radius) / static_cast<double>(t.hits + 1);
+    t.x.head<2>() = clusters_[ci].centre(t.radius);
+    t.P = Eigen::Vector4d(0.0, 0.0, sv0 * sv0, sv0 * sv0).asDiagonal();
+    t.P.topLeftCorner<2, 2>() = clusters_[ci].R;
+    t.speed_trust_stamp = stamp;
+    t.fast_updates = 0;
+    ++t.hits;
+    t.misses = 0;
+    ++out.n_restarts;
+    classify(t, stamp, dt_scan);
+  }
   // Misses and deaths.
   std::size_t keep = 0;
   for (std::size_t ti = 0; ti < tracks_.size(); ++ti) {
@@ -336,7 +373,7 @@ TrackerResult ObstacleTracker::updateFrom(const float* ranges, int n, double ang
     const int limit = t.confirmed ? params_.death_misses : std::min(2, params_.death_misses);
     if (t.misses < limit) tracks_[keep++] = t;
     else if (t.confirmed && !t.standing && params_.use_standing_test && params_.rebirth_time > 0.0)
-      lost_.push_back(Lost{t.x.head<2>(), t.x.tail<2>(), stamp, t.first_stamp});
+      lost_.push_back(Lost{t.x.head<2>(), t.x.tail<2>(), stamp, t.first_stamp, t.id});
   }
   tracks_.resize(keep);
   lost_.erase(std::remove_if(lost_.begin(), lost_.end(),
@@ -347,19 +384,18 @@ TrackerResult ObstacleTracker::updateFrom(const float* ranges, int n, double ang
   for (std::size_t ci = 0; ci < clusters_.size(); ++ci) {
     if (c_used[ci]) continue;
     Track t;
-    t.id = next_id_++;
     const Eigen::Vector2d c = clusters_[ci].centre(clusters_[ci].radius);
     t.x << c.x(), c.y(), 0.0, 0.0;
     t.P = Eigen::Vector4d(0.0, 0.0, sv * sv, sv * sv).asDiagonal();
     t.P.topLeftCorner<2, 2>() = clusters_[ci].R;
     t.radius = clusters_[ci].radius;
-    t.first_stamp = stamp;
+    t.first_stamp = t.speed_trust_stamp = stamp;
     t.hits = 1;
     t.anchor = c;  // born standing, where it is first seen
     t.anchor_hits = 1;
     t.confirmed = params_.birth_hits <= 1;
     // Re-birth: the nearest remembered moving track whose constant-velocity prediction is within
-    // rebirth_distance gives the new track its velocity, its age and its moving state.
+    // rebirth_distance gives the new track its id, its velocity, its age and its moving state.
     std::size_t li = lost_.size();
     double best = params_.rebirth_distance;
     for (std::size_t k = 0; k < lost_.size(); ++k) {
@@ -371,10 +407,13 @@ TrackerResult ObstacleTracker::updateFrom(const float* ranges, int n, double ang
     }
     if (li < lost_.size()) {
       t.x.tail<2>() = lost_[li].v;
-      t.first_stamp = lost_[li].first_stamp;
+      t.first_stamp = t.speed_trust_stamp = lost_[li].first_stamp;
+      t.id = lost_[li].id;  // the same object: the lane choice keeps what it saw of it
       t.standing = false;
       t.fast_updates = params_.moving_confirm_scans;
       lost_.erase(lost_.begin() + static_cast<std::ptrdiff_t>(li));
+    } else {
+      t.id = next_id_++;
     }
     tracks_.push_back(t);
   }

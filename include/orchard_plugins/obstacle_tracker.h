@@ -87,9 +87,12 @@ struct ObstacleTrackerParams {
   // --- re-birth: a walker is lost for a few scans behind a trunk or another object and found
   // again as a new track; born standing and young, it would be a bin for moving_min_age and
   // the lane choice would let go of it. A moving track's motion is remembered for rebirth_time
-  // after its deletion; a track born near where it would be by now is the same object. ---
+  // after its deletion; a track born near where it would be by now is the same object (its id
+  // too). A confirmed track that misses a scan while an unmatched cluster lies this close to its
+  // prediction (a person who stood, then walked off out of the gate) restarts from that cluster
+  // under its own id. ---
   double rebirth_time = 2.0;             ///< [s] how long a lost moving track is remembered (0: off)
-  double rebirth_distance = 0.6;         ///< [m] a birth this close to its predicted position inherits it
+  double rebirth_distance = 0.6;         ///< [m] a birth, or an unmatched cluster of a confirmed track that missed, this close to its prediction is it
 
   /// Empty string when consistent, otherwise what is wrong.
   std::string validate() const;
@@ -108,6 +111,7 @@ struct TrackerResult {
   int n_dynamic_points = 0;        ///< after dropping the mapped obstacles
   int n_clusters = 0;              ///< clusters that passed the size checks
   int n_tentative = 0;             ///< tracks not yet confirmed
+  int n_restarts = 0;              ///< confirmed tracks whose filter restarted from a cluster outside its gate
   double compute_ms = 0.0;         ///< [ms]
 };
 
@@ -147,6 +151,9 @@ class ObstacleTracker {
     Eigen::Matrix4d P = Eigen::Matrix4d::Identity();
     double radius = 0.2;
     double first_stamp = 0.0;
+    /// The speed test trusts the velocity from moving_min_age after this (the birth, or the
+    /// last restart of the filter).
+    double speed_trust_stamp = 0.0;
     int hits = 0;
     int misses = 0;
     bool confirmed = false;
@@ -173,6 +180,7 @@ class ObstacleTracker {
     Eigen::Vector2d p, v;
     double stamp;
     double first_stamp;
+    int id;
   };
   void predict(double dt);
   /// `poses`: one pose (per_beam false) or n (one per beam).

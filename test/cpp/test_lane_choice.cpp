@@ -133,6 +133,39 @@ TEST(LaneChoice, SeenToComeBeforeItIsOncoming) {
   EXPECT_TRUE(byhand.update(a.path, 2.0, {hand}, a.field, p).active);
 }
 
+TEST(LaneChoice, AWalkerWhoPausesAfterComingStaysOncomingAndTheSideFollowsTheEstimate) {
+  // A person near the centre of the alley comes 1 m toward the robot and stands. Neither side
+  // has room for the full gap (max_offset 0.6 < 0.72): the side is the one short by less, first
+  // on an estimate of 0.05 m left (right), then on the standing estimate of 0.15 m right
+  // (left: short by 0.3 m less). The pause does not end the decision; a bin that never came
+  // stays no oncoming walker.
+  Alley a;
+  LaneChoiceParams p;
+  ASSERT_GT(p.min_travel, 0.0);
+  LaneChoice lc;
+  for (int k = 0; k <= 25; ++k) lc.update(a.path, 2.0, {walker(4.0 - 0.04 * k, 0.05, -0.4)}, a.field, p);
+  ASSERT_TRUE(lc.decision().active);
+  EXPECT_LT(lc.decision().offset, 0.0);
+  Obstacle stands = walker(3.0, -0.15, 0.0);  // 3 m ahead: met in 10 s
+  stands.standing = true;
+  for (int k = 0; k < 30; ++k) {
+    const auto& d = lc.update(a.path, 2.0, {stands}, a.field, p);
+    ASSERT_TRUE(d.active) << k;
+    ASSERT_FALSE(d.standing) << k;  // still the oncoming person's decision
+  }
+  EXPECT_GT(lc.decision().offset, 0.0);
+  // Within kSideSwitchTime (4 s at the nominal 0.3 m/s: 1.2 m) the held side is kept.
+  LaneChoice near;
+  for (int k = 0; k <= 25; ++k) near.update(a.path, 2.0, {walker(2.0 - 0.04 * k, 0.05, -0.4)}, a.field, p);
+  ASSERT_LT(near.decision().offset, 0.0);
+  Obstacle close = walker(1.0, -0.15, 0.0);
+  close.standing = true;
+  EXPECT_LT(near.update(a.path, 2.0, {close}, a.field, p).offset, 0.0);
+  // A standing track seen where it stands, never coming: no oncoming walker.
+  LaneChoice bin;
+  for (int k = 0; k < 30; ++k) EXPECT_FALSE(bin.update(a.path, 2.0, {stands}, a.field, p).active) << k;
+}
+
 TEST(LaneChoice, AHeldShiftThatLostItsRoomIsDropped) {
   // An oncoming track shifts the reference left; it is then lost (the shift would be held to
   // past where it was) and an object appears on the left of the path ahead, in the shifted

@@ -411,28 +411,75 @@ TEST(ObstacleTracker, RebirthAWalkerLostForASecondIsMovingWhenFoundAgain) {
     p.rebirth_time = rebirth;
     ObstacleTracker tracker(p);
     std::mt19937 rng(500);
-    int first_id = -1;
-    bool seen_again = false, first_report_standing = false;
+    int first_id = -1, again_id = -1;
+    bool lost = false, seen_again = false, first_report_standing = false;
     double first_report_speed = 0.0;
     drive(tracker, o, rng, 0.0, 4.5, [](double) { return Pose2D(0.0, 0.0, 0.0); }, walker,
           [&](double t, const TrackerResult& res) {
-            if (res.tracks.empty()) return;
+            if (res.tracks.empty()) {
+              lost = lost || first_id >= 0;
+              return;
+            }
             ASSERT_EQ(res.tracks.size(), 1u) << "t " << t;
             const Obstacle& tr = res.tracks[0];
             if (first_id < 0) first_id = tr.id;
-            if (t >= 3.0 && tr.id != first_id && !seen_again) {
+            if (lost && !seen_again) {
               seen_again = true;
+              again_id = tr.id;
               first_report_standing = tr.standing;
               first_report_speed = std::hypot(tr.vx, tr.vy);
             }
           });
+    ASSERT_TRUE(lost) << "rebirth_time " << rebirth << ": the walker was never lost";
     ASSERT_TRUE(seen_again) << "rebirth_time " << rebirth << ": the walker was not tracked again";
     if (rebirth > 0.0) {
       EXPECT_FALSE(first_report_standing);
       EXPECT_NEAR(first_report_speed, 0.4, 0.15);
+      EXPECT_EQ(again_id, first_id) << "found again, the walker is the same object";
     } else {
       EXPECT_TRUE(first_report_standing);
+      EXPECT_NE(again_id, first_id);
     }
+  }
+}
+
+TEST(ObstacleTracker, AStopAndGoWalkerKeepsItsIdThroughEveryStart) {
+  // A person walks toward the sensor in stretches of 1.5 s at 0.45 m/s with 4 s pauses. Standing,
+  // the filter becomes sure of where they are; each start then leaves its gate within a few
+  // scans. The track must go on with the same id (the lane choice judges by id how far a person
+  // has come), move again within 1.5 s of each start and not be doubled by a second track.
+  Orchard o;
+  auto walker_x = [](double t) {
+    double x = 9.0, tt = t;
+    for (int k = 0; k < 4 && tt > 0.0; ++k) {
+      const double go = std::min(tt, 1.5);
+      x -= 0.45 * go;
+      tt -= 1.5 + 4.0;
+    }
+    return x;
+  };
+  for (int seed = 0; seed < 5; ++seed) {
+    ObstacleTracker tracker;
+    std::mt19937 rng(600 + seed);
+    int first_id = -1, ids = 0;
+    bool moving_after_start[3] = {false, false, false};
+    drive(tracker, o, rng, 0.0, 20.0, [](double) { return Pose2D(0.0, 0.0, 0.0); },
+          [&](double t) { return std::vector<Disc>{{walker_x(t), 0.1, 0.25}}; },
+          [&](double t, const TrackerResult& res) {
+            for (const Obstacle& tr : res.tracks) {
+              if (std::hypot(tr.x - walker_x(t), tr.y - 0.1) > 0.6) continue;
+              if (first_id < 0) first_id = tr.id;
+              if (tr.id != first_id) ++ids;
+              // The starts at 5.5, 11 and 16.5 s: moving again within 1.5 s (0.5 m of displacement takes 1.1 s).
+              for (int k = 0; k < 3; ++k) {
+                const double ts = 5.5 * (k + 1);
+                if (t >= ts && t <= ts + 1.5 && !tr.standing) moving_after_start[k] = true;
+              }
+            }
+          });
+    ASSERT_GE(first_id, 0) << "seed " << seed << ": the walker was never tracked";
+    EXPECT_EQ(ids, 0) << "seed " << seed << ": reports of the walker under another id";
+    for (int k = 0; k < 3; ++k) EXPECT_TRUE(moving_after_start[k]) << "seed " << seed << " start " << k + 1;
   }
 }
 
