@@ -13,6 +13,7 @@ ImprovedDWAPlanner:
   footprint_length: 0.60            # [m] rectangle along x, centred on base_link (footprint_from_costmap: false only)
   footprint_width: 0.50             # [m] rectangle along y
   footprint_padding: 0.02           # [m] added on every side
+  unwedge_depth: 0.05               # [m] wedged inside the padding (at most this deep): may move while no pose goes deeper (0: off)
   footprint_circle_spacing: 0.25    # [m] pitch of the covering circles
   # trajectory sampling
   vx_samples: 20                    # linear velocity samples of the window
@@ -123,4 +124,4 @@ ImprovedDWAPlanner:
     standing_speed_off: 0.08        # [m/s] a moving track slower than this ...
     standing_time: 1.0              # [s] ... for this long is standing again
     rebirth_time: 2.0               # [s] how long a lost moving track is remembered (0: off)
-    rebirth_distance: 0.6           # [m] a birth this close to its predicted position inherits it
+    rebirth_distance: 0.6           # [m] a birth, or an unmatched cluster of a confirmed track that missed, this close to its prediction is it

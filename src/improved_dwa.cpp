@@ -241,7 +241,8 @@ PathProjection ImprovedDWA::followPath(const DistanceField& field, const GridVie
 }
 
 bool ImprovedDWA::inCollision(const TrajPose& cur, const std::vector<Obstacle>& obstacles, DWAResult& out) const {
-  if (sampler_.clearance().staticClearance(cur) < 0.0) {
+  // Within unwedge_depth past contact the sampler may still find a way out (ClearanceCritic).
+  if (sampler_.clearance().staticClearance(cur) < -params_.unwedge_depth) {
     stopWith(DWAMode::kNoValidCommand, "robot footprint already in collision with the local costmap", out);
     return true;
   }

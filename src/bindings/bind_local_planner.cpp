@@ -243,7 +243,7 @@ void defineLocalPlanner(py::module& m) {
       .def_readwrite("standing_speed_off", &ObstacleTrackerParams::standing_speed_off, "[m/s] a moving track slower than this ...")
       .def_readwrite("standing_time", &ObstacleTrackerParams::standing_time, "[s] ... for this long is standing again")
       .def_readwrite("rebirth_time", &ObstacleTrackerParams::rebirth_time, "[s] how long a lost moving track is remembered (0: off)")
-      .def_readwrite("rebirth_distance", &ObstacleTrackerParams::rebirth_distance, "[m] a birth this close to its predicted position inherits it")
+      .def_readwrite("rebirth_distance", &ObstacleTrackerParams::rebirth_distance, "[m] a birth, or an unmatched cluster of a confirmed track that missed, this close to its prediction is it")
       .def("validate", &ObstacleTrackerParams::validate);
   py::class_<TrackerResult>(m, "TrackerResult", "Result of one tracker update")
       .def_property_readonly("status", [](const TrackerResult& r) { return trackerStatusName(r.status); })
@@ -253,6 +253,7 @@ void defineLocalPlanner(py::module& m) {
       .def_readonly("n_dynamic_points", &TrackerResult::n_dynamic_points)
       .def_readonly("n_clusters", &TrackerResult::n_clusters)
       .def_readonly("n_tentative", &TrackerResult::n_tentative)
+      .def_readonly("n_restarts", &TrackerResult::n_restarts)
       .def_readonly("compute_ms", &TrackerResult::compute_ms);
   py::class_<ObstacleTracker>(m, "ObstacleTracker", "Laser scan -> constant-velocity obstacle tracks")
       .def(py::init<const ObstacleTrackerParams&>(), py::arg("params") = ObstacleTrackerParams())
@@ -315,6 +316,7 @@ void defineLocalPlanner(py::module& m) {
       .def_readwrite("footprint_length", &DWAParams::footprint_length, "[m] rectangle along x, centred on base_link")
       .def_readwrite("footprint_width", &DWAParams::footprint_width, "[m] rectangle along y")
       .def_readwrite("footprint_padding", &DWAParams::footprint_padding, "[m] added on every side")
+      .def_readwrite("unwedge_depth", &DWAParams::unwedge_depth, "[m] wedged inside the padding (at most this deep), the robot may move while no rollout pose goes deeper (0: off)")
       .def_readwrite("footprint_circle_spacing", &DWAParams::footprint_circle_spacing, "[m] pitch of the covering circles")
       .def_readwrite("vx_samples", &DWAParams::vx_samples, "linear velocity samples of the window")
       .def_readwrite("vth_samples", &DWAParams::vth_samples, "angular velocity samples of the window")

@@ -15,6 +15,37 @@ void ClearanceCritic::prepare(const CriticContext& ctx) {
   ox_ = field_ ? field_->originX() : 0.0;
   oy_ = field_ ? field_->originY() : 0.0;
   cos_cone_ = std::cos(conflict_angle);
+  // Wedged beside a trunk (a swerve or a step aside for a person ended inside the padding; the
+  // robot cannot reverse): every rollout starts inside the padding and would be rejected, and
+  // the robot would stand there for good. It may move while no pose goes deeper than it starts
+  // (1 mm of slack for the interpolation); deeper than unwedge_depth it is in collision.
+  fp_padding_ = fp_ ? fp_->padding : 0.0;
+  static_floor_ = fp_padding_;
+  wedge_cells_.clear();
+  if (unwedge_depth > 0.0 && d_ && fp_) {
+    const TrajPose start = toTrajPose(ctx.robot);
+    const double c0 = staticClearance(start);
+    if (c0 < fp_padding_ && c0 >= -unwedge_depth) {
+      static_floor_ = c0 - 1e-3;
+      // The covering circles cannot resolve the last centimetres (a turn swings the far end of
+      // the side against a round trunk while the circles' clearance holds): the lethal cells
+      // the robot is wedged against are also watched with the exact footprint (below).
+      const double res = 1.0 / inv_res_, near = fp_padding_ + 2.0 * res;
+      const int r = static_cast<int>(std::ceil((fp_->circumradius + near) * inv_res_));
+      const int cx = static_cast<int>((start.x - ox_) * inv_res_), cy = static_cast<int>((start.y - oy_) * inv_res_);
+      wedge_d0_ = 1e9;
+      for (int iy = std::max(0, cy - r); iy <= std::min(height_ - 1, cy + r); ++iy)
+        for (int ix = std::max(0, cx - r); ix <= std::min(width_ - 1, cx + r); ++ix) {
+          if (d_[static_cast<std::size_t>(iy) * static_cast<std::size_t>(width_) + static_cast<std::size_t>(ix)] > 0.0f)
+            continue;
+          const double wx = ox_ + (ix + 0.5) * res, wy = oy_ + (iy + 0.5) * res;
+          const double d = fp_->distanceTo(start, wx, wy);
+          if (d >= near) continue;
+          wedge_cells_.emplace_back(wx, wy);
+          wedge_d0_ = std::min(wedge_d0_, d);
+        }
+    }
+  }
   max_range_ = use_conflict_cone
                    ? std::max(lateral_clearance, forward_clearance + closing_gain * 2.0 * ctx.max_vel_x)
                    : clearance_cap;
@@ -42,6 +73,12 @@ void ClearanceCritic::prepare(const CriticContext& ctx) {
       }
     }
   }
+}
+
+double ClearanceCritic::wedgeDistance(const TrajPose& p) const {
+  double best = 1e9;
+  for (const auto& c : wedge_cells_) best = std::min(best, fp_->distanceTo(p, c.first, c.second));
+  return best;
 }
 
 double ClearanceCritic::interpolate(double wx, double wy) const {
@@ -129,8 +166,26 @@ double ClearanceCritic::score(const Trajectory& traj, const CriticContext& /*ctx
       use_conflict_cone ? std::max(lateral_clearance, forward_clearance + closing_gain * std::fabs(traj.v))
                         : clearance_cap;
   const double quick = fp.reach + static_range + (inv_res_ > 0.0 ? 1.0 / inv_res_ : 0.0);
+  // Wedged, the floor ratchets up with the clearance the rollout has reached (up to the
+  // padding): it may only lead away from the lethal cells it starts inside the padding of. Held
+  // level (sliding along a trunk, or turning so that the far end swings toward it), the covering
+  // circles' clearance to the cell centres would not show the rectangle's corner closing on a
+  // round trunk's surface, which lies up to half a cell beyond them.
+  double floor_k = static_floor_;
+  // The same ratchet on the exact distance to the cells it is wedged against, until clear of
+  // them by the padding and a cell.
+  double exact_k = wedge_d0_ - 1e-4;
+  const double exact_clear = fp.padding + (inv_res_ > 0.0 ? 1.0 / inv_res_ : 0.0);
   for (int k = 0; k < traj.n; ++k) {
     const TrajPose& p = traj.poses[k];
+    if (!wedge_cells_.empty() && exact_k < exact_clear) {
+      const double d = wedgeDistance(p);
+      if (d < exact_k) {
+        last_min_clearance_ = d;
+        return -1.0;
+      }
+      exact_k = std::max(exact_k, d - 1e-4);
+    }
     // Static obstacles: one look-up at the centre first; the circles only when near.
     const double fx = (p.x - ox_) * inv_res_, fy = (p.y - oy_) * inv_res_;
     double dc = 0.0;
@@ -141,12 +196,15 @@ double ClearanceCritic::score(const Trajectory& traj, const CriticContext& /*ctx
     if (dc < quick) {
       int j = 0;
       const double c = staticClearance(p, &j);
-      if (c < fp.padding) {
+      if (c < floor_k) {
         last_min_clearance_ = c;
         return -1.0;
       }
+      if (floor_k < fp.padding) floor_k = std::min(fp.padding, std::max(floor_k, c - 1e-4));
       min_clear = std::min(min_clear, c);
-      if (!reject_only) worst = std::max(worst, staticCost(p, j, c, traj.v));
+      // Wedged, the poses inside the padding cost as much as contact with it: what follows
+      // them ranks the ways out.
+      if (!reject_only) worst = std::max(worst, staticCost(p, j, std::max(c, fp.padding), traj.v));
     }
     // Tracked obstacles at the same future time t_k (constant-velocity prediction).
     const double t = (k + 1) * traj.dt;
@@ -188,7 +246,7 @@ double ClearanceCritic::score(const Trajectory& traj, const CriticContext& /*ctx
       p.y += ds * p.s;
       int j = 0;
       const double c = staticClearance(p, &j);
-      worst = c < fp.padding ? 1.0 : std::max(worst, staticCost(p, j, c, traj.v_end));
+      worst = c < floor_k ? 1.0 : std::max(worst, staticCost(p, j, std::max(c, fp.padding), traj.v_end));
     }
   }
   if (terminal_check && traj.n > 0 && !terminalSafe(traj)) {

@@ -44,6 +44,7 @@ bool DWAParams::preset(const std::string& name, DWAParams& out) {
     out.use_terminal_check = false;
     out.use_pass_ahead = false;
     out.use_lane_choice = false;
+    out.unwedge_depth = 0.0;
     return true;
   }
   return false;
@@ -55,7 +56,7 @@ std::string DWAParams::validate() const {
   if (!lim.empty()) err << lim;
   const double finite_fields[] = {
       target_vel_x, footprint_length, footprint_width, footprint_padding, footprint_circle_spacing,
-      sim_time, sim_granularity, controller_period, xy_goal_tolerance, yaw_goal_tolerance,
+      unwedge_depth, sim_time, sim_granularity, controller_period, xy_goal_tolerance, yaw_goal_tolerance,
       heading_weight, clearance_weight, velocity_weight, path_distance_weight,
       path_alignment_weight, escape_heading_weight, clearance_cap, conflict_angle,
       forward_clearance, closing_gain, lateral_clearance, path_distance_scale, lookahead,
@@ -102,6 +103,7 @@ std::string DWAParams::validate() const {
   if (threat_hold_time < 0.0 || threat_range <= 0.0 || threat_horizon <= 0.0 || threat_min_lateral <= 0.0)
     err << "threat_hold_time >= 0, threat_range, threat_horizon, threat_min_lateral > 0 required; ";
   if (emergency_decel < acc_lim_x) err << "emergency_decel must be >= acc_lim_x; ";
+  if (unwedge_depth < 0.0 || unwedge_depth > 0.5) err << "unwedge_depth must be in [0, 0.5]; ";
   if (obstacle_margin < 0.0 || moving_speed_min < 0.0 || prediction_margin_rate < 0.0)
     err << "obstacle_margin, moving_speed_min and prediction_margin_rate must be >= 0; ";
   if (warn_speed_ratio < 0.0 || warn_speed_ratio > 1.0) err << "warn_speed_ratio must be in [0, 1]; ";

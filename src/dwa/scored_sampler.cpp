@@ -38,6 +38,7 @@ void ScoredSampler::configure(const DWAParams& p, int steps) {
   clearance_.brake_decel = p.emergency_decel;
   clearance_.commit_time = p.controller_period;
   clearance_.moving_speed_min = p.moving_speed_min;
+  clearance_.unwedge_depth = p.unwedge_depth;
   clearance_.moving_margin = p.use_terminal_check ? p.obstacle_margin : 0.0;
   clearance_.moving_margin_rate = p.use_terminal_check ? p.prediction_margin_rate : 0.0;
   best_terms_.resize(critics().size());

@@ -31,6 +31,7 @@ DWAParams loadDWAParams(const ros::NodeHandle& nh) {
   ORCHARD_LOAD(p, footprint_length);
   ORCHARD_LOAD(p, footprint_width);
   ORCHARD_LOAD(p, footprint_padding);
+  ORCHARD_LOAD(p, unwedge_depth);
   ORCHARD_LOAD(p, footprint_circle_spacing);
   ORCHARD_LOAD(p, vx_samples);
   ORCHARD_LOAD(p, vth_samples);
@@ -158,7 +159,7 @@ const char* heuristicName(Heuristic h) {
   X(corner_fraction) X(max_corner_cut)
 #define ORCHARD_DWA_CONFIG_FIELDS(X)                                                            \
   X(max_vel_x) X(min_vel_x) X(max_vel_theta) X(acc_lim_x) X(acc_lim_theta) X(target_vel_x)      \
-  X(footprint_length) X(footprint_width) X(footprint_padding) X(footprint_circle_spacing)       \
+  X(footprint_length) X(footprint_width) X(footprint_padding) X(footprint_circle_spacing) X(unwedge_depth)       \
   X(vx_samples) X(vth_samples) X(sim_time) X(sim_granularity) X(controller_period)              \
   X(publish_samples) X(xy_goal_tolerance) X(yaw_goal_tolerance) X(heading_weight)               \
   X(clearance_weight) X(velocity_weight) X(path_distance_weight) X(path_alignment_weight)       \

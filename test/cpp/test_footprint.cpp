@@ -201,9 +201,12 @@ TEST(Footprint, DWAChecksTheShapeItIsGiven) {
     dwa.compute(s.grid, Pose2D(0, 0, 0), 0.0, 0, s.path.data(), s.n(), s.none, r);
     return r.mode == DWAMode::kNoValidCommand && r.reason.find("already in collision") != std::string::npos;
   };
+  // Any lethal cell under the footprint is a collision here (no unwedging: that is DWAWedged.*).
+  DWAParams strict;
+  strict.unwedge_depth = 0.0;
   // A lethal cell at (0.475, 0.025): under the nose, ahead of the 0.6 x 0.5 rectangle.
   s.cells[s.grid.index(49, 40)] = cost::kLethal;
-  ImprovedDWA dwa;
+  ImprovedDWA dwa(strict);
   EXPECT_FALSE(inCollision(dwa)) << r.reason;
   ASSERT_EQ(dwa.setFootprint(noseShape()), "");
   EXPECT_TRUE(inCollision(dwa)) << r.reason;
@@ -221,7 +224,7 @@ TEST(Footprint, DWAChecksTheShapeItIsGiven) {
   // Round robot of radius 0.3: a cell at (0.275, 0.225) is under the rectangle's corner, 0.355 m
   // from the centre.
   s.cells[s.grid.index(45, 44)] = cost::kLethal;
-  ImprovedDWA round;
+  ImprovedDWA round(strict);
   EXPECT_TRUE(inCollision(round));
   ASSERT_EQ(round.setFootprint({}, 0.3), "");
   EXPECT_TRUE(round.footprint().circular);

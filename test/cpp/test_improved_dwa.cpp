@@ -186,12 +186,13 @@ TEST(ImprovedDWA, BadInputIsASafeStopWithAReason) {
   EXPECT_NE(r.reason.find("empty global path"), std::string::npos);
   dwa.compute(GridView(), Pose2D(0, 0, 0), 0.3, 0, s.path.data(), s.n(), s.none, r);
   expectStop("no costmap");
-  // Robot already in collision: a lethal cell under the footprint.
-  s.cells[s.grid.index(42, 40)] = cost::kLethal;
+  // Robot already in collision: a lethal cell under the footprint, at the centre of a covering
+  // circle (deeper than unwedge_depth past contact).
+  s.cells[s.grid.index(43, 42)] = cost::kLethal;
   dwa.compute(s.grid, Pose2D(0, 0, 0), 0.3, 0, s.path.data(), s.n(), s.none, r);
   expectStop("in collision");
   EXPECT_NE(r.reason.find("collision"), std::string::npos);
-  s.cells[s.grid.index(42, 40)] = 0;
+  s.cells[s.grid.index(43, 42)] = 0;
   // NaN obstacles are ignored, not fatal.
   std::vector<Obstacle> nan_obs{Obstacle(std::nan(""), 0, 0, 0, 0.2)};
   dwa.compute(s.grid, Pose2D(0, 0, 0), 0.3, 0, s.path.data(), s.n(), nan_obs, r);
@@ -230,4 +231,46 @@ TEST(ImprovedDWA, NoAdmissibleSampleWithoutExpansionIsAStop) {
   EXPECT_EQ(r.n_admissible, 0);
   EXPECT_EQ(r.n_rejected, r.n_samples);
   EXPECT_EQ(r.v, 0.0);
+}
+
+namespace {
+// A lethal wall along x beside the robot at the origin (heading +x, path along y = 0): the cell
+// row `iy` (centre y = -2 + 0.05 iy + 0.025).
+void wall(Scene& s, int iy) {
+  for (int ix = 0; ix < 80; ++ix) s.cells[s.grid.index(ix, iy)] = cost::kLethal;
+}
+}  // namespace
+
+TEST(DWAWedged, InsideThePaddingTheRobotMovesOutOrAlongNeverDeeper) {
+  // Wall cells at y = -0.275: the right covering circles (y = -0.125, radius 0.16) are 0.01 m
+  // past contact with the cell centres, inside the 0.02 m padding. Every rollout's first pose
+  // is as deep: without unwedging no sample is admissible and the robot would stand there.
+  Scene s;
+  wall(s, 34);
+  ImprovedDWA dwa;
+  ASSERT_GT(dwa.params().unwedge_depth, 0.0);
+  DWAResult r;
+  dwa.compute(s.grid, Pose2D(0, 0, 0), 0.0, 0, s.path.data(), s.n(), s.none, r);
+  EXPECT_NE(r.mode, DWAMode::kNoValidCommand) << r.reason;
+  EXPECT_GT(r.v, 0.0) << r.reason;
+  ASSERT_FALSE(r.trajectory.empty());
+  // Along or away from the wall, never toward it: the chosen rollout keeps y >= the start's.
+  for (const auto& q : r.trajectory) EXPECT_GE(q.y, -1e-3);
+  DWAParams strict;
+  strict.unwedge_depth = 0.0;
+  ImprovedDWA stays(strict);
+  stays.compute(s.grid, Pose2D(0, 0, 0), 0.0, 0, s.path.data(), s.n(), s.none, r);
+  EXPECT_EQ(r.mode, DWAMode::kNoValidCommand);
+  EXPECT_EQ(r.v, 0.0);
+  // Deeper than unwedge_depth (the wall 0.1 m further in): in collision, a stop.
+  Scene deep;
+  wall(deep, 36);
+  dwa.reset();
+  dwa.compute(deep.grid, Pose2D(0, 0, 0), 0.0, 0, deep.path.data(), deep.n(), deep.none, r);
+  EXPECT_EQ(r.mode, DWAMode::kNoValidCommand);
+  EXPECT_NE(r.reason.find("already in collision"), std::string::npos) << r.reason;
+  // The traditional preset keeps the padding for every pose.
+  DWAParams trad;
+  ASSERT_TRUE(DWAParams::preset("traditional", trad));
+  EXPECT_EQ(trad.unwedge_depth, 0.0);
 }

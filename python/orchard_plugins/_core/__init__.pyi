@@ -1166,7 +1166,7 @@ class ObstacleTrackerParams:
     @property
     def rebirth_distance(self) -> float:
         """
-        [m] a birth this close to its predicted position inherits it
+        [m] a birth, or an unmatched cluster of a confirmed track that missed, this close to its prediction is it
         """
     @rebirth_distance.setter
     def rebirth_distance(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -1234,6 +1234,9 @@ class TrackerResult:
         ...
     @property
     def n_points(self) -> int:
+        ...
+    @property
+    def n_restarts(self) -> int:
         ...
     @property
     def n_tentative(self) -> int:
@@ -1716,6 +1719,14 @@ class DWAParams:
         """
     @threat_warn_on.setter
     def threat_warn_on(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def unwedge_depth(self) -> float:
+        """
+        [m] wedged inside the padding (at most this deep), the robot may move while no rollout pose goes deeper (0: off)
+        """
+    @unwedge_depth.setter
+    def unwedge_depth(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def use_conflict_cone(self) -> bool:
