@@ -23,6 +23,14 @@ def _scene(*cells):
     return costs, path
 
 
+def _strict():
+    """A DWA for which any lethal cell under the footprint is a collision (no unwedging: that
+    is test_sim_wedged.py and the gtest DWAWedged.*), so these cases test the shape alone."""
+    p = _core.DWAParams()
+    p.unwedge_depth = 0.0
+    return _core.ImprovedDWA(p)
+
+
 def _in_collision(dwa, costs, path):
     dwa.reset()
     r = dwa.compute(costs, RES, ORIGIN, (0.0, 0.0, 0.0), (0.0, 0.0), path)
@@ -31,7 +39,7 @@ def _in_collision(dwa, costs, path):
 
 def test_round_robot_is_a_circle_not_the_rectangle():
     costs, path = _scene((45, 44))  # (0.275, 0.225): under the 0.6 x 0.5 rectangle's corner
-    dwa = _core.ImprovedDWA()
+    dwa = _strict()
     assert _in_collision(dwa, costs, path)
     dwa.set_footprint(radius=0.3)
     assert dwa.footprint.circular and dwa.footprint.circle_radius == pytest.approx(0.3)
@@ -44,16 +52,16 @@ def test_round_robot_is_a_circle_not_the_rectangle():
 
 def test_non_convex_polygon_notch_and_nose():
     costs, path = _scene((46, 40))  # (0.325, 0.025): in the U's notch
-    u = _core.ImprovedDWA()
+    u = _strict()
     u.set_footprint(U_SHAPE)
     assert not _in_collision(u, costs, path)
-    box = _core.ImprovedDWA(_core.DWAParams())
+    box = _strict()
     p = box.params
     p.footprint_length = p.footprint_width = 0.8
     box.set_params(p)
     assert _in_collision(box, costs, path)
     costs, path = _scene((49, 40))  # (0.475, 0.025): under the nose only
-    nose = _core.ImprovedDWA()
+    nose = _strict()
     assert not _in_collision(nose, costs, path)
     nose.set_footprint(NOSE)
     assert _in_collision(nose, costs, path)
