@@ -13,7 +13,7 @@ ImprovedDWAPlanner:
   footprint_length: 0.60            # [m] rectangle along x, centred on base_link (footprint_from_costmap: false only)
   footprint_width: 0.50             # [m] rectangle along y
   footprint_padding: 0.02           # [m] added on every side
-  unwedge_depth: 0.05               # [m] wedged inside the padding (at most this deep): may move while no pose goes deeper (0: off)
+  unwedge_depth: 0.05               # [m] wedged inside the padding (at most this deep): may take a rollout whose clearance only grows (0: off)
   footprint_circle_spacing: 0.25    # [m] pitch of the covering circles
   # trajectory sampling
   vx_samples: 20                    # linear velocity samples of the window

@@ -10,6 +10,9 @@ namespace {
 // [s] a meeting closer than this keeps the side held for it: flip-flopping mid-pass is worse
 // than a tight pass.
 constexpr double kSideSwitchTime = 4.0;
+// [m] neither side fitting, the other side is taken once it is short by this much less than the
+// held one (the person's lateral estimate moved 0.1 m across).
+constexpr double kSideHysteresis = 0.2;
 // Closer than `clearance` to a lethal cell of the local costmap; a point beyond the costmap is
 // not (nothing is known there, and the shift is checked again as the costmap rolls over it).
 bool tooClose(const DistanceField& field, double x, double y, double clearance) {
@@ -158,7 +161,6 @@ const LaneChoice::Decision& LaneChoice::update(const GlobalPath& path, double s_
   // of bearing noise at 6 m). While the meeting is still kSideSwitchTime off, the other side
   // is taken once it is short by kSideHysteresis less (the estimate moved 0.1 m across): the
   // choice follows the estimate as it firms up, without flip-flopping on its noise.
-  constexpr double kSideHysteresis = 0.2;  // [m]
   const double short_r = std::max(0.0, -need_right - room_r), short_l = std::max(0.0, need_left - room_l);
   const double short_held = side_ < 0 ? short_r : short_l, short_other = side_ < 0 ? short_l : short_r;
   const bool other_better = !fits_held && (fits_other || short_other + kSideHysteresis < short_held);

@@ -316,7 +316,7 @@ void defineLocalPlanner(py::module& m) {
       .def_readwrite("footprint_length", &DWAParams::footprint_length, "[m] rectangle along x, centred on base_link")
       .def_readwrite("footprint_width", &DWAParams::footprint_width, "[m] rectangle along y")
       .def_readwrite("footprint_padding", &DWAParams::footprint_padding, "[m] added on every side")
-      .def_readwrite("unwedge_depth", &DWAParams::unwedge_depth, "[m] wedged inside the padding (at most this deep), the robot may move while no rollout pose goes deeper (0: off)")
+      .def_readwrite("unwedge_depth", &DWAParams::unwedge_depth, "[m] wedged inside the padding (at most this deep), the robot may take a rollout whose clearance only grows (0: off)")
       .def_readwrite("footprint_circle_spacing", &DWAParams::footprint_circle_spacing, "[m] pitch of the covering circles")
       .def_readwrite("vx_samples", &DWAParams::vx_samples, "linear velocity samples of the window")
       .def_readwrite("vth_samples", &DWAParams::vth_samples, "angular velocity samples of the window")

@@ -17,20 +17,21 @@ void ClearanceCritic::prepare(const CriticContext& ctx) {
   cos_cone_ = std::cos(conflict_angle);
   // Wedged beside a trunk (a swerve or a step aside for a person ended inside the padding; the
   // robot cannot reverse): every rollout starts inside the padding and would be rejected, and
-  // the robot would stand there for good. It may move while no pose goes deeper than it starts
-  // (1 mm of slack for the interpolation); deeper than unwedge_depth it is in collision.
-  fp_padding_ = fp_ ? fp_->padding : 0.0;
-  static_floor_ = fp_padding_;
+  // the robot would stand there for good. It may take a rollout whose clearance only grows from
+  // where it starts (1 mm of slack for the interpolation; the ratchet is in score()); deeper
+  // than unwedge_depth it is in collision.
+  const double padding = fp_ ? fp_->padding : 0.0;
+  static_floor_ = padding;
   wedge_cells_.clear();
   if (unwedge_depth > 0.0 && d_ && fp_) {
     const TrajPose start = toTrajPose(ctx.robot);
     const double c0 = staticClearance(start);
-    if (c0 < fp_padding_ && c0 >= -unwedge_depth) {
+    if (c0 < padding && c0 >= -unwedge_depth) {
       static_floor_ = c0 - 1e-3;
       // The covering circles cannot resolve the last centimetres (a turn swings the far end of
       // the side against a round trunk while the circles' clearance holds): the lethal cells
       // the robot is wedged against are also watched with the exact footprint (below).
-      const double res = 1.0 / inv_res_, near = fp_padding_ + 2.0 * res;
+      const double res = 1.0 / inv_res_, near = padding + 2.0 * res;
       const int r = static_cast<int>(std::ceil((fp_->circumradius + near) * inv_res_));
       const int cx = static_cast<int>((start.x - ox_) * inv_res_), cy = static_cast<int>((start.y - oy_) * inv_res_);
       wedge_d0_ = 1e9;

@@ -36,8 +36,8 @@ class ClearanceCritic : public TrajectoryCritic {
   double moving_margin = 0.0;        ///< [m] added to a moving track's radius
   double moving_margin_rate = 0.0;   ///< [m/s] and this much per second of prediction
   /// [m] wedged: a robot whose footprint is already inside its padding of a lethal cell (at most
-  /// this deep past contact) may move as long as no pose of a rollout goes deeper than it
-  /// starts; 0: every pose must keep the padding (the robot stays where it is).
+  /// this deep past contact) may take a rollout whose clearance only grows; 0: every pose must
+  /// keep the padding (the robot stays where it is).
   double unwedge_depth = 0.0;
   /// [m] with the conflict cone: a rollout shorter than this is continued (same speed and turn
   /// rate) to this arc length for the static cost, so a slow rollout that stops short of a trunk
@@ -52,8 +52,6 @@ class ClearanceCritic : public TrajectoryCritic {
   double score(const Trajectory& traj, const CriticContext& ctx) override;
   /// Smallest footprint clearance [m] of the last scored trajectory (static and dynamic).
   double lastMinClearance() const { return last_min_clearance_; }
-  /// The robot starts this cycle inside its padding and may move out (unwedge_depth).
-  bool wedged() const { return static_floor_ < fp_padding_; }
   /// [m] footprint clearance of one pose against the static field (negative = collision).
   double staticClearance(const TrajPose& p, int* circle = nullptr) const;
 
@@ -80,7 +78,6 @@ class ClearanceCritic : public TrajectoryCritic {
   /// Poses with less static clearance than this are inadmissible: the padding, or (wedged) just
   /// below the robot's own clearance at the start of the cycle.
   double static_floor_ = 0.0;
-  double fp_padding_ = 0.0;
   /// Wedged: the lethal cell centres the footprint starts within its padding (plus one cell) of,
   /// and the exact footprint distance to the nearest of them at the start.
   std::vector<std::pair<double, double>> wedge_cells_;

@@ -25,8 +25,8 @@ struct DWAParams {
   double footprint_padding = 0.02;  ///< [m] clearance every rollout pose must keep
   double footprint_circle_spacing = 0.25;  ///< [m] pitch of the covering circles
   /// [m] a robot already inside footprint_padding of a lethal cell, at most this deep past
-  /// contact, may move while no rollout pose goes deeper than it starts (0: it stays; the
-  /// traditional preset)
+  /// contact, may take a rollout whose clearance only grows (0: it stays; the traditional
+  /// preset)
   double unwedge_depth = 0.05;
 
   // --- trajectory sampling ---

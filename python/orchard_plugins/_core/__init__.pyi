@@ -1723,7 +1723,7 @@ class DWAParams:
     @property
     def unwedge_depth(self) -> float:
         """
-        [m] wedged inside the padding (at most this deep), the robot may move while no rollout pose goes deeper (0: off)
+        [m] wedged inside the padding (at most this deep), the robot may take a rollout whose clearance only grows (0: off)
         """
     @unwedge_depth.setter
     def unwedge_depth(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
