@@ -125,3 +125,4 @@ ImprovedDWAPlanner:
     standing_time: 1.0              # [s] ... for this long is standing again
     rebirth_time: 2.0               # [s] how long a lost moving track is remembered (0: off)
     rebirth_distance: 0.6           # [m] a birth, or an unmatched cluster of a confirmed track that missed, this close to its prediction is it
+    use_restart: true               # a confirmed track that missed restarts from an unmatched cluster within rebirth_distance (preset traditional: false)

@@ -58,6 +58,16 @@ std::string ObstacleTrackerParams::validate() const {
   return err.str();
 }
 
+bool ObstacleTrackerParams::preset(const std::string& name, ObstacleTrackerParams& out) {
+  out = ObstacleTrackerParams();
+  if (name.empty() || name == "improved") return true;
+  if (name == "traditional") {
+    out.use_restart = false;
+    return true;
+  }
+  return false;
+}
+
 ObstacleTracker::ObstacleTracker(const ObstacleTrackerParams& params) : params_(params) {}
 
 std::string ObstacleTracker::setParams(const ObstacleTrackerParams& params) {
@@ -338,7 +348,7 @@ TrackerResult ObstacleTracker::updateFrom(const float* ranges, int n, double ang
   // the id, age and standing state stay, and the speed test waits moving_min_age again (the
   // restarted velocity is a young track's, mostly noise for a bin whose centre jumped).
   const double sv0 = params_.initial_velocity_sigma;
-  for (std::size_t ci = 0; ci < clusters_.size(); ++ci) {
+  for (std::size_t ci = 0; params_.use_restart && ci < clusters_.size(); ++ci) {
     if (c_used[ci]) continue;
     std::size_t best_t = tracks_.size();
     double best_d = params_.rebirth_distance;

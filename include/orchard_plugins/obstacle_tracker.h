@@ -93,6 +93,13 @@ struct ObstacleTrackerParams {
   // under its own id. ---
   double rebirth_time = 2.0;             ///< [s] how long a lost moving track is remembered (0: off)
   double rebirth_distance = 0.6;         ///< [m] a birth, or an unmatched cluster of a confirmed track that missed, this close to its prediction is it
+  /// The restart of a confirmed track that missed (above); off in the traditional preset,
+  /// whose tracker stays the one the paper's baseline was measured with.
+  bool use_restart = true;
+
+  /// `out` = the defaults of preset `name` ("improved" or empty: the defaults; "traditional":
+  /// use_restart off); false for an unknown name.
+  static bool preset(const std::string& name, ObstacleTrackerParams& out);
 
   /// Empty string when consistent, otherwise what is wrong.
   std::string validate() const;

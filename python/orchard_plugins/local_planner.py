@@ -171,12 +171,18 @@ def beam_poses(first, last, n: int) -> np.ndarray:
 class ObstacleTracker:
     """Laser scans -> constant-velocity obstacle tracks (``Obstacle`` objects, map frame).
 
-    Keyword arguments are ObstacleTrackerParams fields (``TRACKER_PARAM_NAMES``).
+    ``preset`` is the local planner's (``"traditional"``: the tracker the paper's baseline was
+    measured with, without the restart of a track that left its gate); keyword arguments are
+    ObstacleTrackerParams fields (``TRACKER_PARAM_NAMES``) on top of it.
     Thread-safe like ImprovedDWA (one lock per tracker; separate trackers run in parallel).
     """
 
-    def __init__(self, **params):
-        p = _fill(_core.ObstacleTrackerParams(), TRACKER_PARAM_NAMES, params, "ObstacleTracker")
+    def __init__(self, preset=None, **params):
+        if preset is None:
+            preset = "improved"
+        if not isinstance(preset, str):
+            raise TypeError(f"preset must be a string, got {type(preset).__name__}")
+        p = _fill(_core.ObstacleTrackerParams.preset(preset), TRACKER_PARAM_NAMES, params, "ObstacleTracker")
         err = p.validate()
         if err:
             raise ValueError(f"invalid ObstacleTracker parameters: {err}")

@@ -244,7 +244,17 @@ void defineLocalPlanner(py::module& m) {
       .def_readwrite("standing_time", &ObstacleTrackerParams::standing_time, "[s] ... for this long is standing again")
       .def_readwrite("rebirth_time", &ObstacleTrackerParams::rebirth_time, "[s] how long a lost moving track is remembered (0: off)")
       .def_readwrite("rebirth_distance", &ObstacleTrackerParams::rebirth_distance, "[m] a birth, or an unmatched cluster of a confirmed track that missed, this close to its prediction is it")
-      .def("validate", &ObstacleTrackerParams::validate);
+      .def_readwrite("use_restart", &ObstacleTrackerParams::use_restart, "a confirmed track that missed restarts from an unmatched cluster within rebirth_distance (off: traditional)")
+      .def("validate", &ObstacleTrackerParams::validate)
+      .def_static(
+          "preset",
+          [](const std::string& name) {
+            ObstacleTrackerParams p;
+            if (!ObstacleTrackerParams::preset(name, p))
+              throw py::value_error("unknown preset '" + name + "' (known: improved, traditional)");
+            return p;
+          },
+          py::arg("name"));
   py::class_<TrackerResult>(m, "TrackerResult", "Result of one tracker update")
       .def_property_readonly("status", [](const TrackerResult& r) { return trackerStatusName(r.status); })
       .def_readonly("reason", &TrackerResult::reason)

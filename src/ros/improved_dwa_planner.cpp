@@ -59,7 +59,9 @@ void ImprovedDWAPlanner::initialize(std::string name, tf2_ros::Buffer* tf,
 
   // Obstacle tracker: one per laser topic; in the map frame when a map is given (mapped trunks
   // are then dropped from the scans), else in the local costmap's frame.
-  tracker_params_ = ros_params::loadTrackerParams(ros::NodeHandle(nh, "tracker"));
+  std::string preset = "improved";
+  nh.param("preset", preset, preset);
+  tracker_params_ = ros_params::loadTrackerParams(ros::NodeHandle(nh, "tracker"), preset);
   std::vector<std::string> topics{"scan"};
   nh.param("laser_topics", topics, topics);
   std::string map_topic = "map";

@@ -97,8 +97,9 @@ DWAParams loadDWAParams(const ros::NodeHandle& nh) {
   return p;
 }
 
-ObstacleTrackerParams loadTrackerParams(const ros::NodeHandle& nh) {
+ObstacleTrackerParams loadTrackerParams(const ros::NodeHandle& nh, const std::string& preset) {
   ObstacleTrackerParams p;
+  if (!ObstacleTrackerParams::preset(preset, p)) p = ObstacleTrackerParams();  // loadDWAParams reports it
   ORCHARD_LOAD(p, range_min);
   ORCHARD_LOAD(p, range_max);
   ORCHARD_LOAD(p, static_margin);
@@ -128,6 +129,7 @@ ObstacleTrackerParams loadTrackerParams(const ros::NodeHandle& nh) {
   ORCHARD_LOAD(p, standing_time);
   ORCHARD_LOAD(p, rebirth_time);
   ORCHARD_LOAD(p, rebirth_distance);
+  ORCHARD_LOAD(p, use_restart);
   return p;
 }
 

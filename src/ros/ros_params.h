@@ -19,8 +19,9 @@ namespace ros_params {
 
 /// DWAParams from `nh`: `preset` ("improved" or "traditional") first, then every field set.
 DWAParams loadDWAParams(const ros::NodeHandle& nh);
-/// ObstacleTrackerParams from `nh` (the local planner passes its `tracker/` namespace).
-ObstacleTrackerParams loadTrackerParams(const ros::NodeHandle& nh);
+/// ObstacleTrackerParams from `nh` (the local planner passes its `tracker/` namespace) on top of
+/// the local planner's `preset`.
+ObstacleTrackerParams loadTrackerParams(const ros::NodeHandle& nh, const std::string& preset);
 
 /// A* heuristic from its ROS / dynamic_reconfigure name ("octile", "euclidean", "zero" or
 /// "dijkstra"); false (and `out` unchanged) for another name.

@@ -443,21 +443,24 @@ TEST(ObstacleTracker, RebirthAWalkerLostForASecondIsMovingWhenFoundAgain) {
   }
 }
 
+// A person walking toward the sensor in stretches of 1.5 s at 0.45 m/s with 4 s pauses.
+static double stopAndGoWalkerX(double t) {
+  double x = 9.0, tt = t;
+  for (int k = 0; k < 4 && tt > 0.0; ++k) {
+    const double go = std::min(tt, 1.5);
+    x -= 0.45 * go;
+    tt -= 1.5 + 4.0;
+  }
+  return x;
+}
+
 TEST(ObstacleTracker, AStopAndGoWalkerKeepsItsIdThroughEveryStart) {
-  // A person walks toward the sensor in stretches of 1.5 s at 0.45 m/s with 4 s pauses. Standing,
-  // the filter becomes sure of where they are; each start then leaves its gate within a few
-  // scans. The track must go on with the same id (the lane choice judges by id how far a person
-  // has come), move again within 1.5 s of each start and not be doubled by a second track.
+  // Standing, the filter becomes sure of where the walker is; each start then leaves its gate
+  // within a few scans. The track must go on with the same id (the lane choice judges by id how
+  // far a person has come), move again within 1.5 s of each start and not be doubled by a
+  // second track.
   Orchard o;
-  auto walker_x = [](double t) {
-    double x = 9.0, tt = t;
-    for (int k = 0; k < 4 && tt > 0.0; ++k) {
-      const double go = std::min(tt, 1.5);
-      x -= 0.45 * go;
-      tt -= 1.5 + 4.0;
-    }
-    return x;
-  };
+  const auto walker_x = stopAndGoWalkerX;
   for (int seed = 0; seed < 5; ++seed) {
     ObstacleTracker tracker;
     std::mt19937 rng(600 + seed);
@@ -481,6 +484,42 @@ TEST(ObstacleTracker, AStopAndGoWalkerKeepsItsIdThroughEveryStart) {
     EXPECT_EQ(ids, 0) << "seed " << seed << ": reports of the walker under another id";
     for (int k = 0; k < 3; ++k) EXPECT_TRUE(moving_after_start[k]) << "seed " << seed << " start " << k + 1;
   }
+}
+
+TEST(ObstacleTracker, TheTraditionalPresetsTrackerDoesNotRestart) {
+  // The paper's baseline keeps the tracker it was measured with: no restart of a track that left
+  // its gate (use_restart off), so the stop-and-go walker's starts are new tracks there, and
+  // restarts happen with the improved preset.
+  ObstacleTrackerParams trad, improved;
+  ASSERT_TRUE(ObstacleTrackerParams::preset("traditional", trad));
+  ASSERT_TRUE(ObstacleTrackerParams::preset("improved", improved));
+  EXPECT_FALSE(trad.use_restart);
+  EXPECT_TRUE(improved.use_restart);
+  ObstacleTrackerParams unknown;
+  EXPECT_FALSE(ObstacleTrackerParams::preset("fast", unknown));
+  Orchard o;
+  int restarts[2] = {0, 0}, ids[2] = {0, 0};
+  for (int k = 0; k < 2; ++k) {
+    for (int seed = 0; seed < 3; ++seed) {
+      ObstacleTracker tracker(k == 0 ? trad : improved);
+      std::mt19937 rng(600 + seed);
+      int first_id = -1;
+      drive(tracker, o, rng, 0.0, 20.0, [](double) { return Pose2D(0.0, 0.0, 0.0); },
+            [&](double t) { return std::vector<Disc>{{stopAndGoWalkerX(t), 0.1, 0.25}}; },
+            [&](double t, const TrackerResult& res) {
+              restarts[k] += res.n_restarts;
+              for (const Obstacle& tr : res.tracks) {
+                if (std::hypot(tr.x - stopAndGoWalkerX(t), tr.y - 0.1) > 0.6) continue;
+                if (first_id < 0) first_id = tr.id;
+                if (tr.id != first_id) ++ids[k];
+              }
+            });
+    }
+  }
+  EXPECT_EQ(restarts[0], 0);
+  EXPECT_GT(ids[0], 0) << "without the restart the walker's starts are new tracks";
+  EXPECT_GT(restarts[1], 0);
+  EXPECT_EQ(ids[1], 0);
 }
 
 TEST(ObstacleTracker, RebirthParametersAreValidated) {

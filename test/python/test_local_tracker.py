@@ -203,3 +203,24 @@ def test_beam_poses_take_the_shorter_arc_and_check_their_input():
     assert beam_poses((0, 0, 0), (1, 1, 1), 0).shape == (0, 3)
     with pytest.raises(ValueError):
         beam_poses((0, 0), (1, 1, 1), 3)
+
+
+def test_the_tracker_takes_the_local_planners_preset():
+    """The traditional preset keeps the tracker the paper's baseline was measured with (no
+    restart of a track that left its gate), in the simulator's planners and the nav node's."""
+    from orchard_plugins.ros.nav_core import NavCore, costmap_spec_from_params
+    from orchard_plugins.sim.planners import DefaultPlanners
+
+    assert ObstacleTracker().params.use_restart
+    assert not ObstacleTracker("traditional").params.use_restart
+    assert ObstacleTracker("traditional", use_restart=True).params.use_restart  # keywords on top
+    with pytest.raises(ValueError, match="unknown preset"):
+        ObstacleTracker("fast")
+    with pytest.raises(TypeError):
+        ObstacleTracker(3)
+    assert not DefaultPlanners({"local": {"preset": "traditional"}}).tracker.params.use_restart
+    assert DefaultPlanners({"local": {}}).tracker.params.use_restart
+    for dwa, restart in (({"preset": "traditional"}, False), ({}, True)):
+        nav = NavCore(np.zeros((40, 40), np.uint8), 0.05, (0.0, 0.0), costmap_spec_from_params({}, {}),
+                      (0.3, 0.25), {}, dwa)
+        assert nav.tracker.params.use_restart is restart

@@ -983,6 +983,9 @@ class ObstacleTrackerParams:
     """
     Obstacle tracker parameters
     """
+    @staticmethod
+    def preset(name: str) -> ObstacleTrackerParams:
+        ...
     def __init__(self) -> None:
         ...
     def validate(self) -> str:
@@ -1210,6 +1213,14 @@ class ObstacleTrackerParams:
         """
     @static_margin.setter
     def static_margin(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def use_restart(self) -> bool:
+        """
+        a confirmed track that missed restarts from an unmatched cluster within rebirth_distance (off: traditional)
+        """
+    @use_restart.setter
+    def use_restart(self, arg0: bool) -> None:
         ...
     @property
     def use_standing_test(self) -> bool:

@@ -242,7 +242,7 @@ class NavCore:
         ap, a, dp, d, t = split_planner_params(astar_params, dwa_params)
         self.astar = gp.ImprovedAStar(ap, **a)
         self.dwa = lp.ImprovedDWA(dp, **d)
-        self.tracker = lp.ObstacleTracker(**t)
+        self.tracker = lp.ObstacleTracker(dp, **t)
         # standing tracks' discs in the costmaps (the simulator's rule: on unless traditional)
         self.track_layer = standing_track_layer_on(costmap, {"local": {"preset": dp}})
         self.static_costmap = self.costmaps.static_costmap

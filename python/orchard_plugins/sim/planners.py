@@ -69,7 +69,7 @@ class DefaultPlanners:
     costmap, ImprovedDWA on the rolling local costmap, ObstacleTracker on the scans.
 
     ``planner_params = {"global": {...}, "local": {...}, "tracker": {...}}``; a ``preset`` key
-    inside "global"/"local" is passed as the preset argument.
+    inside "global"/"local" is passed as the preset argument (the local one also to the tracker).
     """
 
     def __init__(self, planner_params=None):
@@ -80,8 +80,9 @@ class DefaultPlanners:
         tr = dict(pp.get("tracker") or {})
         self._op = op
         self.global_planner = op.ImprovedAStar(g.pop("preset", None), **g)
-        self.local_planner = op.ImprovedDWA(loc.pop("preset", None), **loc)
-        self.tracker = op.ObstacleTracker(**tr)
+        preset = loc.pop("preset", None)
+        self.local_planner = op.ImprovedDWA(preset, **loc)
+        self.tracker = op.ObstacleTracker(preset, **tr)  # the tracker is the local planner's
         self._Obstacle = op.Obstacle
         self._PlanningError = op.PlanningError
 
