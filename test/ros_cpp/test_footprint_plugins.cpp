@@ -137,6 +137,10 @@ TEST_F(FootprintPluginTest, RoundRobotAStarKeepsOffInscribedCells) {
 }
 
 TEST_F(FootprintPluginTest, RoundRobotDWAUsesTheCostmapCircle) {
+  // The shape is under test, not unwedging: a cell a few centimetres inside the footprint is a
+  // collision only without unwedge_depth (which forgives up to 0.05 m by default).
+  ros::NodeHandle("~/dwa_round").setParam("unwedge_depth", 0.0);
+  ros::NodeHandle("~/dwa_round_override").setParam("unwedge_depth", 0.0);
   std::unique_ptr<ImprovedDWAPlanner> p(new ImprovedDWAPlanner());
   p->initialize("dwa_round", tf_.get(), round_.get());
   const orchard_plugins::Footprint f = p->footprint();
