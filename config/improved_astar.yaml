@@ -14,6 +14,8 @@ ImprovedAStarPlanner:
   allow_unknown: true     # unknown cells are traversable
   allow_inscribed: false  # cells of cost INSCRIBED (253) may be on a path (search and smoothing)
   default_tolerance: 0.0  # [m] plan to the nearest free cell within this of a blocked goal
+  keep_side: 0            # side of the start-goal line a detour takes: 1 left, -1 right, 0 either (a one-sided weeding tool)
+  keep_side_weight: 5.0   # [1/m] cost per metre of a step on the other side, per metre of offset (capped at 1 m)
   escape_start: true      # a start inside the inflated (not lethal) zone is left outward
   heuristic: octile       # octile | euclidean | zero
   lethal_cost: 254        # [cost] cells at or above this are obstacles

@@ -60,6 +60,8 @@ std::string AStarParams::validate() const {
   finite_ge("r_safe", r_safe, 0.0);
   finite_ge("inscribed_radius", inscribed_radius, 0.0);
   finite_ge("default_tolerance", default_tolerance, 0.0);
+  finite_ge("keep_side_weight", keep_side_weight, 0.0);
+  if (keep_side < -1 || keep_side > 1) e << "keep_side must be -1 (right), 0 (either) or 1 (left); ";
   finite_ge("path_check_clearance", path_check_clearance, 0.0);
   finite_ge("resample_step", resample_step, 0.0);
   finite_ge("max_corner_cut", max_corner_cut, 0.0);
@@ -157,6 +159,12 @@ inline double ImprovedAStar::heuristic(int x, int y) const {
   return 0.0;
 }
 
+double ImprovedAStar::SideLine::wrongOffset(int x, int y) const {
+  const double e = (ux * (y - oy) - uy * (x - ox)) * res;  // > 0: left of the way from start to goal
+  const double wrong = -side * e;
+  return wrong > 0.0 ? std::min(wrong, 1.0) : 0.0;
+}
+
 bool ImprovedAStar::pickToleranceGoal(const Pose2D& goal, bool require_closed, std::int32_t& out) const {
   const double tol = params_.default_tolerance;
   if (!(tol > 0.0)) return false;
@@ -176,11 +184,14 @@ bool ImprovedAStar::pickToleranceGoal(const Pose2D& goal, bool require_closed, s
       double wx, wy;
       grid_.cellToWorld(x, y, wx, wy);
       const double d = std::hypot(wx - goal.x, wy - goal.y);
-      if (d > tol || d >= best) continue;  // strict: the lowest index wins a tie (row-major scan)
+      if (d > tol) continue;
+      // keep_side: a cell on the other side counts its offset twice (nearest on the kept side).
+      const double score = side_.on ? d + side_.wrongOffset(x, y) : d;
+      if (score >= best) continue;  // strict: the lowest index wins a tie (row-major scan)
       const std::size_t idx = grid_.index(x, y);
       if (!traversable(idx)) continue;
       if (require_closed && !(state_[idx] & kClosed)) continue;
-      best = d;
+      best = score;
       best_idx = static_cast<std::int32_t>(idx);
     }
   }
@@ -199,6 +210,8 @@ void ImprovedAStar::search(PlanResult& r, std::int32_t s_idx, std::int32_t g_idx
   const double alpha = params_.alpha;
   const float r_safe = static_cast<float>(params_.r_safe);
   const bool penalty = l3 > 0.0 && params_.r_safe > 0.0;
+  const bool keep = side_.on;
+  const double keep_w = params_.keep_side_weight;
   const float* d = df_.data().data();
   double* g = g_.get();
   std::uint8_t* st = state_.get();
@@ -274,6 +287,7 @@ void ImprovedAStar::search(PlanResult& r, std::int32_t s_idx, std::int32_t g_idx
         const float dn = d[ni];
         if (dn < r_safe) c += l3 * std::exp(alpha * (r_safe - dn));  // eq. 6
       }
+      if (keep) c += keep_w * side_.wrongOffset(cx + kDx[k], cy + kDy[k]);
       const double ng = gc + step[k] * c;
       if (ns & kSeen) {
         if (ng >= g[ni]) continue;
@@ -334,6 +348,20 @@ PlanResult ImprovedAStar::plan(const GridView& grid, const Pose2D& start, const 
 
   const auto ts = Clock::now();
   grid_ = grid;
+  side_ = SideLine();
+  {
+    const double lx = goal.x - start.x, ly = goal.y - start.y, len = std::hypot(lx, ly);
+    if (params_.keep_side != 0 && params_.keep_side_weight > 0.0 && len > grid.resolution) {
+      side_.on = true;
+      side_.side = params_.keep_side;
+      side_.res = grid.resolution;
+      side_.ux = lx / len;
+      side_.uy = ly / len;
+      // The line through the start in cell units (a cell's centre is at index + 0.5).
+      side_.ox = (start.x - grid.origin_x) / grid.resolution - 0.5;
+      side_.oy = (start.y - grid.origin_y) / grid.resolution - 0.5;
+    }
+  }
   // costmap_2d's INSCRIBED (253): the robot's inscribed circle touches an obstacle there. Not on a
   // path (search and smoothing) unless allow_inscribed; then only lethal_cost and the distance.
   block_ = static_cast<std::uint8_t>(params_.allow_inscribed ? params_.lethal_cost

@@ -47,6 +47,17 @@ struct AStarParams {
                                   ///< smoothing); false: no pose on a cell >= 253 (but a start there
                                   ///< is left by the escape chain)
   double default_tolerance = 0.0; ///< [m] move_base's: plan to the nearest reachable free cell within it
+  /// Side of the straight start-goal line a detour should take: +1 left, -1 right (REP 103: y to
+  /// the left of the way forward), 0 either (the cheaper). A weeding tool on one side weeds the
+  /// row beside an object only when the robot passes it on the tool's side; where the footprint
+  /// does not fit there, the other side is still taken (the preference is a cost, not a rule).
+  int keep_side = 0;
+  /// [1/m] its weight: a step at lateral offset e on the other side costs keep_side_weight *
+  /// min(e, 1 m) more per metre, so a 0.6 m detour there costs 0.6 * weight more per metre; the
+  /// default 5 outweighs the clearance penalty of any gap the footprint fits through (at most
+  /// l3 * exp(alpha * (r_safe - inscribed_radius)) = 2 per metre). A goal within default_tolerance
+  /// prefers free cells on the kept side in the same way.
+  double keep_side_weight = 5.0;
   bool escape_start = true;       ///< a start cell that is not traversable but not lethal (inscribed,
                                   ///< d < inscribed_radius) is left along non-decreasing clearance
   Heuristic heuristic = Heuristic::kOctile;  ///< h of eq. 5
@@ -169,6 +180,16 @@ class ImprovedAStar {
   // Per-call context.
   GridView grid_;
   int gx_ = 0, gy_ = 0;
+  /// keep_side: the start-goal line in cells (unit direction u, a point o on it, both in cell
+  /// coordinates of cell centres) and which side is kept.
+  struct SideLine {
+    bool on = false;
+    int side = 0;
+    double ox = 0.0, oy = 0.0, ux = 1.0, uy = 0.0, res = 1.0;
+    /// [m] lateral offset of cell (x, y) on the side not kept, capped at 1 m; 0 on the kept side.
+    double wrongOffset(int x, int y) const;
+  };
+  SideLine side_;
   std::uint8_t block_ = cost::kInscribed;
   CallMutex call_mutex_;
 };

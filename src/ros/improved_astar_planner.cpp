@@ -44,6 +44,8 @@ AStarParams loadParams(const ros::NodeHandle& nh) {
   loadParam(nh, "allow_unknown", p.allow_unknown);
   loadParam(nh, "allow_inscribed", p.allow_inscribed);
   loadParam(nh, "default_tolerance", p.default_tolerance);
+  loadParam(nh, "keep_side", p.keep_side);
+  loadParam(nh, "keep_side_weight", p.keep_side_weight);
   loadParam(nh, "path_check_clearance", p.path_check_clearance);
   loadParam(nh, "escape_start", p.escape_start);
   std::string h = heuristicName(p.heuristic);

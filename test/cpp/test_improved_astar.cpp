@@ -337,3 +337,69 @@ TEST(ImprovedAStar, NoPoseOnInscribedCellsUnlessAllowed) {
   EXPECT_GT(k, 0u);
   EXPECT_EQ(m.posesAtOrAbove(std::vector<Pose2D>(re.poses.begin() + static_cast<long>(k), re.poses.end()), cost::kInscribed), 0);
 }
+
+namespace {
+// An alley 8 x 2 m (0.05 m cells) between two lethal walls, with a disc of radius 0.2 m at
+// (4.0, object_y): a bin a little off the centre line y = 1.
+std::vector<std::uint8_t> alleyWithObject(double object_y, int& w, int& h) {
+  w = 160;
+  h = 41;
+  std::vector<std::uint8_t> c(static_cast<std::size_t>(w * h), 0);
+  for (int x = 0; x < w; ++x) c[x] = c[static_cast<std::size_t>((h - 1) * w + x)] = cost::kLethal;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      if (std::hypot((x + 0.5) * 0.05 - 4.0, (y + 0.5) * 0.05 - object_y) <= 0.2)
+        c[static_cast<std::size_t>(y * w + x)] = cost::kLethal;
+  return c;
+}
+// y of the path where it passes x = 4.
+double yBesideTheObject(const PlanResult& r) {
+  double best = 1e9, y = std::numeric_limits<double>::quiet_NaN();
+  for (const Pose2D& p : r.poses)
+    if (std::abs(p.x - 4.0) < best) best = std::abs(p.x - 4.0), y = p.y;
+  return y;
+}
+}  // namespace
+
+TEST(ImprovedAStar, KeepSideTakesTheDetourOnTheKeptSideWhereTheFootprintFits) {
+  int w, h;
+  // The object 0.05 m right of the centre line: the left gap (0.85 m) is the wider one, the
+  // right (0.7 m) still fits the 0.33 m inscribed radius on both sides.
+  const auto c = alleyWithObject(0.95, w, h);
+  const GridView g(c.data(), w, h, 0.05, 0, 0);
+  const Pose2D start(0.5, 1.0, 0.0), goal(7.5, 1.0, 0.0);
+  auto plan = [&](int side, const GridView& grid, const Pose2D& to, double tol = 0.0) {
+    AStarParams p;
+    p.keep_side = side;
+    p.default_tolerance = tol;
+    ImprovedAStar a(p);
+    return a.plan(grid, start, to);
+  };
+  const auto either = plan(0, g, goal), right = plan(-1, g, goal), left = plan(1, g, goal);
+  ASSERT_TRUE(either.ok() && right.ok() && left.ok()) << either.message << right.message << left.message;
+  EXPECT_GT(yBesideTheObject(either), 1.15);  // the cheaper side: the wider gap
+  EXPECT_LT(yBesideTheObject(right), 0.75);   // kept right although the gap is narrower
+  EXPECT_GT(yBesideTheObject(left), 1.15);
+  EXPECT_GE(right.min_clearance, 0.33 - 1e-6);
+  // Where the kept side is too narrow for the footprint (object 0.3 m right: 0.45 m gap), the
+  // other side is taken: a preference, not a rule.
+  const auto c2 = alleyWithObject(0.7, w, h);
+  const auto narrow = plan(-1, GridView(c2.data(), w, h, 0.05, 0, 0), goal);
+  ASSERT_TRUE(narrow.ok()) << narrow.message;
+  EXPECT_GT(yBesideTheObject(narrow), 0.9);
+  // A goal on the object moved within the tolerance: to the kept side.
+  const Pose2D on_object(4.0, 0.95, 0.0);
+  const auto tol_right = plan(-1, g, on_object, 0.7), tol_left = plan(1, g, on_object, 0.7);
+  ASSERT_TRUE(tol_right.ok() && tol_left.ok()) << tol_right.message << tol_left.message;
+  EXPECT_TRUE(tol_right.goal_adjusted);
+  EXPECT_LT(tol_right.poses.back().y, 0.75);
+  EXPECT_GT(tol_left.poses.back().y, 1.15);
+  // Off by default, and checked.
+  EXPECT_EQ(AStarParams().keep_side, 0);
+  AStarParams bad;
+  bad.keep_side = 2;
+  EXPECT_NE(bad.validate().find("keep_side"), std::string::npos);
+  bad.keep_side = -1;
+  bad.keep_side_weight = -1.0;
+  EXPECT_NE(bad.validate().find("keep_side_weight"), std::string::npos);
+}

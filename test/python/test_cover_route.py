@@ -178,3 +178,17 @@ def test_unreachable_strip_beside_an_object():
     assert 0.2 <= near[0] <= 0.6 and near[1:] == [0.0, 0.0]
     assert lost([[10.0, 3.0, 0.2]]) == [0.0, 0.0, 0.0]
     assert lost(np.zeros((0, 3))) == [0.0, 0.0, 0.0]
+
+
+def test_a_job_keeps_detours_on_the_tool_side():
+    """A one-sided tool weeds the row beside an object only when the robot passes the object on
+    the tool's side: the job's global planner keeps that side (REP 103: +1 left, -1 right)."""
+    from types import SimpleNamespace
+
+    from orchard_plugins.cover.execute import JOB_PLANNER_PARAMS, job_planner_params
+
+    for side, keep in (("right", -1), ("left", 1), ("both", 0)):
+        pp = job_planner_params(SimpleNamespace(tool=SimpleNamespace(side=side)))
+        assert pp["global"]["keep_side"] == keep
+        assert pp["global"]["default_tolerance"] == JOB_PLANNER_PARAMS["global"]["default_tolerance"]
+    assert "keep_side" not in JOB_PLANNER_PARAMS["global"]   # the shared dictionary is not changed

@@ -447,3 +447,24 @@ def test_core_params_are_copies_and_assignment_is_validated():
     p.alpha = -1.0
     with pytest.raises(ValueError, match="alpha"):
         core.params = p
+
+
+def test_keep_side_passes_a_bin_on_the_kept_side(lattice):
+    """A bin in alley y = 2 of the lattice, 0.05 m right of its centre line: without keep_side
+    the path takes the wider left gap; keep_side -1 (a tool on the right) passes it on the right,
+    +1 on the left; an unknown side is refused."""
+    costs = np.array(lattice.costs, copy=True)
+    ys, xs = np.mgrid[0:costs.shape[0], 0:costs.shape[1]]
+    res = lattice.resolution
+    costs[np.hypot((xs + 0.5) * res - 9.0, (ys + 0.5) * res - 1.95) <= 0.2] = 254
+    cm = Costmap(costs, res, (0.0, 0.0))
+
+    def y_at_the_bin(**kw):
+        poses = ImprovedAStar(**kw).plan(cm, (5.0, 2.0, 0.0), (13.0, 2.0, 0.0)).poses
+        return float(poses[np.argmin(np.abs(poses[:, 0] - 9.0)), 1])
+
+    assert y_at_the_bin() > 2.15
+    assert y_at_the_bin(keep_side=-1) < 1.75
+    assert y_at_the_bin(keep_side=1) > 2.15
+    with pytest.raises(ValueError, match="keep_side"):
+        ImprovedAStar(keep_side=2)

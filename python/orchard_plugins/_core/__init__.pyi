@@ -317,6 +317,22 @@ class AStarParams:
     def inscribed_radius(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def keep_side(self) -> int:
+        """
+        side of the start-goal line a detour takes: 1 left, -1 right, 0 either
+        """
+    @keep_side.setter
+    def keep_side(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def keep_side_weight(self) -> float:
+        """
+        [1/m] cost per metre of a step on the other side, per metre of offset (capped at 1 m)
+        """
+    @keep_side_weight.setter
+    def keep_side_weight(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def l1(self) -> float:
         """
         [-] weight of the path length g

@@ -99,6 +99,17 @@ JOB_GOAL_TOLERANCE = 0.05
 #: the local planner's goal tolerance is the job's (JOB_GOAL_TOLERANCE)
 JOB_PLANNER_PARAMS = {"global": {"default_tolerance": 0.6}, "local": {"xy_goal_tolerance": JOB_GOAL_TOLERANCE}}
 
+#: the improved A*'s keep_side for a tool side: a one-sided tool weeds the row beside an object
+#: only when the robot passes the object on the tool's side (REP 103: +1 left, -1 right)
+KEEP_SIDE = {"right": -1, "left": 1, "both": 0}
+
+
+def job_planner_params(route: Route) -> dict:
+    """JOB_PLANNER_PARAMS with the global planner's detours kept on the tool's side where the
+    footprint fits there (``keep_side``; docs/global_planner.md)."""
+    return {"global": dict(JOB_PLANNER_PARAMS["global"], keep_side=KEEP_SIDE[route.tool.side]),
+            "local": dict(JOB_PLANNER_PARAMS["local"])}
+
 
 def _drive(route: Route, world_spec, seed: int, obstacles, planner_params, progress: bool, record: bool,
            first: int = 0, start=None, **fields):
@@ -150,7 +161,7 @@ def drive_route(route: Route, world_spec, seed: int, obstacles: Sequence = (), p
     not driven again, the interrupted one is, from its entry. The report is over both
     trajectories; the log returned is the last episode's (its ``pose_true``, ``t`` and
     ``pass_of_cycle`` are those of the two joined, ``resumed_at_s`` the time of the restart)."""
-    planner_params = JOB_PLANNER_PARAMS if planner_params is None else planner_params
+    planner_params = job_planner_params(route) if planner_params is None else planner_params
     if interrupt_at_s is None:
         log, poc, done = _drive(route, world_spec, seed, obstacles, planner_params, progress, record, **fields)
         log.pass_of_cycle = poc
