@@ -11,8 +11,9 @@ from typing import Tuple
 
 import numpy as np
 
-__all__ = ["wrap_angle", "quaternion_from_yaw", "yaw_from_quaternion", "compose", "invert", "apply",
-           "relative", "compose_inverse"]
+__all__ = ["wrap_angle", "quaternion_from_yaw", "yaw_from_quaternion",
+           "yaw_from_quaternion_any_norm", "compose", "invert", "apply", "relative",
+           "compose_inverse"]
 
 
 def wrap_angle(a: float) -> float:
@@ -29,6 +30,13 @@ def quaternion_from_yaw(yaw: float) -> Tuple[float, float, float, float]:
 def yaw_from_quaternion(x, y, z, w):
     """Yaw [rad] of quaternion(s) (scalars or numpy arrays), the z-y-x Euler convention."""
     return np.arctan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
+
+
+def yaw_from_quaternion_any_norm(x: float, y: float, z: float, w: float) -> float:
+    """Yaw [rad] of one quaternion of any norm (scaling it does not change the yaw), the z-y-x
+    Euler convention: for quaternions a user types (a goal with z = w = 1), where
+    :func:`yaw_from_quaternion` assumes a unit one."""
+    return math.atan2(2.0 * (w * z + x * y), w * w + x * x - y * y - z * z)
 
 
 # --------------------------------------------------------------------------- arrays (..., 3)

@@ -4,7 +4,8 @@ import numpy as np
 import pytest
 
 from orchard_plugins.analysis.tf2d import TransformBuffer2D
-from orchard_plugins.se2 import apply, compose, invert
+from orchard_plugins.se2 import (apply, compose, invert, quaternion_from_yaw, yaw_from_quaternion,
+                                 yaw_from_quaternion_any_norm)
 
 
 def test_compose_invert_apply():
@@ -13,6 +14,17 @@ def test_compose_invert_apply():
     np.testing.assert_allclose(compose(a, b), [1.0, 2.5, np.pi / 2 + 0.1], atol=1e-12)
     np.testing.assert_allclose(compose(a, invert(a)), [0, 0, 0], atol=1e-12)
     np.testing.assert_allclose(apply(a, np.array([1.0, 0.0])), [1.0, 3.0], atol=1e-12)
+
+
+@pytest.mark.parametrize("yaw", [0.0, 0.3, -2.0, np.pi])
+def test_yaw_of_unit_and_scaled_quaternions(yaw):
+    q = quaternion_from_yaw(yaw)
+    assert yaw_from_quaternion(*q) == pytest.approx(np.arctan2(np.sin(yaw), np.cos(yaw)), abs=1e-12)
+    assert yaw_from_quaternion_any_norm(*q) == pytest.approx(yaw_from_quaternion(*q), abs=1e-12)
+    assert yaw_from_quaternion_any_norm(*(3.0 * np.asarray(q))) == pytest.approx(
+        yaw_from_quaternion_any_norm(*q), abs=1e-12)
+    # a hand-typed goal, z = w = 1 (not normalised): 90 deg
+    assert yaw_from_quaternion_any_norm(0.0, 0.0, 1.0, 1.0) == pytest.approx(np.pi / 2)
 
 
 def test_chain_both_directions_and_interpolation():

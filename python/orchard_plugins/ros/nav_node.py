@@ -34,7 +34,7 @@ import numpy as np
 
 from ..global_planner import PlanningError
 from ..local_planner import beam_poses
-from ..se2 import compose, quaternion_from_yaw
+from ..se2 import compose, quaternion_from_yaw, yaw_from_quaternion_any_norm
 from .nav_core import (REPLAN_CAUSES, NavCore, NavParams, PlanningGate, costmap_spec_from_params,
                        footprint_half_sizes)
 
@@ -44,7 +44,8 @@ DEFAULT_FOOTPRINT = [[0.30, 0.25], [0.30, -0.25], [-0.30, -0.25], [-0.30, 0.25]]
 
 
 def _yaw(q) -> float:
-    return math.atan2(2.0 * (q.w * q.z + q.x * q.y), q.w * q.w + q.x * q.x - q.y * q.y - q.z * q.z)
+    """Yaw of a geometry_msgs/Quaternion."""
+    return yaw_from_quaternion_any_norm(q.x, q.y, q.z, q.w)
 
 
 def _name(value) -> str:
