@@ -4,5 +4,6 @@ from setuptools import setup
 
 setup(**generate_distutils_setup(packages=[
     "orchard_plugins", "orchard_plugins.sim", "orchard_plugins.bench", "orchard_plugins.drivers",
-    "orchard_plugins.ros", "orchard_plugins.analysis", "orchard_plugins.analysis.figures"],
+    "orchard_plugins.ros", "orchard_plugins.analysis", "orchard_plugins.analysis.figures",
+    "orchard_plugins.bagio"],
     package_dir={"": "python"}))
