@@ -12,10 +12,11 @@ simulator's orchard by :func:`check_geometry`, which :func:`load_scenario` calls
 simulator is importable.
 
 Obstacles, the world, the robot and the sensor sections are checked field by field against the
-simulator's own parameter dataclasses (``OrchardSpec``, ``ObstacleSpec``, ...), so a key the
-simulator does not know is an error here, with its path. Values may be ranges ``[low, high]``
-wherever the simulator draws them per episode; the simulator draws them from the episode's seed,
-never from the planner configuration, so every configuration meets the same obstacles.
+simulator's own parameter dataclasses (``OrchardSpec``, ``ObstacleSpec``, ...; ``sim_fields``), so
+a key the simulator does not know is an error here, with its path. Values may be ranges
+``[low, high]`` wherever the simulator draws them per episode; the simulator draws them from the
+episode's seed, never from the planner configuration, so every configuration meets the same
+obstacles. The typed YAML reader and :class:`ScenarioError` are ``checked_yaml``'s.
 """
 from __future__ import annotations
 
@@ -23,12 +24,13 @@ import math
 import pathlib
 import re
 from dataclasses import dataclass, field
-from typing import Any, Dict, List, Optional, Sequence, Tuple
+from typing import Any, Dict, List, Optional, Tuple
 
 import numpy as np
-import yaml
 
-from ..textio import NotUtf8Error, read_utf8
+from .checked_yaml import (REQUIRED, ScenarioError, Section, check_point, describe, plain_name,
+                           read_yaml)
+from .sim_fields import check_fields
 
 __all__ = [
     "ScenarioError",
@@ -45,6 +47,7 @@ __all__ = [
     "REQUIRED_CONFIGS",
 ]
 
+
 #: What the lateral deviation is measured against (see :class:`Reference`).
 REFERENCE_KINDS = ("alley", "line", "global_path")
 #: Configuration names every scenario must define (docs/benchmark_definition.md compares these two).
@@ -56,256 +59,6 @@ GOAL_ONLY_FIGURES = ("oscillation_reduction",)
 #: Robot footprint half-width (m) used by the "impossible geometry" checks when the scenario's
 #: robot section does not give a footprint: the benchmark definition's reference robot is 0.50 m wide.
 DEFAULT_HALF_WIDTH = 0.25
-
-
-class ScenarioError(ValueError):
-    """A scenario file is malformed; the message is ``SOURCE: FIELD.PATH: what is wrong``."""
-
-    def __init__(self, source: str, path: str, message: str):
-        self.source = source
-        self.path = path
-        self.problem = message
-        super().__init__(f"{source}: {path}: {message}" if path else f"{source}: {message}")
-
-
-# --------------------------------------------------------------------------------------------
-# A small checked reader over one YAML mapping: typed getters, defaults, unknown-key rejection.
-# --------------------------------------------------------------------------------------------
-_REQUIRED = object()
-
-
-def _describe(value: Any) -> str:
-    if isinstance(value, str):
-        return repr(value)
-    if value is None:
-        return "nothing (null)"
-    if isinstance(value, bool):
-        return f"a boolean ({value})"
-    if isinstance(value, dict):
-        return "a mapping"
-    if isinstance(value, list):
-        return "a list"
-    return repr(value)
-
-
-def _is_number(value: Any) -> bool:
-    return isinstance(value, (int, float)) and not isinstance(value, bool)
-
-
-class _Section:
-    """A mapping being read; remembers which keys were used so the rest can be rejected."""
-
-    def __init__(self, data: Any, path: str, source: str):
-        self.source = source
-        self.path = path
-        if not isinstance(data, dict):
-            self.fail("", f"expected a mapping, got {_describe(data)}")
-        for key in data:
-            if not isinstance(key, str):
-                self.fail("", f"keys must be strings, got {_describe(key)}")
-        self.data = data
-        self.used: set = set()
-
-    def at(self, key: str) -> str:
-        if key.startswith("["):
-            return f"{self.path}{key}"
-        return f"{self.path}.{key}" if self.path else key
-
-    def fail(self, key: str, message: str):
-        raise ScenarioError(self.source, self.at(key) if key else self.path, message)
-
-    def has(self, key: str) -> bool:
-        return key in self.data
-
-    def raw(self, key: str, default: Any = _REQUIRED) -> Any:
-        self.used.add(key)
-        if key not in self.data:
-            if default is _REQUIRED:
-                self.fail(key, "missing required field")
-            return default
-        return self.data[key]
-
-    def number(self, key: str, default: Any = _REQUIRED, *, minimum: Optional[float] = None,
-               maximum: Optional[float] = None, positive: bool = False, integer: bool = False):
-        value = self.raw(key, default)
-        if value is default and default is not _REQUIRED:
-            return value
-        return _check_number(value, self.source, self.at(key), minimum=minimum, maximum=maximum,
-                             positive=positive, integer=integer)
-
-    def string(self, key: str, default: Any = _REQUIRED, choices: Optional[Sequence[str]] = None):
-        value = self.raw(key, default)
-        if value is default and default is not _REQUIRED:
-            return value
-        if not isinstance(value, str):
-            self.fail(key, f"expected a string, got {_describe(value)}")
-        if choices is not None and value not in choices:
-            self.fail(key, f"expected one of {', '.join(choices)}, got {value!r}")
-        return value
-
-    def boolean(self, key: str, default: Any = _REQUIRED) -> bool:
-        value = self.raw(key, default)
-        if not isinstance(value, bool):
-            self.fail(key, f"expected true or false, got {_describe(value)}")
-        return value
-
-    def mapping(self, key: str, default: Any = _REQUIRED) -> Dict[str, Any]:
-        value = self.raw(key, default)
-        if value is None:
-            value = {}
-        if not isinstance(value, dict):
-            self.fail(key, f"expected a mapping, got {_describe(value)}")
-        for name in value:
-            if not isinstance(name, str):
-                self.fail(key, f"keys must be strings, got {_describe(name)}")
-        return dict(value)
-
-    def section(self, key: str, default: Any = _REQUIRED) -> "_Section":
-        return _Section(self.mapping(key, default), self.at(key), self.source)
-
-    def point(self, key: str, default: Any = _REQUIRED, size: Tuple[int, ...] = (2,)):
-        value = self.raw(key, default)
-        if value is default and default is not _REQUIRED:
-            return value
-        return _check_point(value, self.source, self.at(key), size)
-
-    def finish(self):
-        unknown = [k for k in self.data if k not in self.used]
-        if unknown:
-            known = ", ".join(sorted(self.used))
-            self.fail(unknown[0], f"unknown key (known keys here: {known})")
-
-
-def _check_number(value, source, path, *, minimum=None, maximum=None, positive=False,
-                  integer=False):
-    what = "an integer" if integer else "a number"
-    if not _is_number(value):
-        raise ScenarioError(source, path, f"expected {what}, got {_describe(value)}")
-    if integer and not float(value).is_integer():
-        raise ScenarioError(source, path, f"expected {what}, got {value!r}")
-    if not math.isfinite(value):
-        raise ScenarioError(source, path, f"expected a finite number, got {value!r}")
-    if positive and value <= 0:
-        raise ScenarioError(source, path, f"must be > 0, got {value!r}")
-    if minimum is not None and value < minimum:
-        raise ScenarioError(source, path, f"must be >= {minimum:g}, got {value!r}")
-    if maximum is not None and value > maximum:
-        raise ScenarioError(source, path, f"must be <= {maximum:g}, got {value!r}")
-    return int(value) if integer else float(value)
-
-
-def _check_point(value, source, path, sizes=(2,)):
-    if not isinstance(value, (list, tuple)) or len(value) not in sizes:
-        want = " or ".join({2: "[x, y]", 3: "[x, y, yaw]"}[n] for n in sizes)
-        raise ScenarioError(source, path, f"expected {want}, got {_describe(value)}")
-    return tuple(_check_number(v, source, f"{path}[{i}]") for i, v in enumerate(value))
-
-
-# --------------------------------------------------------------------------------------------
-# Sections checked against the simulator's parameter dataclasses (OrchardSpec, ObstacleSpec, ...)
-# --------------------------------------------------------------------------------------------
-#: Numeric fields of simulator dataclasses that may be negative (positions, angles, sides);
-#: every other numeric field (speeds, sizes, times, counts, spacings) must be >= 0.
-SIGNED_FIELDS = frozenset({"x", "y", "yaw", "lateral", "heading", "side", "x_min", "x_max",
-                           "v_min", "theta", "origin_x", "origin_y"})
-#: Range fields that may be null although their default is not (the simulator reads null as
-#: "not used": ``meet_time: null`` releases the obstacle at ``start_time`` instead).
-NULLABLE_FIELDS = frozenset({"meet_time"})
-
-
-def _check_range(value, source, path, *, signed, nullable):
-    """A simulator "Range": a number, [lo, hi] (drawn uniformly per episode), or null."""
-    if value is None:
-        if nullable:
-            return None
-        raise ScenarioError(source, path, "expected a number or [low, high], got nothing (null)")
-    minimum = None if signed else 0.0
-    if isinstance(value, (list, tuple)):
-        if len(value) != 2:
-            raise ScenarioError(source, path, f"a range is [low, high], got {len(value)} values")
-        lo, hi = (_check_number(v, source, f"{path}[{i}]", minimum=minimum)
-                  for i, v in enumerate(value))
-        if lo > hi:
-            raise ScenarioError(source, path, f"range low {lo:g} is above high {hi:g}")
-        return [lo, hi]
-    if not _is_number(value):
-        raise ScenarioError(source, path, f"expected a number or [low, high], got "
-                                          f"{_describe(value)}")
-    return _check_number(value, source, path, minimum=minimum)
-
-
-def check_fields(data: Any, cls, source: str, path: str) -> Dict[str, Any]:
-    """Check a mapping against the fields of a simulator dataclass ``cls`` and return it.
-
-    Unknown keys, wrong types (from the field annotations: ``int``, ``float``,
-    ``Optional[float]``, ``str``, ``bool``, ``Range`` = number or [low, high], ``List[X]`` of
-    nested dataclasses) and negative sizes/speeds/times raise :class:`ScenarioError` naming the
-    field path. Finally ``cls.validate()`` runs and its ValueError is reported at ``path``.
-    """
-    import dataclasses
-
-    sec = _Section(data, path, source)
-    fields = {f.name: f for f in dataclasses.fields(cls)}
-    defaults = cls()
-    out: Dict[str, Any] = {}
-    for key, value in sec.data.items():
-        if key not in fields:
-            sec.fail(key, f"unknown key (known keys here: {', '.join(sorted(fields))})")
-        ann = str(fields[key].type).replace("typing.", "").replace(" ", "")
-        default = getattr(defaults, key)
-        where = sec.at(key)
-        signed = key in SIGNED_FIELDS
-        if ann == "bool":
-            if not isinstance(value, bool):
-                sec.fail(key, f"expected true or false, got {_describe(value)}")
-        elif ann == "int":
-            value = _check_number(value, source, where, integer=True,
-                                  minimum=None if signed else 0)
-        elif ann in ("float", "Optional[float]"):
-            if value is None and (ann != "float" or default is None):
-                pass
-            else:
-                value = _check_number(value, source, where, minimum=None if signed else 0.0)
-        elif ann == "Range":
-            value = _check_range(value, source, where, signed=signed,
-                                 nullable=default is None or key in NULLABLE_FIELDS)
-        elif ann == "str":
-            if not isinstance(value, str):
-                sec.fail(key, f"expected a string, got {_describe(value)}")
-        elif ann.startswith("List[") and ann[5:-1] in _nested_types(cls):
-            if not isinstance(value, list):
-                sec.fail(key, f"expected a list, got {_describe(value)}")
-            inner = _nested_types(cls)[ann[5:-1]]
-            value = [check_fields(v, inner, source, f"{where}[{i}]") for i, v in
-                     enumerate(value)]
-        out[key] = value
-    try:
-        _build(cls, out).validate()
-    except (TypeError, ValueError) as exc:
-        # "OrchardSpec.rows must be >= 2 (...)" -> "world.rows: must be >= 2 (...)"
-        message = str(exc)
-        match = re.match(r"^\w+\.(\w+) (.*)$", message, re.S)
-        if match and match.group(1) in fields:
-            raise ScenarioError(source, sec.at(match.group(1)), match.group(2)) from None
-        raise ScenarioError(source, path, message) from None
-    return out
-
-
-def _nested_types(cls) -> Dict[str, Any]:
-    import sys
-
-    module = sys.modules.get(cls.__module__)
-    return {name: obj for name, obj in vars(module).items() if isinstance(obj, type)}
-
-
-def _build(cls, values: Dict[str, Any]):
-    """An instance of ``cls`` from checked values (nested dataclass lists built too)."""
-    if hasattr(cls, "from_dict"):
-        try:
-            return cls.from_dict(dict(values))
-        except TypeError:
-            pass
-    return cls(**values)
 
 
 # --------------------------------------------------------------------------------------------
@@ -425,21 +178,21 @@ def seeds_of(first: int, episodes: int) -> List[int]:
 def _parse_line(value, source, path, minimum_points=2):
     if not isinstance(value, list) or len(value) < minimum_points:
         raise ScenarioError(source, path, f"expected a list of at least {minimum_points} [x, y] "
-                                          f"points, got {_describe(value)}")
-    pts = tuple(_check_point(p, source, f"{path}[{i}]", (2,)) for i, p in enumerate(value))
+                                          f"points, got {describe(value)}")
+    pts = tuple(check_point(p, source, f"{path}[{i}]", (2,)) for i, p in enumerate(value))
     for i in range(1, len(pts)):
         if pts[i] == pts[i - 1]:
             raise ScenarioError(source, f"{path}[{i}]", "repeats the previous point")
     return pts
 
 
-def _parse_route(sec: _Section) -> Route:
+def _parse_route(sec: Section) -> Route:
     start = sec.point("start", size=(3,))
     raw = sec.raw("waypoints")
     if not isinstance(raw, list) or not raw:
         sec.fail("waypoints", f"expected a non-empty list of [x, y] or [x, y, yaw], got "
-                              f"{_describe(raw)}")
-    wps = tuple(_check_point(p, sec.source, sec.at(f"waypoints[{i}]"), (2, 3))
+                              f"{describe(raw)}")
+    wps = tuple(check_point(p, sec.source, sec.at(f"waypoints[{i}]"), (2, 3))
                 for i, p in enumerate(raw))
     prev = start[:2]
     for i, wp in enumerate(wps):
@@ -450,7 +203,7 @@ def _parse_route(sec: _Section) -> Route:
     return Route(start, wps)
 
 
-def _parse_reference(sec: _Section) -> Reference:
+def _parse_reference(sec: Section) -> Reference:
     kind = sec.string("kind", choices=REFERENCE_KINDS)
     alley, pts = None, ()
     if kind == "alley":
@@ -461,7 +214,7 @@ def _parse_reference(sec: _Section) -> Reference:
     return Reference(kind, alley, pts)
 
 
-def _parse_config(name: str, sec: _Section) -> PlannerConfig:
+def _parse_config(name: str, sec: Section) -> PlannerConfig:
     preset = sec.string("preset", None)
     g = sec.mapping("global", {})
     lo = sec.mapping("local", {})
@@ -471,7 +224,7 @@ def _parse_config(name: str, sec: _Section) -> PlannerConfig:
         for key, value in params.items():
             if isinstance(value, (dict, list)) or value is None:
                 sec.fail(f"{part}.{key}", f"expected a number, boolean or string, got "
-                                          f"{_describe(value)}")
+                                          f"{describe(value)}")
             if isinstance(value, float) and not math.isfinite(value):
                 sec.fail(f"{part}.{key}", f"expected a finite number, got {value!r}")
     sec.finish()
@@ -488,7 +241,7 @@ def parse_scenario(data: Any, source: str = "<scenario>", *, geometry: bool = Tr
     from . import sim_adapter
     from .metrics import FIGURES
 
-    top = _Section(data, "", source)
+    top = Section(data, "", source)
     stem = pathlib.Path(source).stem
     name = plain_name(top, "name", stem)
     description = top.string("description", "")
@@ -501,7 +254,7 @@ def parse_scenario(data: Any, source: str = "<scenario>", *, geometry: bool = Tr
     targets = sim_adapter.section_targets()
     sections = {}
     for key in ("world", "robot", "sensor", "costmap", "sim"):
-        raw = top.mapping(key, _REQUIRED if key == "world" else {})
+        raw = top.mapping(key, REQUIRED if key == "world" else {})
         if key == "sim":
             for name in raw:
                 if name in sim_adapter.SCENARIO_KEYS:
@@ -515,21 +268,21 @@ def parse_scenario(data: Any, source: str = "<scenario>", *, geometry: bool = Tr
     if raw_obs is None:
         raw_obs = []
     if not isinstance(raw_obs, list):
-        top.fail("obstacles", f"expected a list, got {_describe(raw_obs)}")
+        top.fail("obstacles", f"expected a list, got {describe(raw_obs)}")
     obs_cls = targets.get("obstacle")
     obstacles = []
     for i, o in enumerate(raw_obs):
         path = f"obstacles[{i}]"
         if obs_cls is None:
-            obstacles.append(dict(_Section(o, path, source).data))
+            obstacles.append(dict(Section(o, path, source).data))
             continue
-        kind = _Section(o, path, source).data.get("kind")
+        kind = Section(o, path, source).data.get("kind")
         kinds = sim_adapter.obstacle_kinds()
         if kind is None:
             raise ScenarioError(source, f"{path}.kind", "missing required field")
         if kind not in kinds:
             raise ScenarioError(source, f"{path}.kind", f"expected one of {', '.join(kinds)}, "
-                                                        f"got {_describe(kind)}")
+                                                        f"got {describe(kind)}")
         obstacles.append(check_fields(o, obs_cls, source, path))
     cfg_sec = top.section("configs")
     configs = {}
@@ -547,7 +300,7 @@ def parse_scenario(data: Any, source: str = "<scenario>", *, geometry: bool = Tr
                                 f"{' and '.join(REQUIRED_CONFIGS)})")
     raw_fig = top.raw("figures", [])
     if not isinstance(raw_fig, list) or not all(isinstance(f, str) for f in raw_fig):
-        top.fail("figures", f"expected a list of figure names, got {_describe(raw_fig)}")
+        top.fail("figures", f"expected a list of figure names, got {describe(raw_fig)}")
     for i, fig in enumerate(raw_fig):
         if fig not in FIGURES:
             top.fail(f"figures[{i}]", f"unknown figure {fig!r} (known: {', '.join(FIGURES)})")
@@ -558,7 +311,7 @@ def parse_scenario(data: Any, source: str = "<scenario>", *, geometry: bool = Tr
                                      f"{', '.join(FIGURES + GOAL_ONLY_FIGURES)})")
         if not isinstance(text, str) or not GOAL_PATTERN.match(text):
             top.fail(f"goals.{fig}", f"expected a comparison such as '<= 0.05', got "
-                                     f"{_describe(text)}")
+                                     f"{describe(text)}")
     top.finish()
     scenario = Scenario(name, description, source, episodes, seed, nominal_speed,
                         time_limit_factor, goal_xy, goal_yaw, sections["world"],
@@ -568,40 +321,6 @@ def parse_scenario(data: Any, source: str = "<scenario>", *, geometry: bool = Tr
     if geometry:
         check_geometry(scenario, **sim_adapter.world_geometry(scenario))
     return scenario
-
-
-def plain_name(sec: "_Section", key: str, default: str) -> str:
-    """A ``name`` field that is used as a folder name under reports/: a plain file name (no
-    path separator, no ``..``, not absolute, not empty)."""
-    value = sec.string(key, default)
-    if (not value.strip() or "/" in value or "\\" in value or "\0" in value or ".." in value
-            or pathlib.PurePath(value).is_absolute() or value.startswith("~")):
-        sec.fail(key, f"expected a plain file name (it names the output folder reports/<name>), "
-                      f"got {value!r}")
-    return value
-
-
-def read_yaml(path) -> Any:
-    """The YAML document of ``path``; a file that cannot be read, is not UTF-8, is not YAML or
-    is empty raises :class:`ScenarioError` naming it."""
-    path = pathlib.Path(path)
-    source = str(path)
-    try:
-        text = read_utf8(path)
-    except OSError as exc:
-        raise ScenarioError(source, "", f"cannot read the file ({exc.strerror})") from None
-    except NotUtf8Error as exc:
-        raise ScenarioError(source, "", str(exc)) from None
-    try:
-        data = yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
-        raise ScenarioError(source, "", f"not valid YAML{where}: "
-                                        f"{getattr(exc, 'problem', exc)}") from None
-    if data is None:
-        raise ScenarioError(source, "", "the file is empty")
-    return data
 
 
 def load_scenario(path, *, geometry: bool = True) -> Scenario:

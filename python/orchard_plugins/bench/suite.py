@@ -21,7 +21,8 @@ import pathlib
 from dataclasses import dataclass, field
 from typing import Any, Dict, List, Optional, Sequence, Tuple
 
-from .scenario import Scenario, _Section, load_scenario, plain_name, read_yaml
+from .checked_yaml import Section, plain_name, read_yaml
+from .scenario import Scenario, load_scenario
 
 __all__ = ["SuiteEntry", "Suite", "is_suite", "load_suite", "load_any", "suite_from_scenario",
            "combined_summary", "combined_for", "combined_markdown", "COMBINED_FIGURES"]
@@ -59,7 +60,7 @@ def load_suite(path) -> Suite:
     """Read and check a suite file and every scenario file it names."""
     path = pathlib.Path(path)
     source = str(path)
-    top = _Section(read_yaml(path), "", source)
+    top = Section(read_yaml(path), "", source)
     name = plain_name(top, "name", path.stem)
     description = top.string("description", "")
     raw = top.raw("scenarios")
@@ -67,8 +68,8 @@ def load_suite(path) -> Suite:
         top.fail("scenarios", "expected a non-empty list of {file: ..., episodes: ..., weight: ...}")
     entries = []
     for i, item in enumerate(raw):
-        sec = _Section({"file": item} if isinstance(item, str) else item, f"scenarios[{i}]",
-                       source)
+        sec = Section({"file": item} if isinstance(item, str) else item, f"scenarios[{i}]",
+                      source)
         file = pathlib.Path(sec.string("file"))
         if not file.is_absolute():
             file = path.parent / file

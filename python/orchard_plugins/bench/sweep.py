@@ -36,7 +36,8 @@ from typing import Any, Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 
-from .scenario import PlannerConfig, ScenarioError, _Section
+from .checked_yaml import ScenarioError, Section
+from .scenario import PlannerConfig
 from .suite import Suite, combined_summary
 
 __all__ = ["SweepSpec", "ParamSpec", "parse_sweep", "candidates_grid", "score_of", "rank_key",
@@ -102,7 +103,7 @@ class SweepSpec:
 
 def parse_sweep(raw: Dict[str, Any], source: str) -> SweepSpec:
     """Check a suite's ``sweep`` section."""
-    sec = _Section(raw, "sweep", source)
+    sec = Section(raw, "sweep", source)
     method = sec.string("method", "tpe", choices=METHODS)
     candidates = sec.number("candidates", 20, integer=True, minimum=1)
     base = sec.string("base", "improved")
