@@ -285,7 +285,7 @@ void ImprovedAStar::search(PlanResult& r, std::int32_t s_idx, std::int32_t g_idx
       double c = l1;
       if (penalty) {
         const float dn = d[ni];
-        if (dn < r_safe) c += l3 * std::exp(alpha * (r_safe - dn));  // eq. 6
+        if (dn < r_safe) c += l3 * clearancePenalty(alpha, r_safe, dn);  // eq. 6
       }
       if (keep) c += keep_w * side_.wrongOffset(cx + kDx[k], cy + kDy[k]);
       const double ng = gc + step[k] * c;

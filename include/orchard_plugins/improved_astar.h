@@ -1,6 +1,7 @@
 // Improved A* global planner on a costmap grid (paper eq. 5-6) with eq. 7 smoothing.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -76,6 +77,15 @@ struct AStarParams {
   /// The smoother parameters these planner parameters imply.
   SmootherParams smootherParams() const;
 };
+
+/// Eq. 6: the clearance penalty of a cell at clearance d [m], P(d) = exp(alpha (r_safe - d))
+/// inside the safety distance (d < r_safe), else 0. One definition for the search and for what
+/// shows it (the A* plugin's clearance grid). T is float in the search, so that r_safe - d is
+/// taken in the distance field's precision as it always was, and double elsewhere.
+template <typename T>
+inline double clearancePenalty(double alpha, T r_safe, T d) {
+  return d < r_safe ? std::exp(alpha * (r_safe - d)) : 0.0;
+}
 
 /// Why a plan failed (or kOk).
 enum class PlanStatus : std::uint8_t {

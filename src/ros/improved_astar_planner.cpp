@@ -266,7 +266,8 @@ PlanResult ImprovedAStarPlanner::compute(const geometry_msgs::PoseStamped& start
 }
 
 void ImprovedAStarPlanner::publishClearance(const std::string& frame, const ros::Time& stamp) {
-  // Eq. 6 penalty P(d) = exp(alpha (r_safe - d)) for d < r_safe, shown as 100 P(d) / P(0).
+  // The planner's eq. 6 penalty P(d) (clearancePenalty), shown as 100 P(d) / P(0); P(0) is taken
+  // without the d < r_safe cut-off so that r_safe = 0 shows an empty grid, not 0 / 0.
   const DistanceField& df = planner_->distanceField();
   if (df.width() == 0) return;
   nav_msgs::OccupancyGrid grid;
@@ -282,8 +283,7 @@ void ImprovedAStarPlanner::publishClearance(const std::string& frame, const ros:
   const double p0 = std::exp(params_.alpha * params_.r_safe);
   const std::vector<float>& d = df.data();
   for (std::size_t i = 0; i < grid.data.size(); ++i) {
-    const double di = d[i];
-    const double p = di < params_.r_safe ? std::exp(params_.alpha * (params_.r_safe - di)) : 0.0;
+    const double p = clearancePenalty(params_.alpha, params_.r_safe, static_cast<double>(d[i]));
     grid.data[i] = static_cast<int8_t>(std::lround(std::min(100.0, 100.0 * p / p0)));
   }
   clearance_pub_.publish(grid);

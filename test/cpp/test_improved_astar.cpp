@@ -77,6 +77,21 @@ TEST(ImprovedAStar, PenaltyKeepsSafeDistance) {
   EXPECT_GE(ri.smoothing.vertices, 3);
 }
 
+TEST(ImprovedAStar, ClearancePenaltyIsEquation6) {
+  // P(d) = exp(alpha (r_safe - d)) inside r_safe, 0 from r_safe on (defaults alpha 10, r_safe 0.4)
+  EXPECT_DOUBLE_EQ(clearancePenalty(10.0, 0.4, 0.0), std::exp(4.0));
+  EXPECT_DOUBLE_EQ(clearancePenalty(10.0, 0.4, 0.3), std::exp(10.0 * (0.4 - 0.3)));
+  EXPECT_EQ(clearancePenalty(10.0, 0.4, 0.4), 0.0);
+  EXPECT_EQ(clearancePenalty(10.0, 0.4, 1.0), 0.0);
+  EXPECT_EQ(clearancePenalty(10.0, 0.0, 0.0), 0.0);  // r_safe 0: no penalty anywhere
+  // grows by e per 1 / alpha closer
+  EXPECT_NEAR(clearancePenalty(10.0, 0.4, 0.1) / clearancePenalty(10.0, 0.4, 0.2), std::exp(1.0),
+              1e-12);
+  // in float (the search's distance field), r_safe - d is a float difference
+  const float rs = 0.4f, d = 0.25f;
+  EXPECT_EQ(clearancePenalty(10.0, rs, d), std::exp(10.0 * static_cast<double>(rs - d)));
+}
+
 TEST(ImprovedAStar, Deterministic) {
   std::vector<std::uint8_t> c(60 * 40, 0);
   for (const int i : {20 * 60 + 20, 10 * 60 + 30, 25 * 60 + 40, 30 * 60 + 12}) c[i] = cost::kLethal;
