@@ -5,5 +5,5 @@ from setuptools import setup
 setup(**generate_distutils_setup(packages=[
     "orchard_plugins", "orchard_plugins.sim", "orchard_plugins.bench", "orchard_plugins.drivers",
     "orchard_plugins.ros", "orchard_plugins.analysis", "orchard_plugins.analysis.figures",
-    "orchard_plugins.bagio"],
+    "orchard_plugins.bagio", "orchard_plugins.cover"],
     package_dir={"": "python"}))
