@@ -15,6 +15,7 @@ ImprovedAStarPlanner:
   allow_inscribed: false  # cells of cost INSCRIBED (253) may be on a path (search and smoothing)
   default_tolerance: 0.0  # [m] plan to the nearest free cell within this of a blocked goal
   keep_side: 0            # side of the start-goal line a detour takes: 1 left, -1 right, 0 either (a one-sided weeding tool)
+  keep_side_band: 0.8     # [m] how far the kept side reaches (beyond it a step costs as on the other side)
   keep_side_weight: 5.0   # [1/m] cost per metre of a step on the other side, per metre of offset (capped at 1 m)
   escape_start: true      # a start inside the inflated (not lethal) zone is left outward
   heuristic: octile       # octile | euclidean | zero

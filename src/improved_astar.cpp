@@ -61,6 +61,7 @@ std::string AStarParams::validate() const {
   finite_ge("inscribed_radius", inscribed_radius, 0.0);
   finite_ge("default_tolerance", default_tolerance, 0.0);
   finite_ge("keep_side_weight", keep_side_weight, 0.0);
+  finite_ge("keep_side_band", keep_side_band, 0.0);
   if (keep_side < -1 || keep_side > 1) e << "keep_side must be -1 (right), 0 (either) or 1 (left); ";
   finite_ge("path_check_clearance", path_check_clearance, 0.0);
   finite_ge("resample_step", resample_step, 0.0);
@@ -161,7 +162,8 @@ inline double ImprovedAStar::heuristic(int x, int y) const {
 
 double ImprovedAStar::SideLine::wrongOffset(int x, int y) const {
   const double e = (ux * (y - oy) - uy * (x - ox)) * res;  // > 0: left of the way from start to goal
-  const double wrong = -side * e;
+  const double kept = side * e;
+  const double wrong = kept < 0.0 ? -kept : (kept > band ? kept : 0.0);
   return wrong > 0.0 ? std::min(wrong, 1.0) : 0.0;
 }
 
@@ -355,6 +357,7 @@ PlanResult ImprovedAStar::plan(const GridView& grid, const Pose2D& start, const 
       side_.on = true;
       side_.side = params_.keep_side;
       side_.res = grid.resolution;
+      side_.band = params_.keep_side_band;
       side_.ux = lx / len;
       side_.uy = ly / len;
       // The line through the start in cell units (a cell's centre is at index + 0.5).

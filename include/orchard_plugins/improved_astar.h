@@ -59,6 +59,11 @@ struct AStarParams {
   /// l3 * exp(alpha * (r_safe - inscribed_radius)) = 2 per metre). A goal within default_tolerance
   /// prefers free cells on the kept side in the same way.
   double keep_side_weight = 5.0;
+  /// [m] how far the kept side reaches: a step farther than this from the line on the kept side
+  /// costs as one on the other side at the same offset. A detour through the tree row beside a
+  /// pass into the next alley is on the kept side but weeds nothing; with the band short of the
+  /// row the other side of the object wins when the gap on the kept side is closed.
+  double keep_side_band = 0.8;
   bool escape_start = true;       ///< a start cell that is not traversable but not lethal (inscribed,
                                   ///< d < inscribed_radius) is left along non-decreasing clearance
   Heuristic heuristic = Heuristic::kOctile;  ///< h of eq. 5
@@ -195,8 +200,9 @@ class ImprovedAStar {
   struct SideLine {
     bool on = false;
     int side = 0;
-    double ox = 0.0, oy = 0.0, ux = 1.0, uy = 0.0, res = 1.0;
-    /// [m] lateral offset of cell (x, y) on the side not kept, capped at 1 m; 0 on the kept side.
+    double ox = 0.0, oy = 0.0, ux = 1.0, uy = 0.0, res = 1.0, band = 0.8;
+    /// [m] lateral offset of cell (x, y) on the side not kept or beyond the band on the kept
+    /// side, capped at 1 m; 0 within the band on the kept side.
     double wrongOffset(int x, int y) const;
   };
   SideLine side_;

@@ -87,6 +87,7 @@ void defineGlobalPlanner(py::module& m) {
                      "cells of cost INSCRIBED (253) may be on a path (default False)")
       .def_readwrite("default_tolerance", &AStarParams::default_tolerance, "[m] goal tolerance")
       .def_readwrite("keep_side", &AStarParams::keep_side, "side of the start-goal line a detour takes: 1 left, -1 right, 0 either")
+      .def_readwrite("keep_side_band", &AStarParams::keep_side_band, "[m] how far the kept side reaches (beyond it a step costs as on the other side)")
       .def_readwrite("keep_side_weight", &AStarParams::keep_side_weight, "[1/m] cost per metre of a step on the other side, per metre of offset (capped at 1 m)")
       .def_readwrite("escape_start", &AStarParams::escape_start,
                      "leave a non-lethal blocked start cell along non-decreasing clearance")

@@ -46,6 +46,7 @@ AStarParams loadParams(const ros::NodeHandle& nh) {
   loadParam(nh, "default_tolerance", p.default_tolerance);
   loadParam(nh, "keep_side", p.keep_side);
   loadParam(nh, "keep_side_weight", p.keep_side_weight);
+  loadParam(nh, "keep_side_band", p.keep_side_band);
   loadParam(nh, "path_check_clearance", p.path_check_clearance);
   loadParam(nh, "escape_start", p.escape_start);
   std::string h = heuristicName(p.heuristic);

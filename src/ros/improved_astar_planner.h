@@ -29,7 +29,7 @@ namespace orchard_plugins {
 ///
 /// Parameters (private namespace `~<name>/`, names as AStarParams' fields, defaults from
 /// AStarParams; see docs/ros.md): preset, l1, l2, l3, alpha, r_safe, inscribed_radius,
-/// allow_unknown, default_tolerance, keep_side, keep_side_weight, heuristic ("octile", "euclidean", "zero"), lethal_cost,
+/// allow_unknown, default_tolerance, keep_side, keep_side_weight, keep_side_band, heuristic ("octile", "euclidean", "zero"), lethal_cost,
 /// max_expansions, smooth, resample_step, corner_fraction, max_corner_cut, allow_inscribed, and
 /// publish_clearance (bool, true), footprint_from_costmap (bool, true: inscribed_radius is the
 /// layered costmap's inscribed radius, read at every plan; false: the parameter, and a mismatch

@@ -156,7 +156,7 @@ const char* heuristicName(Heuristic h) {
 // lists name every Params field.
 #define ORCHARD_ASTAR_CONFIG_FIELDS(X)                                                          \
   X(l1) X(l2) X(l3) X(alpha) X(r_safe) X(inscribed_radius) X(allow_unknown) X(allow_inscribed) X(default_tolerance) \
-  X(keep_side) X(keep_side_weight)                                                              \
+  X(keep_side) X(keep_side_weight) X(keep_side_band)                                                            \
   X(path_check_clearance)                                                                       \
   X(escape_start) X(lethal_cost) X(max_expansions) X(smooth) X(resample_step)                   \
   X(corner_fraction) X(max_corner_cut)

@@ -418,3 +418,34 @@ TEST(ImprovedAStar, KeepSideTakesTheDetourOnTheKeptSideWhereTheFootprintFits) {
   bad.keep_side_weight = -1.0;
   EXPECT_NE(bad.validate().find("keep_side_weight"), std::string::npos);
 }
+
+TEST(ImprovedAStar, KeepSideBandLeavesTheKeptSideWhenItsGapIsClosedAndTheWayRoundIsTheNextAlley) {
+  // Two 2 m alleys, y 0-2 and 2-4, the wall between them open for x 3.4-4.6 (a tree gap); in
+  // the upper alley a 0.2 m disc at (4.0, 2.7). Kept right, the way round on that side is
+  // through the gap, 0.87 m off the line: with the band (0.8 m) that costs as the other side
+  // and the path takes the left of the object; without a band it takes the gap.
+  const int w = 160, h = 81;
+  std::vector<std::uint8_t> c(static_cast<std::size_t>(w * h), 0);
+  for (int x = 0; x < w; ++x) {
+    c[static_cast<std::size_t>(x)] = c[static_cast<std::size_t>((h - 1) * w + x)] = cost::kLethal;
+    const double wx = (x + 0.5) * 0.05;
+    if (wx < 3.4 || wx > 4.6) c[static_cast<std::size_t>(40 * w + x)] = cost::kLethal;
+  }
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      if (std::hypot((x + 0.5) * 0.05 - 4.0, (y + 0.5) * 0.05 - 2.7) <= 0.2)
+        c[static_cast<std::size_t>(y * w + x)] = cost::kLethal;
+  const GridView g(c.data(), w, h, 0.05, 0, 0);
+  auto yAtTheObject = [&](double band) {
+    AStarParams p;
+    p.keep_side = -1;
+    p.keep_side_weight = 20.0;  // the left of the object costs more than the detour's length
+    p.keep_side_band = band;
+    ImprovedAStar a(p);
+    const auto r = a.plan(g, Pose2D(0.5, 3.0, 0.0), Pose2D(7.5, 3.0, 0.0));
+    EXPECT_TRUE(r.ok()) << r.message;
+    return yBesideTheObject(r);
+  };
+  EXPECT_GT(yAtTheObject(0.8), 2.9);    // the left of the object
+  EXPECT_LT(yAtTheObject(100.0), 2.4);  // through the gap
+}

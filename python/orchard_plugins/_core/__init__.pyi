@@ -325,6 +325,14 @@ class AStarParams:
     def keep_side(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
+    def keep_side_band(self) -> float:
+        """
+        [m] how far the kept side reaches (beyond it a step costs as on the other side)
+        """
+    @keep_side_band.setter
+    def keep_side_band(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def keep_side_weight(self) -> float:
         """
         [1/m] cost per metre of a step on the other side, per metre of offset (capped at 1 m)
