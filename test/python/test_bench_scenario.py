@@ -231,3 +231,11 @@ def test_docs_list_every_key_and_figure():
                 "goal_tolerance_xy", "goal_tolerance_yaw", "world", "route", "reference",
                 "obstacles", "configs", "figures", "goals"):
         assert f"| `{key}` |" in doc
+
+
+@pytest.mark.parametrize("path", sorted((ROOT / "scenarios" / "mixes").glob("*.yaml")), ids=lambda p: p.stem)
+def test_the_mixes_beyond_the_benchmark_load(path):
+    """scenarios/mixes/: obstacle mixes the planners are also run on (docs/benchmarks.md)."""
+    sc = load_scenario(path)
+    assert {"traditional", "improved", "improved_gt"} <= set(sc.configs)
+    assert sc.obstacles and sc.route.length() > 0
