@@ -164,7 +164,7 @@ double ImprovedAStar::SideLine::wrongOffset(int x, int y) const {
   const double e = (ux * (y - oy) - uy * (x - ox)) * res;  // > 0: left of the way from start to goal
   const double kept = side * e;
   const double wrong = kept < 0.0 ? -kept : (kept > band ? kept : 0.0);
-  return wrong > 0.0 ? std::min(wrong, 1.0) : 0.0;
+  return std::min(wrong, 1.0);
 }
 
 bool ImprovedAStar::pickToleranceGoal(const Pose2D& goal, bool require_closed, std::int32_t& out) const {

@@ -1,6 +1,16 @@
 """Setting a field of a core parameter struct (AStarParams, DWAParams, ...) from Python."""
 
-__all__ = ["set_param"]
+__all__ = ["set_param", "preset_name"]
+
+
+def preset_name(preset, owner: str) -> str:
+    """The preset a planner or the tracker starts from: ``"improved"`` for None, else the string
+    given (the core checks the name); anything else raises a one-line TypeError."""
+    if preset is None:
+        return "improved"
+    if not isinstance(preset, str):
+        raise TypeError(f"{owner}: preset must be a string ('improved' or 'traditional'), got {preset!r}")
+    return preset
 
 
 def _expected(current):

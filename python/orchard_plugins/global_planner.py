@@ -9,7 +9,7 @@ import threading
 import numpy as np
 
 from . import _core
-from ._params import set_param
+from ._params import preset_name, set_param
 
 __all__ = [
     "Costmap",
@@ -205,10 +205,7 @@ class ImprovedAStar:
     """
 
     def __init__(self, preset=None, **params):
-        if preset is not None and not isinstance(preset, str):
-            raise TypeError(f"ImprovedAStar: preset must be a string ('improved' or 'traditional'), "
-                            f"got {preset!r}")
-        p = _core.AStarParams.preset(preset) if preset is not None else _core.AStarParams()
+        p = _core.AStarParams.preset(preset_name(preset, "ImprovedAStar"))
         for name, value in params.items():
             if name not in PARAM_NAMES:
                 raise TypeError(f"ImprovedAStar got an unknown parameter {name!r}")

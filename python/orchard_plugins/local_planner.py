@@ -12,7 +12,7 @@ C++; this module only converts arguments and checks parameter names.
 import numpy as np
 
 from . import _core
-from ._params import set_param
+from ._params import preset_name, set_param
 
 __all__ = [
     "ImprovedDWA",
@@ -110,10 +110,7 @@ class ImprovedDWA:
     """
 
     def __init__(self, preset=None, **params):
-        if preset is None:
-            preset = "improved"
-        if not isinstance(preset, str):
-            raise TypeError(f"preset must be a string, got {type(preset).__name__}")
+        preset = preset_name(preset, "ImprovedDWA")
         p = _core.DWAParams.preset(preset)
         _fill(p, DWA_PARAM_NAMES, params, "ImprovedDWA")
         self.preset = preset
@@ -178,11 +175,7 @@ class ObstacleTracker:
     """
 
     def __init__(self, preset=None, **params):
-        if preset is None:
-            preset = "improved"
-        if not isinstance(preset, str):
-            raise TypeError(f"preset must be a string, got {type(preset).__name__}")
-        p = _fill(_core.ObstacleTrackerParams.preset(preset), TRACKER_PARAM_NAMES, params, "ObstacleTracker")
+        p = _fill(_core.ObstacleTrackerParams.preset(preset_name(preset, "ObstacleTracker")), TRACKER_PARAM_NAMES, params, "ObstacleTracker")
         err = p.validate()
         if err:
             raise ValueError(f"invalid ObstacleTracker parameters: {err}")

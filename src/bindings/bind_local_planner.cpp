@@ -30,6 +30,15 @@ namespace {
 using Origin = std::pair<double, double>;
 using Pose3 = std::tuple<double, double, double>;
 
+/// `P.preset(name)` for a parameter struct with `static bool preset(const std::string&, P&)`:
+/// the preset's parameters, ValueError for an unknown name.
+template <typename P>
+P presetOrThrow(const std::string& name) {
+  P p;
+  if (!P::preset(name, p)) throw py::value_error("unknown preset '" + name + "' (known: improved, traditional)");
+  return p;
+}
+
 /// An (n, 3) float64 C-contiguous path array (x, y, yaw); (n, 2) gets yaw NaN (taken from the
 /// segments). Anything else: ValueError.
 py::array_t<double, py::array::c_style> pathArray(const py::object& obj) {
@@ -246,15 +255,7 @@ void defineLocalPlanner(py::module& m) {
       .def_readwrite("rebirth_distance", &ObstacleTrackerParams::rebirth_distance, "[m] a birth, or an unmatched cluster of a confirmed track that missed, this close to its prediction is it")
       .def_readwrite("use_restart", &ObstacleTrackerParams::use_restart, "a confirmed track that missed restarts from an unmatched cluster within rebirth_distance (off: traditional)")
       .def("validate", &ObstacleTrackerParams::validate)
-      .def_static(
-          "preset",
-          [](const std::string& name) {
-            ObstacleTrackerParams p;
-            if (!ObstacleTrackerParams::preset(name, p))
-              throw py::value_error("unknown preset '" + name + "' (known: improved, traditional)");
-            return p;
-          },
-          py::arg("name"));
+      .def_static("preset", &presetOrThrow<ObstacleTrackerParams>, py::arg("name"));
   py::class_<TrackerResult>(m, "TrackerResult", "Result of one tracker update")
       .def_property_readonly("status", [](const TrackerResult& r) { return trackerStatusName(r.status); })
       .def_readonly("reason", &TrackerResult::reason)
@@ -394,15 +395,7 @@ void defineLocalPlanner(py::module& m) {
       .def_readwrite("use_pass_ahead", &DWAParams::use_pass_ahead, "accelerating candidates when no constant-speed sample is admissible")
       .def_readwrite("use_lane_choice", &DWAParams::use_lane_choice, "shift the reference away from an oncoming track's corridor")
       .def("validate", &DWAParams::validate, "Empty string when consistent, else the problems")
-      .def_static(
-          "preset",
-          [](const std::string& name) {
-            DWAParams p;
-            if (!DWAParams::preset(name, p))
-              throw py::value_error("unknown preset '" + name + "' (known: improved, traditional)");
-            return p;
-          },
-          py::arg("name"));
+      .def_static("preset", &presetOrThrow<DWAParams>, py::arg("name"));
   py::class_<DWAResult>(m, "DWAResult", "One DWA cycle: command, mode, trajectory, scores")
       .def_readonly("v", &DWAResult::v, "[m/s]")
       .def_readonly("w", &DWAResult::w, "[rad/s]")

@@ -6,7 +6,7 @@ import pathlib
 import pytest
 import yaml
 
-from orchard_plugins import ImprovedAStar, ImprovedDWA
+from orchard_plugins import ImprovedAStar, ImprovedDWA, ObstacleTracker
 from orchard_plugins.analysis import AnalysisOptions
 from orchard_plugins.analysis.mapio import MapError, load_map
 from orchard_plugins.analysis.synthetic import make_synthetic_run, write_synthetic_bag
@@ -146,6 +146,8 @@ def test_scenario_planner_parameter_of_the_wrong_type_is_one_line():
     (lambda: ImprovedAStar(max_expansions=1.5), "ImprovedAStar: parameter 'max_expansions' must be an integer, got 1.5"),
     (lambda: ImprovedAStar(preset=3), "ImprovedAStar: preset must be a string ('improved' or 'traditional'), got 3"),
     (lambda: ImprovedDWA(max_vel_x="fast"), "ImprovedDWA: parameter 'max_vel_x' must be a number, got 'fast'"),
+    (lambda: ImprovedDWA(preset=3), "ImprovedDWA: preset must be a string ('improved' or 'traditional'), got 3"),
+    (lambda: ObstacleTracker(preset=3), "ObstacleTracker: preset must be a string ('improved' or 'traditional'), got 3"),
 ])
 def test_parameter_of_the_wrong_type_is_a_one_line_type_error(make, message):
     with pytest.raises(TypeError) as info:
