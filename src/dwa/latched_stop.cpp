@@ -11,8 +11,9 @@ LatchedStop::Decision LatchedStop::decide(ThreatLevel level, const Pose2D& pose,
                                           const std::vector<Obstacle>& obstacles, int threat_obstacle,
                                           const Footprint& fp, const DWAParams& p) {
   // Braking only helps if the robot, once stopped, is out of the obstacle's way; when the
-  // obstacle would walk into the stopped robot, the sampler (which checks every rollout against
-  // the obstacle at the same future time) must drive out of its way instead, uncapped.
+  // obstacle would walk into the stopped robot (its nominal prediction, without the margins),
+  // the sampler (which checks every rollout against the obstacle at the same future time) must
+  // drive out of its way instead, uncapped.
   // While warned, the robot stops at the last point where stopping is still safe (one more
   // period of motion would put the stopped robot in the obstacle's way).
   // A stop, once commanded, holds until the threat is over (re-deciding on a still
@@ -44,8 +45,16 @@ LatchedStop::Decision LatchedStop::decide(ThreatLevel level, const Pose2D& pose,
                                     : static_cast<int>(i) == threat_obstacle ||
                                           (p.use_terminal_check && isMovingTrack(o, p.moving_speed_min));
       if (!relevant) continue;
-      if (!stopIsSafe(pose, v, o, fp, p)) d.stop_unsafe = true;
-      else if (!stopIsSafe(next, v_next, o, fp, p)) next_unsafe = true;
+      // Past the last point where a stop keeps the margins, but a stop still clears the nominal
+      // prediction: stop now. Driving out of the way bets on the track's velocity when it is at
+      // its least certain (the threat is first seen just after a person starts to move); a stop
+      // clear of the nominal prediction holds across most of that uncertainty.
+      if (!stopIsSafe(pose, v, o, fp, p)) {
+        if (!stopIsSafe(pose, v, o, fp, p, true)) d.stop_unsafe = true;
+        else next_unsafe = true;
+      } else if (!stopIsSafe(next, v_next, o, fp, p)) {
+        next_unsafe = true;
+      }
     }
     if (!d.stop_unsafe && next_unsafe) stop_now = true;
   }

@@ -53,6 +53,18 @@ void strongestThreat(const Pose2D& pose, double v, const std::vector<Obstacle>& 
   }
 }
 
+void nominalStopVelocity(const Pose2D& pose, const Obstacle& o, double& vx, double& vy) {
+  vx = o.vx;
+  vy = o.vy;
+  const double c = std::cos(pose.yaw), s = std::sin(pose.yaw);
+  const double along = c * o.vx + s * o.vy, across = -s * o.vx + c * o.vy;
+  const double var = c * c * o.covariance(2, 2) + 2.0 * c * s * o.covariance(2, 3) + s * s * o.covariance(3, 3);
+  if (!std::isfinite(var) || var <= 0.0) return;
+  const double a = std::copysign(std::max(0.0, std::fabs(along) - std::sqrt(var)), along);
+  vx = c * a - s * across;
+  vy = s * a + c * across;
+}
+
 bool stopIsSafe(const Pose2D& pose, double v, const Obstacle& o, const Footprint& fp, const DWAParams& p,
                 bool nominal) {
   // Where the robot stands after an emergency stop (emergency_decel), and the obstacle's swept path over the
@@ -65,8 +77,10 @@ bool stopIsSafe(const Pose2D& pose, double v, const Obstacle& o, const Footprint
   stop.yaw = pose.yaw;
   stop.c = std::cos(pose.yaw);
   stop.s = std::sin(pose.yaw);
-  const double speed = std::hypot(o.vx, o.vy);
   const bool pad = p.use_terminal_check && !nominal;
+  double ovx = o.vx, ovy = o.vy;
+  if (!pad && p.use_terminal_check) nominalStopVelocity(pose, o, ovx, ovy);
+  const double speed = std::hypot(ovx, ovy);
   const double margin = fp.padding + (pad ? p.obstacle_margin : 0.0);
   const double len = speed * p.threat_horizon;
   const int n = std::max(1, static_cast<int>(std::ceil(len / 0.05)));
@@ -78,7 +92,7 @@ bool stopIsSafe(const Pose2D& pose, double v, const Obstacle& o, const Footprint
   for (int i = 0; i <= n; ++i) {
     const double t = p.threat_horizon * i / n;
     const double grow = pad ? rate * t : 0.0;
-    if (fp.distanceTo(stop, o.x + o.vx * t, o.y + o.vy * t) <= o.radius + margin + grow) return false;
+    if (fp.distanceTo(stop, o.x + ovx * t, o.y + ovy * t) <= o.radius + margin + grow) return false;
   }
   return true;
 }

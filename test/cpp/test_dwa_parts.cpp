@@ -205,24 +205,66 @@ TEST(LatchedStop, WarnedRobotStopsAtTheLastSafePoint) {
   const double v = 0.3;
   const double v_next = std::max(v, p.warn_speed_ratio * p.target_vel_x);
   const Pose2D next(v_next * p.controller_period, 0.0, 0.0);
-  int stops = 0, unsafe = 0, drive_on = 0;
+  int stops = 0, margin_stops = 0, unsafe = 0, drive_on = 0;
   for (double x = 0.2; x <= 1.5; x += 0.005) {
     const Obstacle crosser(x, 1.0, 0.0, -0.3, 0.1);
     const bool safe_now = stopIsSafe(Pose2D(0, 0, 0), v, crosser, fp, p);
+    const bool nominal_now = stopIsSafe(Pose2D(0, 0, 0), v, crosser, fp, p, true);
     const bool safe_next = stopIsSafe(next, v_next, crosser, fp, p);
     LatchedStop latch;
     const LatchedStop::Decision d = latch.decide(ThreatLevel::kWarn, Pose2D(0, 0, 0), v, {crosser}, 0, fp, p);
-    ASSERT_EQ(d.stop, safe_now && !safe_next) << x;
-    ASSERT_EQ(d.stop_unsafe, !safe_now) << x;
+    ASSERT_EQ(d.stop, (safe_now && !safe_next) || (!safe_now && nominal_now)) << x;
+    ASSERT_EQ(d.stop_unsafe, !nominal_now) << x;
     ASSERT_EQ(latch.latched(), d.stop) << x;
-    stops += d.stop;
+    stops += d.stop && safe_now;
+    margin_stops += d.stop && !safe_now;
     unsafe += d.stop_unsafe;
     drive_on += !d.stop && !d.stop_unsafe;
   }
-  // All three happen along the sweep: too close to stop, the last safe point, far enough to drive on.
+  // All four happen along the sweep: too close to stop, inside the margins only (stop at once),
+  // the last safe point, far enough to drive on.
   EXPECT_GT(stops, 0);
+  EXPECT_GT(margin_stops, 0);
   EXPECT_GT(unsafe, 0);
   EXPECT_GT(drive_on, 0);
+}
+
+TEST(Threat, TheNominalStopTestDoesNotTrustAnUncertainVelocityAlongTheHeading) {
+  // A person 1.2 m to the left and 0.75 m ahead of the robot's centre, just stepped out of a tree
+  // gap and walking across its line at 0.25 m/s, with 0.06 m/s toward the robot along its
+  // heading: as large as a young track's noise there (sigma 0.1 m/s). Taken at its word, over
+  // the horizon the crossing drifts into the stopped robot; shrunk by its sigma, the stop is clear.
+  DWAParams p;
+  const Footprint fp = rectangle(p);
+  const Pose2D here(0, 0, 0);
+  Obstacle young(0.75, 1.2, -0.06, -0.25, 0.2);
+  young.covariance(2, 2) = young.covariance(3, 3) = 0.1 * 0.1;
+  Obstacle exact = young;
+  exact.covariance.setZero();
+  EXPECT_FALSE(stopIsSafe(here, 0.0, exact, fp, p, true));
+  EXPECT_TRUE(stopIsSafe(here, 0.0, young, fp, p, true));
+  double vx = 0.0, vy = 0.0;
+  nominalStopVelocity(here, young, vx, vy);
+  EXPECT_DOUBLE_EQ(vx, 0.0);
+  EXPECT_DOUBLE_EQ(vy, -0.25);  // across the heading: as estimated
+  // A component larger than its sigma is shrunk by it, not dropped, and in any heading.
+  Obstacle diagonal = young;
+  diagonal.vx = -0.3;
+  nominalStopVelocity(here, diagonal, vx, vy);
+  EXPECT_NEAR(vx, -0.2, 1e-12);
+  EXPECT_FALSE(stopIsSafe(here, 0.0, diagonal, fp, p, true));
+  const Pose2D turned(0, 0, 1.5707963267948966);
+  Obstacle rotated(-young.y, young.x, -young.vy, young.vx, young.radius);
+  rotated.covariance = young.covariance;
+  nominalStopVelocity(turned, rotated, vx, vy);
+  EXPECT_NEAR(vx, 0.25, 1e-12);
+  EXPECT_NEAR(vy, 0.0, 1e-12);
+  // Without the terminal check (the traditional preset) nothing changes.
+  DWAParams trad;
+  trad.use_terminal_check = false;
+  EXPECT_EQ(stopIsSafe(here, 0.0, young, fp, trad, true), stopIsSafe(here, 0.0, exact, fp, trad, true));
+  // The margins' test keeps the track's own velocity.
+  EXPECT_FALSE(stopIsSafe(here, 0.0, young, fp, p));
 }
 
 // ------------------------------------------------------------------------------------------

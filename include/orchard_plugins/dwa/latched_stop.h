@@ -19,14 +19,16 @@ class LatchedStop {
  public:
   struct Decision {
     bool stop = false;         ///< command an emergency stop now (the latch is set)
-    bool stop_unsafe = false;  ///< stopping here would leave the robot in an obstacle's way
+    bool stop_unsafe = false;  ///< stopping here would leave the robot in an obstacle's way (its nominal prediction)
   };
 
   /// One control period at threat `level` (after the hysteresis), robot at (pose, v).
   /// `threat_obstacle`: index of the most threatening obstacle (-1: none). Braking only helps if
   /// the robot, once stopped, is out of the obstacle's way; while warned, the robot stops at the
   /// last point where stopping is still safe (one more period of motion would put the stopped
-  /// robot in the obstacle's way).
+  /// robot in the obstacle's way), or at once where only the margins of the prediction are in
+  /// its way (a stop clear of the nominal prediction beats driving out of the way on a velocity
+  /// estimate at its least certain).
   Decision decide(ThreatLevel level, const Pose2D& pose, double v, const std::vector<Obstacle>& obstacles,
                   int threat_obstacle, const Footprint& fp, const DWAParams& p);
   /// A stop decided elsewhere (the pass-ahead's): latched while a threat is raised.

@@ -28,9 +28,20 @@ inline bool isMovingTrack(const Obstacle& o, double moving_speed_min) {
   return o.finite() && std::hypot(o.vx, o.vy) >= moving_speed_min;
 }
 
+/// The velocity the nominal stop test (stopIsSafe with `nominal`) predicts track `o` with, for a
+/// robot heading pose.yaw: the estimate, its component along that heading shrunk toward zero by
+/// its own 1-sigma (soft threshold; the covariance's velocity block); the component across the
+/// heading as estimated. A person who has just stepped out of a tree gap shows a velocity along
+/// the alley of +-0.1 m/s that is the noise of a partly seen centre (its sigma is as large);
+/// over the 6 s horizon it moves their predicted crossing 0.6 m along the alley, toward the
+/// robot or away, and a stop short of them was judged in their way. A track with no velocity
+/// covariance (given by hand, perfect perception) keeps its velocity.
+void nominalStopVelocity(const Pose2D& pose, const Obstacle& o, double& vx, double& vy);
+
 /// False when the robot, braked to a stop from (pose, v) after one control period at
 /// emergency_decel, would still be in the obstacle's swept path over threat_horizon (with the
-/// moving-track margins when use_terminal_check and not `nominal`).
+/// moving-track margins when use_terminal_check and not `nominal`; `nominal` with
+/// use_terminal_check: the track moves with nominalStopVelocity).
 bool stopIsSafe(const Pose2D& pose, double v, const Obstacle& o, const Footprint& fp, const DWAParams& p,
                 bool nominal = false);
 
