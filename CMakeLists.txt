@@ -35,19 +35,30 @@ if(NOT DEFINED SKBUILD_PROJECT_NAME AND NOT ORCHARD_NO_ROS)
 endif()
 
 # ---------------------------------------------------------------------------------------------
-# The ROS-free core: every .cpp directly in src/ and in src/critics (the DWA's score terms, one a
-# file) and src/dwa (the parts of the DWA's cycle) is core by definition (adapters are in src/ros,
-# bindings in src/bindings), so the glob cannot pull in a ROS file.
+# The ROS-free core (the planners, the tracker, the fusion loop): every .cpp directly in src/ and
+# in src/critics (the DWA's score terms, one a file) and src/dwa (the parts of the DWA's cycle) is
+# core by definition (adapters are in src/ros, bindings in src/bindings, the device codecs in
+# src/devices), so the glob cannot pull in a ROS file or a codec.
 file(GLOB ORCHARD_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/src/critics/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/src/dwa/*.cpp)
 add_library(orchard_core STATIC ${ORCHARD_CORE_SOURCES})
-target_include_directories(orchard_core PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:include>)
 target_link_libraries(orchard_core PUBLIC Eigen3::Eigen)
-if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
-  target_compile_options(orchard_core PRIVATE -Wall -Wextra -Wpedantic)
-endif()
+
+# The device codecs (RPLIDAR A1, STM32 chassis, differential-drive kinematics): every .cpp in
+# src/devices (headers in include/orchard_plugins/devices). A library of their own, so a planner
+# user does not carry serial codecs and a driver user does not build the planners; the two share
+# header-only headers (pose.h, call_mutex.h), never a library.
+file(GLOB ORCHARD_DEVICES_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/devices/*.cpp)
+add_library(orchard_devices STATIC ${ORCHARD_DEVICES_SOURCES})
+
+foreach(library orchard_core orchard_devices)
+  target_include_directories(${library} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:include>)
+  if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+    target_compile_options(${library} PRIVATE -Wall -Wextra -Wpedantic)
+  endif()
+endforeach()
 
 if(ORCHARD_WITH_CATKIN)
   include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/ros.cmake)
@@ -60,7 +71,7 @@ if(ORCHARD_BUILD_PYTHON)
   find_package(pybind11 2.4 CONFIG REQUIRED)
   file(GLOB ORCHARD_BINDING_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/bindings/*.cpp)
   pybind11_add_module(_core MODULE ${ORCHARD_BINDING_SOURCES})
-  target_link_libraries(_core PRIVATE orchard_core)
+  target_link_libraries(_core PRIVATE orchard_core orchard_devices)
   if(DEFINED SKBUILD_PROJECT_NAME)
     install(TARGETS _core LIBRARY DESTINATION orchard_plugins)
     # The shipped benchmark scenarios travel with the package, so `orchard-nav demo` and
@@ -81,8 +92,9 @@ if(ORCHARD_BUILD_PYTHON)
 endif()
 
 # ---------------------------------------------------------------------------------------------
-# gtests: one executable per test/cpp/test_*.cpp, linked against the core only (so the core
-# building and passing without any ROS header is proven by every test run).
+# gtests: one executable per test/cpp/test_*.cpp, linked against the core only, and one per
+# test/cpp/devices/test_*.cpp, linked against the device codecs only (so each library building
+# and passing without the other and without any ROS header is proven by every test run).
 if(ORCHARD_BUILD_TESTS AND NOT DEFINED SKBUILD_PROJECT_NAME)
   find_package(GTest CONFIG QUIET)
   if(NOT GTest_FOUND)
@@ -91,13 +103,19 @@ if(ORCHARD_BUILD_TESTS AND NOT DEFINED SKBUILD_PROJECT_NAME)
   if(GTest_FOUND OR GTEST_FOUND)
     enable_testing()
     include(GoogleTest)
-    file(GLOB ORCHARD_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/cpp/test_*.cpp)
-    foreach(test_source ${ORCHARD_TEST_SOURCES})
-      get_filename_component(test_name ${test_source} NAME_WE)
-      add_executable(${test_name} ${test_source})
-      target_link_libraries(${test_name} PRIVATE orchard_core GTest::gtest GTest::gtest_main)
-      gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60)
-    endforeach()
+    file(GLOB ORCHARD_CORE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/cpp/test_*.cpp)
+    file(GLOB ORCHARD_DEVICES_TEST_SOURCES CONFIGURE_DEPENDS
+         ${CMAKE_CURRENT_SOURCE_DIR}/test/cpp/devices/test_*.cpp)
+    function(orchard_add_gtests library)
+      foreach(test_source ${ARGN})
+        get_filename_component(test_name ${test_source} NAME_WE)
+        add_executable(${test_name} ${test_source})
+        target_link_libraries(${test_name} PRIVATE ${library} GTest::gtest GTest::gtest_main)
+        gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60)
+      endforeach()
+    endfunction()
+    orchard_add_gtests(orchard_core ${ORCHARD_CORE_TEST_SOURCES})
+    orchard_add_gtests(orchard_devices ${ORCHARD_DEVICES_TEST_SOURCES})
   else()
     message(WARNING "googletest not found: the C++ tests are not built")
   endif()

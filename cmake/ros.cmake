@@ -85,7 +85,7 @@ if(ORCHARD_WITH_NAV)
   endif()
 endif()
 
-set(ORCHARD_CATKIN_LIBRARIES orchard_core)
+set(ORCHARD_CATKIN_LIBRARIES orchard_core orchard_devices)
 if(ORCHARD_WITH_NAV)
   list(APPEND ORCHARD_CATKIN_LIBRARIES orchard_global_planner orchard_local_planner)
 endif()
@@ -169,6 +169,6 @@ install(FILES orchard_plugins_global.xml orchard_plugins_local.xml orchard_plugi
   DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(DIRECTORY launch config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
-install(TARGETS orchard_core
+install(TARGETS orchard_core orchard_devices
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})

@@ -1,8 +1,9 @@
 // The DWA's motion model: the dynamic window (velocities reachable in one control period under
 // the acceleration limits, clipped to the speed limits) and the pose update of the paper's eq. 2.
 //
-// Wheel speeds <-> (v, w) (eq. 1) and exact-arc integration for the chassis live in
-// diff_drive.h; this file is what the local planner predicts with.
+// Wheel speeds <-> (v, w) (eq. 1) and exact-arc integration for the chassis live with the
+// device code in devices/diff_drive.h (library orchard_devices); this file is what the local
+// planner predicts with.
 #pragma once
 
 #include <string>

@@ -15,9 +15,9 @@
 #include <vector>
 
 #include "call_lock.h"
-#include "orchard_plugins/base_protocol.h"
-#include "orchard_plugins/diff_drive.h"
-#include "orchard_plugins/rplidar_protocol.h"
+#include "orchard_plugins/devices/base_protocol.h"
+#include "orchard_plugins/devices/diff_drive.h"
+#include "orchard_plugins/devices/rplidar_protocol.h"
 
 namespace py = pybind11;
 

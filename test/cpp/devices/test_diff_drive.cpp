@@ -4,7 +4,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "orchard_plugins/diff_drive.h"
+#include "orchard_plugins/devices/diff_drive.h"
 
 using namespace orchard_plugins;
 

@@ -1,5 +1,5 @@
 // Differential-drive kinematics: see diff_drive.h.
-#include "orchard_plugins/diff_drive.h"
+#include "orchard_plugins/devices/diff_drive.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,5 +1,5 @@
 // STM32 chassis protocol: see base_protocol.h and docs/stm32_protocol.md.
-#include "orchard_plugins/base_protocol.h"
+#include "orchard_plugins/devices/base_protocol.h"
 
 #include <array>
 #include <stdexcept>

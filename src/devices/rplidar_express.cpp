@@ -1,9 +1,9 @@
 // RPLIDAR legacy express capsules: see rplidar_express.h for the byte layout and the formula.
-#include "orchard_plugins/rplidar_express.h"
+#include "orchard_plugins/devices/rplidar_express.h"
 
 #include <algorithm>
 
-#include "orchard_plugins/rplidar_protocol.h"
+#include "orchard_plugins/devices/rplidar_protocol.h"
 
 namespace orchard_plugins {
 namespace rplidar {

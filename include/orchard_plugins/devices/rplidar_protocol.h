@@ -23,7 +23,7 @@
 #include <vector>
 
 #include "orchard_plugins/call_mutex.h"
-#include "orchard_plugins/rplidar_express.h"
+#include "orchard_plugins/devices/rplidar_express.h"
 
 namespace orchard_plugins {
 namespace rplidar {

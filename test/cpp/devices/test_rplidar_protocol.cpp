@@ -4,7 +4,7 @@
 #include <limits>
 #include <vector>
 
-#include "orchard_plugins/rplidar_protocol.h"
+#include "orchard_plugins/devices/rplidar_protocol.h"
 
 using namespace orchard_plugins::rplidar;
 using Bytes = std::vector<std::uint8_t>;

@@ -1,5 +1,5 @@
 // RPLIDAR A1 codec: see rplidar_protocol.h for the byte layouts.
-#include "orchard_plugins/rplidar_protocol.h"
+#include "orchard_plugins/devices/rplidar_protocol.h"
 
 #include <algorithm>
 #include <cmath>

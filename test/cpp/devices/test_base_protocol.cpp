@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "orchard_plugins/base_protocol.h"
+#include "orchard_plugins/devices/base_protocol.h"
 
 using namespace orchard_plugins::base;
 using Bytes = std::vector<std::uint8_t>;
