@@ -1,6 +1,7 @@
 # One build for three front doors: catkin (catkin_make / catkin build), colcon, and
-# scikit-build-core (`pip install .`). The core library and the pybind11 module are the same
-# targets in all three; only install destinations and the optional ROS targets differ.
+# scikit-build-core (`pip install .`). The libraries (the core, the device codecs) and the two
+# pybind11 modules are the same targets in all three; only install destinations and the optional
+# ROS targets differ.
 cmake_minimum_required(VERSION 3.10)  # Ubuntu 18.04 (Melodic) ships 3.10
 project(orchard_plugins VERSION 0.1.0 LANGUAGES CXX)
 
@@ -13,10 +14,10 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
-option(ORCHARD_BUILD_PYTHON "Build the pybind11 module orchard_plugins._core" ON)
+option(ORCHARD_BUILD_PYTHON "Build the pybind11 modules orchard_plugins._core and ._devices" ON)
 option(ORCHARD_BUILD_TESTS "Build the gtest suite of the core" ON)
 option(ORCHARD_INPLACE_MODULE
-       "Development: put _core next to the sources in python/orchard_plugins (PYTHONPATH=python)" OFF)
+       "Development: put _core and _devices next to the sources in python/orchard_plugins (PYTHONPATH=python)" OFF)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
@@ -65,28 +66,35 @@ if(ORCHARD_WITH_CATKIN)
 endif()
 
 # ---------------------------------------------------------------------------------------------
-# Python module: private _core, re-exported by orchard_plugins/__init__.py.
+# Python modules: private _core (the planners, src/bindings/*.cpp), re-exported by
+# orchard_plugins/__init__.py, and private _devices (the device codecs, src/bindings/devices/),
+# used by orchard_plugins.drivers and the driver nodes. Each links its own library only.
 if(ORCHARD_BUILD_PYTHON)
   set(PYBIND11_FINDPYTHON ON)
   find_package(pybind11 2.4 CONFIG REQUIRED)
-  file(GLOB ORCHARD_BINDING_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/bindings/*.cpp)
-  pybind11_add_module(_core MODULE ${ORCHARD_BINDING_SOURCES})
-  target_link_libraries(_core PRIVATE orchard_core orchard_devices)
+  file(GLOB ORCHARD_CORE_BINDING_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/bindings/*.cpp)
+  pybind11_add_module(_core MODULE ${ORCHARD_CORE_BINDING_SOURCES})
+  target_link_libraries(_core PRIVATE orchard_core)
+  file(GLOB ORCHARD_DEVICES_BINDING_SOURCES CONFIGURE_DEPENDS
+       ${CMAKE_CURRENT_SOURCE_DIR}/src/bindings/devices/*.cpp)
+  pybind11_add_module(_devices MODULE ${ORCHARD_DEVICES_BINDING_SOURCES})
+  target_link_libraries(_devices PRIVATE orchard_devices)
+  set(ORCHARD_PYTHON_MODULES _core _devices)
   if(DEFINED SKBUILD_PROJECT_NAME)
-    install(TARGETS _core LIBRARY DESTINATION orchard_plugins)
+    install(TARGETS ${ORCHARD_PYTHON_MODULES} LIBRARY DESTINATION orchard_plugins)
     # The shipped benchmark scenarios travel with the package, so `orchard-nav demo` and
     # `orchard-nav bench s3_lateral_cut_in.yaml` work from any directory after `pip install .`.
     install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/ DESTINATION orchard_plugins/scenarios
             FILES_MATCHING PATTERN "*.yaml")
   elseif(ORCHARD_INPLACE_MODULE)
-    set_target_properties(_core PROPERTIES LIBRARY_OUTPUT_DIRECTORY
+    set_target_properties(${ORCHARD_PYTHON_MODULES} PROPERTIES LIBRARY_OUTPUT_DIRECTORY
       ${CMAKE_CURRENT_SOURCE_DIR}/python/orchard_plugins)
   elseif(ORCHARD_WITH_CATKIN)
-    set_target_properties(_core PROPERTIES LIBRARY_OUTPUT_DIRECTORY
+    set_target_properties(${ORCHARD_PYTHON_MODULES} PROPERTIES LIBRARY_OUTPUT_DIRECTORY
       ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_PYTHON_DESTINATION})
-    install(TARGETS _core LIBRARY DESTINATION ${CATKIN_PACKAGE_PYTHON_DESTINATION})
+    install(TARGETS ${ORCHARD_PYTHON_MODULES} LIBRARY DESTINATION ${CATKIN_PACKAGE_PYTHON_DESTINATION})
   else()
-    set_target_properties(_core PROPERTIES LIBRARY_OUTPUT_DIRECTORY
+    set_target_properties(${ORCHARD_PYTHON_MODULES} PROPERTIES LIBRARY_OUTPUT_DIRECTORY
       ${CMAKE_BINARY_DIR}/python/orchard_plugins)
   endif()
 endif()

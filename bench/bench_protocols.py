@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Benchmark of the device codecs (issue 6): prints figures, asserts nothing.
 
-Through ``orchard_plugins._core`` from Python, i.e. including the pybind11 call and the numpy
+Through ``orchard_plugins._devices`` from Python, i.e. including the pybind11 call and the numpy
 output the drivers pay:
 
 - RPLIDAR A1 sample decoder: samples/s for read chunks of 800 bytes (what the driver reads per
@@ -32,11 +32,11 @@ import time
 
 import numpy as np
 
-from orchard_plugins import _core
+from orchard_plugins import _devices
 from orchard_plugins.drivers.rplidar import LidarParams, RplidarA1
 
-_rp = _core.rplidar
-_base = _core.base
+_rp = _devices.rplidar
+_base = _devices.base
 A1_RATE = 8000.0  # [samples/s] RPLIDAR A1 datasheet sample rate
 TARGET_RATIO = 100.0
 TARGET_SHARE = 0.05

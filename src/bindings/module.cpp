@@ -1,4 +1,5 @@
-// orchard_plugins._core: the pybind11 module. One bind_*.cpp per topic defines its part.
+// orchard_plugins._core: the planners' pybind11 module. One bind_*.cpp per topic defines its part.
+// The device codecs are a module of their own, orchard_plugins._devices (devices/module.cpp).
 #include <pybind11/pybind11.h>
 
 #include "orchard_plugins/version.h"
@@ -11,7 +12,6 @@ void defineGrid(py::module& m);            // bind_grid.cpp: Costmap views, dist
 void defineGlobalPlanner(py::module& m);   // bind_global_planner.cpp: improved A*, smoother
 void defineFootprint(py::module& m);       // bind_footprint.cpp: robot footprint and its collision test
 void defineLocalPlanner(py::module& m);    // bind_local_planner.cpp: DWA, tracker, fusion, kinematics
-void defineProtocols(py::module& m);       // bind_protocols.cpp: RPLIDAR A1 and STM32 codecs
 }  // namespace bindings
 }  // namespace orchard_plugins
 
@@ -22,5 +22,4 @@ PYBIND11_MODULE(_core, m) {
   orchard_plugins::bindings::defineGlobalPlanner(m);
   orchard_plugins::bindings::defineFootprint(m);
   orchard_plugins::bindings::defineLocalPlanner(m);
-  orchard_plugins::bindings::defineProtocols(m);
 }

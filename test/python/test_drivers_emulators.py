@@ -4,10 +4,10 @@ import time
 
 import serial
 
-from orchard_plugins import _core
+from orchard_plugins import _devices
 from orchard_plugins.drivers import emulators
 
-_rp = _core.rplidar
+_rp = _devices.rplidar
 
 
 def test_command_line_runs_and_cleans_up(tmp_path):

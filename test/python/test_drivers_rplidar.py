@@ -11,11 +11,11 @@ import numpy as np
 import pytest
 import serial
 
-from orchard_plugins import _core
+from orchard_plugins import _devices
 from orchard_plugins.drivers.emulators import DtrSerial, LidarEmulator
 from orchard_plugins.drivers.rplidar import LidarParams, RplidarA1
 
-_rp = _core.rplidar
+_rp = _devices.rplidar
 
 
 def wait_for(cond, timeout=3.0, period=0.01):

@@ -5,11 +5,11 @@ import time
 
 import pytest
 
-from orchard_plugins import _core
+from orchard_plugins import _devices
 from orchard_plugins.drivers.emulators import ChassisEmulator
 from orchard_plugins.drivers.stm32_base import BaseParams, Stm32Base
 
-_base = _core.base
+_base = _devices.base
 
 
 def wait_for(cond, timeout=2.0, period=0.01):
@@ -60,7 +60,7 @@ def test_saturation_keeps_curvature(chassis):
         keep_commanding(drv, 1.0, 2.0, 0.2)
         left, right = chassis.last_command
         assert right == 500  # the faster wheel at its limit
-        v, w = _core.twist_from_wheel_speeds(left / 1000, right / 1000, 0.42)
+        v, w = _devices.twist_from_wheel_speeds(left / 1000, right / 1000, 0.42)
         assert w / v == pytest.approx(2.0, rel=0.01)
     finally:
         drv.stop()

@@ -1,13 +1,13 @@
-"""The core's device codecs through _core: exact bytes, bad input, and hypothesis fuzzing."""
+"""The device codecs through _devices: exact bytes, bad input, and hypothesis fuzzing."""
 import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from orchard_plugins import _core
+from orchard_plugins import _devices
 
-_rp = _core.rplidar
-_base = _core.base
+_rp = _devices.rplidar
+_base = _devices.base
 FUZZ = settings(max_examples=120, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 
 
@@ -178,16 +178,17 @@ def test_fuzz_base_frames_survive_garbage(before, between, chunk):
 
 # -- diff drive ------------------------------------------------------------------------------
 def test_diff_drive_helpers():
-    s = _core.wheel_speeds_from_twist(0.3, 1.0, 0.42, 1.0)
+    s = _devices.wheel_speeds_from_twist(0.3, 1.0, 0.42, 1.0)
     assert (s.left, s.right) == pytest.approx((0.09, 0.51))
-    assert s.status == _core.WheelCommandStatus.OK
-    s = _core.wheel_speeds_from_twist(2.0, 0.0, 0.42, 1.0)
+    assert s.status == _devices.WheelCommandStatus.OK
+    s = _devices.wheel_speeds_from_twist(2.0, 0.0, 0.42, 1.0)
     assert (s.left, s.right, s.scale) == pytest.approx((1.0, 1.0, 0.5))
-    assert s.status == _core.WheelCommandStatus.SATURATED
-    assert _core.wheel_speeds_from_twist(float("inf"), 0.0, 0.42, 1.0).status == _core.WheelCommandStatus.INVALID_INPUT
+    assert s.status == _devices.WheelCommandStatus.SATURATED
+    s = _devices.wheel_speeds_from_twist(float("inf"), 0.0, 0.42, 1.0)
+    assert s.status == _devices.WheelCommandStatus.INVALID_INPUT
     with pytest.raises(ValueError, match="track_width"):
-        _core.wheel_speeds_from_twist(0.1, 0.0, -0.42, 1.0)
-    assert _core.twist_from_wheel_speeds(0.09, 0.51, 0.42) == pytest.approx((0.3, 1.0))
-    x, y, yaw = _core.integrate_arc(0.0, 0.0, 0.0, 1.0, np.pi / 2, 1.0)
+        _devices.wheel_speeds_from_twist(0.1, 0.0, -0.42, 1.0)
+    assert _devices.twist_from_wheel_speeds(0.09, 0.51, 0.42) == pytest.approx((0.3, 1.0))
+    x, y, yaw = _devices.integrate_arc(0.0, 0.0, 0.0, 1.0, np.pi / 2, 1.0)
     assert (x, y, yaw) == pytest.approx((2 / np.pi, 2 / np.pi, np.pi / 2))
-    assert _core.integrate_wheel_travel(0, 0, 0, 0.1, 0.1, 0.42) == pytest.approx((0.1, 0.0, 0.0))
+    assert _devices.integrate_wheel_travel(0, 0, 0, 0.1, 0.1, 0.42) == pytest.approx((0.1, 0.0, 0.0))

@@ -1,5 +1,5 @@
-"""The package builds with catkin_make in a fresh workspace against Debian's ROS: the core, the
-Python module, the node wrappers and the dynamic_reconfigure configs of the plugins; the move_base
+"""The package builds with catkin_make in a fresh workspace against Debian's ROS: the core and the
+device codecs, their Python modules, the node wrappers and the dynamic_reconfigure configs of the plugins; the move_base
 plugins and their gtests (test/ros_cpp) are skipped cleanly (no navigation stack)."""
 import os
 import pathlib
@@ -36,7 +36,10 @@ def test_catkin_make_builds_the_package(tmp_path):
     assert out.returncode == 0, log
     assert "the move_base plugins are not built" in out.stdout, log
     devel = tmp_path / "devel"
-    assert list((devel / "lib" / "python3" / "dist-packages" / "orchard_plugins").glob("_core*.so")), log
+    for module in ("_core", "_devices"):
+        assert list((devel / "lib" / "python3" / "dist-packages" / "orchard_plugins").glob(module + "*.so")), log
+    for library in ("orchard_core", "orchard_devices"):  # exported to packages that build on ours
+        assert (devel / "lib" / f"lib{library}.a").is_file(), library
     for node in ("orchard_sim_node", "orchard_nav_node"):
         assert os.access(devel / "lib" / "orchard_plugins" / node, os.X_OK), node
     assert not list(devel.glob("lib/liborchard_*_planner.so"))
@@ -51,12 +54,13 @@ def test_catkin_make_builds_the_package(tmp_path):
         assert "dynamic_reconfigure configs: OFF" in out.stdout, log
     # the devel space resolves the package and imports the module built there
     check = subprocess.run(["bash", "-c", "source devel/setup.bash && rospack find orchard_plugins && "
-                            f"{sys.executable} -c 'import orchard_plugins._core as c; print(c.__file__)'"],
+                            f"{sys.executable} -c 'import orchard_plugins._core as c, orchard_plugins._devices as d; "
+                            "print(c.__file__, d.__file__)'"],
                            cwd=tmp_path, env=env, capture_output=True, text=True, timeout=120)
     assert check.returncode == 0, check.stderr
     lines = check.stdout.split()
     assert pathlib.Path(lines[0]).resolve() == ROOT.resolve()
-    assert str(devel) in lines[1]
+    assert str(devel) in lines[1] and str(devel) in lines[2]
     if HAVE_DYNRECONF:
         # The generated Python configs import from the devel space and carry the C++ defaults.
         script = textwrap.dedent("""

@@ -1,4 +1,4 @@
-"""Legacy EXPRESS_SCAN capsules through _core: exact bytes, the angle formula against a numpy
+"""Legacy EXPRESS_SCAN capsules through _devices: exact bytes, the angle formula against a numpy
 reference, bad input, and hypothesis fuzzing of the capsule stream."""
 import types
 
@@ -7,9 +7,9 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from orchard_plugins import _core
+from orchard_plugins import _devices
 
-_rp = _core.rplidar
+_rp = _devices.rplidar
 FUZZ = settings(max_examples=120, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 EXPRESS_DESC = _rp.encode_descriptor(_rp.known_descriptor(_rp.RESP_EXPRESS_SCAN))
 PER = 32

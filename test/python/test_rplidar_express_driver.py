@@ -3,13 +3,13 @@ firmware, the fall back to SCAN, and the decoded geometry (angle compensation ap
 import numpy as np
 import pytest
 
-from orchard_plugins import _core
+from orchard_plugins import _devices
 from orchard_plugins.drivers.emulators import DtrSerial, LidarEmulator, room_ranges
 from orchard_plugins.drivers.rplidar import LidarParams, RplidarA1
 
 from test_drivers_rplidar import wait_for
 
-_rp = _core.rplidar
+_rp = _devices.rplidar
 
 
 def run_driver(emu, **kw):

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from orchard_plugins import Costmap, ImprovedAStar, ImprovedDWA, Obstacle, ObstacleTracker
-from orchard_plugins import _core
+from orchard_plugins import _core, _devices
 from orchard_plugins.maps import orchard_lattice
 
 THREADS = 4
@@ -166,8 +166,8 @@ def test_one_tracker_shared_by_four_threads_does_not_crash():
 
 
 def test_one_protocol_decoder_shared_by_four_threads_counts_every_frame():
-    dec = _core.base.FrameDecoder()
-    frame = _core.base.encode(_core.base.WheelCommand(100, -100), 3)
+    dec = _devices.base.FrameDecoder()
+    frame = _devices.base.encode(_devices.base.WheelCommand(100, -100), 3)
 
     def work(i):
         return sum(len(dec.feed(frame)) for _ in range(500))

@@ -3,8 +3,8 @@
 Each emulator owns a pty pair and a thread. The driver opens a stable path (a symlink to the
 pty's slave side, like a udev alias /dev/rplidar), so "the device vanishes" (the pty is closed
 and the link removed) and "comes back" (a new pty, the same link) look to the driver like a USB
-unplug and replug. The byte codecs are the core's (``orchard_plugins._core``), the same code the
-drivers use.
+unplug and replug. The byte codecs are the C++ device library's (``orchard_plugins._devices``), the
+same code the drivers use.
 
 A pty has no modem lines (setting DTR on it fails with ENOTTY), so the lidar's DTR motor control
 reaches the emulator through :class:`DtrSerial`, a ``serial.Serial`` whose DTR changes are
@@ -28,12 +28,12 @@ import tty
 import numpy as np
 import serial
 
-from .. import _core
+from .. import _devices
 from .worker import Worker
 
 log = logging.getLogger(__name__)
-_rp = _core.rplidar
-_base = _core.base
+_rp = _devices.rplidar
+_base = _devices.base
 
 # DTR listeners by device path (see DtrSerial).
 _DTR_LISTENERS = {}
@@ -554,8 +554,8 @@ class ChassisEmulator(PtyDevice):
             self._ticks[i] += self.speed[i] * dt * self.ticks_per_meter
         if dt > 0.0:
             x, y, yaw = self.pose
-            self.pose = _core.integrate_wheel_travel(x, y, yaw, self.speed[0] * dt, self.speed[1] * dt,
-                                                     self.track_width)
+            self.pose = _devices.integrate_wheel_travel(x, y, yaw, self.speed[0] * dt, self.speed[1] * dt,
+                                                        self.track_width)
         ms = int((now - self._t0) * 1000.0) & 0xFFFFFFFF
         if now >= self._next[0]:
             self._next[0] = now + self.periods[0]

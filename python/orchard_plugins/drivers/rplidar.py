@@ -1,4 +1,5 @@
-"""RPLIDAR A1 driver over pyserial; the byte codec is the core's (``_core.rplidar``).
+"""RPLIDAR A1 driver over pyserial; the byte codec is the C++ device library's
+(``_devices.rplidar``).
 
 Start sequence: open the port, STOP, health check (GET_HEALTH; an ERROR status gets one RESET
 and a second check, then the driver gives up on this connection and retries later), GET_INFO,
@@ -28,10 +29,10 @@ import time
 import numpy as np
 import serial
 
-from .. import _core
+from .. import _devices
 from .worker import ErrorCounter, Worker, WorkerHealth
 
-_rp = _core.rplidar
+_rp = _devices.rplidar
 log = logging.getLogger(__name__)
 
 START_MAX_ANGLE_Q6 = 30 * 64  # [deg/64] a revolution's first sample lies within 30 deg of 0
@@ -70,7 +71,7 @@ class LidarParams:
 
 @dataclasses.dataclass
 class Revolution:
-    """One revolution of samples (structured array of ``_core.rplidar.SAMPLE_DTYPE``)."""
+    """One revolution of samples (structured array of ``_devices.rplidar.SAMPLE_DTYPE``)."""
 
     samples: np.ndarray
     stamp: float  # [s] wall-clock (time.time) estimate of the first sample

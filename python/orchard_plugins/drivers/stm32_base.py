@@ -1,9 +1,9 @@
-"""STM32 chassis driver over pyserial; framing and kinematics are the core's.
+"""STM32 chassis driver over pyserial; framing and kinematics are the C++ device library's.
 
 Every cycle (``rate`` Hz) the driver reads the chassis' frames, updates odometry by the exact arc
-of the wheel travel (``_core.integrate_wheel_travel``), and sends one WHEEL_COMMAND: the last
+of the wheel travel (``_devices.integrate_wheel_travel``), and sends one WHEEL_COMMAND: the last
 (v, w) turned into wheel speeds by the inverse of eq. 1 with curvature-keeping saturation
-(``_core.wheel_speeds_from_twist``), or zero when
+(``_devices.wheel_speeds_from_twist``), or zero when
 
 - the last command is older than ``cmd_timeout`` (or none came since (re)connecting),
 - the e-stop is engaged (``set_estop``), or
@@ -28,10 +28,10 @@ import time
 
 import serial
 
-from .. import _core
+from .. import _devices
 from .worker import ErrorCounter, Worker, WorkerHealth
 
-_base = _core.base
+_base = _devices.base
 log = logging.getLogger(__name__)
 
 
@@ -288,9 +288,9 @@ class Stm32Base(WorkerHealth):
             reason = "command older than cmd_timeout"
         left = right = 0
         if not reason:
-            speeds = _core.wheel_speeds_from_twist(cmd[0], cmd[1], self.params.track_width,
+            speeds = _devices.wheel_speeds_from_twist(cmd[0], cmd[1], self.params.track_width,
                                                    self.params.max_wheel_speed)
-            if speeds.status == _core.WheelCommandStatus.INVALID_INPUT:
+            if speeds.status == _devices.WheelCommandStatus.INVALID_INPUT:
                 reason = "invalid command: " + speeds.reason
             else:
                 left, right = _mm_s(speeds.left), _mm_s(speeds.right)
@@ -333,8 +333,8 @@ class Stm32Base(WorkerHealth):
         self._prev_ticks = (m.left_ticks, m.right_ticks)
         self._prev_time_ms = m.time_ms
         o = self.odom
-        o.x, o.y, o.yaw = _core.integrate_wheel_travel(o.x, o.y, o.yaw, dl, dr, p.track_width)
-        o.v, o.w = _core.twist_from_wheel_speeds(m.left_mm_s / 1000.0, m.right_mm_s / 1000.0, p.track_width)
+        o.x, o.y, o.yaw = _devices.integrate_wheel_travel(o.x, o.y, o.yaw, dl, dr, p.track_width)
+        o.v, o.w = _devices.twist_from_wheel_speeds(m.left_mm_s / 1000.0, m.right_mm_s / 1000.0, p.track_width)
         o.stamp = time.time()
         if self.on_odom is not None:
             self.errors.call("callback", self.on_odom, dataclasses.replace(o))

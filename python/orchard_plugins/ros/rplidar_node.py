@@ -5,7 +5,8 @@ or the device is not scanning, WARN after callback errors).
 Conventions of the common ROS rplidar driver (rplidar_ros): frame ``laser``, ROS angle
 = pi - device angle, range_min 0.15 m, range_max 12 m, ``~inverted``, ``~angle_compensate``
 (360 beams per revolution, 1 deg apart), time_increment = scan_time / (beams - 1), the header
-stamp at the first sample. The scan assembly is the core's (``_core.rplidar.build_scan``).
+stamp at the first sample. The scan assembly is the C++ device library's
+(``_devices.rplidar.build_scan``).
 
 Private parameters: ~serial_port (/dev/ttyUSB0), ~serial_baudrate (115200), ~frame_id (laser),
 ~inverted (false), ~angle_compensate (true), ~range_min (0.15 m), ~range_max (12.0 m),
@@ -15,12 +16,12 @@ GET_INFO reports firmware >= 1.17, else SCAN; "standard"; "express"; rplidar_ros
 """
 import sys
 
-from .. import _core
+from .. import _devices
 from ..drivers.logging_adapter import CallableLogger
 from ..drivers.rplidar import LidarParams, RplidarA1
 from .diagnostics import start_diagnostics
 
-_rp = _core.rplidar
+_rp = _devices.rplidar
 
 
 def make_scan_message(rev, data, frame_id):

@@ -15,13 +15,13 @@ Private parameters (defaults): ~port (/dev/ttyACM0), ~baud (115200), ~track_widt
 """
 import sys
 
-from .. import _core
+from .. import _devices
 from ..drivers.logging_adapter import CallableLogger
 from ..drivers.stm32_base import BaseParams, Stm32Base
 from ..se2 import quaternion_from_yaw
 from .diagnostics import start_diagnostics
 
-_base = _core.base
+_base = _devices.base
 DEFAULT_COVARIANCE = [0.001, 0.001, 1e6, 1e6, 1e6, 0.03]
 FAULT_NAMES = {
     _base.FAULT_ESTOP: "e-stop", _base.FAULT_WATCHDOG: "chassis watchdog",

@@ -23,7 +23,7 @@ from typing import Optional, Tuple
 
 import numpy as np
 
-from .. import _core
+from .. import _devices
 from ..se2 import wrap_angle
 
 __all__ = ["RobotSpec", "Robot"]
@@ -88,26 +88,26 @@ class RobotSpec:
 
 
 # ---------------------------------------------------------------- kinematics (eq. 1, 2)
-_core_wheels = _core.wheel_speeds_from_twist
-_core_twist = _core.twist_from_wheel_speeds
-_core_arc = _core.integrate_arc
+_cpp_wheels = _devices.wheel_speeds_from_twist
+_cpp_twist = _devices.twist_from_wheel_speeds
+_cpp_arc = _devices.integrate_arc
 
 
 def wheel_speeds_from_twist(v: float, w: float, track: float, vmax: float) -> Tuple[float, float]:
-    """(v_left, v_right) [m/s] for a body twist: eq. 1 in the core, both wheels scaled to the
+    """(v_left, v_right) [m/s] for a body twist: eq. 1 in C++, both wheels scaled to the
     wheel-speed limit keeping the curvature (a non-finite twist gives zero speeds)."""
-    r = _core_wheels(v, w, track, vmax)
+    r = _cpp_wheels(v, w, track, vmax)
     return r.left, r.right
 
 
 def twist_from_wheel_speeds(vl: float, vr: float, track: float) -> Tuple[float, float]:
-    """(v, w) [m/s, rad/s] from wheel speeds: eq. 1 in the core."""
-    return _core_twist(vl, vr, track)
+    """(v, w) [m/s, rad/s] from wheel speeds: eq. 1 in C++."""
+    return _cpp_twist(vl, vr, track)
 
 
 def integrate_arc(x: float, y: float, yaw: float, v: float, w: float, dt: float):
-    """Pose after driving (v, w) for dt: the exact arc of eq. 2, in the core."""
-    return _core_arc(x, y, yaw, v, w, dt)
+    """Pose after driving (v, w) for dt: the exact arc of eq. 2, in C++."""
+    return _cpp_arc(x, y, yaw, v, w, dt)
 
 
 def _approach(cur: float, target: float, up: float, down: float) -> float:

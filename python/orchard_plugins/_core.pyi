@@ -6,9 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-from . import rplidar
-from . import base
-__all__: list[str] = ['AStarParams', 'COST_FREE', 'COST_INSCRIBED', 'COST_LETHAL', 'COST_UNKNOWN', 'DWAParams', 'DWAResult', 'DistanceField', 'DynamicWindow', 'Footprint', 'FusionParams', 'GlobalPath', 'Heuristic', 'ImprovedAStar', 'ImprovedDWA', 'InflationParams', 'KinematicLimits', 'Obstacle', 'ObstacleTracker', 'ObstacleTrackerParams', 'PathCheckResult', 'PathPoint', 'PathProjection', 'PlanResult', 'PlanStatus', 'RollingSubGoal', 'SmoothStats', 'SmootherParams', 'TrackerResult', 'WheelCommandStatus', 'WheelSpeeds', 'base', 'beam_poses', 'braking_distance', 'dynamic_window', 'goal_reached', 'inflate_costs', 'integrate_arc', 'integrate_wheel_travel', 'plan_status_name', 'polygon_radii', 'propagate', 'replan_needed', 'rplidar', 'simplify_path', 'smooth_path', 'twist_from_wheel_speeds', 'wheel_speeds_from_twist']
+__all__: list[str] = ['AStarParams', 'COST_FREE', 'COST_INSCRIBED', 'COST_LETHAL', 'COST_UNKNOWN', 'DWAParams', 'DWAResult', 'DistanceField', 'DynamicWindow', 'Footprint', 'FusionParams', 'GlobalPath', 'Heuristic', 'ImprovedAStar', 'ImprovedDWA', 'InflationParams', 'KinematicLimits', 'Obstacle', 'ObstacleTracker', 'ObstacleTrackerParams', 'PathCheckResult', 'PathPoint', 'PathProjection', 'PlanResult', 'PlanStatus', 'RollingSubGoal', 'SmoothStats', 'SmootherParams', 'TrackerResult', 'beam_poses', 'braking_distance', 'dynamic_window', 'goal_reached', 'inflate_costs', 'plan_status_name', 'polygon_radii', 'propagate', 'replan_needed', 'simplify_path', 'smooth_path']
 class DistanceField:
     """
     Exact Euclidean distance [m] of every cell centre to the nearest obstacle cell centre (Felzenszwalb-Huttenlocher), cached by content.
@@ -2032,74 +2030,6 @@ class ImprovedDWA:
     @property
     def params(self) -> DWAParams:
         ...
-class WheelCommandStatus:
-    """
-    Members:
-    
-      OK
-    
-      SATURATED
-    
-      INVALID_INPUT
-    """
-    INVALID_INPUT: typing.ClassVar[WheelCommandStatus]
-    OK: typing.ClassVar[WheelCommandStatus]
-    SATURATED: typing.ClassVar[WheelCommandStatus]
-    __members__: typing.ClassVar[dict[str, WheelCommandStatus]]
-    @typing.overload
-    def __eq__(self, other: WheelCommandStatus) -> bool:
-        ...
-    @typing.overload
-    def __eq__(self, other: typing.Any) -> bool:
-        ...
-    def __getstate__(self) -> int:
-        ...
-    def __hash__(self) -> int:
-        ...
-    def __index__(self) -> int:
-        ...
-    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
-        ...
-    def __int__(self) -> int:
-        ...
-    @typing.overload
-    def __ne__(self, other: WheelCommandStatus) -> bool:
-        ...
-    @typing.overload
-    def __ne__(self, other: typing.Any) -> bool:
-        ...
-    def __repr__(self) -> str:
-        ...
-    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
-        ...
-    def __str__(self) -> str:
-        ...
-    @property
-    def name(self) -> str:
-        ...
-    @property
-    def value(self) -> int:
-        ...
-class WheelSpeeds:
-    @property
-    def left(self) -> float:
-        """
-        [m/s]
-        """
-    @property
-    def reason(self) -> str:
-        ...
-    @property
-    def right(self) -> float:
-        """
-        [m/s]
-        """
-    @property
-    def scale(self) -> float:
-        ...
-    @property
-    def status(self) -> WheelCommandStatus:
-        ...
 def beam_poses(first: tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex], last: tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex], n: typing.SupportsInt | typing.SupportsIndex) -> numpy.typing.NDArray[numpy.float64]:
     """
     (n, 3) laser poses of a scan's beams, interpolated from the first beam's to the last's (x, y linearly, the yaw along the shorter arc), as laser_geometry's high-fidelity projection
@@ -2117,14 +2047,6 @@ def goal_reached(pose: tuple[typing.SupportsFloat | typing.SupportsIndex, typing
 def inflate_costs(costs: numpy.ndarray, resolution: typing.SupportsFloat | typing.SupportsIndex = 0.05, origin: tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex] = (0.0, 0.0), params: InflationParams = ..., distance_field: DistanceField = None, obstacle_threshold: typing.SupportsInt | typing.SupportsIndex = 254) -> numpy.typing.NDArray[numpy.uint8]:
     """
     Inflated copy of a uint8 cost array like costmap_2d's inflation layer. A DistanceField passed in is updated (cached) and reused.
-    """
-def integrate_arc(x: typing.SupportsFloat | typing.SupportsIndex, y: typing.SupportsFloat | typing.SupportsIndex, yaw: typing.SupportsFloat | typing.SupportsIndex, v: typing.SupportsFloat | typing.SupportsIndex, w: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex) -> tuple[float, float, float]:
-    """
-    exact arc of a constant twist over dt -> (x, y, yaw)
-    """
-def integrate_wheel_travel(x: typing.SupportsFloat | typing.SupportsIndex, y: typing.SupportsFloat | typing.SupportsIndex, yaw: typing.SupportsFloat | typing.SupportsIndex, d_left: typing.SupportsFloat | typing.SupportsIndex, d_right: typing.SupportsFloat | typing.SupportsIndex, track_width: typing.SupportsFloat | typing.SupportsIndex) -> tuple[float, float, float]:
-    """
-    odometry step from wheel travel [m] -> (x, y, yaw)
     """
 def plan_status_name(status: PlanStatus) -> str:
     ...
@@ -2145,14 +2067,6 @@ def simplify_path(points: numpy.ndarray, distance_field: DistanceField, params: 
 def smooth_path(points: numpy.ndarray, goal_yaw: typing.SupportsFloat | typing.SupportsIndex, distance_field: DistanceField, params: SmootherParams = ...) -> tuple[numpy.typing.NDArray[numpy.float64], SmoothStats]:
     """
     Eq. 7 smoothing of an (N, 2) float64 polyline against a DistanceField -> ((M, 3) poses, SmoothStats)
-    """
-def twist_from_wheel_speeds(left: typing.SupportsFloat | typing.SupportsIndex, right: typing.SupportsFloat | typing.SupportsIndex, track_width: typing.SupportsFloat | typing.SupportsIndex) -> tuple[float, float]:
-    """
-    eq. 1: (v, w) from wheel speeds
-    """
-def wheel_speeds_from_twist(v: typing.SupportsFloat | typing.SupportsIndex, w: typing.SupportsFloat | typing.SupportsIndex, track_width: typing.SupportsFloat | typing.SupportsIndex, max_wheel_speed: typing.SupportsFloat | typing.SupportsIndex) -> WheelSpeeds:
-    """
-    Inverse of eq. 1 (v_l = v - w B/2, v_r = v + w B/2), both wheels scaled to keep the curvature when one exceeds max_wheel_speed; ValueError on a bad track_width / max_wheel_speed
     """
 COST_FREE: int = 0
 COST_INSCRIBED: int = 253

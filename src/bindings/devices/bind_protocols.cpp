@@ -1,6 +1,6 @@
-// Bindings of the device codecs: _core.rplidar (RPLIDAR A1), _core.base (STM32 chassis) and the
-// differential-drive helpers (_core.wheel_speeds_from_twist, _core.twist_from_wheel_speeds,
-// _core.integrate_arc, _core.integrate_wheel_travel).
+// Bindings of the device codecs: _devices.rplidar (RPLIDAR A1), _devices.base (STM32 chassis) and
+// the differential-drive helpers (_devices.wheel_speeds_from_twist,
+// _devices.twist_from_wheel_speeds, _devices.integrate_arc, _devices.integrate_wheel_travel).
 //
 // Byte inputs take any contiguous 1-byte buffer (bytes, bytearray, memoryview, numpy uint8);
 // byte outputs are `bytes`; scan samples are numpy structured arrays of dtype
@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "call_lock.h"
+#include "../call_lock.h"  // shared with _core
 #include "orchard_plugins/devices/base_protocol.h"
 #include "orchard_plugins/devices/diff_drive.h"
 #include "orchard_plugins/devices/rplidar_protocol.h"
