@@ -48,7 +48,7 @@ target_link_libraries(orchard_core PUBLIC Eigen3::Eigen)
 # The device codecs (RPLIDAR A1, STM32 chassis, differential-drive kinematics): every .cpp in
 # src/devices (headers in include/orchard_plugins/devices). A library of their own, so a planner
 # user does not carry serial codecs and a driver user does not build the planners; the two share
-# header-only headers (pose.h, call_mutex.h), never a library.
+# header-only headers (pose.h, call_mutex.h), never a library (test/python/test_module_split.py).
 file(GLOB ORCHARD_DEVICES_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/devices/*.cpp)
 add_library(orchard_devices STATIC ${ORCHARD_DEVICES_SOURCES})
 
