@@ -15,6 +15,14 @@ constexpr double kSideSwitchTime = 4.0;
 constexpr double kSideHysteresis = 0.2;
 // Closer than `clearance` to a lethal cell of the local costmap; a point beyond the costmap is
 // not (nothing is known there, and the shift is checked again as the costmap rolls over it).
+// Samples of [s0, s1] every kSampleStep metres, counted rather than accumulated: beyond an arc
+// length of 2^50 m an added 0.1 m rounds away and `s += 0.1` never ends (a garbage path hung the
+// planner). The count is bounded by the stretch, which is at most a few metres here.
+constexpr double kSampleStep = 0.1;
+int lastSample(double s0, double s1) {
+  const double n = std::floor((s1 + 1e-9 - s0) / kSampleStep);
+  return n >= 0.0 ? static_cast<int>(std::min(n, 1000.0)) : -1;
+}
 bool tooClose(const DistanceField& field, double x, double y, double clearance) {
   const double u = (x - field.originX()) / field.resolution(), v = (y - field.originY()) / field.resolution();
   if (!(u >= 0.0 && v >= 0.0 && u < field.width() && v < field.height())) return false;
@@ -52,8 +60,8 @@ double LaneChoice::room(const GlobalPath& path, double s0, double s1, double sid
   double best = 0.0;
   const double step = 0.05;
   for (double off = step; off <= p.max_offset + 1e-9; off += step) {
-    for (double s = s0; s <= s1 + 1e-9; s += 0.1) {
-      const PathPoint q = path.at(s);
+    for (int k = 0, n = lastSample(s0, s1); k <= n; ++k) {
+      const PathPoint q = path.at(s0 + kSampleStep * k);
       const double nx = -std::sin(q.tangent_yaw), ny = std::cos(q.tangent_yaw);
       if (tooClose(field, q.x + side * off * nx, q.y + side * off * ny, clearance)) return best;
     }
@@ -247,7 +255,8 @@ bool LaneChoice::heldHasRoom(const GlobalPath& path, double s_robot, const Dista
   // side).
   const double s0 = s_robot + 0.3, s1 = s_robot + 1.6;
   const double clearance = p.static_clearance;
-  for (double s = s0; s <= s1 + 1e-9; s += 0.1) {
+  for (int k = 0, n = lastSample(s0, s1); k <= n; ++k) {
+    const double s = s0 + kSampleStep * k;
     const double off = offsetAt(s, p);
     if (std::fabs(off) <= 0.05) continue;
     const PathPoint q = path.at(s);

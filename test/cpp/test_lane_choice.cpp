@@ -392,3 +392,19 @@ TEST(LaneChoice, ANewGoalOrATurnBackDropsTheHeldShiftAReplanKeepsIt) {
   std::vector<double> back = path_from(0.0, -1.9);   // a turn back
   EXPECT_NEAR(shifted(back, true), 0.0, 1e-6);
 }
+
+TEST(LaneChoice, AnEnormousPathEndsTheSearchForRoom) {
+  // A garbage path 3e15 m long with the robot halfway along and an object beside it just ahead:
+  // there 0.1 m added to an arc length rounds away, and the search for room sampled by adding it
+  // never ended (the whole DWA hung). Sampled by count it ends.
+  std::vector<std::uint8_t> free_cells(80 * 80, 0);
+  const GridView grid(free_cells.data(), 80, 80, 0.05, -2.0, -2.0);
+  const double x = 1.5e15;
+  const std::vector<double> far{0.0, 0.0, 0.0, 2.0 * x, 0.0, 0.0};
+  const Obstacle object(x + 1.0, 0.6, 0.0, 0.0, 0.1);
+  ImprovedDWA dwa;
+  DWAResult out;
+  dwa.compute(grid, Pose2D(x, 0.0, 0.0), 0.0, 0.0, far.data(), 2, {object}, out);  // returns: that is the test
+  EXPECT_FALSE(out.reason.empty());
+  EXPECT_EQ(out.v, 0.0);
+}
