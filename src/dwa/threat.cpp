@@ -57,6 +57,10 @@ void nominalStopVelocity(const Pose2D& pose, const Obstacle& o, double& vx, doub
   vx = o.vx;
   vy = o.vy;
   const double c = std::cos(pose.yaw), s = std::sin(pose.yaw);
+  // Only for a track ahead of the stopped robot's centre: at or behind it (a crossing the robot
+  // is passing), the motion along the heading decides whether the track walks into the robot's
+  // side, and the estimate is kept.
+  if (c * (o.x - pose.x) + s * (o.y - pose.y) <= 0.0) return;
   const double along = c * o.vx + s * o.vy, across = -s * o.vx + c * o.vy;
   const double var = c * c * o.covariance(2, 2) + 2.0 * c * s * o.covariance(2, 3) + s * s * o.covariance(3, 3);
   if (!std::isfinite(var) || var <= 0.0) return;
@@ -79,7 +83,7 @@ bool stopIsSafe(const Pose2D& pose, double v, const Obstacle& o, const Footprint
   stop.s = std::sin(pose.yaw);
   const bool pad = p.use_terminal_check && !nominal;
   double ovx = o.vx, ovy = o.vy;
-  if (!pad && p.use_terminal_check) nominalStopVelocity(pose, o, ovx, ovy);
+  if (!pad && p.use_terminal_check) nominalStopVelocity(Pose2D(stop.x, stop.y, stop.yaw), o, ovx, ovy);
   const double speed = std::hypot(ovx, ovy);
   const double margin = fp.padding + (pad ? p.obstacle_margin : 0.0);
   const double len = speed * p.threat_horizon;

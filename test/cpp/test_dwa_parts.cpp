@@ -230,10 +230,10 @@ TEST(LatchedStop, WarnedRobotStopsAtTheLastSafePoint) {
 }
 
 TEST(Threat, TheNominalStopTestDoesNotTrustAnUncertainVelocityAlongTheHeading) {
-  // A person 1.2 m to the left and 0.75 m ahead of the robot's centre, just stepped out of a tree
-  // gap and walking across its line at 0.25 m/s, with 0.06 m/s toward the robot along its
-  // heading: as large as a young track's noise there (sigma 0.1 m/s). Taken at its word, over
-  // the horizon the crossing drifts into the stopped robot; shrunk by its sigma, the stop is clear.
+  // A person 1.2 m to the left and 0.75 m ahead of the robot's centre, just stepped out of a tree gap and walking across its line at 0.25 m/s, with 0.06 m/s
+  // toward the robot along its heading: as large as a young track's noise there (sigma 0.1 m/s).
+  // Taken at its word, over the horizon the crossing drifts into the stopped robot; shrunk by
+  // its sigma, the stop is clear.
   DWAParams p;
   const Footprint fp = rectangle(p);
   const Pose2D here(0, 0, 0);
@@ -259,6 +259,13 @@ TEST(Threat, TheNominalStopTestDoesNotTrustAnUncertainVelocityAlongTheHeading) {
   nominalStopVelocity(turned, rotated, vx, vy);
   EXPECT_NEAR(vx, 0.25, 1e-12);
   EXPECT_NEAR(vy, 0.0, 1e-12);
+  // A track beside the robot, at or behind its centre (a crossing it is already passing), keeps
+  // its estimate: its motion along the heading decides whether it walks into the robot's side.
+  Obstacle beside = young;
+  beside.x = -0.1;
+  nominalStopVelocity(here, beside, vx, vy);
+  EXPECT_DOUBLE_EQ(vx, -0.06);
+  EXPECT_DOUBLE_EQ(vy, -0.25);
   // Without the terminal check (the traditional preset) nothing changes.
   DWAParams trad;
   trad.use_terminal_check = false;

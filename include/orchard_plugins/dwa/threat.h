@@ -28,14 +28,18 @@ inline bool isMovingTrack(const Obstacle& o, double moving_speed_min) {
   return o.finite() && std::hypot(o.vx, o.vy) >= moving_speed_min;
 }
 
-/// The velocity the nominal stop test (stopIsSafe with `nominal`) predicts track `o` with, for a
-/// robot heading pose.yaw: the estimate, its component along that heading shrunk toward zero by
-/// its own 1-sigma (soft threshold; the covariance's velocity block); the component across the
-/// heading as estimated. A person who has just stepped out of a tree gap shows a velocity along
-/// the alley of +-0.1 m/s that is the noise of a partly seen centre (its sigma is as large);
-/// over the 6 s horizon it moves their predicted crossing 0.6 m along the alley, toward the
-/// robot or away, and a stop short of them was judged in their way. A track with no velocity
-/// covariance (given by hand, perfect perception) keeps its velocity.
+/// The velocity the nominal stop test (stopIsSafe with `nominal`) predicts track `o` with, for
+/// the robot stopped at `pose`: for a track ahead of that pose (in front of its centre), the
+/// estimate with its component along the heading shrunk toward zero by its own 1-sigma (soft
+/// threshold; the covariance's velocity block), the component across the heading as estimated;
+/// any other track keeps its estimate. A person who has just stepped out of a tree gap ahead
+/// shows a velocity along the alley of +-0.1 m/s that is the noise of a partly seen centre (its
+/// sigma is as large); over the 6 s horizon it moves their predicted crossing 0.6 m toward the
+/// robot or away: toward, a stop short of them was judged in their way; away, a stop at their
+/// edge was judged clear. At or behind the robot's centre (a crossing it is already passing),
+/// the motion along the heading decides whether they walk into its side, and shrinking it there
+/// stopped a robot in a crosser's lane. A track with no velocity covariance (given by hand,
+/// perfect perception) keeps its velocity.
 void nominalStopVelocity(const Pose2D& pose, const Obstacle& o, double& vx, double& vy);
 
 /// False when the robot, braked to a stop from (pose, v) after one control period at
