@@ -30,11 +30,22 @@ def straight_path(length=10.0, step=0.05, y=0.0):
 
 
 def header_fields(header, struct):
+    """The in-class defaults of `struct` as written; one taken from another struct
+    (`KinematicLimits().max_vel_x`) is that struct's."""
     text = (ROOT / "include/orchard_plugins" / header).read_text()
     body = text[text.index(f"struct {struct} {{"):]
     body = body[: body.index("\n};")]
-    return {m.group(2): m.group(3) for m in
+    return {m.group(2): _from_struct(m.group(3)) for m in
             re.finditer(r"^\s+(double|int|bool) (\w+) = ([^;]+);", body, re.M)}
+
+
+def _from_struct(default):
+    m = re.fullmatch(r"(\w+)\(\)\.(\w+)", default)
+    if not m:
+        return default
+    include = ROOT / "include/orchard_plugins"
+    header, = [p for p in include.rglob("*.h") if f"struct {m.group(1)} {{" in p.read_text()]
+    return header_fields(header.relative_to(include), m.group(1))[m.group(2)]
 
 
 def test_public_names():

@@ -4,6 +4,7 @@
 
 #include <string>
 
+#include "orchard_plugins/footprint.h"
 #include "orchard_plugins/fusion.h"
 #include "orchard_plugins/kinematics.h"
 #include "orchard_plugins/lane_choice.h"
@@ -12,18 +13,22 @@ namespace orchard_plugins {
 
 /// Every parameter of the planner, flat so that the same names serve C++, Python keywords, ROS
 /// parameters and dynamic_reconfigure. Names follow dwa_local_planner where it has one.
+/// The in-class defaults are the parameters' defaults (cfg/, config/, the bindings and the docs
+/// are tested equal to them); a field that a part's own struct also has (KinematicLimits,
+/// Footprint, FusionParams: limits(), fusion(), ImprovedDWA::setParams()) takes that struct's
+/// default, so the part standing alone and the planner start from one value.
 struct DWAParams {
   // --- robot (dwa_local_planner names) ---
-  double max_vel_x = 0.5;        ///< [m/s] hardware forward speed limit
-  double min_vel_x = 0.0;        ///< [m/s] lowest forward speed (< 0 allows reversing)
-  double max_vel_theta = 1.0;    ///< [rad/s] |w| limit
-  double acc_lim_x = 0.5;        ///< [m/s^2]
-  double acc_lim_theta = 1.5;    ///< [rad/s^2]
+  double max_vel_x = KinematicLimits().max_vel_x;          ///< [m/s] hardware forward speed limit
+  double min_vel_x = KinematicLimits().min_vel_x;          ///< [m/s] lowest forward speed (< 0 allows reversing)
+  double max_vel_theta = KinematicLimits().max_vel_theta;  ///< [rad/s] |w| limit
+  double acc_lim_x = KinematicLimits().acc_lim_x;          ///< [m/s^2]
+  double acc_lim_theta = KinematicLimits().acc_lim_theta;  ///< [rad/s^2]
   double target_vel_x = 0.3;     ///< [m/s] operating speed: normal samples are capped to it
-  double footprint_length = 0.60;   ///< [m] rectangle along x, centred on base_link
-  double footprint_width = 0.50;    ///< [m] rectangle along y
-  double footprint_padding = 0.02;  ///< [m] clearance every rollout pose must keep
-  double footprint_circle_spacing = 0.25;  ///< [m] pitch of the covering circles
+  double footprint_length = Footprint().length;           ///< [m] rectangle along x, centred on base_link
+  double footprint_width = Footprint().width;             ///< [m] rectangle along y
+  double footprint_padding = Footprint().padding;         ///< [m] clearance every rollout pose must keep
+  double footprint_circle_spacing = Footprint().circle_spacing;  ///< [m] pitch of the covering circles
   /// [m] a robot already inside footprint_padding of a lethal cell, at most this deep past
   /// contact, may take a rollout whose clearance only grows (0: it stays; the traditional
   /// preset)
@@ -38,8 +43,8 @@ struct DWAParams {
   bool publish_samples = false;     ///< keep every sample (and score all fully) for display
 
   // --- goal ---
-  double xy_goal_tolerance = 0.2;   ///< [m]
-  double yaw_goal_tolerance = 0.3;  ///< [rad]
+  double xy_goal_tolerance = FusionParams().xy_goal_tolerance;    ///< [m]
+  double yaw_goal_tolerance = FusionParams().yaw_goal_tolerance;  ///< [rad]
 
   // --- score weights (eq. 8; costs normalised to [0, 1]) ---
   double heading_weight = 1.0;        ///< [-] heading to the (sub-)goal
@@ -58,8 +63,8 @@ struct DWAParams {
   double path_distance_scale = 0.5;   ///< [m] path distance at which its cost saturates
 
   // --- fusion (closed loop with A*) ---
-  double lookahead = 0.5;             ///< [m] rolling sub-goal ahead of the projection
-  double replan_lateral_error = 0.3;  ///< [m] re-plan trigger
+  double lookahead = FusionParams().lookahead;                        ///< [m] rolling sub-goal ahead of the projection
+  double replan_lateral_error = FusionParams().replan_lateral_error;  ///< [m] re-plan trigger
   double local_goal_margin = 0.3;     ///< [m] traditional local goal: last path point this far inside the window
 
   // --- lateral threat (eq. 10) and hierarchical braking ---
