@@ -8,10 +8,10 @@ namespace orchard_plugins {
 
 std::string FusionParams::validate() const {
   std::ostringstream err;
-  if (!(lookahead > 0.0) || !std::isfinite(lookahead)) err << "lookahead must be > 0; ";
+  auto positive = [](double x) { return x > 0.0 && std::isfinite(x); };
+  if (!positive(xy_goal_tolerance) || !positive(yaw_goal_tolerance)) err << "goal tolerances must be > 0; ";
+  if (!positive(lookahead)) err << "lookahead must be > 0; ";
   if (!(replan_lateral_error > 0.0)) err << "replan_lateral_error must be > 0; ";
-  if (!(xy_goal_tolerance > 0.0) || !std::isfinite(xy_goal_tolerance)) err << "xy_goal_tolerance must be > 0; ";
-  if (!(yaw_goal_tolerance > 0.0) || !std::isfinite(yaw_goal_tolerance)) err << "yaw_goal_tolerance must be > 0; ";
   if (!(projection_back_window >= 0.0) || !(projection_forward_window > 0.0))
     err << "projection windows must be >= 0 / > 0; ";
   return err.str();

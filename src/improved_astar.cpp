@@ -57,19 +57,15 @@ std::string AStarParams::validate() const {
   finite_ge("l2", l2, 0.0);
   finite_ge("l3", l3, 0.0);
   finite_ge("alpha", alpha, 0.0);
-  finite_ge("r_safe", r_safe, 0.0);
-  finite_ge("inscribed_radius", inscribed_radius, 0.0);
+  // The smoother's fields (resample_step, r_safe, inscribed_radius, corner_fraction,
+  // max_corner_cut), checked where the smoother checks them.
+  const std::string smoother = smootherParams().validate();
+  if (!smoother.empty()) e << smoother << "; ";
   finite_ge("default_tolerance", default_tolerance, 0.0);
   finite_ge("keep_side_weight", keep_side_weight, 0.0);
   finite_ge("keep_side_band", keep_side_band, 0.0);
   if (keep_side < -1 || keep_side > 1) e << "keep_side must be -1 (right), 0 (either) or 1 (left); ";
   finite_ge("path_check_clearance", path_check_clearance, 0.0);
-  finite_ge("resample_step", resample_step, 0.0);
-  finite_ge("max_corner_cut", max_corner_cut, 0.0);
-  if (!(corner_fraction > 0.0 && corner_fraction <= 0.5))
-    e << "corner_fraction must be in (0, 0.5] (got " << corner_fraction << "); ";
-  if (resample_step > 0.0 && resample_step < 1e-3)
-    e << "resample_step must be 0 (one resolution) or >= 0.001 m (got " << resample_step << "); ";
   if (l1 > 1e6 || l2 > 1e6 || l3 > 1e6) e << "l1, l2 and l3 must be <= 1e6; ";
   if (lethal_cost < 1 || lethal_cost > 254) e << "lethal_cost must be in 1..254 (got " << lethal_cost << "); ";
   if (max_expansions < 0) e << "max_expansions must be >= 0 (got " << max_expansions << "); ";

@@ -84,7 +84,8 @@ std::string DWAParams::validate() const {
   if (footprint_length <= 0.0 || footprint_width <= 0.0) err << "footprint sides must be > 0; ";
   if (footprint_padding < 0.0) err << "footprint_padding must be >= 0; ";
   if (footprint_circle_spacing <= 0.0) err << "footprint_circle_spacing must be > 0; ";
-  if (xy_goal_tolerance <= 0.0 || yaw_goal_tolerance <= 0.0) err << "goal tolerances must be > 0; ";
+  // The fusion's fields (goal tolerances, lookahead, replan_lateral_error), as for the limits above.
+  err << fusion().validate();
   if (heading_weight < 0.0 || clearance_weight < 0.0 || velocity_weight < 0.0 ||
       path_distance_weight < 0.0 || path_alignment_weight < 0.0 || escape_heading_weight < 0.0)
     err << "weights must be >= 0; ";
@@ -93,8 +94,6 @@ std::string DWAParams::validate() const {
   if (forward_clearance < 0.0 || closing_gain < 0.0 || lateral_clearance < 0.0)
     err << "forward_clearance, closing_gain, lateral_clearance must be >= 0; ";
   if (path_distance_scale <= 0.0) err << "path_distance_scale must be > 0; ";
-  if (lookahead <= 0.0) err << "lookahead must be > 0; ";
-  if (replan_lateral_error <= 0.0) err << "replan_lateral_error must be > 0; ";
   if (local_goal_margin < 0.0) err << "local_goal_margin must be >= 0; ";
   if (threat_alpha < 0.0) err << "threat_alpha must be >= 0; ";
   if (!(threat_warn_off <= threat_warn_on && threat_warn_on <= threat_stop_on &&

@@ -6,6 +6,9 @@
 // field of a part belongs in one of the two lists.
 #include <gtest/gtest.h>
 
+#include <initializer_list>
+#include <string>
+#include <utility>
 
 #include "orchard_plugins/critics/path_distance_critic.h"
 #include "orchard_plugins/dwa/params.h"
@@ -90,4 +93,32 @@ TEST(ParamDefaults, SmootherParamsAreTheAStarParams) {
   // Its own: inscribed_radius 0.25 alone (the robot's half width, the traditional planner's),
   // the planner's 0.33 adds the margin to every surface and a lidar cell's spread.
   EXPECT_NE(part.inscribed_radius, conv.inscribed_radius);
+}
+
+// A field of a part is checked once, by the part: the planner's validate() reports the part's
+// message for it. Each case makes one field of P invalid.
+template <typename P, typename Part>
+void expectValidatedByPart(Part (P::*part)() const,
+                           std::initializer_list<std::pair<const char*, void (*)(P&)>> cases) {
+  for (const auto& c : cases) {
+    P p;
+    c.second(p);
+    const std::string msg = (p.*part)().validate();
+    EXPECT_FALSE(msg.empty()) << c.first;
+    EXPECT_EQ(p.validate(), msg) << c.first;
+  }
+}
+
+TEST(ParamDefaults, PartsFieldsAreValidatedByThePart) {
+  expectValidatedByPart(&DWAParams::fusion,
+                        {{"xy_goal_tolerance", [](DWAParams& p) { p.xy_goal_tolerance = 0.0; }},
+                         {"yaw_goal_tolerance", [](DWAParams& p) { p.yaw_goal_tolerance = -0.1; }},
+                         {"lookahead", [](DWAParams& p) { p.lookahead = 0.0; }},
+                         {"replan_lateral_error", [](DWAParams& p) { p.replan_lateral_error = -0.3; }}});
+  expectValidatedByPart(&AStarParams::smootherParams,
+                        {{"r_safe", [](AStarParams& p) { p.r_safe = -1.0; }},
+                         {"inscribed_radius", [](AStarParams& p) { p.inscribed_radius = -0.1; }},
+                         {"resample_step", [](AStarParams& p) { p.resample_step = 1e-4; }},
+                         {"corner_fraction", [](AStarParams& p) { p.corner_fraction = 0.6; }},
+                         {"max_corner_cut", [](AStarParams& p) { p.max_corner_cut = -1.0; }}});
 }
