@@ -20,6 +20,7 @@ namespace bindings {
 void defineFootprint(py::module& m) {
   using Polygon = std::vector<std::pair<double, double>>;
   using Pose3 = std::tuple<double, double, double>;
+  const Footprint defaults;  // the keywords' defaults are the struct's
   py::class_<Footprint>(m, "Footprint",
                         "Robot outline in base_link: a polygon (convex or not), a circle (radius > 0) "
                         "or the length x width rectangle, with its covering circles")
@@ -37,8 +38,9 @@ void defineFootprint(py::module& m) {
              f.build();
              return f;
            }),
-           py::arg("polygon") = Polygon(), py::arg("radius") = 0.0, py::arg("length") = 0.60,
-           py::arg("width") = 0.50, py::arg("padding") = 0.02, py::arg("circle_spacing") = 0.25)
+           py::arg("polygon") = Polygon(), py::arg("radius") = defaults.radius, py::arg("length") = defaults.length,
+           py::arg("width") = defaults.width, py::arg("padding") = defaults.padding,
+           py::arg("circle_spacing") = defaults.circle_spacing)
       .def_readonly("circular", &Footprint::circular, "the shape is one circle")
       .def_readonly("padding", &Footprint::padding, "[m] clearance a rollout must keep")
       .def_readonly("vertices", &Footprint::vertices, "outline polygon [m] (empty for a circle)")

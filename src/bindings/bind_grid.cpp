@@ -57,7 +57,7 @@ void defineGrid(py::module& m) {
               throw py::value_error("resolution must be finite and > 0 and origin finite");
             return lockedNoGil(self, [&]() { return self.update(g, static_cast<std::uint8_t>(obstacle_threshold)); });
           },
-          py::arg("costs"), py::arg("resolution") = 0.05, py::arg("origin") = Origin(0.0, 0.0),
+          py::arg("costs"), py::arg("resolution") = GridView().resolution, py::arg("origin") = Origin(0.0, 0.0),
           py::arg("obstacle_threshold") = static_cast<int>(cost::kLethal),
           "Recomputes from a 2-D uint8 array (rows = y, cols = x) unless size, resolution, origin, "
           "threshold and contents are unchanged; returns True when it recomputed. Thread-safe: "
@@ -125,7 +125,7 @@ void defineGrid(py::module& m) {
         }
         return out;
       },
-      py::arg("costs"), py::arg("resolution") = 0.05, py::arg("origin") = Origin(0.0, 0.0),
+      py::arg("costs"), py::arg("resolution") = GridView().resolution, py::arg("origin") = Origin(0.0, 0.0),
       py::arg("params") = InflationParams(), py::arg("distance_field") = nullptr,
       py::arg("obstacle_threshold") = static_cast<int>(cost::kLethal),
       "Inflated copy of a uint8 cost array like costmap_2d's inflation layer. A DistanceField "

@@ -181,15 +181,15 @@ void defineLocalPlanner(py::module& m) {
         f.replan_lateral_error = threshold;
         return replanNeeded(p, f);
       },
-      py::arg("projection"), py::arg("replan_lateral_error") = 0.3);
+      py::arg("projection"), py::arg("replan_lateral_error") = FusionParams().replan_lateral_error);
   m.def(
       "goal_reached",
       [](Pose3 p, Pose3 g, double xy, double yaw) {
         return goalReached(Pose2D(std::get<0>(p), std::get<1>(p), std::get<2>(p)),
                            Pose2D(std::get<0>(g), std::get<1>(g), std::get<2>(g)), xy, yaw);
       },
-      py::arg("pose"), py::arg("goal"), py::arg("xy_goal_tolerance") = 0.2,
-      py::arg("yaw_goal_tolerance") = 0.3);
+      py::arg("pose"), py::arg("goal"), py::arg("xy_goal_tolerance") = FusionParams().xy_goal_tolerance,
+      py::arg("yaw_goal_tolerance") = FusionParams().yaw_goal_tolerance);
 
   // ---------------------------------------------------------------- obstacles and tracker
   m.def(
@@ -204,7 +204,7 @@ void defineLocalPlanner(py::module& m) {
   py::class_<Obstacle>(m, "Obstacle", "A disc obstacle with a constant velocity (map frame)")
       .def(py::init<>())
       .def(py::init<double, double, double, double, double>(), py::arg("x"), py::arg("y"),
-           py::arg("vx") = 0.0, py::arg("vy") = 0.0, py::arg("radius") = 0.2)
+           py::arg("vx") = Obstacle().vx, py::arg("vy") = Obstacle().vy, py::arg("radius") = Obstacle().radius)
       .def_readwrite("id", &Obstacle::id)
       .def_readwrite("x", &Obstacle::x, "[m]")
       .def_readwrite("y", &Obstacle::y, "[m]")
@@ -310,7 +310,7 @@ void defineLocalPlanner(py::module& m) {
             });
           },
           py::arg("ranges"), py::arg("angle_min"), py::arg("angle_increment"), py::arg("sensor_pose"),
-          py::arg("stamp"), py::arg("static_costs") = py::none(), py::arg("resolution") = 0.05,
+          py::arg("stamp"), py::arg("static_costs") = py::none(), py::arg("resolution") = GridView().resolution,
           py::arg("origin") = Origin(0.0, 0.0),
           "One scan, from one sensor pose (x, y, yaw) or one per beam ((N, 3)). Thread-safe: concurrent updates of one tracker run one after the other (in "
           "whatever order the threads get there); separate trackers run in parallel.");
@@ -488,7 +488,7 @@ void defineLocalPlanner(py::module& m) {
             const std::string err = self.setFootprint(polygon, radius);
             if (!err.empty()) throw py::value_error("invalid footprint: " + err);
           },
-          py::arg("polygon") = std::vector<std::pair<double, double>>(), py::arg("radius") = 0.0,
+          py::arg("polygon") = std::vector<std::pair<double, double>>(), py::arg("radius") = Footprint().radius,
           "Robot outline instead of the footprint_length x footprint_width rectangle (a polygon, "
           "convex or not, or radius > 0: a circle; neither: the rectangle again)")
       .def_property_readonly("footprint", &ImprovedDWA::footprint, "the Footprint the rollouts are checked with")
