@@ -13,16 +13,17 @@ constexpr double kSideSwitchTime = 4.0;
 // [m] neither side fitting, the other side is taken once it is short by this much less than the
 // held one (the person's lateral estimate moved 0.1 m across).
 constexpr double kSideHysteresis = 0.2;
-// Closer than `clearance` to a lethal cell of the local costmap; a point beyond the costmap is
-// not (nothing is known there, and the shift is checked again as the costmap rolls over it).
 // Samples of [s0, s1] every kSampleStep metres, counted rather than accumulated: beyond an arc
 // length of 2^50 m an added 0.1 m rounds away and `s += 0.1` never ends (a garbage path hung the
-// planner). The count is bounded by the stretch, which is at most a few metres here.
+// planner). lastSample is the index of the last one (-1: none); the stretches here are a few
+// metres, and the count is capped at 1000 all the same.
 constexpr double kSampleStep = 0.1;
 int lastSample(double s0, double s1) {
   const double n = std::floor((s1 + 1e-9 - s0) / kSampleStep);
   return n >= 0.0 ? static_cast<int>(std::min(n, 1000.0)) : -1;
 }
+// Closer than `clearance` to a lethal cell of the local costmap; a point beyond the costmap is
+// not (nothing is known there, and the shift is checked again as the costmap rolls over it).
 bool tooClose(const DistanceField& field, double x, double y, double clearance) {
   const double u = (x - field.originX()) / field.resolution(), v = (y - field.originY()) / field.resolution();
   if (!(u >= 0.0 && v >= 0.0 && u < field.width() && v < field.height())) return false;

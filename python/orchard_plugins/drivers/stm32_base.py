@@ -289,7 +289,7 @@ class Stm32Base(WorkerHealth):
         left = right = 0
         if not reason:
             speeds = _devices.wheel_speeds_from_twist(cmd[0], cmd[1], self.params.track_width,
-                                                   self.params.max_wheel_speed)
+                                                      self.params.max_wheel_speed)
             if speeds.status == _devices.WheelCommandStatus.INVALID_INPUT:
                 reason = "invalid command: " + speeds.reason
             else:
