@@ -10,6 +10,8 @@ from .episode import OUTCOMES, EpisodeConfig, EpisodeLog
 from .lidar import Lidar, LidarSpec, Scan
 from .loop import build_world, run_episode
 from .obstacles import KINDS, MovingObstacle, ObstacleSpec, draw_obstacles
+from .physics import Physics, PhysicsSteps
+from .pose_history import PoseHistory
 from .robot import Robot, RobotSpec
 from .world import OrchardSpec, OrchardWorld, StaticObject, draw_value, polyline_distance
 
@@ -20,5 +22,5 @@ __all__ = [
     "RobotSpec", "Robot",
     "CostmapSpec", "OrchardCostmaps",
     "EpisodeConfig", "EpisodeLog", "OUTCOMES", "run_episode", "build_world",
-    "step_clearances", "world_clearances",
+    "step_clearances", "world_clearances", "Physics", "PhysicsSteps", "PoseHistory",
 ]

@@ -24,8 +24,9 @@ from ..costmaps import CostmapSpec, OrchardCostmaps
 from .episode import EpisodeConfig
 from .lidar import Lidar, LidarSpec
 from .collision import step_clearances
-from .loop import _PoseHistory, run_episode
+from .loop import run_episode
 from .obstacles import MovingObstacle, ObstacleSpec
+from .pose_history import PoseHistory
 from .robot import Robot, RobotSpec
 from .world import OrchardSpec, OrchardWorld
 
@@ -46,7 +47,7 @@ def _components(n: int) -> List[tuple]:
     boxes, _ = world.boxes()
     lidar = Lidar(LidarSpec(), np.random.default_rng(0))
     ob = MovingObstacle("c", [(0.0, 12.0, 4.0), (10.0, 12.0, 0.0)], radius=0.2, start_time=0.0)
-    hist = _PoseHistory(64)
+    hist = PoseHistory(64)
     for i in range(20):
         hist.add(i * 0.02, np.array([10.0 + 0.006 * i, 3.0, 0.01 * i]))
     scan = lidar.scan(0.1, hist.at, discs, boxes, [ob])

@@ -7,7 +7,8 @@ planners never see the true obstacle states, unless ``perception`` is "ground_tr
 for it (mode 'replan'), when it has no valid command, or when the remaining global path crosses a
 lethal cell of the global costmap -> local planner on the rolling local costmap -> cmd_vel with
 command latency. Physics and collision checks run at ``physics_hz`` (50 Hz) in between; the
-lidar's beams are cast at their own times along the way.
+lidar's beams are cast at their own times along the way (:mod:`.physics`, the step the ROS
+simulator node advances too).
 
 Random streams: one ``SeedSequence(seed)`` spawns independent generators for the world, the
 obstacles, the lidar noise and the robot noise, so one seed gives every planner configuration
@@ -25,9 +26,9 @@ from ..se2 import compose, relative, wrap_angle
 from ..costmaps import OrchardCostmaps, make_costmap, standing_track_layer_on
 from .episode import EpisodeConfig, EpisodeLog
 from .ground_truth import GroundTruthPerception
-from .collision import step_clearances
 from .lidar import Lidar
 from .obstacles import MovingObstacle, draw_obstacles
+from .physics import Physics
 from .planners import DefaultPlanners, LocalCommand, PlanFailed, smooth_joined_path, tracker_param_default
 from .robot import Robot
 from .world import OrchardWorld, polyline_distance
@@ -84,35 +85,6 @@ def _drive_through(route: np.ndarray, i: int, max_turn: float) -> bool:
     return abs(wrap_angle(math.atan2(b[1], b[0]) - math.atan2(a[1], a[0]))) <= max_turn + 1e-12
 
 
-class _PoseHistory:
-    """True poses at the physics rate (yaw kept unwrapped), interpolated at beam times."""
-
-    def __init__(self, n_max: int):
-        self.t = np.empty(n_max)
-        self.p = np.empty((n_max, 3))
-        self.n = 0
-
-    def add(self, t: float, pose: np.ndarray):
-        if self.n == self.t.size:  # grow (never expected: sized to the time limit)
-            self.t = np.concatenate([self.t, np.empty(self.t.size)])
-            self.p = np.concatenate([self.p, np.empty_like(self.p)])
-        yaw = pose[2]
-        if self.n:
-            prev = self.p[self.n - 1, 2]
-            yaw = prev + wrap_angle(yaw - prev)
-        self.t[self.n] = t
-        self.p[self.n] = (pose[0], pose[1], yaw)
-        self.n += 1
-
-    def at(self, times: np.ndarray) -> np.ndarray:
-        lo = max(0, int(np.searchsorted(self.t[:self.n], times[0])) - 2)
-        t, p = self.t[lo:self.n], self.p[lo:self.n]
-        out = np.empty((np.size(times), 3))
-        for i in range(3):
-            out[:, i] = np.interp(times, t, p[:, i])
-        return out
-
-
 def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict] = None,
                 record: bool = False, planners=None,
                 progress: Optional[Callable[[float, np.ndarray, int], None]] = None) -> EpisodeLog:
@@ -155,20 +127,14 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
     P = planners if planners is not None else DefaultPlanners(planner_params)
     P.reset()
 
-    s_discs, s_disc_ids = world.discs()            # trunks + disc objects (known or not)
-    s_boxes, s_box_ids = world.boxes()
-    n_trunks = len(world.trunks)
-    obj_discs, obj_disc_ids = s_discs[n_trunks:], s_disc_ids[n_trunks:]
-
     dt_c = 1.0 / config.controller_hz
     n_sub = int(round(config.physics_hz / config.controller_hz))
     dt_p = dt_c / n_sub
     t_limit = config.time_limit()
     n_max = int(math.ceil(t_limit / dt_c)) + 1
-    hist = _PoseHistory(n_max * n_sub + 2)
-    hist.add(0.0, robot.pose)
-    odom_hist = _PoseHistory(n_max * n_sub + 2)   # wheel odometry, for the per-beam TF
-    odom_hist.add(0.0, robot.odom)
+    # with ground-truth perception a scan is only recorded (for the bag): not cast unless it is
+    physics = Physics(world, robot, obstacles, lidar, dt_p, t0=0.0, capacity=n_max * n_sub + 2,
+                      cast_scans=config.perception != "ground_truth" or record)
 
     # logs (preallocated; trimmed at the end)
     K = len(obstacles)
@@ -193,13 +159,12 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
     plan_fail_since: Optional[float] = None
     outcome, cause, t_goal, t_coll, v_coll = "timeout", "timeout", math.nan, math.nan, math.nan
     distance = 0.0
-    next_scan = 0.0          # stamp of the next revolution to cast
-    pending_scans = []
+    pending_scans = []       # revolutions completed by the last cycle's physics
     tracks = []
 
     def est_at(stamp: float) -> np.ndarray:
         # the TF at the scan stamp: true pose then, plus the current localisation error
-        p = hist.at(np.array([stamp]))[0]
+        p = physics.history.at(np.array([stamp]))[0]
         e = p + (robot.estimate() - robot.pose)
         e[2] = wrap_angle(e[2])
         return e
@@ -259,6 +224,8 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
         t = k * dt_c
         if t > t_limit + 1e-9:
             break
+        # localised once per control cycle (the ROS node does it every physics step): its
+        # error shares the robot's random stream with the slip, so it stays where it was drawn
         est = robot.localize(dt_c) if k > 0 else est
         start_state = (robot.pose.copy(), (robot.enc_v, robot.enc_w), (robot.true_v, robot.true_w))
         # ---- sensing: scans completed since the last cycle (perception "ground_truth": the
@@ -275,7 +242,7 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
             # them: with the scan's one pose, a turning robot's far returns miss their trunks
             # and are tracked as obstacles that are not there.
             bt = sc.stamp + np.arange(sc.ranges.size) * sc.time_increment
-            od = odom_hist.at(bt)
+            od = physics.odom_history.at(bt)
             beams = compose(compose(sp[None, :], relative(od[0], od)), mount[None, :])
             if track_layer:   # the tracks so far; this scan's ray-tracing clears what it sees
                 cms.mark_standing_tracks(tracks, track_min_age, track_max_speed)
@@ -288,7 +255,6 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
         sensed = bool(pending_scans) or truth is not None
         if sensed and record:
             tracks_log.append((t, P.tracks_array(tracks)))
-        pending_scans = []
         cms.clear_footprint(est)
 
         # ---- waypoint and goal checks (on the estimated pose, as the robot knows it)
@@ -357,40 +323,19 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
         if record:
             odom_log[k] = robot.odom
 
-        # ---- physics until the next cycle, then the collision checks of its steps (batched)
-        steps = np.empty((n_sub, 3))
-        step_v = np.empty(n_sub)
-        step_d = np.empty(n_sub)
-        for j in range(n_sub):
-            tp = t + j * dt_p
-            for o in obstacles:
-                o.maybe_trigger(tp, robot.pose[0], robot.pose[1], robot.pose[2], robot.true_v)
-                o.yield_to(tp, dt_p, robot.pose, hl, hw)
-            x0, y0 = robot.pose[0], robot.pose[1]
-            robot.step(tp, dt_p)
-            step_d[j] = math.hypot(robot.pose[0] - x0, robot.pose[1] - y0)
-            step_v[j] = robot.true_v
-            steps[j] = robot.pose
-            hist.add(tp + dt_p, robot.pose)
-            odom_hist.add(tp + dt_p, robot.odom)
-            while next_scan + lidar.spec.period <= tp + dt_p + 1e-9:
-                # with ground-truth perception a scan is only recorded (for the bag): not cast
-                # unless it is (ray casting is most of an episode's CPU time; the lidar's noise
-                # stream is its own, so nothing else changes)
-                if truth is None or record:
-                    pending_scans.append(lidar.scan(next_scan, hist.at, s_discs, s_boxes, obstacles))
-                next_scan += lidar.spec.period
-        times = t + dt_p * np.arange(1, n_sub + 1)
-        ct, co, names = step_clearances(steps, times, world.trunks, obj_discs, obj_disc_ids, s_boxes,
-                                         s_box_ids, obstacles, hl, hw)
-        contact = np.nonzero((ct <= 0.0) | (co <= 0.0))[0]
-        last = int(contact[0]) if contact.size else n_sub - 1
-        distance += float(step_d[:last + 1].sum())
-        min_trunk = float(ct[:last + 1].min())
-        min_obs = float(co[:last + 1].min())
-        if contact.size:
-            cause = "collision:trunk" if ct[last] <= 0.0 else f"collision:obstacle:{names[last]}"
-            outcome, t_coll, v_coll = "collision", float(times[last]), float(step_v[last])
+        # ---- physics until the next cycle: its n_sub steps in one call, so that their
+        # collision checks are one batch; the cycle's figures stop at the first contact
+        ph = physics.step(t, n_sub)
+        pending_scans = ph.scans
+        hit = ph.first_contact()
+        last = n_sub - 1 if hit is None else hit
+        distance += float(ph.distances[:last + 1].sum())
+        min_trunk = float(ph.trunk_clearance[:last + 1].min())
+        min_obs = float(ph.other_clearance[:last + 1].min())
+        if hit is not None:
+            cause = ("collision:trunk" if ph.trunk_clearance[hit] <= 0.0
+                     else f"collision:obstacle:{ph.nearest_other[hit]}")
+            outcome, t_coll, v_coll = "collision", float(ph.times[hit]), float(ph.speeds[hit])
         _log_cycle(L, modes, k, t, start_state, est, (v_cmd, w_cmd), dec_ms, cmd.compute_ms, cmd.mode,
                    cmd.lateral_error, path, config, obstacles, wp_i, min_trunk, min_obs)
         plan_index[k] = len(global_plans) - 1
