@@ -13,8 +13,9 @@ Subscribes ``cmd_vel`` (geometry_msgs/Twist; a command older than ``~cmd_timeout
 robot) and ``~mute`` (std_msgs/String: comma-separated sensors to silence, "scan", "odom";
 "" restores them) for failure tests.
 
-The physics, lidar, robot and world models are the simulator's (``orchard_plugins.sim``); this
-module only steps them in (scaled) real time and converts to and from messages. Parameters and
+The physics, lidar, robot and world models are the simulator's (``orchard_plugins.sim``), and
+so is the physics step (``orchard_plugins.sim.physics``, the one an episode advances); this
+module only steps it in (scaled) real time and converts to and from messages. Parameters and
 their defaults: ``DEFAULTS`` (docs/ros.md).
 """
 from __future__ import annotations
@@ -28,9 +29,9 @@ from typing import Optional
 import numpy as np
 
 from ..se2 import compose_inverse, quaternion_from_yaw
-from ..sim.geometry import rect_box_clearance, rect_disc_clearance
 from ..sim.lidar import Lidar, LidarSpec
 from ..sim.obstacles import draw_obstacles
+from ..sim.physics import Physics
 from ..sim.robot import Robot, RobotSpec
 from ..sim.world import OrchardSpec, OrchardWorld
 
@@ -58,27 +59,15 @@ DEFAULTS = {
 }
 
 
-class _History:
-    """True poses at the physics rate (a bounded window), interpolated at beam times."""
-
-    def __init__(self, keep: int):
-        self.t = np.zeros(0)
-        self.p = np.zeros((0, 3))
-        self.keep = keep
-
-    def add(self, t, pose):
-        self.t = np.append(self.t[-self.keep:], t)
-        self.p = np.vstack([self.p[-self.keep:], pose])
-
-    def at(self, times):
-        yaw = np.unwrap(self.p[:, 2])
-        return np.stack([np.interp(times, self.t, self.p[:, 0]), np.interp(times, self.t, self.p[:, 1]),
-                         np.interp(times, self.t, yaw)], axis=1)
+#: [s] pose history kept (or two lidar revolutions, if longer): the node runs for ever, the
+#: ray casting looks back one revolution
+_HISTORY_S = 4.0
 
 
 class SimCore:
-    """The simulation state without ROS: step() advances physics, obstacles and the lidar and
-    returns a completed scan (``orchard_plugins.sim.lidar.Scan``) or None."""
+    """The simulation state without ROS: step() advances one physics step (``sim.physics``:
+    obstacles, robot, lidar, collision checks) and the localisation, and returns the scan
+    (``orchard_plugins.sim.lidar.Scan``) completed in it or None."""
 
     def __init__(self, params: dict):
         p = dict(DEFAULTS)
@@ -102,17 +91,18 @@ class SimCore:
             raise ValueError(f"~start must be three finite numbers [x, y, yaw], got {p['start']!r}")
         self.robot = Robot(self.robot_spec, start, rr)
         self.obstacles = draw_obstacles(list(p["obstacles"] or []), self.world, ro)
-        self.discs, _ = self.world.discs()
-        self.boxes, _ = self.world.boxes()
         for n in ("physics_rate", "odom_rate", "real_time_factor", "cmd_timeout"):
             v = float(p[n])
             if not (math.isfinite(v) and v > 0):
                 raise ValueError(f"~{n} must be finite and > 0, got {p[n]!r}")
+        if self.lidar.spec.rate_hz > float(p["physics_rate"]):
+            # step() hands over one revolution at most: it cannot complete two in one step
+            raise ValueError(f"~lidar rate_hz ({self.lidar.spec.rate_hz!r}) must not exceed "
+                             f"~physics_rate ({p['physics_rate']!r})")
         self.dt = 1.0 / float(p["physics_rate"])
         self.t = float(p["start_time"])
-        self.history = _History(keep=int(4.0 * float(p["physics_rate"])))
-        self.history.add(self.t, self.robot.pose.copy())
-        self.scan_start = self.t
+        self.physics = Physics(self.world, self.robot, self.obstacles, self.lidar, self.dt, t0=self.t,
+                               window_s=max(_HISTORY_S, 2.0 * self.lidar.spec.period))
         self.collisions = 0
         self.in_contact = False
         self.min_clearance = math.inf         # [m] footprint to anything, so far
@@ -123,53 +113,22 @@ class SimCore:
     def command(self, v: float, w: float, brake: bool = False):
         self.robot.command(self.t, v, w, brake)
 
-    def _check_collision(self):
-        x, y, yaw = self.robot.pose
-        hl, hw = self.robot_spec.half_length, self.robot_spec.half_width
-        c = [np.inf]  # everything but the trunks
-        trunk = math.inf
-        if len(self.discs):
-            d = rect_disc_clearance(x, y, yaw, hl, hw, self.discs[:, 0], self.discs[:, 1], self.discs[:, 2])
-            n = len(self.world.trunks)  # world.discs(): the trunks first, then disc objects
-            trunk = float(np.min(d[:n])) if n else math.inf
-            if len(d) > n:
-                c.append(float(np.min(d[n:])))
-        if len(self.boxes):
-            c.append(float(np.min(rect_box_clearance(x, y, yaw, hl, hw, self.boxes))))
-        for o in self.obstacles:
-            if o.is_box:
-                pos = o.position(self.t)
-                box = np.array([[pos[0], pos[1], o.half_length, o.half_width, o.heading(self.t)]])
-                c.append(float(np.min(rect_box_clearance(x, y, yaw, hl, hw, box))))
-            else:
-                pos = o.position(self.t)
-                c.append(float(rect_disc_clearance(x, y, yaw, hl, hw, [pos[0]], [pos[1]], [o.radius])[0]))
+    def step(self):
+        """One physics step, then the localisation (every step here: the map -> odom TF is
+        published at the odom rate; an episode localises once per control cycle instead).
+        Returns the Scan completed during the step, or None."""
+        ph = self.physics.step(self.t)
+        self.t = float(ph.times[-1])
+        self.estimate = self.robot.localize(self.dt)
+        trunk, other = float(ph.trunk_clearance[0]), float(ph.other_clearance[0])
         self.min_trunk_clearance = min(self.min_trunk_clearance, trunk)
-        self.min_object_clearance = min(self.min_object_clearance, min(c))
-        clearance = min(trunk, min(c))
-        self.min_clearance = min(self.min_clearance, clearance)
-        contact = clearance <= 0.0
-        if contact and not self.in_contact:
+        self.min_object_clearance = min(self.min_object_clearance, other)
+        self.min_clearance = min(self.min_clearance, trunk, other)
+        contact = ph.first_contact() is not None
+        if contact and not self.in_contact:   # a contact counts once, however long it lasts
             self.collisions += 1
         self.in_contact = contact
-
-    def step(self):
-        """One physics step; returns a Scan when a revolution completed during it."""
-        r = self.robot
-        for o in self.obstacles:
-            o.maybe_trigger(self.t, r.pose[0], r.pose[1], r.pose[2], r.true_v)
-        r.step(self.t, self.dt)
-        self.t += self.dt
-        self.estimate = r.localize(self.dt)
-        self.history.add(self.t, r.pose.copy())
-        self._check_collision()
-        period = self.lidar.spec.period
-        if self.t >= self.scan_start + period - 1e-9:
-            scan = self.lidar.scan(self.scan_start, self.history.at, self.discs, self.boxes,
-                                   self.obstacles)
-            self.scan_start += period
-            return scan
-        return None
+        return ph.scans[0] if ph.scans else None
 
     def map_to_odom(self):
         """map -> odom such that map -> odom -> base_link is the estimated pose."""
