@@ -32,7 +32,8 @@ import numpy as np
 from . import _core
 from .maps import rasterize_discs
 
-__all__ = ["CostmapSpec", "OrchardCostmaps", "standing_track_layer_on", "LETHAL", "INSCRIBED", "FREE"]
+__all__ = ["CostmapSpec", "OrchardCostmaps", "standing_track_layer_on", "path_blocked", "LETHAL", "INSCRIBED",
+           "FREE"]
 
 
 FREE, INSCRIBED, LETHAL, UNKNOWN = 0, 253, 254, 255
@@ -343,3 +344,98 @@ class OrchardCostmaps:
                 m |= self.obstacle[iy[ok], ix[ok]] >= LETHAL
             out[ok] = m
         return out
+
+
+# ------------------------------------------------------- the blocked-path test
+#: Tests of a plan where the global planner's own (``check``) is off (path_check_clearance 0, the
+#: ``traditional`` preset). The navigation node's samples the plan every quarter cell beyond the
+#: robot's footprint against the inflated global costmap (cost >= INSCRIBED), so a one-cell
+#: obstacle line between two plan poses is not stepped over. The simulator's is the older one, a
+#: lethal master cell under one of the plan's poses (it steps over such a line); it stays until
+#: the traditional baseline's figures may change.
+INSCRIBED_SAMPLES, LETHAL_POSES = "inscribed samples", "lethal poses"
+
+
+def path_blocked(costmaps: OrchardCostmaps, path, pose, *, skip: float, check=None,
+                 distance: Optional[float] = None, ahead: Optional[float] = None, tracks=(),
+                 window: Optional[float] = None, without_check: str = LETHAL_POSES) -> bool:
+    """The blocked-path test of the plan ``path`` (N, 3) followed from ``pose``, for the
+    simulator's loop and the navigation node: True when the planner would not make the plan now
+    (an object the map did not have, or seen only after the plan was made).
+
+    ``check``: the global planner's own test with ``DefaultPlanners.check_path``'s interface,
+    ``check(master costmap, path, pose, distance, skip)`` -> True / False, or None where its
+    ``path_check_clearance`` is 0 (off); it reads the master grid with the cells of moving tracks
+    left out (``master_without_movers(tracks)``), within ``window`` m (a square's half size)
+    of ``pose`` when given (the planner's distance field of a 200 x 100 m map costs ~170 ms, of a
+    window well under 1 ms, with the same answer), and the ``distance`` m of the plan (None: the
+    rest) that begin ``skip`` m (the robot's own cells) plus its clearance beyond the pose
+    nearest the robot. Without ``check``, or where it is off, ``without_check`` names the test
+    (INSCRIBED_SAMPLES or LETHAL_POSES) of the ``ahead`` m of the plan from the pose nearest the
+    robot (None: the rest)."""
+    if path is None or len(path) == 0:
+        return False
+    if check is not None:
+        grid, origin = costmaps.master_without_movers(tracks), costmaps.origin
+        if window is not None:
+            grid, origin = _window(grid, costmaps.res, origin, pose, window)
+        dist = math.inf if distance is None else float(distance)
+        blocked = check(make_costmap(grid, costmaps.res, origin), path, pose, min(dist, 1e6), skip)
+        if blocked is not None:
+            return bool(blocked)
+    if without_check == INSCRIBED_SAMPLES:
+        return _inscribed_on_samples(costmaps, path, pose, skip, math.inf if ahead is None else ahead)
+    if without_check == LETHAL_POSES:
+        return _lethal_on_poses(costmaps, path, pose, ahead)
+    raise ValueError(f"without_check must be {INSCRIBED_SAMPLES!r} or {LETHAL_POSES!r}, got {without_check!r}")
+
+
+def _nearest_pose(path: np.ndarray, pose) -> int:
+    return int(np.argmin((path[:, 0] - pose[0]) ** 2 + (path[:, 1] - pose[1]) ** 2))
+
+
+def _inscribed_on_samples(cm: OrchardCostmaps, path, pose, skip: float, distance: float) -> bool:
+    """A cell of cost >= INSCRIBED in the inflated global costmap (within the inscribed radius
+    of a lethal cell) on the plan from ``skip`` to ``distance`` m beyond the pose nearest the
+    robot, sampled every quarter cell."""
+    p = np.asarray(path, dtype=float)[:, :2]
+    p = p[_nearest_pose(p, pose):]
+    seg = np.hypot(np.diff(p[:, 0]), np.diff(p[:, 1]))
+    s = np.concatenate([[0.0], np.cumsum(seg)])
+    if s[-1] <= 0.0:
+        return False
+    if skip >= min(distance, s[-1]):
+        return False
+    q = np.arange(skip, min(distance, s[-1]), 0.25 * cm.res)
+    xy = np.column_stack([np.interp(q, s, p[:, 0]), np.interp(q, s, p[:, 1])])
+    ix = np.floor((xy[:, 0] - cm.origin[0]) / cm.res).astype(np.int64)
+    iy = np.floor((xy[:, 1] - cm.origin[1]) / cm.res).astype(np.int64)
+    h, w = cm.shape
+    ok = (ix >= 0) & (iy >= 0) & (ix < w) & (iy < h)  # off the map: not blocked
+    if not ok.any():
+        return False
+    return bool(cm.global_costs()[iy[ok], ix[ok]].max() >= INSCRIBED)
+
+
+def _lethal_on_poses(cm: OrchardCostmaps, path, pose, ahead: Optional[float]) -> bool:
+    """A lethal master cell under one of the plan's poses from the one nearest the robot, up to
+    ``ahead`` m of the plan (None: all)."""
+    rest = path[_nearest_pose(path, pose):]
+    if ahead is not None:
+        seg = np.hypot(*np.diff(rest[:, :2], axis=0).T).cumsum() if len(rest) > 1 else np.zeros(0)
+        rest = rest[:1 + int(np.searchsorted(seg, ahead))]
+    return bool(cm.lethal_along(rest[:, :2]).any())
+
+
+def _window(grid: np.ndarray, res: float, origin, center, half: float):
+    """The cells of ``grid`` within ``half`` metres (a square) of ``center``, and its origin."""
+    h, w = grid.shape
+    n = int(math.ceil(half / res))
+    ci = int(math.floor((center[0] - origin[0]) / res))
+    cj = int(math.floor((center[1] - origin[1]) / res))
+    i0, i1 = max(ci - n, 0), min(ci + n + 1, w)
+    j0, j1 = max(cj - n, 0), min(cj + n + 1, h)
+    if i0 >= i1 or j0 >= j1:     # the robot is off the map: check it all
+        return grid, (origin[0], origin[1])
+    return (np.ascontiguousarray(grid[j0:j1, i0:i1]),
+            (origin[0] + i0 * res, origin[1] + j0 * res))

@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from orchard_plugins.costmaps import CostmapSpec, OrchardCostmaps
+from orchard_plugins.costmaps import INSCRIBED_SAMPLES, LETHAL_POSES, CostmapSpec, OrchardCostmaps, path_blocked
 
 
 def _cms(**kw):
@@ -168,3 +168,51 @@ def test_standing_track_layer_switch_follows_the_preset_unless_set():
     assert not standing_track_layer_on(CostmapSpec(), {"local": {"preset": "traditional"}})
     assert not standing_track_layer_on(CostmapSpec(standing_track_layer=False), {})
     assert standing_track_layer_on(CostmapSpec(standing_track_layer=True), {"local": {"preset": "traditional"}})
+
+
+def _alley_plan():
+    cms = OrchardCostmaps(np.zeros((80, 300), dtype=np.uint8), (0.0, 0.0), CostmapSpec(), (0.30, 0.25))
+    # plan poses every 0.1 m along y = 2.0 from x = 1.025: a one-cell line at x in [8.25, 8.30)
+    # lies between two poses
+    path = np.column_stack([1.025 + 0.1 * np.arange(130), np.full(130, 2.0), np.zeros(130)])
+    return cms, path
+
+
+def test_path_blocked_without_the_planners_test_the_two_tests():
+    cms, path = _alley_plan()
+    pose, skip = (5.2, 2.0, 0.0), math.hypot(0.30, 0.25)
+    for test in (INSCRIBED_SAMPLES, LETHAL_POSES):
+        assert not path_blocked(cms, path, pose, skip=skip, ahead=3.0, without_check=test)
+    cms.obstacle[30:50, 165] = 254                  # one cell wide, across the path
+    assert path_blocked(cms, path, pose, skip=skip, ahead=3.5, without_check=INSCRIBED_SAMPLES)
+    assert not path_blocked(cms, path, pose, skip=skip, ahead=2.5, without_check=INSCRIBED_SAMPLES)
+    # the simulator's older test looks at the poses only: it steps over the line
+    assert not path_blocked(cms, path, pose, skip=skip, ahead=None, without_check=LETHAL_POSES)
+    cms.obstacle[30:50, 160:166] = 254
+    assert path_blocked(cms, path, pose, skip=skip, ahead=None, without_check=LETHAL_POSES)
+    assert not path_blocked(cms, path, pose, skip=skip, ahead=2.5, without_check=LETHAL_POSES)
+    assert not path_blocked(cms, None, pose, skip=skip, without_check=LETHAL_POSES)
+    with pytest.raises(ValueError):
+        path_blocked(cms, path, pose, skip=skip, without_check="bored")
+
+
+def test_path_blocked_with_the_planners_test_window_and_off():
+    from orchard_plugins import ImprovedAStar
+    cms, path = _alley_plan()
+    cms.obstacle[40:44, 200:204] = 254              # an object on the path at x = 10 m
+    astar = ImprovedAStar()
+    c = astar.params.path_check_clearance
+    seen = []
+
+    def check(master, p, q, distance, skip):
+        seen.append((master.costs.shape, distance))
+        return bool(astar.check_path(master, p, q, distance, skip + c).blocked)
+
+    pose, skip = (5.2, 2.0, 0.0), math.hypot(0.30, 0.25)
+    assert path_blocked(cms, path, pose, skip=skip, check=check, tracks=())
+    assert seen[-1] == (cms.shape, 1e6)             # the whole map, the rest of the path
+    assert not path_blocked(cms, path, pose, skip=skip, check=check, distance=3.0)
+    assert path_blocked(cms, path, pose, skip=skip, check=check, distance=5.0, window=7.0)
+    assert seen[-1][0][1] < cms.shape[1]            # a window around the robot
+    # a planner whose test is off: the test without it decides
+    assert path_blocked(cms, path, pose, skip=skip, check=lambda *a: None, without_check=LETHAL_POSES)

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from orchard_plugins import Costmap, ImprovedAStar
-from orchard_plugins.ros.nav_core import _window
+from orchard_plugins.costmaps import _window
 
 
 @pytest.mark.parametrize("obj", [(9.0, 5.2), (9.0, 5.5), (9.0, 6.0), (14.5, 5.0), (4.0, 5.25)])

@@ -18,7 +18,8 @@ import numpy as np
 
 from .. import global_planner as gp
 from .. import local_planner as lp
-from ..costmaps import INSCRIBED, CostmapSpec, OrchardCostmaps, standing_track_layer_on
+from ..costmaps import (INSCRIBED, INSCRIBED_SAMPLES, CostmapSpec, OrchardCostmaps, path_blocked,
+                        standing_track_layer_on)
 
 __all__ = ["NavParams", "GoalCheck", "NavCore", "PlanningGate", "footprint_half_sizes", "costmap_spec_from_params",
            "split_planner_params"]
@@ -288,54 +289,39 @@ class NavCore:
         return res
 
     def path_blocked(self, pose, distance: float) -> bool:
-        """True when the next ``distance`` metres of the plan (from the pose nearest to the
-        robot, beyond the robot's own footprint) pass a cell the robot cannot be on in the
-        inflated global costmap (cost >= INSCRIBED: within the inscribed radius of a lethal
-        cell): an obstacle the map did not have, or seen only after the plan was made.
-
-        The plan is sampled every quarter cell, so a one-cell obstacle line (the face of an
-        object the laser sees) between two plan poses is not stepped over.
+        """The blocked-path test (``costmaps.path_blocked``, the simulator's too) of the next
+        ``distance`` metres of the plan, from the pose nearest to the robot, beyond the robot's
+        own footprint: an obstacle the map did not have, or seen only after the plan was made.
 
         With the planner's ``path_check_clearance`` > 0 (the improved preset) the test is the
-        planner's own (``ImprovedAStar.check_path``, the same as the simulator's): a point of
-        that stretch within ``path_check_clearance`` of a lethal cell, where the planner would not
-        make the path now (an object beside the plan that the robot does not fit past); the
-        cells of moving tracks are left out (``OrchardCostmaps.master_without_movers``)."""
-        if self.path is None or len(self.path) == 0:
-            return False
+        planner's own (``ImprovedAStar.check_path``): a point of that stretch within
+        ``path_check_clearance`` of a lethal cell, where the planner would not make the path now
+        (an object beside the plan that the robot does not fit past); the cells of moving tracks
+        are left out (``OrchardCostmaps.master_without_movers``). With 0 (``traditional``): a cell
+        the robot cannot be on in the inflated global costmap (cost >= INSCRIBED: within the
+        inscribed radius of a lethal cell), the plan sampled every quarter cell, so a one-cell
+        obstacle line (the face of an object the laser sees) between two plan poses is not
+        stepped over."""
         cm = self.costmaps
         skip = math.hypot(*cm.footprint_half)  # the robot's own cells (cleared by the footprint)
         clear = self.astar.params.path_check_clearance
-        if clear > 0.0:
-            # the robot's own cells are within the clearance of the path up to skip + clear ahead
-            if skip + clear >= distance:
-                return False
-            # Only the window that can hold the checked stretch and every lethal cell within
-            # `clear` of it (the stretch is at most `distance` of path from the pose nearest the
-            # robot, 1 m of slack for the lateral error): the planner's distance field of a
-            # 200 x 100 m map costs ~170 ms, of this window well under 1 ms, with the same answer.
-            grid, origin = _window(cm.master_without_movers(self.tracks), cm.res, cm.origin,
-                                   pose, distance + max(clear, self.astar.params.inscribed_radius) + 1.0)
-            master = gp.Costmap(grid, cm.res, origin)
-            return bool(self.astar.check_path(master, self.path, pose, distance - skip - clear, skip + clear).blocked)
-        p = self.path[:, :2]
-        i = int(np.argmin((p[:, 0] - pose[0]) ** 2 + (p[:, 1] - pose[1]) ** 2))
-        p = p[i:]
-        seg = np.hypot(np.diff(p[:, 0]), np.diff(p[:, 1]))
-        s = np.concatenate([[0.0], np.cumsum(seg)])
-        if s[-1] <= 0.0:
+        if clear <= 0.0:
+            return path_blocked(cm, self.path, pose, skip=skip, ahead=distance, without_check=INSCRIBED_SAMPLES)
+        # ``distance`` is measured from the robot; the planner's test starts beyond its own cells
+        # and its clearance, where they are within the clearance of the path
+        if skip + clear >= distance:
             return False
-        if skip >= min(distance, s[-1]):
-            return False
-        q = np.arange(skip, min(distance, s[-1]), 0.25 * cm.res)
-        xy = np.column_stack([np.interp(q, s, p[:, 0]), np.interp(q, s, p[:, 1])])
-        ix = np.floor((xy[:, 0] - cm.origin[0]) / cm.res).astype(np.int64)
-        iy = np.floor((xy[:, 1] - cm.origin[1]) / cm.res).astype(np.int64)
-        h, w = cm.shape
-        ok = (ix >= 0) & (iy >= 0) & (ix < w) & (iy < h)  # off the map: not blocked
-        if not ok.any():
-            return False
-        return bool(cm.global_costs()[iy[ok], ix[ok]].max() >= INSCRIBED)
+        # Only the window that can hold the checked stretch and every lethal cell within
+        # `clear` of it (the stretch is at most `distance` of path from the pose nearest the
+        # robot, 1 m of slack for the lateral error).
+        return path_blocked(cm, self.path, pose, skip=skip, check=self._check_path, distance=distance - skip - clear,
+                            tracks=self.tracks,
+                            window=distance + max(clear, self.astar.params.inscribed_radius) + 1.0)
+
+    def _check_path(self, master, path, pose, distance, skip) -> bool:
+        """The planner's own test with its clearance added to ``skip`` (DefaultPlanners.check_path)."""
+        return bool(self.astar.check_path(master, path, pose, distance,
+                                          skip + self.astar.params.path_check_clearance).blocked)
 
     def control(self, pose, velocity):
         """One DWA cycle on the rolling local costmap; returns the core's DWAResult."""
@@ -343,16 +329,3 @@ class NavCore:
         local = self.costmaps.local_costmap(tuple(pose))
         return self.dwa.compute(local, tuple(pose), tuple(velocity), self.path, self.tracks)
 
-
-def _window(grid: np.ndarray, res: float, origin, center, half: float):
-    """The cells of ``grid`` within ``half`` metres (a square) of ``center``, and its origin."""
-    h, w = grid.shape
-    n = int(math.ceil(half / res))
-    ci = int(math.floor((center[0] - origin[0]) / res))
-    cj = int(math.floor((center[1] - origin[1]) / res))
-    i0, i1 = max(ci - n, 0), min(ci + n + 1, w)
-    j0, j1 = max(cj - n, 0), min(cj + n + 1, h)
-    if i0 >= i1 or j0 >= j1:     # the robot is off the map: check it all
-        return grid, (origin[0], origin[1])
-    return (np.ascontiguousarray(grid[j0:j1, i0:i1]),
-            (origin[0] + i0 * res, origin[1] + j0 * res))

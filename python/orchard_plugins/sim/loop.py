@@ -23,7 +23,7 @@ from typing import Callable, List, Optional
 import numpy as np
 
 from ..se2 import compose, relative, wrap_angle
-from ..costmaps import OrchardCostmaps, make_costmap, standing_track_layer_on
+from ..costmaps import LETHAL_POSES, OrchardCostmaps, path_blocked, standing_track_layer_on
 from .episode import EpisodeConfig, EpisodeLog
 from .ground_truth import GroundTruthPerception
 from .lidar import Lidar
@@ -293,9 +293,13 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
             try_plan(t, est)
         # ---- blocked path (the global costmap changes only when a scan came in): the global
         # planner's own test (a remaining path point within its path_check_clearance of a
-        # lethal cell: it would not make this path now), else remaining path cells lethal
+        # lethal cell: it would not make this path now), else remaining path poses on lethal
+        # cells; lookahead_check_m is the length of either (the first's beyond the footprint
+        # and the clearance, the second's from the pose nearest the robot)
         if sensed and path is not None and t - last_plan_t >= config.replan_min_interval_s:
-            if _path_blocked(P, cms, path, est, config.lookahead_check_m, math.hypot(hl, hw), tracks):
+            if path_blocked(cms, path, est, skip=math.hypot(hl, hw), check=getattr(P, "check_path", None),
+                            distance=config.lookahead_check_m, ahead=config.lookahead_check_m, tracks=tracks,
+                            without_check=LETHAL_POSES):
                 try_plan(t, est)
 
         # ---- local planner (no plan to the current waypoint yet: stand still, as move_base)
@@ -371,27 +375,6 @@ def _tracker_param(planner_params: Optional[dict], name: str) -> float:
 def _max_track_radius(planner_params: Optional[dict]) -> float:
     """[m] the tracker's max_cluster_radius (objects wider are not tracked)."""
     return _tracker_param(planner_params, "max_cluster_radius")
-
-
-def _path_blocked(P, cms, path: np.ndarray, est, lookahead_check_m: Optional[float], skip: float,
-                  tracks=()) -> bool:
-    """The blocked-path test of the current path from the estimated pose: the planners'
-    ``check_path`` (beyond the robot's own footprint, ``skip`` m; the cells of moving tracks
-    left out, ``OrchardCostmaps.master_without_movers``) where they have one and it is on, else
-    a lethal master cell on a remaining path pose."""
-    check = getattr(P, "check_path", None)
-    if check is not None:
-        dist = math.inf if lookahead_check_m is None else float(lookahead_check_m)
-        grid = cms.master_without_movers(tracks)
-        res = check(make_costmap(grid, cms.res, cms.origin), path, est, min(dist, 1e6), skip)
-        if res is not None:
-            return res
-    i0 = _nearest_index(path, est)
-    rest = path[i0:]
-    if lookahead_check_m is not None:
-        seg = np.hypot(*np.diff(rest[:, :2], axis=0).T).cumsum() if len(rest) > 1 else np.zeros(0)
-        rest = rest[:1 + int(np.searchsorted(seg, lookahead_check_m))]
-    return bool(cms.lethal_along(rest[:, :2]).any())
 
 
 def _log_cycle(L, modes, k, t, start_state, est, cmd, dec_ms, core_ms, mode, lat_err, path, config,
