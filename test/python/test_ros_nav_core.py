@@ -8,8 +8,8 @@ import pytest
 import yaml
 
 from orchard_plugins.global_planner import PlanningError
-from orchard_plugins.ros.nav_core import (NavCore, NavParams, PlanningGate, costmap_spec_from_params,
-                                          footprint_half_sizes, split_planner_params)
+from orchard_plugins.ros.nav_core import (NavCore, NavParams, costmap_spec_from_params, footprint_half_sizes,
+                                          split_planner_params)
 from orchard_plugins.ros.sim_node import SimCore
 from orchard_plugins.se2 import compose, invert, wrap_angle
 
@@ -139,97 +139,6 @@ def test_blocked_check_does_not_step_over_a_one_cell_wall(sim_and_nav):
     cm.obstacle[40, int(5.25 / cm.res)] = 254
     assert not nav.path_blocked(start, 3.0)
     cm.reset_obstacles()
-
-
-def _gate(**kw):
-    return PlanningGate(NavParams(**kw), now=0.0)
-
-
-def test_gate_frequency_zero_plans_once_per_report():
-    g = _gate()
-    assert g.due(0.0) == "new goal"
-    g.planned(0.0)
-    assert g.due(0.1) is None                      # planner_frequency 0: no periodic plans
-    g.request("no valid command")
-    assert g.due(0.1) is None                      # nothing driven on this plan yet
-    g.request("no valid command")
-    assert g.due(0.2) is None and g.replans["no valid command"] == 0
-    g.drove()
-    assert g.due(0.3) == "no valid command"
-    g.planned(0.3)
-    g.request("blocked")                           # again nothing driven on the new plan
-    g.request("no valid command")
-    assert g.due(10.0) is None
-    g.drove()
-    assert g.due(10.1) == "blocked"                # the first pending cause is kept
-    assert g.replans == {"lateral error": 0, "blocked": 1, "no valid command": 1}
-    with pytest.raises(ValueError):
-        g.request("bored")
-
-
-def test_gate_frequency_throttles_and_renews_the_plan():
-    g = _gate(planner_frequency=2.0)               # at most one plan per 0.5 s
-    assert g.due(0.0) == "new goal"
-    g.planned(0.0)
-    g.request("no valid command")
-    g.drove()
-    assert [g.due(t) for t in (0.1, 0.2, 0.4)] == [None, None, None]
-    assert g.due(0.5) == "no valid command"
-    g.planned(0.5)
-    assert g.due(0.9) is None
-    assert g.due(1.0) == "periodic"                # renewed while following it, not a re-plan
-    assert g.periodic == 1 and sum(g.replans.values()) == 1
-
-
-def test_gate_new_map_plans_at_once_and_is_not_a_replan():
-    g = _gate(planner_frequency=0.5)
-    assert g.due(0.0) == "new goal"
-    g.planned(0.0)
-    g.new_map()
-    assert g.due(0.1) == "new map"                 # not throttled, not counted
-    assert sum(g.replans.values()) == 0 and g.periodic == 0
-
-
-def test_gate_max_replans():
-    g = _gate(max_replans=2)
-    g.due(0.0)
-    g.planned(0.0)
-    for i in range(3):
-        g.drove()
-        g.request("lateral error")
-        assert g.due(1.0 + i) == "lateral error"
-        g.planned(1.0 + i)
-        assert (g.too_many_replans() is None) is (i < 2)
-    assert "too many re-plans (3 > max_replans 2" in g.too_many_replans()
-
-
-def test_gate_failed_plans_planner_patience_and_retries():
-    g = _gate(planner_patience=1.0)                # max_planning_retries -1: time only
-    assert g.due(0.0) == "new goal"
-    assert g.failed(0.0, "no_path: x") is None
-    for k in range(1, 10):                         # retried every control cycle
-        t = 0.1 * k
-        assert g.due(t) == "retry"
-        assert g.failed(t, "no_path: x") is None
-        assert g.planning
-    assert g.due(1.2) == "retry"
-    assert "no plan for 1.2 s (planner_patience 1.0 s): no_path: x" == g.failed(1.2, "no_path: x")
-    g = _gate(max_planning_retries=2, planner_frequency=1.0)
-    assert g.due(0.0) == "new goal"
-    assert g.failed(0.0, "e") is None
-    assert g.due(0.5) is None                      # retries at planner_frequency
-    assert g.due(1.0) == "retry" and g.failed(1.0, "e") is None
-    assert g.due(2.0) == "retry"
-    assert "no plan after 3 attempts (max_planning_retries 2)" in g.failed(2.0, "e")
-    g = _gate(max_planning_retries=0)
-    g.due(0.0)
-    assert g.failed(0.0, "e") is not None          # move_base: 0 retries, fail at once
-    g = _gate(max_planning_retries=1)
-    g.due(0.0)
-    assert g.failed(0.0, "e") is None
-    g.due(0.1)
-    g.planned(0.1)                                 # success resets the count and the clock
-    assert not g.planning and g.retries == 0
 
 
 def test_sim_core_map_to_odom_and_bad_params():

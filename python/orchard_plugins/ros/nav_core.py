@@ -1,7 +1,8 @@
 """The standalone navigation stack without ROS: costmaps from a map and laser scans, the
 improved A* and improved DWA from the core, the obstacle tracker, and the decisions move_base
-takes between them (goal validation, when to plan again). ``nav_node`` wraps it in move_base's
-ROS interface; tests drive it directly too.
+takes between them (goal validation, the blocked-path test; when to plan again is
+``planning_gate``'s, the simulator's too). ``nav_node`` wraps it in move_base's ROS interface;
+tests drive it directly too.
 
 Every algorithm here is the core's (through ``orchard_plugins``' Python front ends) or the
 costmap layers (``orchard_plugins.costmaps``, costmap_2d's layers on numpy arrays with the
@@ -20,6 +21,8 @@ from .. import global_planner as gp
 from .. import local_planner as lp
 from ..costmaps import (INSCRIBED, INSCRIBED_SAMPLES, CostmapSpec, OrchardCostmaps, path_blocked,
                         standing_track_layer_on)
+# PlanningGate and REPLAN_CAUSES lived here: imported from here they still work
+from ..planning_gate import REPLAN_CAUSES, PlanningGate, PlanningRules  # noqa: F401
 
 __all__ = ["NavParams", "GoalCheck", "NavCore", "PlanningGate", "footprint_half_sizes", "costmap_spec_from_params",
            "split_planner_params"]
@@ -64,118 +67,10 @@ class NavParams:
                 raise ValueError(f"~{n} must be an integer >= {lo}, got {v!r}")
             setattr(self, n, int(v))
 
-
-#: Causes of a re-plan asked for during a goal (counted against max_replans).
-REPLAN_CAUSES = ("lateral error", "blocked", "no valid command")
-
-
-class PlanningGate:
-    """When the global planner runs during one goal, and when failing plans abort it: move_base's
-    rules, without its recovery behaviours (the goal is aborted where move_base would recover).
-
-    - A new goal is planned at once, and so is the goal again on a new map.
-    - ``planner_frequency`` > 0: the plan is renewed every 1 / planner_frequency s ("periodic",
-      not a re-plan), and no plan runs sooner than that after the previous one: a re-plan asked
-      for in between waits for the next period, retries of a failed plan as well.
-    - ``planner_frequency`` 0 (move_base: plan only on a new goal or when the local planner
-      reports a problem): an asked re-plan runs at once, but only one per plan: once a plan has
-      been made, the next asked re-plan waits until a valid command has been driven on it (the
-      same report from the same spot would give the same plan every control cycle). A failed
-      plan is retried every control cycle.
-    - Failing plans abort the goal after ``planner_patience`` s since the first failure, or
-      after more than ``max_planning_retries`` failures in a row (-1: no limit).
-    - More than ``max_replans`` asked re-plans abort the goal.
-    """
-
-    def __init__(self, params: NavParams, now: float):
-        self.p = params
-        self.replans = {c: 0 for c in REPLAN_CAUSES}
-        self.periodic = 0
-        self.pending: Optional[str] = "new goal"
-        self.last_plan: Optional[float] = None  # [s] time of the last successful plan
-        self.acted = True                       # a valid command was driven on the current plan
-        self.fail_since: Optional[float] = None
-        self.retries = 0
-        self._last_try: Optional[float] = None
-
-    @property
-    def period(self) -> float:
-        f = self.p.planner_frequency
-        return 1.0 / f if f > 0 else 0.0
-
-    def request(self, cause: str):
-        """Ask for a re-plan (one of REPLAN_CAUSES); a pending request is not replaced."""
-        if cause not in REPLAN_CAUSES:
-            raise ValueError(f"unknown re-plan cause {cause!r}")
-        if self.pending is None:
-            self.pending = cause
-
-    def new_map(self):
-        """The costmaps were rebuilt (a new /map): plan again at once, as for a new goal."""
-        self.pending = "new map"
-
-    def drove(self):
-        """A valid command was sent on the current plan."""
-        self.acted = True
-
-    def due(self, now: float) -> Optional[str]:
-        """The cause of the plan to run now, or None. An asked cause returned here is counted."""
-        immediate = ("new goal", "new map")
-        if self.pending in immediate or (self.fail_since is not None and self.pending is None):
-            cause = self.pending or "retry"
-        elif self.pending is not None:
-            cause = self.pending
-        elif self.period > 0 and self.last_plan is not None and now - self.last_plan >= self.period:
-            cause = "periodic"
-        else:
-            return None
-        ref = self._last_try if self.fail_since is not None else self.last_plan
-        if cause not in immediate and ref is not None:
-            if self.period > 0 and now - ref < self.period:
-                return None
-            if self.period == 0 and self.fail_since is None and not self.acted:
-                return None
-        self._last_try = now
-        if cause in self.replans:
-            self.replans[cause] += 1
-        elif cause == "periodic":
-            self.periodic += 1
-        self.pending = None
-        return cause
-
-    def too_many_replans(self) -> Optional[str]:
-        n = sum(self.replans.values())
-        if n > self.p.max_replans:
-            return f"too many re-plans ({n} > max_replans {self.p.max_replans}: {self.summary()})"
-        return None
-
-    def planned(self, now: float):
-        """The plan asked for by due() succeeded."""
-        self.last_plan = now
-        self.acted = False
-        self.fail_since = None
-        self.retries = 0
-
-    def failed(self, now: float, error: str) -> Optional[str]:
-        """The plan asked for by due() failed: the abort text, or None to retry."""
-        if self.fail_since is None:
-            self.fail_since = now
-        self.retries += 1
-        waited = now - self.fail_since
-        if waited > self.p.planner_patience:
-            return f"no plan for {waited:.1f} s (planner_patience {self.p.planner_patience:.1f} s): {error}"
-        if 0 <= self.p.max_planning_retries < self.retries:
-            return (f"no plan after {self.retries} attempts (max_planning_retries "
-                    f"{self.p.max_planning_retries}): {error}")
-        return None
-
-    @property
-    def planning(self) -> bool:
-        """True while the last plan failed and no plan is being followed."""
-        return self.fail_since is not None
-
-    def summary(self) -> str:
-        return ", ".join(f"{k}: {v}" for k, v in self.replans.items()) + f", periodic: {self.periodic}"
+    def planning_rules(self) -> PlanningRules:
+        """When to plan, re-plan and give up: move_base's rules with these parameters."""
+        return PlanningRules.move_base(self.planner_frequency, self.planner_patience,
+                                       self.max_planning_retries, self.max_replans)
 
 
 def footprint_half_sizes(footprint) -> Tuple[float, float]:

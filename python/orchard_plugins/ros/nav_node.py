@@ -20,8 +20,8 @@ obstacle, no plan within planner_patience / max_planning_retries, no valid comma
 controller_patience, too many re-plans, or a silent ``scan`` / ``odom`` (older than
 sensor_timeout: the robot is stopped first). Cancelling stops the robot. When it plans and
 re-plans (a new goal; the DWA's ``replan``; no valid command; the next blocked_check_distance
-metres of the plan blocked; periodically at planner_frequency) is ``nav_core.PlanningGate``'s
-decision (docs/ros.md).
+metres of the plan blocked; periodically at planner_frequency) is ``planning_gate.PlanningGate``'s
+decision with move_base's rules, the simulator's gate with other parameters (docs/ros.md).
 """
 from __future__ import annotations
 
@@ -35,8 +35,8 @@ import numpy as np
 from ..global_planner import PlanningError
 from ..local_planner import beam_poses
 from ..se2 import compose, quaternion_from_yaw, yaw_from_quaternion_any_norm
-from .nav_core import (REPLAN_CAUSES, NavCore, NavParams, PlanningGate, costmap_spec_from_params,
-                       footprint_half_sizes)
+from ..planning_gate import REPLAN_CAUSES, PlanningGate, local_planner_cause
+from .nav_core import NavCore, NavParams, costmap_spec_from_params, footprint_half_sizes
 
 __all__ = ["NavNode", "laser_poses", "main"]
 
@@ -281,9 +281,8 @@ class NavNode:
         rospy.loginfo("orchard_nav: new goal (%.2f, %.2f, %.2f)", *goal)
 
         rate = rospy.Rate(self.params.controller_frequency)
-        gate = PlanningGate(self.params, self._goal_start.to_sec())
+        gate = PlanningGate(self.params.planning_rules())
         cause_reason = ""
-        blocked_at_plan = False   # the plan was already blocked when made: do not ask again
         plan_core = None          # the NavCore the plan was made on
         last_valid = rospy.get_rostime()
         while True:
@@ -319,8 +318,7 @@ class NavNode:
                     if plan_core is not None:
                         gate.new_map()
                     plan_core = core
-                if (not gate.planning and not blocked_at_plan
-                        and core.path_blocked(pose, self.params.blocked_check_distance)):
+                if gate.blocked_test_due(t) and core.path_blocked(pose, self.params.blocked_check_distance):
                     gate.request("blocked")
                     cause_reason = ""
                 cause = gate.due(t)
@@ -345,13 +343,12 @@ class NavNode:
                             return
                         rate.sleep()
                         continue
-                    gate.planned(t)
-                    blocked_at_plan = core.path_blocked(pose, self.params.blocked_check_distance)
+                    gate.planned(t, lambda: core.path_blocked(pose, self.params.blocked_check_distance))
                     path = self._path_msg(res.poses)
                     for pub in self.plan_pubs:
                         pub.publish(path)
                     self.dwa_global_pub.publish(path)  # the plan the local planner follows
-                if gate.planning:  # no plan to follow: wait for the next attempt, stopped
+                if not gate.following:  # no plan to follow: wait for the next attempt, stopped
                     self._stop()
                     rate.sleep()
                     continue
@@ -372,8 +369,7 @@ class NavNode:
                     self.server.set_aborted(result, f"no valid command for {self.params.controller_patience:.1f} s "
                                                     f"(the local planner asks for a re-plan): {cmd.reason}")
                     return
-                lateral = abs(cmd.lateral_error) > core.dwa.params.replan_lateral_error
-                gate.request("lateral error" if lateral else "blocked")
+                gate.request(local_planner_cause(mode, cmd.lateral_error, core.dwa.params.replan_lateral_error))
                 cause_reason = cmd.reason
             elif mode == "no_valid_command":
                 self._stop()

@@ -8,6 +8,7 @@ from typing import Any, Dict, List, Optional, Sequence, Tuple
 import numpy as np
 
 from ..costmaps import CostmapSpec
+from ..planning_gate import PlanningRules
 from .ground_truth import PERCEPTIONS
 from .lidar import LidarSpec
 from .obstacles import ObstacleSpec
@@ -85,6 +86,12 @@ class EpisodeConfig:
             ref = np.asarray(self.reference_line, dtype=float)
             if ref.ndim != 2 or ref.shape[0] < 2 or ref.shape[1] < 2 or not np.isfinite(ref).all():
                 raise ValueError("EpisodeConfig.reference_line must be an (N >= 2, 2) finite array")
+
+    def planning_rules(self) -> PlanningRules:
+        """When the loop plans, re-plans and gives up (``planning_gate``): one plan attempt per
+        ``replan_min_interval_s`` at most (a new waypoint excepted), ``planner_patience_s``
+        from the first failure, no limit on re-plans, a failed re-plan keeps the old path."""
+        return PlanningRules.simulator(self.replan_min_interval_s, self.planner_patience_s)
 
     def nominal_time(self) -> float:
         """[s] straight-line route length over ``nominal_speed``."""

@@ -3,9 +3,10 @@
 Per control cycle (``controller_hz``, 10 Hz): localisation estimate -> every scan completed since
 the last cycle goes into the obstacle layer and the obstacle tracker (sensor data only: the
 planners never see the true obstacle states, unless ``perception`` is "ground_truth", see
-:mod:`.ground_truth`) -> waypoint / goal check -> re-plan when the DWA asks
-for it (mode 'replan'), when it has no valid command, or when the remaining global path crosses a
-lethal cell of the global costmap -> local planner on the rolling local costmap -> cmd_vel with
+:mod:`.ground_truth`) -> waypoint / goal check -> re-plan when the DWA asks for it (mode 'replan'),
+when it has no valid command, or when the remaining global path is blocked
+(``costmaps.path_blocked``), as the planning gate allows (``planning_gate``, the navigation node's
+too, with the simulator's rules) -> local planner on the rolling local costmap -> cmd_vel with
 command latency. Physics and collision checks run at ``physics_hz`` (50 Hz) in between; the
 lidar's beams are cast at their own times along the way (:mod:`.physics`, the step the ROS
 simulator node advances too).
@@ -24,6 +25,7 @@ import numpy as np
 
 from ..se2 import compose, relative, wrap_angle
 from ..costmaps import LETHAL_POSES, OrchardCostmaps, path_blocked, standing_track_layer_on
+from ..planning_gate import PlanningGate, local_planner_cause
 from .episode import EpisodeConfig, EpisodeLog
 from .ground_truth import GroundTruthPerception
 from .lidar import Lidar
@@ -155,8 +157,8 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
     path: Optional[np.ndarray] = None
     path_wp = 0              # waypoint the current path leads to
     replans = 0
-    last_plan_t = -math.inf
-    plan_fail_since: Optional[float] = None
+    gate = PlanningGate(config.planning_rules())
+    replan_lateral_error = _replan_lateral_error(P)
     outcome, cause, t_goal, t_coll, v_coll = "timeout", "timeout", math.nan, math.nan, math.nan
     distance = 0.0
     pending_scans = []       # revolutions completed by the last cycle's physics
@@ -169,23 +171,22 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
         e[2] = wrap_angle(e[2])
         return e
 
-    def try_plan(t: float, start) -> bool:
-        """Plans to the current waypoint; a failure keeps the old path and starts the
-        patience clock. A new plan to the same waypoint counts as a re-plan."""
-        nonlocal path, path_wp, last_plan_t, plan_fail_since, replans
-        last_plan_t = t
+    def plan_if_due(t: float, start):
+        """Plans to the current waypoint when the gate says so; a failure keeps the old path
+        (the gate keeps the patience clock). A new plan to the same waypoint counts as a re-plan."""
+        nonlocal path, path_wp, replans
+        if gate.due(t) is None:
+            return
         try:
             new = P.plan(cms.global_costmap(), start, _plan_goal(route, wp_i, start))
-        except PlanFailed:
-            if plan_fail_since is None:
-                plan_fail_since = t
-            return False
+        except PlanFailed as e:
+            gate.failed(t, str(e))
+            return
         if path is not None and path_wp == wp_i:
             replans += 1
         path, path_wp = _through(new), wp_i
-        plan_fail_since = None
+        gate.planned(t)
         global_plans.append((t, path.copy()))
-        return True
 
     truth = None
     if config.perception == "ground_truth":
@@ -219,7 +220,7 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
     k = 0
     t = 0.0
     est = robot.estimate()
-    try_plan(0.0, est)      # a failure is retried in the loop until planner_patience_s
+    plan_if_due(0.0, est)   # the first goal; a failure is retried in the loop until planner_patience_s
     while outcome == "timeout" and k < n_max:
         t = k * dt_c
         if t > t_limit + 1e-9:
@@ -278,7 +279,8 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
             else:
                 wp_i += 1
                 P.reset()
-                try_plan(t, est)
+                gate.new_goal()
+                plan_if_due(t, est)
         if progress is not None:
             progress(t, robot.pose, wp_i)
         if outcome != "timeout":
@@ -288,22 +290,23 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
             k += 1
             break
 
-        # ---- a failed plan is retried (move_base's planner_frequency), then patience runs out
-        if plan_fail_since is not None and t - last_plan_t >= config.replan_min_interval_s:
-            try_plan(t, est)
+        # ---- a failed plan is retried when the gate says (every replan_min_interval_s, as
+        # move_base's planner_frequency), until the patience runs out
+        plan_if_due(t, est)
         # ---- blocked path (the global costmap changes only when a scan came in): the global
         # planner's own test (a remaining path point within its path_check_clearance of a
         # lethal cell: it would not make this path now), else remaining path poses on lethal
         # cells; lookahead_check_m is the length of either (the first's beyond the footprint
         # and the clearance, the second's from the pose nearest the robot)
-        if sensed and path is not None and t - last_plan_t >= config.replan_min_interval_s:
+        if sensed and path is not None and gate.blocked_test_due(t):
             if path_blocked(cms, path, est, skip=math.hypot(hl, hw), check=getattr(P, "check_path", None),
                             distance=config.lookahead_check_m, ahead=config.lookahead_check_m, tracks=tracks,
                             without_check=LETHAL_POSES):
-                try_plan(t, est)
+                gate.request("blocked")
+                plan_if_due(t, est)
 
         # ---- local planner (no plan to the current waypoint yet: stand still, as move_base)
-        if path_wp == wp_i:
+        if gate.following:
             lc = cms.local_costmap(est)
             w0 = time.perf_counter()
             cmd = P.compute(lc, est, (robot.enc_v, robot.enc_w), path, tracks)
@@ -313,9 +316,10 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
                                lateral_error=math.nan, replan=False)
             dec_ms = math.nan
         wants = getattr(cmd, "replan", False) or cmd.mode in ("replan", "no_valid_command")
-        if wants and t - last_plan_t >= config.replan_min_interval_s:
-            try_plan(t, est)
-        if plan_fail_since is not None and t - plan_fail_since >= config.planner_patience_s:
+        if wants:
+            gate.request(local_planner_cause(cmd.mode, cmd.lateral_error, replan_lateral_error))
+            plan_if_due(t, est)
+        if gate.expired(t):
             outcome = cause = "no_plan"
         v_cmd, w_cmd = (cmd.v, cmd.w)
         if not (math.isfinite(v_cmd) and math.isfinite(w_cmd)):
@@ -375,6 +379,13 @@ def _tracker_param(planner_params: Optional[dict], name: str) -> float:
 def _max_track_radius(planner_params: Optional[dict]) -> float:
     """[m] the tracker's max_cluster_radius (objects wider are not tracked)."""
     return _tracker_param(planner_params, "max_cluster_radius")
+
+
+def _replan_lateral_error(P) -> float:
+    """[m] the local planner's replan_lateral_error, which names the cause of its re-plan
+    requests (inf for planners without one: their requests count as "blocked")."""
+    params = getattr(getattr(P, "local_planner", None), "params", None)
+    return float(getattr(params, "replan_lateral_error", math.inf))
 
 
 def _log_cycle(L, modes, k, t, start_state, est, cmd, dec_ms, core_ms, mode, lat_err, path, config,
