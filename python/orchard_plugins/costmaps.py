@@ -236,7 +236,8 @@ class OrchardCostmaps:
     def reset_obstacles(self):
         self.obstacle[:] = FREE
 
-    def mark_standing_tracks(self, tracks, min_age: float = 0.0, max_speed: float = math.inf):
+    def mark_standing_tracks(self, tracks, min_age: float = 0.0, max_speed: float = math.inf,
+                             sensor_pose=None):
         """Marks the discs (centre, ``radius``) of the ``tracks`` the tracker holds standing
         (``standing`` True), at least ``min_age`` [s] old and slower than ``max_speed`` [m/s]
         (the tracker's moving_min_age and moving_speed_on: a younger track stands by default,
@@ -246,7 +247,20 @@ class OrchardCostmaps:
         side); moving and non-finite tracks are left out. Called before a scan's ``update_scan``, whose
         ray-tracing clears the cells of the disc it sees through (a centre or radius that is a
         little off costs nothing where the lidar can look); the caller decides whether it is on
-        (``standing_track_layer_on``)."""
+        (``standing_track_layer_on``).
+
+        ``sensor_pose``: the laser's pose ((3,), or (N, 3) per beam, as ``update_scan`` takes it).
+        A disc is then marked only when all of it lies within ``raytrace_range`` of the laser,
+        costmap_2d's rule that nothing is marked farther than it can be cleared. The tracker sees
+        to its range_max (12 m), where a 1 deg yaw error moves a centre by 0.2 m: far discs of one
+        parked bin, marked from alleys away at wandering centres, added up to a lethal blob 1 m
+        across that no beam came close enough to clear (a cover job's pass beside a 0.36 m bin
+        went round it through the tree row instead of through the 0.7 m gap)."""
+        reach = math.inf
+        if sensor_pose is not None:
+            sp = np.asarray(sensor_pose, dtype=float).reshape(-1, 3)
+            sx, sy = float(sp[len(sp) // 2, 0]), float(sp[len(sp) // 2, 1])
+            reach = float(self.spec.raytrace_range)
         discs = []
         for o in tracks or ():
             if not getattr(o, "standing", False) or not float(getattr(o, "age", 0.0)) >= min_age:
@@ -254,8 +268,11 @@ class OrchardCostmaps:
             if not math.hypot(float(o.vx), float(o.vy)) < max_speed:
                 continue
             x, y, r = float(o.x), float(o.y), float(o.radius)
-            if all(math.isfinite(v) for v in (x, y, r)) and r > 0.0:
-                discs.append((x, y, r))
+            if not (all(math.isfinite(v) for v in (x, y, r)) and r > 0.0):
+                continue
+            if reach < math.inf and math.hypot(x - sx, y - sy) + r > reach:
+                continue
+            discs.append((x, y, r))
         if discs:   # the maps' rasteriser, marking in place (cells whose centre is in a disc)
             d = np.asarray(discs)
             h, w = self.obstacle.shape

@@ -161,6 +161,28 @@ def test_standing_tracks_mark_their_disc_and_the_next_scan_clears_what_it_sees()
     assert cm.master()[20, 70] == 254
 
 
+def test_a_standing_track_is_marked_only_within_the_range_its_beams_can_clear():
+    """Given the laser's pose, a standing track's disc is marked only when all of it lies
+    within raytrace_range (costmap_2d: nothing is marked farther than it can be cleared): a far
+    disc, its centre off by the yaw error times the range, would stay in the map for good."""
+    from types import SimpleNamespace
+    cm = _cms()
+    reach = cm.spec.raytrace_range
+    near = SimpleNamespace(x=2.0, y=2.5, vx=0.0, vy=0.0, radius=0.2, standing=True, age=2.0)
+    for sensor_x, marked in ((2.0 - reach + 0.25, True), (2.0 - reach + 0.15, False)):
+        cm.reset_obstacles()
+        cm.mark_standing_tracks([near], 0.0, math.inf, (sensor_x, 2.5, 0.0))
+        assert bool(cm.master()[50, 40] == 254) is marked, (sensor_x, reach)
+    # per-beam poses (N, 3): the scan's middle beam stands for the laser
+    beams = np.array([[2.0 - reach - 1.0, 2.5, 0.0], [2.0 - reach + 0.5, 2.5, 0.0], [2.0, 2.5 + reach, 0.0]])
+    cm.reset_obstacles()
+    cm.mark_standing_tracks([near], 0.0, math.inf, beams)
+    assert cm.master()[50, 40] == 254
+    cm.reset_obstacles()
+    cm.mark_standing_tracks([near], 0.0, math.inf, None)      # no pose: every range, as before
+    assert cm.master()[50, 40] == 254
+
+
 def test_standing_track_layer_switch_follows_the_preset_unless_set():
     from orchard_plugins.costmaps import standing_track_layer_on
     assert standing_track_layer_on(CostmapSpec(), None)

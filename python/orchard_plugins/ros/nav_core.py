@@ -151,7 +151,8 @@ class NavCore:
         (x, y, yaw), or one per beam ((N, 3), ``local_planner.beam_poses``)."""
         if self.track_layer:   # the tracks so far; this scan's ray-tracing clears what it sees
             tp = self.tracker.params
-            self.costmaps.mark_standing_tracks(self.tracks, tp.moving_min_age, tp.moving_speed_on)
+            self.costmaps.mark_standing_tracks(self.tracks, tp.moving_min_age, tp.moving_speed_on,
+                                               sensor_pose)
         self.costmaps.update_scan(ranges, angle_min, angle_increment, sensor_pose, range_min)
         self.tracks = self.tracker.update(np.asarray(ranges, dtype=np.float32), angle_min,
                                           angle_increment, sensor_pose, stamp, self.static_costmap)

@@ -246,7 +246,7 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
             od = physics.odom_history.at(bt)
             beams = compose(compose(sp[None, :], relative(od[0], od)), mount[None, :])
             if track_layer:   # the tracks so far; this scan's ray-tracing clears what it sees
-                cms.mark_standing_tracks(tracks, track_min_age, track_max_speed)
+                cms.mark_standing_tracks(tracks, track_min_age, track_max_speed, beams)
             cms.update_scan(sc.ranges, sc.angle_min, sc.angle_increment, beams, sc.range_min)
             tracks = P.track(sc, beams, cms.static_costmap)
             if record:
