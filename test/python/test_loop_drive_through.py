@@ -48,3 +48,23 @@ def test_s2_route_without_stops_and_on_the_path():
     assert new.time_to_goal < old.time_to_goal
     assert np.nanmean(new.path_distance) <= 0.03
     assert np.nanmin(new.min_trunk_clearance) > 0.0
+
+
+
+@pytest.mark.slow
+def test_a_waypoint_under_an_object_is_reached_where_the_planner_moved_it():
+    """A cover pass's waypoint (14, 9) that a box not in the map covers is moved by the global
+    planner to the nearest free cell (default_tolerance); the robot reaches that cell and drives
+    on. Before, the loop waited for the waypoint itself, 0.1 m from the box, and planned the leg
+    on from there, back past the box: the robot crept at (13.5, 9.0) until the time limit (the
+    cover job's seed 3, where two rows lost 58 and 100 % of their strips)."""
+    from orchard_plugins.sim.obstacles import ObstacleSpec
+    objs = [ObstacleSpec(kind="parked", name="bin", alley=3, x=8.31, lateral=-0.07, radius=0.152, meet_time=None),
+            ObstacleSpec(kind="parked", name="box", alley=3, x=14.12, lateral=-0.23, radius=0.179, meet_time=None)]
+    cfg = EpisodeConfig(world=OrchardSpec(rows=6, trees_per_row=14), obstacles=objs,
+                        route=[(4.0, 9.0, 0.0), (10.0, 9.0, NAN), (14.0, 9.0, NAN), (18.0, 9.0, NAN), (22.0, 9.0, 0.0)],
+                        goal_xy_tolerance=0.05, waypoint_through_max_turn=0.35, time_limit_s=150.0)
+    log = run_episode(cfg, 3, {"global": {"default_tolerance": 0.6, "keep_side": -1},
+                               "local": {"xy_goal_tolerance": 0.05}})
+    assert log.outcome == "success", (log.cause, log.pose_true[-1])
+    assert np.nanmin(log.min_obstacle_clearance) > 0.0

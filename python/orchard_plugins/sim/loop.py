@@ -195,17 +195,27 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
     lidar_mount = np.array([config.lidar.mount_x, config.lidar.mount_y, config.lidar.mount_yaw])
 
     junction: Optional[int] = None   # index of waypoint wp_i in `path` when it is driven through
+    wp_goal = route[wp_i, :2].copy()  # where the path to waypoint wp_i ends (see _through)
 
     def _through(new: np.ndarray) -> np.ndarray:
         """``new`` (a path ending at waypoint wp_i) continued by the leg to the next waypoint when
-        wp_i is driven through (``_drive_through``), so the local planner does not brake at it."""
-        nonlocal junction
+        wp_i is driven through (``_drive_through``), so the local planner does not brake at it.
+
+        Where the path ends is waypoint wp_i from now on (``wp_goal``): a waypoint that an
+        obstacle covers is moved by the global planner to the nearest free cell within its
+        default_tolerance, and the robot is to reach that cell, as move_base's local planner
+        reaches the end of its plan. The leg on starts there too: from the waypoint itself,
+        inside the obstacle's clearance, it led back into the obstacle, and the robot crept
+        toward a waypoint it could never reach to within the goal tolerance."""
+        nonlocal junction, wp_goal
         junction = None
+        wp_goal = _planned_goal(route[wp_i], new)
         if not _drive_through(route, wp_i, config.waypoint_through_max_turn):
             return new
+        leg_start = _plan_goal(route, wp_i, route[wp_i - 1])
+        leg_start[:2] = wp_goal
         try:
-            leg = P.plan(cms.global_costmap(), _plan_goal(route, wp_i, route[wp_i - 1]),
-                         _plan_goal(route, wp_i + 1, route[wp_i]))
+            leg = P.plan(cms.global_costmap(), leg_start, _plan_goal(route, wp_i + 1, route[wp_i]))
         except PlanFailed:
             return new
         joined = np.concatenate([new, leg[1:]])
@@ -214,7 +224,7 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
             smooth = smooth_joined_path(joined, gp.distance_field, gp.params.smoother_params())
             if smooth is not None:
                 joined = smooth
-        junction = _nearest_index(joined, route[wp_i])
+        junction = _nearest_index(joined, wp_goal)
         return joined
 
     k = 0
@@ -261,7 +271,8 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
         # ---- waypoint and goal checks (on the estimated pose, as the robot knows it)
         goal = route[wp_i]
         final = wp_i == len(route) - 1
-        d_goal = math.hypot(est[0] - goal[0], est[1] - goal[1])
+        gx, gy = wp_goal if path_wp == wp_i else goal[:2]
+        d_goal = math.hypot(est[0] - gx, est[1] - gy)
         yaw_ok = (math.isnan(goal[2]) or (not final and not config.waypoint_yaw_check)
                   or abs(wrap_angle(est[2] - goal[2])) <= config.goal_yaw_tolerance)
         # a waypoint driven through is passed once the pose projects beyond it on the path
@@ -368,6 +379,15 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
         laser_mount=(config.lidar.mount_x, config.lidar.mount_y, config.lidar.mount_yaw),
         plan_name=config.plan_name)
     return log
+
+
+def _planned_goal(waypoint: np.ndarray, path: np.ndarray) -> np.ndarray:
+    """(x, y) where ``path``, planned to ``waypoint``, ends: the waypoint itself unless the
+    planner moved it (its goal cell was not free: default_tolerance)."""
+    end = np.asarray(path[-1, :2], dtype=float)
+    if math.hypot(end[0] - waypoint[0], end[1] - waypoint[1]) > 1e-6:
+        return end.copy()
+    return np.asarray(waypoint[:2], dtype=float).copy()
 
 
 def _tracker_param(planner_params: Optional[dict], name: str) -> float:
