@@ -12,6 +12,7 @@ Each sub-command lives beside the code it drives and registers itself through a
 import argparse
 import importlib
 import sys
+import warnings
 
 COMMAND_MODULES = (
     "orchard_plugins.plan_cli",
@@ -32,6 +33,11 @@ def build_parser():
 
 
 def main(argv=None):
+    from .planner_config import LegacyShapeWarning
+
+    # Python hides DeprecationWarnings outside __main__: a scenario file in the former planner
+    # configuration shape would otherwise load without a word
+    warnings.simplefilter("default", LegacyShapeWarning)
     parser = build_parser()
     args = parser.parse_args(argv)
     return int(args.func(args) or 0)

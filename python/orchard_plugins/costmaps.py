@@ -31,6 +31,7 @@ import numpy as np
 
 from . import _core
 from .maps import rasterize_discs
+from .planner_config import split_planner_params
 
 __all__ = ["CostmapSpec", "OrchardCostmaps", "standing_track_layer_on", "path_blocked", "LETHAL", "INSCRIBED",
            "FREE"]
@@ -118,12 +119,12 @@ class CostmapSpec:
 
 def standing_track_layer_on(spec: Optional["CostmapSpec"], planner_params: Optional[dict]) -> bool:
     """Whether standing tracks mark the costmaps: ``spec.standing_track_layer`` when set, else
-    on unless the local planner runs the ``traditional`` preset (the paper's baseline)."""
+    on unless the local planner runs the ``traditional`` preset (the paper's baseline).
+    ``planner_params``: the planner configuration (``planner_config``)."""
     flag = None if spec is None else spec.standing_track_layer
     if flag is not None:
         return bool(flag)
-    local = dict((planner_params or {}).get("local") or {})
-    return local.get("preset") != "traditional"
+    return split_planner_params(planner_params).dwa_preset != "traditional"
 
 
 class OrchardCostmaps:

@@ -21,8 +21,8 @@ sweep:
   holdout_episodes: 30
   top: 3                      # the best 3 (and the defaults) are run on the hold-out seeds
   params:
-    local.threat_alpha: {low: 0.5, high: 2.0}        # [-] alpha_t of eq. 10 (default 1.0)
-    local.threat_warn_on: {low: 0.2, high: 0.4}      # [1/s] warn threshold (default 0.25)
-    local.threat_stop_on: {low: 0.45, high: 0.9}     # [1/s] emergency-stop threshold (default 0.6)
-    local.warn_speed_ratio: {low: 0.3, high: 0.8}    # [-] speed cap in warn (default 0.5)
-    local.target_vel_x: {low: 0.25, high: 0.4}       # [m/s] operating speed (default 0.3)
+    ImprovedDWAPlanner.threat_alpha: {low: 0.5, high: 2.0}        # [-] alpha_t of eq. 10 (default 1.0)
+    ImprovedDWAPlanner.threat_warn_on: {low: 0.2, high: 0.4}      # [1/s] warn threshold (default 0.25)
+    ImprovedDWAPlanner.threat_stop_on: {low: 0.45, high: 0.9}     # [1/s] emergency-stop threshold (default 0.6)
+    ImprovedDWAPlanner.warn_speed_ratio: {low: 0.3, high: 0.8}    # [-] speed cap in warn (default 0.5)
+    ImprovedDWAPlanner.target_vel_x: {low: 0.25, high: 0.4}       # [m/s] operating speed (default 0.3)

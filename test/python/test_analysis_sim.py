@@ -17,8 +17,8 @@ def episode(tmp_path_factory):
     y = w.alley_y(0)
     cfg = sim.EpisodeConfig(world=world, route=[(3.0, y, 0.0), (11.0, y, 0.0)],
                             reference_line=w.alley_centerline(0))
-    log = sim.run_episode(cfg, seed=3, planner_params={"global": {"preset": "improved"},
-                                                       "local": {"preset": "improved"}},
+    log = sim.run_episode(cfg, seed=3, planner_params={"ImprovedAStarPlanner": {"preset": "improved"},
+                                                       "ImprovedDWAPlanner": {"preset": "improved"}},
                           record=True)
     path = tmp_path_factory.mktemp("sim") / "episode.bag"
     log.write_bag(str(path))

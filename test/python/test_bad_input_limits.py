@@ -132,11 +132,11 @@ def test_scenario_file_not_utf8_is_one_line(tmp_path):
 
 
 def test_scenario_planner_parameter_of_the_wrong_type_is_one_line():
-    data = _scenario(lambda d: d["configs"]["improved"].__setitem__("global", {"r_safe": "far"}))
+    data = _scenario(lambda d: d["configs"]["improved"].__setitem__("ImprovedAStarPlanner", {"r_safe": "far"}))
     with pytest.raises(ScenarioError) as info:
         parse_scenario(copy.deepcopy(data), "s.yaml", geometry=False)
-    assert str(info.value) == ("s.yaml: configs.improved.global: ImprovedAStar: parameter 'r_safe' "
-                               "must be a number, got 'far'")
+    assert str(info.value) == ("s.yaml: configs.improved.ImprovedAStarPlanner: ImprovedAStar: "
+                               "parameter 'r_safe' must be a number, got 'far'")
 
 
 # -------------------------------------------------------------------- Python API

@@ -156,7 +156,7 @@ def test_bad_oracle_params():
 
 # ------------------------------------------------------------------------------ classes
 def make_planners(params):
-    return BlindPlanners(careful=bool(params["local"].get("use_lateral_braking", False)))
+    return BlindPlanners(careful=bool(params["ImprovedDWAPlanner"].get("use_lateral_braking", False)))
 
 
 def _scenario(configs):
@@ -195,12 +195,11 @@ def test_classes_written_and_counted(tmp_path):
     # "careful" stops for tracks: blind with the sensor path (no tracks), it succeeds with
     # ground truth -> the sensor configuration's failures are "perception"; the blind one's
     # ground-truth twin fails too -> "planner"
-    sc = _scenario({"traditional": {"local": {"use_lateral_braking": False}},
-                    "improved": {"local": {"use_lateral_braking": True}},
-                    "improved_gt": {"local": {"use_lateral_braking": True},
-                                    "perception": "ground_truth"},
-                    "blind_gt": {"local": {"use_lateral_braking": False},
-                                 "perception": "ground_truth"}})
+    careful, blind = {"use_lateral_braking": True}, {"use_lateral_braking": False}
+    sc = _scenario({"traditional": {"ImprovedDWAPlanner": blind},
+                    "improved": {"ImprovedDWAPlanner": careful},
+                    "improved_gt": {"ImprovedDWAPlanner": careful, "perception": "ground_truth"},
+                    "blind_gt": {"ImprovedDWAPlanner": blind, "perception": "ground_truth"}})
     bench = run_benchmark(sc, jobs=1, progress=False, planners=make_planners)
     for r in bench.results["improved_gt"]:
         assert r.figures["outcome"] == "success"

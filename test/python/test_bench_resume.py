@@ -101,7 +101,8 @@ def test_resume_refuses_episodes_of_other_parameters(tmp_path):
         run_benchmark(sc, jobs=1, progress=False, planners=make_planners, store=store,
                       configs=["improved"])
     other = short_scenario(episodes=1, configs={
-        "traditional": {"local": {"target_vel_x": 0.2}}, "improved": {"local": {"target_vel_x": 0.25}}})
+        "traditional": {"ImprovedDWAPlanner": {"target_vel_x": 0.2}},
+        "improved": {"ImprovedDWAPlanner": {"target_vel_x": 0.25}}})
     with pytest.raises(ValueError, match="other parameters"):
         with EpisodeStore(tmp_path, resume=True) as store:
             run_benchmark(other, jobs=1, progress=False, planners=make_planners, store=store,

@@ -18,11 +18,11 @@ ROOT = pathlib.Path(__file__).resolve().parents[2]
 
 
 class PursuitPlanners:
-    """Test double with the simulator's planner interface. ``target_vel_x`` comes from the local
+    """Test double with the simulator's planner interface. ``target_vel_x`` comes from the DWA's
     parameters so two configurations behave differently."""
 
     def __init__(self, params):
-        self.speed = float(params["local"].get("target_vel_x", 0.3))
+        self.speed = float(params["ImprovedDWAPlanner"].get("target_vel_x", 0.3))
 
     def reset(self):
         pass
@@ -65,8 +65,8 @@ def short_scenario(**extra):
         "obstacles": [],
         "figures": ["max_lateral_deviation_m"],
         "goals": {"trunk_collisions": "<= 0", "max_lateral_deviation_m": "<= 0.05"},
-        "configs": {"traditional": {"local": {"target_vel_x": 0.2}},
-                    "improved": {"local": {"target_vel_x": 0.3}}},
+        "configs": {"traditional": {"ImprovedDWAPlanner": {"target_vel_x": 0.2}},
+                    "improved": {"ImprovedDWAPlanner": {"target_vel_x": 0.3}}},
     }
     data.update(extra)
     return parse_scenario(data, "short.yaml")

@@ -48,8 +48,8 @@ def test_bench_scenarios_match_bench_md():
 def test_planner_params_put_the_preset_into_both_planners():
     sc = load_scenario(S3)
     assert sc.configs["traditional"].planner_params() == {
-        "global": {"preset": "traditional"}, "local": {"preset": "traditional"}, "tracker": {}}
-    assert sc.configs["improved"].planner_params() == {"global": {}, "local": {}, "tracker": {}}
+        "ImprovedAStarPlanner": {"preset": "traditional"}, "ImprovedDWAPlanner": {"preset": "traditional"}}
+    assert sc.configs["improved"].planner_params() == {"ImprovedAStarPlanner": {}, "ImprovedDWAPlanner": {}}
 
 
 def _base():
@@ -96,18 +96,29 @@ def _drop(*path):
      "scenarios/s3.yaml: route.waypoints[0][1]: expected a number, got 'five'"),
     (_set("obstacles", {"kind": "crosser"}),
      "scenarios/s3.yaml: obstacles: expected a list, got a mapping"),
-    (_set("configs", "improved", {"local": {"weights": [1, 2]}}),
-     "scenarios/s3.yaml: configs.improved.local.weights: expected a number, boolean or string, "
-     "got a list"),
+    (_set("configs", "improved", {"ImprovedDWAPlanner": {"weights": [1, 2]}}),
+     "scenarios/s3.yaml: configs.improved.ImprovedDWAPlanner.weights: expected a number, boolean "
+     "or string, got a list"),
+    (_set("configs", "improved", {"ImprovedDWAPlanner": {"tracker": {"birth_hits": None}}}),
+     "scenarios/s3.yaml: configs.improved.ImprovedDWAPlanner.tracker.birth_hits: expected a "
+     "number, boolean or string, got nothing (null)"),
+    (_set("configs", "improved", {"ImprovedDWAPlanner": {"tracker": 3}}),
+     "scenarios/s3.yaml: configs.improved.ImprovedDWAPlanner.tracker: expected a mapping, got 3"),
+    (_set("configs", "improved", {"local": {}, "ImprovedDWAPlanner": {}}),
+     "scenarios/s3.yaml: configs.improved.local: the former section next to "
+     "ImprovedAStarPlanner / ImprovedDWAPlanner: use only the latter"),
     (_set("world", "extra_objects", [{"x": 5.0, "radius": "big"}]),
      "scenarios/s3.yaml: world.extra_objects[0].radius: expected a number, got 'big'"),
     (_set("seed", True), "scenarios/s3.yaml: seed: expected an integer, got a boolean (True)"),
     (_set("nominal_speed", float("nan")),
      "scenarios/s3.yaml: nominal_speed: expected a finite number, got nan"),
     # planner configurations are judged by the planners themselves
-    (_set("configs", "improved", {"global": {"r_safee": 0.4}}),
-     "scenarios/s3.yaml: configs.improved.global: ImprovedAStar got an unknown parameter "
-     "'r_safee'"),
+    (_set("configs", "improved", {"ImprovedAStarPlanner": {"r_safee": 0.4}}),
+     "scenarios/s3.yaml: configs.improved.ImprovedAStarPlanner: ImprovedAStar got an unknown "
+     "parameter 'r_safee'"),
+    (_set("configs", "improved", {"ImprovedDWAPlanner": {"tracker": {"birth_hitz": 3}}}),
+     "scenarios/s3.yaml: configs.improved.ImprovedDWAPlanner.tracker: ObstacleTracker() got an "
+     "unexpected keyword argument 'birth_hitz'"),
     (_set("configs", "improved", {"preset": "fancy"}),
      "scenarios/s3.yaml: configs.improved.preset: unknown preset 'fancy'"),
     # missing field

@@ -90,15 +90,17 @@ def test_bench_accepts_a_suite_and_writes_one_combined_report(tmp_path, capsys):
 
 def test_parse_sweep_checks_the_section():
     ok = sw.parse_sweep({"method": "grid", "params": {
-        "local.target_vel_x": {"low": 0.2, "high": 0.3, "grid": 2},
-        "local.vx_samples": {"values": [10, 20]}}}, "s.yaml")
+        "ImprovedDWAPlanner.target_vel_x": {"low": 0.2, "high": 0.3, "grid": 2},
+        "ImprovedDWAPlanner.vx_samples": {"values": [10, 20]}}}, "s.yaml")
     assert len(sw.candidates_grid(ok)) == 4
-    for raw, message in [({"params": {"target_vel_x": {"low": 0, "high": 1}}}, "local.NAME"),
-                         ({"params": {"local.x": {"low": 1, "high": 1}}}, "must be above low"),
-                         ({"method": "bayes", "params": {"local.x": {"values": [1]}}},
+    for raw, message in [({"params": {"target_vel_x": {"low": 0, "high": 1}}}, "ImprovedDWAPlanner.NAME"),
+                         ({"params": {"local.target_vel_x": {"low": 0, "high": 1}}},   # the former name
+                          r"\(local\. is now ImprovedDWAPlanner\.\)"),
+                         ({"params": {"ImprovedDWAPlanner.x": {"low": 1, "high": 1}}}, "must be above low"),
+                         ({"method": "bayes", "params": {"ImprovedDWAPlanner.x": {"values": [1]}}},
                           "expected one of grid, random, tpe"),
                          ({"params": {}}, "at least one parameter"),
-                         ({"params": {"local.x": {"values": []}}}, "non-empty list")]:
+                         ({"params": {"ImprovedDWAPlanner.x": {"values": []}}}, "non-empty list")]:
         with pytest.raises(ScenarioError, match=message):
             sw.parse_sweep(raw, "s.yaml")
 
@@ -119,7 +121,7 @@ def test_objective_forbids_trunk_collisions_then_ranks_success_deviation_time():
 def small_sweep(method, **extra):
     spec = {"method": method, "candidates": 3, "holdout_seed": 500, "holdout_episodes": 1,
             "top": 2, "sampler_seed": 7,
-            "params": {"local.target_vel_x": {"low": 0.2, "high": 0.4}}}
+            "params": {"ImprovedDWAPlanner.target_vel_x": {"low": 0.2, "high": 0.4}}}
     spec.update(extra)
     return spec
 
@@ -177,8 +179,9 @@ def test_sweep_cli_tpe_writes_ranking_pareto_and_overlay(tmp_path, capsys):
     assert all(h["scenarios"]["near"]["episodes"] == 1 for h in doc["holdout"])
     overlay = yaml.safe_load((out / "config" / "improved_dwa.yaml").read_text())
     winner = next(c for c in doc["candidates"] if c["name"] == doc["winner"])
-    assert overlay == {"ImprovedDWAPlanner": {"target_vel_x": winner["params"]["local.target_vel_x"]}}
-    assert not (out / "config" / "improved_astar.yaml").exists()   # no global parameter searched
+    searched = winner["params"]["ImprovedDWAPlanner.target_vel_x"]
+    assert overlay == {"ImprovedDWAPlanner": {"target_vel_x": searched}}
+    assert not (out / "config" / "improved_astar.yaml").exists()   # no ImprovedAStarPlanner parameter searched
     assert (out / "pareto.png").stat().st_size > 1000
     assert "## Hold-out seeds" in (out / "ranking.md").read_text()
     ranked = [c["name"] for c in doc["candidates"]]
@@ -189,7 +192,7 @@ def test_sweep_cli_tpe_writes_ranking_pareto_and_overlay(tmp_path, capsys):
 @pytest.mark.parametrize("extra, message", [
     ({"holdout_seed": 21}, "overlap the tuning seeds"),
     ({"base": "nope"}, "no configuration 'nope'"),
-    ({"params": {"local.target_vel_x": {"low": -5.0, "high": 0.3}}}, "sweep.params"),
+    ({"params": {"ImprovedDWAPlanner.target_vel_x": {"low": -5.0, "high": 0.3}}}, "sweep.params"),
 ])
 def test_sweep_refuses_a_bad_section_before_running(tmp_path, capsys, extra, message):
     from orchard_plugins.cli import main

@@ -185,11 +185,12 @@ def test_a_standing_track_is_marked_only_within_the_range_its_beams_can_clear():
 
 def test_standing_track_layer_switch_follows_the_preset_unless_set():
     from orchard_plugins.costmaps import standing_track_layer_on
+    traditional = {"ImprovedDWAPlanner": {"preset": "traditional"}}
     assert standing_track_layer_on(CostmapSpec(), None)
-    assert standing_track_layer_on(CostmapSpec(), {"local": {"preset": "improved"}})
-    assert not standing_track_layer_on(CostmapSpec(), {"local": {"preset": "traditional"}})
+    assert standing_track_layer_on(CostmapSpec(), {"ImprovedDWAPlanner": {"preset": "improved"}})
+    assert not standing_track_layer_on(CostmapSpec(), traditional)
     assert not standing_track_layer_on(CostmapSpec(standing_track_layer=False), {})
-    assert standing_track_layer_on(CostmapSpec(standing_track_layer=True), {"local": {"preset": "traditional"}})
+    assert standing_track_layer_on(CostmapSpec(standing_track_layer=True), traditional)
 
 
 def _alley_plan():

@@ -189,6 +189,7 @@ def test_a_job_keeps_detours_on_the_tool_side():
 
     for side, keep in (("right", -1), ("left", 1), ("both", 0)):
         pp = job_planner_params(SimpleNamespace(tool=SimpleNamespace(side=side)))
-        assert pp["global"]["keep_side"] == keep
-        assert pp["global"]["default_tolerance"] == JOB_PLANNER_PARAMS["global"]["default_tolerance"]
-    assert "keep_side" not in JOB_PLANNER_PARAMS["global"]   # the shared dictionary is not changed
+        astar = pp["ImprovedAStarPlanner"]
+        assert astar["keep_side"] == keep
+        assert astar["default_tolerance"] == JOB_PLANNER_PARAMS["ImprovedAStarPlanner"]["default_tolerance"]
+    assert "keep_side" not in JOB_PLANNER_PARAMS["ImprovedAStarPlanner"]   # the shared dictionary is not changed

@@ -218,8 +218,8 @@ def test_the_tracker_takes_the_local_planners_preset():
         ObstacleTracker("fast")
     with pytest.raises(TypeError):
         ObstacleTracker(3)
-    assert not DefaultPlanners({"local": {"preset": "traditional"}}).tracker.params.use_restart
-    assert DefaultPlanners({"local": {}}).tracker.params.use_restart
+    assert not DefaultPlanners({"ImprovedDWAPlanner": {"preset": "traditional"}}).tracker.params.use_restart
+    assert DefaultPlanners({"ImprovedDWAPlanner": {}}).tracker.params.use_restart
     for dwa, restart in (({"preset": "traditional"}, False), ({}, True)):
         nav = NavCore(np.zeros((40, 40), np.uint8), 0.05, (0.0, 0.0), costmap_spec_from_params({}, {}),
                       (0.3, 0.25), {}, dwa)

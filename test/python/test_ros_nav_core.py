@@ -8,8 +8,7 @@ import pytest
 import yaml
 
 from orchard_plugins.global_planner import PlanningError
-from orchard_plugins.ros.nav_core import (NavCore, NavParams, costmap_spec_from_params, footprint_half_sizes,
-                                          split_planner_params)
+from orchard_plugins.ros.nav_core import NavCore, NavParams, costmap_spec_from_params, footprint_half_sizes
 from orchard_plugins.ros.sim_node import SimCore
 from orchard_plugins.se2 import compose, invert, wrap_angle
 
@@ -49,12 +48,8 @@ def test_footprint_half_sizes():
             footprint_half_sizes(bad)
 
 
-def test_planner_params_split_drops_adapter_keys_and_rejects_unknown():
-    ap, a, dp, d, t = split_planner_params(cfg("improved_astar.yaml", "ImprovedAStarPlanner"),
-                                           cfg("improved_dwa.yaml", "ImprovedDWAPlanner"))
-    assert ap == dp == "improved"
-    assert "publish_clearance" not in a and "odom_topic" not in d and "tracker" not in d
-    assert t["birth_hits"] == 3
+def test_unknown_planner_parameters_are_rejected():
+    # the split itself (adapter keys dropped, the tracker's section): test_config_shape.py
     with pytest.raises(TypeError):
         NavCore(np.zeros((20, 20), np.uint8), 0.05, (0, 0),
                 costmap_spec_from_params({}, {}), (0.3, 0.25), {"no_such": 1}, {})

@@ -20,7 +20,7 @@ def _alley(length=6.0, **kw):
 
 
 def _params(preset):
-    return {"global": {"preset": preset}, "local": {"preset": preset}}
+    return {"ImprovedAStarPlanner": {"preset": preset}, "ImprovedDWAPlanner": {"preset": preset}}
 
 
 @pytest.mark.parametrize("preset", PRESETS)

@@ -209,7 +209,8 @@ def test_bad_values_give_a_safe_outcome():
     assert log.outcome == "success"
     # a start off the map: the real planner cannot plan
     log = run_episode(_cfg(route=[(-5.0, -5.0, 0.0), (5.0, 3.0, 0.0)], time_limit_s=20.0), 1,
-                      {"global": {"preset": "improved"}, "local": {"preset": "improved"}})
+                      {"ImprovedAStarPlanner": {"preset": "improved"},
+                       "ImprovedDWAPlanner": {"preset": "improved"}})
     assert log.outcome == "no_plan"
     with pytest.raises(ValueError, match="radius"):
         run_episode(_cfg(obstacles=[ObstacleSpec(kind="crosser", radius=0.0)]), 1,

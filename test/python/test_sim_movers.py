@@ -8,7 +8,7 @@ import numpy as np
 
 from orchard_plugins.sim import EpisodeConfig, ObstacleSpec, OrchardSpec, OrchardWorld, run_episode
 
-IMPROVED = {"global": {}, "local": {}}
+IMPROVED = {"ImprovedAStarPlanner": {}, "ImprovedDWAPlanner": {}}
 SEEDS = range(6)
 
 

@@ -8,7 +8,7 @@ import pytest
 
 from orchard_plugins.sim import EpisodeConfig, ObstacleSpec, OrchardSpec, OrchardWorld, run_episode
 
-IMPROVED = {"global": {}, "local": {}}
+IMPROVED = {"ImprovedAStarPlanner": {}, "ImprovedDWAPlanner": {}}
 
 
 def _cfg(obstacle):

@@ -21,13 +21,13 @@ def _wedged(gap):
 
 
 def test_a_robot_wedged_beside_a_trunk_drives_out():
-    log = run_episode(_wedged(0.02), 1, {"global": {}, "local": {}})
+    log = run_episode(_wedged(0.02), 1, {"ImprovedAStarPlanner": {}, "ImprovedDWAPlanner": {}})
     assert log.outcome == "success", log.cause
     assert np.nanmin(log.min_trunk_clearance) > 0.0
 
 
 def test_without_unwedging_it_stands_there():
-    log = run_episode(_wedged(0.02), 1, {"global": {}, "local": {"unwedge_depth": 0.0}})
+    log = run_episode(_wedged(0.02), 1, {"ImprovedAStarPlanner": {}, "ImprovedDWAPlanner": {"unwedge_depth": 0.0}})
     assert log.outcome == "timeout", log.cause
     # It never moved toward the trunk either: it stood.
     assert np.ptp(log.pose_true[:, 1]) < 0.02

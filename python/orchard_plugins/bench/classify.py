@@ -28,8 +28,10 @@ CLASSES = ("unavoidable", "perception", "planner")
 
 
 def _key(cfg):
-    return (cfg.preset, tuple(sorted(cfg.global_params.items())),
-            tuple(sorted(cfg.local_params.items())), tuple(sorted(cfg.tracker_params.items())))
+    """What the configuration's planners are built from (compared with ==)."""
+    from orchard_plugins.planner_config import split_planner_params
+
+    return split_planner_params(cfg.planner_params())
 
 
 def ground_truth_twins(scenario) -> Dict[str, str]:

@@ -20,6 +20,7 @@ obstacles. The typed YAML reader and :class:`ScenarioError` are ``checked_yaml``
 """
 from __future__ import annotations
 
+import copy
 import math
 import pathlib
 import re
@@ -28,6 +29,8 @@ from typing import Any, Dict, List, Optional, Tuple
 
 import numpy as np
 
+from ..planner_config import (ASTAR_ADAPTER_KEYS, DWA, DWA_ADAPTER_KEYS, LEGACY_SECTIONS, SECTIONS,
+                              TRACKER, from_legacy_shape)
 from .checked_yaml import (REQUIRED, ScenarioError, Section, check_point, describe, plain_name,
                            read_yaml)
 from .sim_fields import check_fields
@@ -112,23 +115,30 @@ class Reference:
 
 @dataclass(frozen=True)
 class PlannerConfig:
-    """A named planner parameter set: optional preset plus global, local and tracker overrides."""
+    """A named planner configuration: the planners' parameters in the ROS shape (``planners``:
+    ``{"ImprovedAStarPlanner": {...}, "ImprovedDWAPlanner": {..., "tracker": {...}}}``, see
+    ``orchard_plugins.planner_config``), ``preset``: shorthand for a preset of both planners,
+    and the perception."""
 
     name: str
-    preset: Optional[str]
-    global_params: Dict[str, Any]
-    local_params: Dict[str, Any]
-    tracker_params: Dict[str, Any] = field(default_factory=dict)
+    preset: Optional[str] = None
+    planners: Dict[str, Dict[str, Any]] = field(default_factory=dict)
     perception: Optional[str] = None   #: "sensor" | "ground_truth" (None: the sim section's)
 
+    def __post_init__(self):
+        unknown = [k for k in self.planners if k not in SECTIONS]
+        if unknown:   # e.g. the former global / local dictionaries in the former field order
+            raise TypeError(f"PlannerConfig {self.name!r}: unknown planner section {unknown[0]!r} "
+                            f"(expected {' or '.join(SECTIONS)})")
+
     def planner_params(self) -> Dict[str, Any]:
-        """The ``planner_params`` argument of ``run_episode``: ``{"global": {...}, "local":
-        {...}, "tracker": {...}}``; a preset goes into both planners' sections (``ImprovedAStar(
-        preset=...)``, ``ImprovedDWA(preset=...)``), the overrides on top of it."""
-        g, lo = dict(self.global_params), dict(self.local_params)
+        """The ``planner_params`` argument of ``run_episode``: both sections, the shorthand
+        preset in each that does not set its own (``ImprovedAStar(preset=...)``,
+        ``ImprovedDWA(preset=...)``, the DWA's also the tracker's)."""
+        out = {s: copy.deepcopy(dict(self.planners.get(s) or {})) for s in SECTIONS}
         if self.preset is not None:
-            g, lo = {"preset": self.preset, **g}, {"preset": self.preset, **lo}
-        return {"global": g, "local": lo, "tracker": dict(self.tracker_params)}
+            out = {s: {"preset": self.preset, **params} for s, params in out.items()}
+        return out
 
 
 @dataclass(frozen=True)
@@ -216,19 +226,35 @@ def _parse_reference(sec: Section) -> Reference:
 
 def _parse_config(name: str, sec: Section) -> PlannerConfig:
     preset = sec.string("preset", None)
-    g = sec.mapping("global", {})
-    lo = sec.mapping("local", {})
-    tr = sec.mapping("tracker", {})
     perception = sec.string("perception", None, choices=("sensor", "ground_truth"))
-    for part, params in (("global", g), ("local", lo), ("tracker", tr)):
-        for key, value in params.items():
-            if isinstance(value, (dict, list)) or value is None:
-                sec.fail(f"{part}.{key}", f"expected a number, boolean or string, got "
-                                          f"{describe(value)}")
-            if isinstance(value, float) and not math.isfinite(value):
-                sec.fail(f"{part}.{key}", f"expected a finite number, got {value!r}")
+    legacy = [k for k in LEGACY_SECTIONS if sec.has(k)]
+    if legacy and any(sec.has(s) for s in SECTIONS):
+        sec.fail(legacy[0], f"the former section next to {' / '.join(SECTIONS)}: use only the latter")
+    if legacy:
+        planners = from_legacy_shape({k: sec.mapping(k, {}) for k in legacy},
+                                     f"{sec.source}: {sec.path}")
+    else:
+        planners = {s: sec.mapping(s, {}) for s in SECTIONS if sec.has(s)}
+    for section, params in planners.items():
+        psec = Section(params, sec.at(section), sec.source)
+        # the ROS adapters' keys (laser_topics is a list) are dropped by planner_config
+        adapter = DWA_ADAPTER_KEYS if section == DWA else ASTAR_ADAPTER_KEYS
+        _check_values(psec, [k for k in params if k not in adapter and (section, k) != (DWA, TRACKER)])
+        if section == DWA and params.get(TRACKER) is not None:
+            tracker = psec.section(TRACKER)
+            _check_values(tracker, list(tracker.data))
     sec.finish()
-    return PlannerConfig(name, preset, g, lo, tr, perception)
+    return PlannerConfig(name, preset, planners, perception)
+
+
+def _check_values(sec: Section, keys) -> None:
+    """Planner parameters are numbers, booleans or strings."""
+    for key in keys:
+        value = sec.data[key]
+        if isinstance(value, (dict, list)) or value is None:
+            sec.fail(key, f"expected a number, boolean or string, got {describe(value)}")
+        if isinstance(value, float) and not math.isfinite(value):
+            sec.fail(key, f"expected a finite number, got {value!r}")
 
 
 def parse_scenario(data: Any, source: str = "<scenario>", *, geometry: bool = True) -> Scenario:

@@ -39,20 +39,21 @@ def section_targets() -> Dict[str, Any]:
 
 def check_planner_config(params: Dict[str, Any]) -> Optional[Tuple[str, str]]:
     """Build the planners of a ``planner_params`` dict once, as the simulator will; returns
-    (section, message) of the first error ("global", "local" or "tracker"), or None.
+    (section, message) of the first error ("ImprovedAStarPlanner", "ImprovedDWAPlanner" or
+    "ImprovedDWAPlanner.tracker"), or None.
 
     Presets, parameter names and values are judged by the planners themselves.
     """
     import orchard_plugins as op
+    from orchard_plugins.planner_config import ASTAR, DWA, TRACKER, split_planner_params
 
-    builders = (("global", op.ImprovedAStar), ("local", op.ImprovedDWA), ("tracker", op.ObstacleTracker))
-    for section, cls in builders:
-        kw = dict(params.get(section) or {})
+    args = split_planner_params(params)
+    builders = ((ASTAR, lambda: op.ImprovedAStar(args.astar_preset, **args.astar)),
+                (DWA, lambda: op.ImprovedDWA(args.dwa_preset, **args.dwa)),
+                (f"{DWA}.{TRACKER}", lambda: op.ObstacleTracker(args.dwa_preset, **args.tracker)))
+    for section, build in builders:
         try:
-            if section == "tracker":
-                cls(**kw)
-            else:
-                cls(kw.pop("preset", None), **kw)
+            build()
         except (TypeError, ValueError, RuntimeError) as exc:
             return section, str(exc)
     return None

@@ -58,9 +58,25 @@ def fingerprint(scenario, config: str) -> str:
     doc = {k: getattr(scenario, k) for k in (
         "nominal_speed", "time_limit_factor", "goal_tolerance_xy", "goal_tolerance_yaw", "world",
         "robot", "sensor", "costmap", "sim", "route", "reference", "obstacles")}
-    doc["planner"] = cfg.planner_params()
+    doc["planner"] = _planner_arguments(cfg.planner_params())
     text = json.dumps(clean(_plain(doc)), sort_keys=True, default=str)
     return hashlib.sha1(text.encode()).hexdigest()[:16]
+
+
+def _planner_arguments(params) -> Dict[str, Any]:
+    """What the planners are built from (the ROS adapter keys, which change nothing, left out),
+    under the labels the fingerprints have always used: a configuration written in the ROS
+    shape has the fingerprint of the same configuration in the former global / local / tracker
+    shape, so ``--resume`` reuses the episodes of a folder written before the change."""
+    from orchard_plugins.planner_config import split_planner_params
+
+    args = split_planner_params(params)
+
+    def with_preset(preset, kwargs):
+        return kwargs if preset is None else {"preset": preset, **kwargs}
+
+    return {"global": with_preset(args.astar_preset, args.astar),
+            "local": with_preset(args.dwa_preset, args.dwa), "tracker": args.tracker}
 
 
 def _plain(value):

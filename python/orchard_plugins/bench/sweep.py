@@ -1,7 +1,8 @@
 """``orchard-nav sweep SUITE.yaml``: search planner parameters over a suite.
 
 The suite's ``sweep`` section (docs/benchmarks.md, "Sweeps") names the parameters and their
-ranges (``local.NAME`` for the improved DWA, ``global.NAME`` for the improved A*), the search
+ranges (``ImprovedDWAPlanner.NAME`` for the improved DWA, ``ImprovedAStarPlanner.NAME`` for the
+improved A*: the sections of config/improved_dwa.yaml and config/improved_astar.yaml), the search
 (``grid``, ``random`` or ``tpe``: Optuna's tree-structured Parzen estimator), the number of
 candidates, the configuration the candidates start from (``base``, default ``improved``: the
 shipped defaults) and the hold-out seeds.
@@ -18,8 +19,8 @@ there.
 Output in ``--out``: ``episodes.jsonl`` (every episode, as for bench; ``--resume`` continues),
 ``sweep.json`` (every candidate, its parameters and figures), ``ranking.md`` (the ranked table
 and the hold-out comparison), ``pareto.png`` and the winner's overlays
-``config/improved_dwa.yaml`` (and ``config/improved_astar.yaml`` when global parameters were
-searched).
+``config/improved_dwa.yaml`` (and ``config/improved_astar.yaml`` when ImprovedAStarPlanner
+parameters were searched).
 """
 from __future__ import annotations
 
@@ -36,6 +37,7 @@ from typing import Any, Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 
+from ..planner_config import ASTAR, DWA, LEGACY_SECTIONS, SECTIONS
 from .checked_yaml import ScenarioError, Section
 from .scenario import PlannerConfig
 from .suite import Suite, combined_summary
@@ -44,8 +46,7 @@ __all__ = ["SweepSpec", "ParamSpec", "parse_sweep", "candidates_grid", "score_of
            "run_sweep", "overlay_yaml", "METHODS", "register"]
 
 METHODS = ("grid", "random", "tpe")
-SECTIONS = {"local": "ImprovedDWAPlanner", "global": "ImprovedAStarPlanner"}
-OVERLAY_FILES = {"local": "improved_dwa.yaml", "global": "improved_astar.yaml"}
+OVERLAY_FILES = {DWA: "improved_dwa.yaml", ASTAR: "improved_astar.yaml"}
 
 
 @dataclasses.dataclass(frozen=True)
@@ -114,8 +115,12 @@ def parse_sweep(raw: Dict[str, Any], source: str) -> SweepSpec:
     psec = sec.section("params")
     specs = []
     for key in list(psec.data):
-        if key.split(".", 1)[0] not in SECTIONS or "." not in key:
-            psec.fail(key, "expected local.NAME (improved DWA) or global.NAME (improved A*)")
+        prefix = key.split(".", 1)[0]
+        if prefix not in SECTIONS or "." not in key:
+            renamed = (f" ({prefix}. is now {LEGACY_SECTIONS[prefix]}.)" if prefix in LEGACY_SECTIONS
+                       else "")
+            psec.fail(key, f"expected {DWA}.NAME (improved DWA) or {ASTAR}.NAME (improved A*)"
+                           f"{renamed}")
         p = psec.section(key)
         if p.has("values"):
             values = p.raw("values")
@@ -153,11 +158,11 @@ def candidate_name(params: Dict[str, Any]) -> str:
 
 def candidate_config(base: PlannerConfig, name: str, params: Dict[str, Any]) -> PlannerConfig:
     """The base configuration with the candidate's values on top."""
-    g, lo = dict(base.global_params), dict(base.local_params)
+    planners = {s: dict(p) for s, p in base.planners.items()}
     for key, value in params.items():
         section, pname = key.split(".", 1)
-        (lo if section == "local" else g)[pname] = value
-    return PlannerConfig(name, base.preset, g, lo, dict(base.tracker_params))
+        planners.setdefault(section, {})[pname] = value
+    return PlannerConfig(name, base.preset, planners)
 
 
 def score_of(c: Dict[str, Any]) -> float:
@@ -194,13 +199,12 @@ def pareto_front(rows: Sequence[Dict[str, Any]]) -> List[int]:
 
 
 def overlay_yaml(section: str, config: PlannerConfig, note: str) -> str:
-    """A config/improved_dwa.yaml (local) or improved_astar.yaml (global) overlay."""
+    """A config/improved_dwa.yaml (``ImprovedDWAPlanner``) or improved_astar.yaml
+    (``ImprovedAStarPlanner``) overlay: the configuration's section as it stands."""
     import yaml
 
-    params = dict(config.local_params if section == "local" else config.global_params)
-    if config.preset is not None:
-        params = {"preset": config.preset, **params}
-    body = yaml.safe_dump({SECTIONS[section]: params}, sort_keys=False, default_flow_style=False)
+    body = yaml.safe_dump({section: config.planner_params()[section]}, sort_keys=False,
+                          default_flow_style=False)
     return (f"# {note}\n# Overlay: load it after config/{OVERLAY_FILES[section]} (its values replace "
             f"the shipped defaults; every other parameter stays as shipped).\n" + body)
 
@@ -403,7 +407,7 @@ def write_outputs(suite, spec, rows, holdout, out_dir, interrupted, command, epi
         base_cfg = suite.entries[0].scenario.configs[spec.base]
         cfg = candidate_config(base_cfg, winner["name"], winner["params"])
         sections = {p.section for p in spec.params}
-        for section in ("local", "global"):
+        for section in (DWA, ASTAR):
             if section in sections:
                 path = cfg_dir / OVERLAY_FILES[section]
                 path.write_text(overlay_yaml(section, cfg, f"orchard-nav sweep winner "

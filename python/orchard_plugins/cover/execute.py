@@ -18,6 +18,7 @@ from typing import List, Optional, Sequence
 
 import numpy as np
 
+from ..planner_config import ASTAR, DWA, planner_sections
 from .coverage import coverage_report
 from .route import Route
 
@@ -97,7 +98,7 @@ JOB_GOAL_TOLERANCE = 0.05
 #: planner parameters of a job: a waypoint on a pass that an obstacle covers is replaced by the
 #: nearest free cell within 0.6 m (move_base's default_tolerance), so the robot goes around it;
 #: the local planner's goal tolerance is the job's (JOB_GOAL_TOLERANCE)
-JOB_PLANNER_PARAMS = {"global": {"default_tolerance": 0.6}, "local": {"xy_goal_tolerance": JOB_GOAL_TOLERANCE}}
+JOB_PLANNER_PARAMS = {ASTAR: {"default_tolerance": 0.6}, DWA: {"xy_goal_tolerance": JOB_GOAL_TOLERANCE}}
 
 #: the improved A*'s keep_side for a tool side: a one-sided tool weeds the row beside an object
 #: only when the robot passes the object on the tool's side (REP 103: +1 left, -1 right)
@@ -107,8 +108,8 @@ KEEP_SIDE = {"right": -1, "left": 1, "both": 0}
 def job_planner_params(route: Route) -> dict:
     """JOB_PLANNER_PARAMS with the global planner's detours kept on the tool's side where the
     footprint fits there (``keep_side``; docs/global_planner.md)."""
-    return {"global": dict(JOB_PLANNER_PARAMS["global"], keep_side=KEEP_SIDE[route.tool.side]),
-            "local": dict(JOB_PLANNER_PARAMS["local"])}
+    return {ASTAR: dict(JOB_PLANNER_PARAMS[ASTAR], keep_side=KEEP_SIDE[route.tool.side]),
+            DWA: dict(JOB_PLANNER_PARAMS[DWA])}
 
 
 def _drive(route: Route, world_spec, seed: int, obstacles, planner_params, progress: bool, record: bool,
@@ -161,7 +162,8 @@ def drive_route(route: Route, world_spec, seed: int, obstacles: Sequence = (), p
     not driven again, the interrupted one is, from its entry. The report is over both
     trajectories; the log returned is the last episode's (its ``pose_true``, ``t`` and
     ``pass_of_cycle`` are those of the two joined, ``resumed_at_s`` the time of the restart)."""
-    planner_params = job_planner_params(route) if planner_params is None else planner_params
+    planner_params = (job_planner_params(route) if planner_params is None
+                      else planner_sections(planner_params, stacklevel=2))  # the former shape, converted
     if interrupt_at_s is None:
         log, poc, done = _drive(route, world_spec, seed, obstacles, planner_params, progress, record, **fields)
         log.pass_of_cycle = poc

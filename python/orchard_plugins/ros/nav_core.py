@@ -21,19 +21,11 @@ from .. import global_planner as gp
 from .. import local_planner as lp
 from ..costmaps import (INSCRIBED, INSCRIBED_SAMPLES, CostmapSpec, OrchardCostmaps, path_blocked,
                         standing_track_layer_on)
+from ..planner_config import ASTAR, DWA, split_planner_params
 # PlanningGate and REPLAN_CAUSES lived here: imported from here they still work
 from ..planning_gate import REPLAN_CAUSES, PlanningGate, PlanningRules  # noqa: F401
 
-__all__ = ["NavParams", "GoalCheck", "NavCore", "PlanningGate", "footprint_half_sizes", "costmap_spec_from_params",
-           "split_planner_params"]
-
-#: ROS-only keys of ~ImprovedDWAPlanner/ (adapter settings, not DWAParams fields).
-DWA_ADAPTER_KEYS = ("odom_topic", "laser_topics", "map_topic", "scan_timeout",
-                    "plan_retransform_distance", "plan_retransform_angle", "publish_markers",
-                    "footprint_from_costmap")
-#: ROS-only keys of ~ImprovedAStarPlanner/ (footprint_from_costmap: the move_base plugins read
-#: costmap_2d's footprint; this node has its own costmaps, built from its own parameters).
-ASTAR_ADAPTER_KEYS = ("publish_clearance", "footprint_from_costmap")
+__all__ = ["NavParams", "GoalCheck", "NavCore", "PlanningGate", "footprint_half_sizes", "costmap_spec_from_params"]
 
 
 @dataclass
@@ -110,16 +102,6 @@ def _optional_bool(d: dict, key: str) -> Optional[bool]:
     raise ValueError(f"~global_costmap/{key} must be true or false, got {v!r}")
 
 
-def split_planner_params(astar: dict, dwa: dict):
-    """(astar preset, astar kwargs, dwa preset, dwa kwargs, tracker kwargs) from the
-    ~ImprovedAStarPlanner/ and ~ImprovedDWAPlanner/ dictionaries (the plugins' YAML); adapter
-    keys are dropped, anything else unknown raises TypeError in the planners."""
-    a = {k: v for k, v in dict(astar or {}).items() if k not in ASTAR_ADAPTER_KEYS}
-    d = {k: v for k, v in dict(dwa or {}).items() if k not in DWA_ADAPTER_KEYS}
-    tracker = dict(d.pop("tracker", None) or {})
-    return a.pop("preset", None), a, d.pop("preset", None), d, tracker
-
-
 @dataclass
 class GoalCheck:
     ok: bool
@@ -135,12 +117,14 @@ class NavCore:
         if abs(float(resolution) - costmap.resolution) > 1e-9:
             costmap = dataclasses.replace(costmap, resolution=float(resolution))
         self.costmaps = OrchardCostmaps(static_costs, origin, costmap, footprint_half)
-        ap, a, dp, d, t = split_planner_params(astar_params, dwa_params)
-        self.astar = gp.ImprovedAStar(ap, **a)
-        self.dwa = lp.ImprovedDWA(dp, **d)
-        self.tracker = lp.ObstacleTracker(dp, **t)
+        # the ~ImprovedAStarPlanner/ and ~ImprovedDWAPlanner/ dictionaries: the simulator's shape
+        params = {ASTAR: dict(astar_params or {}), DWA: dict(dwa_params or {})}
+        args = split_planner_params(params)
+        self.astar = gp.ImprovedAStar(args.astar_preset, **args.astar)
+        self.dwa = lp.ImprovedDWA(args.dwa_preset, **args.dwa)
+        self.tracker = lp.ObstacleTracker(args.dwa_preset, **args.tracker)
         # standing tracks' discs in the costmaps (the simulator's rule: on unless traditional)
-        self.track_layer = standing_track_layer_on(costmap, {"local": {"preset": dp}})
+        self.track_layer = standing_track_layer_on(costmap, params)
         self.static_costmap = self.costmaps.static_costmap
         self.tracks: List = []
         self.path: Optional[np.ndarray] = None  # (N, 3) current global plan in the map frame

@@ -21,6 +21,7 @@ import numpy as np
 
 from .planners import DefaultPlanners
 from ..costmaps import CostmapSpec, OrchardCostmaps
+from ..planner_config import ASTAR, DWA
 from .episode import EpisodeConfig
 from .lidar import Lidar, LidarSpec
 from .collision import step_clearances
@@ -106,7 +107,7 @@ def _episodes(n_ep: int, presets) -> List[tuple]:
     rows = []
     for name, cfg in scen.items():
         for preset in presets:
-            pp = {"global": {"preset": preset}, "local": {"preset": preset}}
+            pp = {ASTAR: {"preset": preset}, DWA: {"preset": preset}}
             wall, cpu, dwa, other, cyc, ok = [], [], [], [], [], 0
             for seed in range(1, n_ep + 1):
                 w0, c0 = time.perf_counter(), time.process_time()

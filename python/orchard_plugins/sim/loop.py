@@ -25,6 +25,7 @@ import numpy as np
 
 from ..se2 import compose, relative, wrap_angle
 from ..costmaps import LETHAL_POSES, OrchardCostmaps, path_blocked, standing_track_layer_on
+from ..planner_config import planner_sections, split_planner_params
 from ..planning_gate import PlanningGate, local_planner_cause
 from .episode import EpisodeConfig, EpisodeLog
 from .ground_truth import GroundTruthPerception
@@ -95,7 +96,8 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
     Args:
         config: the EpisodeConfig (validated here).
         seed: the episode seed (world, obstacles, sensor and robot noise).
-        planner_params: {"global": {...}, "local": {...}, "tracker": {...}} for the planners.
+        planner_params: {"ImprovedAStarPlanner": {...}, "ImprovedDWAPlanner": {..., "tracker":
+            {...}}} for the planners, the ROS parameters' shape (``orchard_plugins.planner_config``).
         record: also keep scans, odometry and tracks, enough for ``EpisodeLog.write_bag``.
         planners: an object with the DefaultPlanners interface (plan, compute, track,
             tracks_array, reset) to drive instead of the project's planners (tests).
@@ -113,6 +115,7 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
     """
     wall0 = time.perf_counter()
     config.validate()
+    planner_params = planner_sections(planner_params, stacklevel=2)  # the former shape, converted
     rw, ro, rl, rr = _streams(seed)
     world = OrchardWorld(config.world, rw)
     route = np.asarray(config.route, dtype=float)
@@ -392,7 +395,7 @@ def _planned_goal(waypoint: np.ndarray, path: np.ndarray) -> np.ndarray:
 
 def _tracker_param(planner_params: Optional[dict], name: str) -> float:
     """The tracker parameter ``name`` of this episode (its override, else the default)."""
-    tr = dict((planner_params or {}).get("tracker") or {})
+    tr = split_planner_params(planner_params).tracker
     return float(tr[name]) if name in tr else float(tracker_param_default(name))
 
 

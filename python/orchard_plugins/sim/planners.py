@@ -10,6 +10,7 @@ from types import SimpleNamespace
 import numpy as np
 
 from .. import _core
+from ..planner_config import split_planner_params
 
 
 # --------------------------------------------------------------------------- path joining
@@ -68,21 +69,17 @@ class DefaultPlanners:
     """The project's planners as the simulator drives them: ImprovedAStar on the global
     costmap, ImprovedDWA on the rolling local costmap, ObstacleTracker on the scans.
 
-    ``planner_params = {"global": {...}, "local": {...}, "tracker": {...}}``; a ``preset`` key
-    inside "global"/"local" is passed as the preset argument (the local one also to the tracker).
+    ``planner_params``: the ROS shape, ``{"ImprovedAStarPlanner": {...}, "ImprovedDWAPlanner":
+    {..., "tracker": {...}}}`` (``orchard_plugins.planner_config``, which splits it).
     """
 
     def __init__(self, planner_params=None):
         import orchard_plugins as op
-        pp = dict(planner_params or {})
-        g = dict(pp.get("global") or {})
-        loc = dict(pp.get("local") or {})
-        tr = dict(pp.get("tracker") or {})
+        args = split_planner_params(planner_params)
         self._op = op
-        self.global_planner = op.ImprovedAStar(g.pop("preset", None), **g)
-        preset = loc.pop("preset", None)
-        self.local_planner = op.ImprovedDWA(preset, **loc)
-        self.tracker = op.ObstacleTracker(preset, **tr)  # the tracker is the local planner's
+        self.global_planner = op.ImprovedAStar(args.astar_preset, **args.astar)
+        self.local_planner = op.ImprovedDWA(args.dwa_preset, **args.dwa)
+        self.tracker = op.ObstacleTracker(args.dwa_preset, **args.tracker)  # the tracker is the local planner's
         self._Obstacle = op.Obstacle
         self._PlanningError = op.PlanningError
 
