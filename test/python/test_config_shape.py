@@ -93,6 +93,15 @@ def test_preset_shorthand_goes_to_both_planners_and_a_sections_own_preset_wins()
     assert p.local_planner.preset == "traditional" and not p.tracker.params.use_restart
 
 
+def test_the_documented_example_loads():
+    text = (ROOT / "docs" / "benchmarks.md").read_text().split("### Configurations", 1)[1]
+    example = yaml.safe_load(text.split("```yaml", 1)[1].split("```", 1)[0])["configs"]
+    sc = scenario({"traditional": {"preset": "traditional"}, "improved": {}, **example})
+    (name,) = example
+    args = split_planner_params(sc.configs[name].planner_params())
+    assert (args.astar["r_safe"], args.dwa["target_vel_x"], args.tracker["birth_hits"]) == (0.5, 0.25, 4)
+
+
 def test_split_drops_the_ros_adapter_keys_and_reads_the_tracker_inside_the_dwa():
     args = split_planner_params({**shipped("improved_astar.yaml"), **shipped("improved_dwa.yaml")})
     assert args.astar_preset == args.dwa_preset == "improved"
