@@ -64,7 +64,7 @@ def test_a_waypoint_under_an_object_is_reached_where_the_planner_moved_it():
     cfg = EpisodeConfig(world=OrchardSpec(rows=6, trees_per_row=14), obstacles=objs,
                         route=[(4.0, 9.0, 0.0), (10.0, 9.0, NAN), (14.0, 9.0, NAN), (18.0, 9.0, NAN), (22.0, 9.0, 0.0)],
                         goal_xy_tolerance=0.05, waypoint_through_max_turn=0.35, time_limit_s=150.0)
-    log = run_episode(cfg, 3, {"global": {"default_tolerance": 0.6, "keep_side": -1},
-                               "local": {"xy_goal_tolerance": 0.05}})
+    log = run_episode(cfg, 3, {"ImprovedAStarPlanner": {"default_tolerance": 0.6, "keep_side": -1},
+                               "ImprovedDWAPlanner": {"xy_goal_tolerance": 0.05}})
     assert log.outcome == "success", (log.cause, log.pose_true[-1])
     assert np.nanmin(log.min_obstacle_clearance) > 0.0
