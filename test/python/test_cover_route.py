@@ -192,4 +192,5 @@ def test_a_job_keeps_detours_on_the_tool_side():
         astar = pp["ImprovedAStarPlanner"]
         assert astar["keep_side"] == keep
         assert astar["default_tolerance"] == JOB_PLANNER_PARAMS["ImprovedAStarPlanner"]["default_tolerance"]
+        assert astar["inscribed_radius"] == 0.30    # half width 0.25 m + 0.05 m: a tool-side gap beside an object
     assert "keep_side" not in JOB_PLANNER_PARAMS["ImprovedAStarPlanner"]   # the shared dictionary is not changed

@@ -95,10 +95,19 @@ JOB_THROUGH_MAX_TURN = 0.35
 #: its first 0.5 m beyond reach; 100 % with 0.05 m)
 JOB_GOAL_TOLERANCE = 0.05
 
+#: [m] the job's A* clearance: the footprint's half width (0.25 m) and 0.05 m to every surface,
+#: where the footprint fits past an object. The planner's 0.33 m closed the 0.66-0.72 m gaps
+#: between a parked object and the trunks of the row a pass weeds, and the pass went round the
+#: object's far side, beyond the tool's reach (measured, docs/coverage.md: the shipped job
+#: resumed after an interruption, row 4 77.7 -> 100 %; our seed 4, row 3 74.9 -> 91.7 %).
+#: Through move_base the A* plugin takes the costmap's inscribed radius (0.25 m) instead.
+JOB_INSCRIBED_RADIUS = 0.30
+
 #: planner parameters of a job: a waypoint on a pass that an obstacle covers is replaced by the
 #: nearest free cell within 0.6 m (move_base's default_tolerance), so the robot goes around it;
-#: the local planner's goal tolerance is the job's (JOB_GOAL_TOLERANCE)
-JOB_PLANNER_PARAMS = {ASTAR: {"default_tolerance": 0.6}, DWA: {"xy_goal_tolerance": JOB_GOAL_TOLERANCE}}
+#: the A*'s clearance JOB_INSCRIBED_RADIUS; the local planner's goal tolerance is the job's (JOB_GOAL_TOLERANCE)
+JOB_PLANNER_PARAMS = {ASTAR: {"default_tolerance": 0.6, "inscribed_radius": JOB_INSCRIBED_RADIUS},
+                      DWA: {"xy_goal_tolerance": JOB_GOAL_TOLERANCE}}
 
 #: the improved A*'s keep_side for a tool side: a one-sided tool weeds the row beside an object
 #: only when the robot passes the object on the tool's side (REP 103: +1 left, -1 right)
