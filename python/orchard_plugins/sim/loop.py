@@ -90,7 +90,8 @@ def _drive_through(route: np.ndarray, i: int, max_turn: float) -> bool:
 
 def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict] = None,
                 record: bool = False, planners=None,
-                progress: Optional[Callable[[float, np.ndarray, int], None]] = None) -> EpisodeLog:
+                progress: Optional[Callable[[float, np.ndarray, int], None]] = None,
+                extend: Optional[Callable[[float, np.ndarray, np.ndarray], Optional[np.ndarray]]] = None) -> EpisodeLog:
     """Runs one closed-loop episode and returns its EpisodeLog.
 
     Args:
@@ -103,6 +104,10 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
             tracks_array, reset) to drive instead of the project's planners (tests).
         progress: called every control cycle with (t, true pose, current waypoint index)
             (progress bars of a coverage job).
+        extend: called when the final waypoint is reached, with (t, the estimated poses so far
+            (k, 3), their waypoint indices (k,)); waypoints (M, 3) it returns (NaN yaw:
+            position only) are appended to the route and driven on in the same episode (a
+            cover job's patch passes over what it missed), None ends the episode.
 
     Intermediate waypoints: a waypoint whose turn (between the straight legs into and out of
     it) is at most ``config.waypoint_through_max_turn`` is driven through without stopping:
@@ -281,6 +286,11 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
         # a waypoint driven through is passed once the pose projects beyond it on the path
         passed = (junction is not None and path_wp == wp_i and path is not None
                   and d_goal <= _THROUGH_RADIUS and _nearest_index(path, est) >= junction)
+        if final and extend is not None and d_goal <= config.goal_xy_tolerance and yaw_ok:
+            more = extend(t, L["pose_est"][:k].copy(), L["waypoint_index"][:k].copy())
+            if more is not None and len(more):
+                route = np.vstack([route, np.asarray(more, dtype=float).reshape(-1, 3)])
+                final = False
         if (d_goal <= config.goal_xy_tolerance and yaw_ok) or passed:
             if final:
                 outcome, cause, t_goal = "success", "success", t
