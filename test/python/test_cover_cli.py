@@ -87,3 +87,26 @@ def test_cover_sim_interrupted_and_resumed(tmp_path):
     assert rep["resumed_from_pass"] in (1, 2)   # 60 s in: the second or the third pass
     assert min(rep["rows"]) >= 0.99
     assert rep["trunk_collisions"] == 0
+
+
+@pytest.mark.slow
+def test_cover_sim_patches_what_an_object_left_unweeded(tmp_path):
+    """A bin beside a trunk of row 1 leaves its tool side 0.43 m wide, too narrow for the
+    0.5 m footprint: the pass goes round the bin's far side, beyond the tool's reach, and 3 m of
+    the row stay unweeded. The robot finds the span from its own pose estimate at the end of the
+    route and weeds it from the row's other lane."""
+    job = tmp_path / "job.yaml"
+    job.write_text("world: {rows: 3, trees_per_row: 6}\nseed: 1\nstart: [1.0, 1.0, 0.0]\ntool: {side: left}\n"
+                   "obstacles:\n  - {kind: parked, name: bin, alley: 0, count: 1, radius: 0.2, x: 9.0, lateral: 0.3}\n")
+    reps = {}
+    for name, extra in (("without", ["--no-patches"]), ("with", [])):
+        out = tmp_path / name
+        assert main(["cover", str(job), "--out", str(out), "--sim", "--no-progress", "--no-plot", *extra]) == 0
+        reps[name] = yaml.safe_load((out / "coverage.yaml").read_text())
+    without, with_ = reps["without"], reps["with"]
+    assert without["rows"][1] < 0.9 and "patches" not in without
+    assert min(with_["rows"]) >= 0.99 and with_["patches_done"] == 1
+    (p,) = with_["patches"]
+    assert p["row"] == 1 and p["pass"] == 2           # the row's other lane (the route weeds it from pass 1)
+    assert with_["trunk_collisions"] == 0
+    assert abs(with_["distance_over_route_and_patches"] - 1.0) <= 0.05

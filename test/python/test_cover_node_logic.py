@@ -43,24 +43,163 @@ def test_a_refused_goal_is_logged_with_the_servers_reason():
         def get_goal_status_text(self):
             return "goal (2.00, 3.00) is inside an obstacle (cost 254): rejected"
 
-    class Rospy:
-        warnings = []
-
-        class Duration:
-            def __init__(self, s):
-                self.s = s
-
-        class Time:
-            @staticmethod
-            def now():
-                return 0
-
-        def logwarn(self, fmt, *args):
-            self.warnings.append(fmt % args)
-
     node = object.__new__(CoverNode)
-    node.rospy, node.client, node.goal_timeout, node.frame = Rospy(), Client(), 0.0, "map"
+    node.rospy, node.client, node.goal_timeout, node.frame = _FakeRospy(), Client(), 0.0, "map"
     node.tool_state, node.tool_pub = False, None
     node._pose_stamped = lambda pose: pose
     assert node._drive((2.0, 3.0, 0.0)) is False
-    assert any("inside an obstacle" in w and "(2.00, 3.00)" in w for w in Rospy.warnings), Rospy.warnings
+    assert any("inside an obstacle" in w and "(2.00, 3.00)" in w for w in node.rospy.log), node.rospy.log
+
+
+class _FakeRospy:
+    """The parts of rospy the cover node's job loop uses."""
+
+    def __init__(self):
+        self.log = []
+
+    class Duration:
+        def __init__(self, s):
+            self.s = s
+
+    class Time:
+        @staticmethod
+        def now():
+            return 0
+
+    def is_shutdown(self):
+        return False
+
+    def loginfo(self, fmt, *args):
+        self.log.append(fmt % args if args else fmt)
+
+    logwarn = logerr = loginfo
+
+
+class _DrivingClient:
+    """A move_base action client whose robot drives straight to each goal, reporting its pose
+    every ``step`` metres in the feedback (0.5 m: 1 Hz at 0.5 m/s, sparser than the tool's head
+    is long); on ``detour`` (lane y, x0, x1, dy) it is reported ``dy`` off that lane between x0
+    and x1 (round an object, beyond the tool's reach)."""
+
+    def __init__(self, start, detour, step=0.5):
+        self.pose = np.asarray(start, dtype=float)
+        self.detour = detour
+        self.step = step
+        self.goals = []
+
+    def send_goal(self, goal, feedback_cb=None):
+        from types import SimpleNamespace as NS
+        x, y, yaw = goal.target_pose
+        self.goals.append((x, y))
+        a, b = self.pose[:2], np.array([x, y])
+        n = max(2, int(np.hypot(*(b - a)) / self.step) + 1)
+        heading = np.arctan2(*(b - a)[::-1]) if np.hypot(*(b - a)) > 1e-9 else yaw
+        for p in np.linspace(a, b, n):
+            q = p.copy()
+            ly, x0, x1, dy = self.detour
+            if abs(q[1] - ly) < 0.05 and x0 <= q[0] <= x1:
+                q[1] += dy
+            fb = NS(base_position=NS(pose=NS(position=NS(x=q[0], y=q[1]),
+                                             orientation=NS(x=0.0, y=0.0, z=np.sin(heading / 2), w=np.cos(heading / 2)))))
+            if feedback_cb is not None:
+                feedback_cb(fb)
+        self.pose = np.array([x, y, yaw])
+
+    def wait_for_result(self, timeout):
+        return True
+
+    def get_state(self):
+        from actionlib_msgs.msg import GoalStatus
+        return GoalStatus.SUCCEEDED
+
+
+def _node(route, progress_path, client):
+    from orchard_plugins.cover.progress import JobProgress, route_digest
+    from orchard_plugins.cover.route import route_from_dict
+    from orchard_plugins.ros.cover_node import CoverNode
+
+    class Pub:
+        def __init__(self):
+            self.msgs = []
+
+        def publish(self, m):
+            self.msgs.append(m.data)
+
+    node = object.__new__(CoverNode)
+    node.rospy, node.client, node.goal_timeout, node.frame = _FakeRospy(), client, 0.0, "map"
+    node.route, node.goals = route, pass_goals(route)
+    node.progress = JobProgress(progress_path, len(node.goals), route_digest(route))
+    node.tool_state, node.tool_pub, node._diag_pub = None, Pub(), None
+    node._pose_stamped = lambda pose: pose
+    node.patch_missed, node.patch_min_length = True, 0.2
+    node.route_obj = route_from_dict(route)
+    node.trace, node.last_pose, node.current = [], None, None
+    return node
+
+
+def test_the_node_patches_a_missed_span_from_the_rows_other_side_once(tmp_path):
+    """A detour beyond the tool's reach on the second pass leaves 2 m of its row unweeded; after
+    the route the node drives a patch along the row's other lane, entered at a block end, with
+    the tool on over the span, records it, and a restart does not patch again."""
+    import pytest
+    pytest.importorskip("actionlib_msgs")
+    pytest.importorskip("move_base_msgs")
+    world = OrchardWorld(OrchardSpec(rows=4, trees_per_row=8), np.random.default_rng(0))
+    _, yml = world.write_map(str(tmp_path))
+    assert main(["cover", yml, "--out", str(tmp_path / "o"), "--no-plot"]) == 0
+    route = json.loads((tmp_path / "o" / "route.json").read_text())
+    p1 = route["passes"][1]
+    lane_y = p1["entry"][1]
+    row_y = np.mean([q[1] for q in route["rows"][p1["rows"][0]]["points"]])
+    away = 0.6 * np.sign(lane_y - row_y)
+    client = _DrivingClient(route["segments"][0]["poses"][0], (lane_y, 7.0, 9.0, away))
+    node = _node(route, tmp_path / "progress.json", client)
+    assert node.run() == 0
+    n_pass_goals = 2 * len(route["passes"])
+    patch = client.goals[n_pass_goals:]
+    assert patch, "no patch goals"
+    d = json.loads((tmp_path / "progress.json").read_text())
+    rep = d["patch_report"]
+    assert d["patched"] and rep["planned"] == 1 and rep["done"] == 1 and rep["still_missed"] == []
+    (missed,) = rep["missed"]
+    assert missed["row"] == p1["rows"][0] and 6.5 < missed["from_m"] < 7.5 and 8.5 < missed["to_m"] < 9.5
+    # the patch runs in the row's other lane: on the far side of the row from the detoured pass
+    ex, ey = patch[-1]
+    assert np.sign(ey - row_y) == -np.sign(lane_y - row_y) and abs(abs(ey - row_y) - abs(lane_y - row_y)) < 0.3
+    assert ex > 9.0 or ex < 7.0
+    # through the headland: every patch goal inside the block is on that lane or a block end
+    s_lo = min(q[0] for r in route["rows"] for q in r["points"])
+    s_hi = max(q[0] for r in route["rows"] for q in r["points"])
+    for gx, gy in patch:
+        assert gx <= s_lo or gx >= s_hi or abs(gy - ey) < 0.05, (gx, gy, patch)
+    assert True in node.tool_pub.msgs and node.tool_pub.msgs[-1] is False
+    # restarted: every pass done and the patches driven, nothing more to do
+    client2 = _DrivingClient(client.pose, (lane_y, 7.0, 9.0, away))
+    node2 = _node(route, tmp_path / "progress.json", client2)
+    assert node2.progress.resumed and node2.run() == 0
+    assert client2.goals == []
+
+
+def test_a_route_read_back_from_its_json_is_the_route(tmp_path):
+    from orchard_plugins.cover.coverage import tool_command
+    from orchard_plugins.cover.route import RouteError, ToolSpec, plan_route, route_from_dict
+    from orchard_plugins.cover.rows import rows_from_occupancy
+    import pytest
+    world = OrchardWorld(OrchardSpec(rows=3, trees_per_row=6, position_jitter=0.05), np.random.default_rng(2))
+    occ = world.occupancy()
+    rows = rows_from_occupancy(occ, world.resolution, (0.0, 0.0, 0.0))
+    route = plan_route(rows, (1.0, 1.0, 0.0), occ, world.resolution, (0.0, 0.0), tool=ToolSpec("left", 1.2, 0.3))
+    back = route_from_dict(json.loads(json.dumps(route.to_dict())))
+    assert len(back.rows) == len(route.rows) and len(back.items) == len(route.items)
+    for a, b in zip(route.rows, back.rows):       # the same lines (the frame may turn a little)
+        la, lb = a.line, b.line
+        assert np.hypot(*(lb[:, None, :] - la[None, :, :]).transpose(2, 0, 1)).min(axis=1).max() < 0.13
+        assert np.allclose(la[[0, -1]], lb[[0, -1]], atol=0.01)
+    assert [(i.p, i.d, i.covers) for i in back.items] == [(i.p, i.d, i.covers) for i in route.items]
+    assert abs(back.length - route.length) < 0.01
+    poses = route.poses
+    poc = np.concatenate([np.full(len(s.points), k) for k, s in enumerate(s for s in route.segments if s.kind == "pass")])
+    pp = np.concatenate([s.points for s in route.segments if s.kind == "pass"])
+    assert (tool_command(route, pp, poc) == tool_command(back, pp, poc)).all()
+    with pytest.raises(RouteError, match="not a route"):
+        route_from_dict({"rows": []})

@@ -135,8 +135,15 @@ def test_cover_node_covers_block_killed_and_resumed(roscore, rospy_node, tmp_pat
         # first run: pass 0 entry and exit, pass 1 entry and exit (interrupted); the restart
         # drives pass 1 again (the interrupted pass), then passes 2 and 3, each once
         assert same(first, [("entry", 0), ("exit", 0), ("entry", 1), ("exit", 1)]), (first, entries, exits)
-        assert same(second, [("entry", 1), ("exit", 1), ("entry", 2), ("exit", 2), ("entry", 3), ("exit", 3)]), \
+        assert same(second[:6], [("entry", 1), ("exit", 1), ("entry", 2), ("exit", 2), ("entry", 3), ("exit", 3)]), \
             (second, entries, exits)
+        # then only patch passes, over spans the node found unweeded by its feedback poses (the
+        # first metre of a pass entered up to move_base's 0.2 m goal tolerance off its lane, at
+        # the edge of the tool's reach), all driven, nothing left missed
+        rep = d["patch_report"]
+        assert d["patched"] and rep["done"] == rep["planned"] and rep["still_missed"] == [], rep
+        assert (len(second) > 6) == (rep["planned"] > 0), (second, rep)
+        assert all(m["length_m"] < 3.0 for m in rep["missed"]), rep
         assert True in tool and tool[-1] is False
         assert robot.collisions == 0
     finally:

@@ -5,8 +5,9 @@ or a cover job file (``world``: a simulator orchard, see scenarios/cover/). Writ
 route.png (rows, passes numbered in driving order, headland transitions, tool-active segments),
 route.yaml and route.json (the route), route.bag (a latched nav_msgs/Path on /cover/route and
 the tool-active poses on /cover/tool_active). ``--sim`` (job files only) also drives the route
-in the simulator with a progress bar per pass and writes coverage.yaml, coverage.md and
-sim.png (the driven trajectory over the route).
+in the simulator with a progress bar per pass, patches the spans it missed from the rows'
+other sides (``cover.patch``; ``--no-patches``: not), and writes coverage.yaml, coverage.md
+and sim.png (the driven trajectory over the route).
 """
 from __future__ import annotations
 
@@ -44,6 +45,8 @@ def register(subparsers):
     p.add_argument("--interrupt-at", type=float, default=None, metavar="S",
                    help="--sim: stop the job after S seconds and resume it from where the robot stands "
                         "(finished passes are not driven again, the interrupted one is)")
+    p.add_argument("--no-patches", action="store_true",
+                   help="--sim: do not patch the spans missed (by the robot's estimate) from the rows' other sides")
     p.add_argument("--no-progress", action="store_true", help="no progress bars")
     p.add_argument("--no-plot", action="store_true", help="no pictures")
     p.set_defaults(func=run)
@@ -137,15 +140,18 @@ def run(args) -> int:
         return 0
     from .execute import drive_route
     log, rep = drive_route(route, spec, seed, [] if args.no_obstacles else obstacles,
-                           progress=not args.no_progress, interrupt_at_s=args.interrupt_at)
+                           progress=not args.no_progress, interrupt_at_s=args.interrupt_at,
+                           patches=not args.no_patches)
     (out / "coverage.yaml").write_text(yaml.safe_dump(rep.to_dict(), sort_keys=False))
     (out / "coverage.md").write_text(rep.table() + "\n")
     if not args.no_plot:
         from .coverage import tool_command
+        from .route import with_patches
         from .plot import draw_route
-        on = tool_command(route, log.pose_true, log.pass_of_cycle)
-        draw_route(route, str(out / "sim.png"), trunks, log.pose_true, on,
-                   title=f"driven: {rep.distance_m:.1f} m, min row coverage {100 * min(rep.rows):.1f} %")
+        on = tool_command(with_patches(route, log.patches), log.pose_true, log.pass_of_cycle)
+        draw_route(route, str(out / "sim.png"), trunks, log.pose_true, on, patches=log.patches,
+                   title=f"driven: {rep.distance_m:.1f} m, min row coverage {100 * min(rep.rows):.1f} %"
+                   + (f", {len(log.patches.items)} patch passes" if log.patches is not None else ""))
     print(rep.table())
     return 0 if log.outcome == "success" else 1
 

@@ -17,7 +17,7 @@ from typing import List, Optional, Sequence
 
 import numpy as np
 
-from .route import Route, ToolSpec
+from .route import Route, ToolSpec, with_patches
 
 __all__ = ["tool_command", "row_coverage", "CoverageReport", "coverage_report"]
 
@@ -110,12 +110,21 @@ class CoverageReport:
     resumed_from_pass: Optional[int] = None  #: interrupted and resumed: route order number of the pass driven again
     unreachable_m: List[float] = field(default_factory=list)  #: per row, strip length no position can weed
     rows_reachable: List[float] = field(default_factory=list)  #: per row, weeded fraction of its reachable strip
+    missed_spans: List[dict] = field(default_factory=list)  #: spans the executive found missed at the route's end
+    patches: List[dict] = field(default_factory=list)  #: the patch passes planned over them (cover.patch)
+    patches_done: int = 0                #: patch passes whose exit was reached
+    patch_route_m: float = 0.0           #: [m] planned length of the patch passes and their transitions
 
     def to_dict(self) -> dict:
         extra = {} if self.resumed_from_pass is None else {"resumed_from_pass": self.resumed_from_pass}
         if self.unreachable_m:
             extra["unreachable_m"] = [round(v, 2) for v in self.unreachable_m]
             extra["rows_reachable"] = [round(v, 4) for v in self.rows_reachable]
+        if self.missed_spans or self.patches:
+            planned = self.route_length_m + self.patch_route_m
+            extra.update(missed_spans=self.missed_spans, patches=self.patches, patches_done=self.patches_done,
+                         patch_route_m=round(self.patch_route_m, 3),
+                         distance_over_route_and_patches=round(self.distance_m / planned, 4) if planned else None)
         return {**extra, "rows": [round(v, 4) for v in self.rows], "min_row_coverage": round(min(self.rows), 4),
                 "distance_m": round(self.distance_m, 3), "route_length_m": round(self.route_length_m, 3),
                 "distance_over_route": round(self.distance_m / self.route_length_m, 4) if self.route_length_m else None,
@@ -139,18 +148,24 @@ class CoverageReport:
                       f"skipped {self.skipped or 'none'}, outcome {self.outcome}"
                       + ("" if self.resumed_from_pass is None else
                          f", interrupted and resumed at pass {self.resumed_from_pass + 1}")]
+        if self.missed_spans or self.patches:
+            spans = ", ".join(f"row {m['row']} {m['from_m']:.1f}-{m['to_m']:.1f} m" for m in self.missed_spans)
+            lines += [f"missed at the route's end (by the robot's estimate): {spans or 'none'}; "
+                      f"patches {self.patches_done}/{len(self.patches)} driven, {self.patch_route_m:.1f} m planned "
+                      f"(distance over route and patches {d.get('distance_over_route_and_patches')})"]
         return "\n".join(lines)
 
 
 def coverage_report(route: Route, t: np.ndarray, poses: np.ndarray, pass_of_cycle: np.ndarray,
                     distance: float, outcome: str = "", done: Optional[Sequence[int]] = None,
-                    trunk_collisions: int = 0, objects: Optional[np.ndarray] = None) -> CoverageReport:
+                    trunk_collisions: int = 0, objects: Optional[np.ndarray] = None,
+                    patches: Optional[Route] = None) -> CoverageReport:
     """The report of one driven job: ``t`` (N,) [s], true ``poses`` (N, 3), ``pass_of_cycle``
-    (N,) as in ``tool_command``; ``done`` the route order numbers of the finished passes;
-    ``objects`` (K, 3: x, y, radius) static objects not in the map, for the unreachable strip
-    (``unreachable``)."""
+    (N,) as in ``tool_command`` (indices past the route's items: its ``patches``' passes);
+    ``done`` the route order numbers of the finished passes; ``objects`` (K, 3: x, y, radius)
+    static objects not in the map, for the unreachable strip (``unreachable``)."""
     t = np.asarray(t, dtype=float)
-    on = tool_command(route, poses, pass_of_cycle)
+    on = tool_command(with_patches(route, patches), poses, pass_of_cycle)
     hit = row_coverage(route.rows, poses, on, route.tool, masks=True)
     cov = [float(h.mean()) for h in hit]
     unreach, of_reach = [], []
@@ -163,6 +178,12 @@ def coverage_report(route: Route, t: np.ndarray, poses: np.ndarray, pass_of_cycl
     headland = float(dt[np.asarray(pass_of_cycle) < 0].sum())
     n = len(route.items)
     done = sorted(set(done if done is not None else []))
-    return CoverageReport(cov, float(distance), float(t[-1] - t[0]) if len(t) else 0.0, headland,
-                          route.length, len(done), n, [k for k in range(n) if k not in done], outcome,
-                          trunk_collisions, None, unreach, of_reach)
+    rep = CoverageReport(cov, float(distance), float(t[-1] - t[0]) if len(t) else 0.0, headland,
+                         route.length, len(done), n, [k for k in range(n) if k not in done], outcome,
+                         trunk_collisions, None, unreach, of_reach)
+    if patches is not None:
+        rep.patches = [{"row": it.covers[0], "pass": it.p, "direction": it.d,
+                        "entry": [round(float(v), 3) for v in it.entry], "exit": [round(float(v), 3) for v in it.exit],
+                        "length_m": round(it.length, 3)} for it in patches.items]
+        rep.patch_route_m = patches.length
+    return rep

@@ -56,6 +56,7 @@ class _Bars:
     def __init__(self, route: Route, enabled: bool):
         self.route, self.enabled = route, enabled
         _, self.tags, _ = route.waypoints()
+        self.items = list(route.items)     # the route's passes, then any patch passes
         self.bar, self.k = None, -1
 
     def __call__(self, t, pose, wp_i):
@@ -67,11 +68,13 @@ class _Bars:
             self.k = k
             if k >= 0:
                 from tqdm import tqdm
-                it = self.route.items[k]
+                it = self.items[k]
+                n = len(self.route.items)
+                what = f"pass {k + 1}/{n}" if k < n else f"patch {k - n + 1}/{len(self.items) - n}"
                 self.bar = tqdm(total=round(it.length, 1), unit="m", leave=True,
-                                desc=f"pass {k + 1}/{len(self.route.items)} (rows {list(it.covers)})")
+                                desc=f"{what} (rows {list(it.covers)})")
         if self.bar is not None and self.k >= 0:
-            it = self.route.items[self.k]
+            it = self.items[self.k]
             i = int(np.argmin(np.hypot(it.points[:, 0] - pose[0], it.points[:, 1] - pose[1])))
             done = round(float(np.hypot(*np.diff(it.points[:i + 1, :2], axis=0).T).sum()), 1)
             if done > self.bar.n:
@@ -121,31 +124,84 @@ def job_planner_params(route: Route) -> dict:
             DWA: dict(JOB_PLANNER_PARAMS[DWA])}
 
 
+class _Patcher:
+    """The run_episode ``extend`` hook of a job: once the route's last waypoint is reached, the
+    spans the robot missed by its own pose estimate (``patch.missed_spans``) become patch passes
+    (``patch.patch_route``, planned on the map the route was) appended to the episode's
+    waypoints, once. ``tags`` (the pass of each waypoint, shared with the progress bars) and
+    ``bars.items`` grow with them."""
+
+    def __init__(self, route: Route, tags: list, bars, occupied, resolution: float, prior_est=None,
+                 prior_poc=None):
+        self.route, self.tags, self.bars = route, tags, bars
+        self.occupied, self.resolution = occupied, resolution
+        self.prior_est = np.zeros((0, 3)) if prior_est is None else np.asarray(prior_est, dtype=float)
+        self.prior_poc = np.zeros(0, dtype=int) if prior_poc is None else np.asarray(prior_poc)
+        self.spans: list = []
+        self.patches: Optional[Route] = None
+        self.exits: List[int] = []          # waypoint index of each patch's exit
+        self.called = False
+
+    def __call__(self, t, est, wi):
+        from .patch import missed_spans, patch_route
+        if self.called:
+            return None
+        self.called = True
+        wi = np.nan_to_num(np.asarray(wi, dtype=float), nan=0).astype(int)
+        poc = np.asarray(self.tags)[np.clip(wi, 0, len(self.tags) - 1)]
+        self.spans = missed_spans(self.route, np.vstack([self.prior_est, est]),
+                                  np.concatenate([self.prior_poc, poc]))
+        if not self.spans:
+            return None
+        start = est[-1] if len(est) else self.route.segments[-1].points[-1]
+        end = self.route.segments[-1].points[-1] if self.route.segments[-1].kind == "return" else None
+        plan = patch_route(self.route, self.spans, start, self.occupied, self.resolution, end=end)
+        if plan is None:
+            return None
+        self.patches = plan.route
+        n = len(self.route.items)
+        first = len(self.tags)
+        self.tags.extend(k + n if k >= 0 else -1 for k in plan.tags)
+        self.exits = [first + e for e in plan.exits]
+        self.bars.items.extend(plan.route.items)
+        return plan.waypoints
+
+
 def _drive(route: Route, world_spec, seed: int, obstacles, planner_params, progress: bool, record: bool,
-           first: int = 0, start=None, **fields):
+           first: int = 0, start=None, patch_map=None, prior=None, **fields):
     """One episode over the route's waypoints from pass ``first`` on (from pose ``start``, or the
-    route's start). Returns (log, tags of its cycles' passes (N,), route order numbers of the
-    passes whose exit it reached)."""
+    route's start). ``patch_map`` (occupied (H, W) bool, resolution): the spans missed are
+    patched at the end of the route (``_Patcher``; ``prior``: the estimated poses and passes of
+    an earlier, interrupted episode of the job). Returns (log, tags of its cycles' passes (N,),
+    route order numbers of the passes whose exit it reached, the patcher or None)."""
     from ..sim.loop import run_episode
     wps, tags, exits = route.waypoints()
     tags = np.asarray(tags)
     i0 = 1 if first == 0 else exits[first - 1] + 1          # waypoint index of pass first's entry
     sub_wps = np.vstack([wps[:1] if start is None else np.asarray(start, dtype=float)[None, :3], wps[i0:]])
-    sub_tags = np.concatenate([[-1], tags[i0:]])
+    sub_tags = [-1] + [int(v) for v in tags[i0:]]
     cfg = episode_config(route, world_spec, obstacles, waypoints=sub_wps, **fields)
     bars = _Bars(route, progress)
-    bars.tags = list(sub_tags)
+    bars.tags = sub_tags
+    patcher = None
+    if patch_map is not None:
+        patcher = _Patcher(route, sub_tags, bars, patch_map[0], patch_map[1],
+                           *(prior if prior is not None else (None, None)))
     try:
-        log = run_episode(cfg, seed, planner_params, record=record, progress=bars)
+        log = run_episode(cfg, seed, planner_params, record=record, progress=bars, extend=patcher)
     finally:
         bars.close()
     wi = np.nan_to_num(np.asarray(log.waypoint_index, dtype=float), nan=0).astype(int)
-    poc = sub_tags[np.clip(wi, 0, len(sub_tags) - 1)]
+    tag_arr = np.asarray(sub_tags)
+    poc = tag_arr[np.clip(wi, 0, len(tag_arr) - 1)]
     reached = int(wi.max()) if len(wi) else 0
     if log.outcome == "success":
-        reached = len(sub_tags)
+        reached = len(tag_arr)
     done = [k for k in range(first, len(exits)) if exits[k] - i0 + 1 < reached]
-    return log, poc, done
+    if patcher is not None:
+        patcher.done = [j for j, e in enumerate(patcher.exits) if e < reached]
+    log.patches = None if patcher is None else patcher.patches    # the patch passes driven (a Route)
+    return log, poc, done, patcher
 
 
 def static_objects(log) -> np.ndarray:
@@ -162,8 +218,12 @@ def static_objects(log) -> np.ndarray:
 
 def drive_route(route: Route, world_spec, seed: int, obstacles: Sequence = (), planner_params=None,
                 progress: bool = True, record: bool = False, interrupt_at_s: Optional[float] = None,
-                **fields):
+                patches: bool = True, **fields):
     """Drives ``route`` in the simulator; returns (EpisodeLog, CoverageReport).
+
+    ``patches``: at the end of the route the spans the robot missed, by its own pose estimate,
+    are weeded from each row's other side in the same episode (``cover.patch``); the report
+    lists them.
 
     ``interrupt_at_s``: the job is stopped after that many seconds (the episode's time limit: a
     crash or a shutdown mid-pass) and resumed, as ``orchard_cover_node`` does from its progress
@@ -173,28 +233,46 @@ def drive_route(route: Route, world_spec, seed: int, obstacles: Sequence = (), p
     ``pass_of_cycle`` are those of the two joined, ``resumed_at_s`` the time of the restart)."""
     planner_params = (job_planner_params(route) if planner_params is None
                       else planner_sections(planner_params, stacklevel=2))  # the former shape, converted
+    patch_map = None
+    if patches:
+        from ..sim.episode import EpisodeConfig
+        from ..sim.loop import build_world
+        world, _ = build_world(EpisodeConfig(world=world_spec), seed)
+        patch_map = (world.occupancy(), world.resolution)
     if interrupt_at_s is None:
-        log, poc, done = _drive(route, world_spec, seed, obstacles, planner_params, progress, record, **fields)
+        log, poc, done, pt = _drive(route, world_spec, seed, obstacles, planner_params, progress, record,
+                                    patch_map=patch_map, **fields)
         log.pass_of_cycle = poc
-        return log, coverage_report(route, log.t, log.pose_true, poc, log.distance, log.cause, done,
-                                    int(log.cause == "collision:trunk"), static_objects(log))
-    log1, poc1, done1 = _drive(route, world_spec, seed, obstacles, planner_params, progress, record,
-                               time_limit_s=float(interrupt_at_s), **fields)
+        return log, _report(route, log.t, log.pose_true, poc, log.distance, log.cause, done,
+                            int(log.cause == "collision:trunk"), static_objects(log), pt)
+    log1, poc1, done1, pt1 = _drive(route, world_spec, seed, obstacles, planner_params, progress, record,
+                                    time_limit_s=float(interrupt_at_s), patch_map=patch_map, **fields)
     if log1.outcome == "success" or log1.cause == "collision:trunk":
         log1.pass_of_cycle = poc1
-        return log1, coverage_report(route, log1.t, log1.pose_true, poc1, log1.distance, log1.cause, done1,
-                                     int(log1.cause == "collision:trunk"), static_objects(log1))
+        return log1, _report(route, log1.t, log1.pose_true, poc1, log1.distance, log1.cause, done1,
+                             int(log1.cause == "collision:trunk"), static_objects(log1), pt1)
     first = next(k for k in range(len(route.items)) if k not in done1)
-    log2, poc2, done2 = _drive(route, world_spec, seed, obstacles, planner_params, progress, record,
-                               first=first, start=log1.pose_true[-1], **fields)
+    log2, poc2, done2, pt2 = _drive(route, world_spec, seed, obstacles, planner_params, progress, record,
+                                    first=first, start=log1.pose_true[-1], patch_map=patch_map,
+                                    prior=(log1.pose_est, poc1), **fields)
     t = np.concatenate([log1.t, log2.t + log1.t[-1] + 0.1])
     poses = np.concatenate([log1.pose_true, log2.pose_true])
     poc = np.concatenate([poc1, poc2])
     collisions = int(log1.cause == "collision:trunk") + int(log2.cause == "collision:trunk")
-    rep = coverage_report(route, t, poses, poc, log1.distance + log2.distance, log2.cause, done1 + done2, collisions,
-                          static_objects(log1))
+    rep = _report(route, t, poses, poc, log1.distance + log2.distance, log2.cause, done1 + done2, collisions,
+                  static_objects(log1), pt2)
     rep.resumed_from_pass = first
     log2.t, log2.pose_true = t, poses
     log2.resumed_at_s = float(log1.t[-1])
     log2.pass_of_cycle = poc
     return log2, rep
+
+
+def _report(route: Route, t, poses, poc, distance, outcome, done, collisions, objects, patcher):
+    """coverage_report over the route and the patches the patcher added (if any)."""
+    pr = None if patcher is None else patcher.patches
+    rep = coverage_report(route, t, poses, poc, distance, outcome, done, collisions, objects, patches=pr)
+    if patcher is not None:
+        rep.missed_spans = [sp.to_dict() for sp in patcher.spans]
+        rep.patches_done = len(getattr(patcher, "done", []))
+    return rep

@@ -1,5 +1,6 @@
 """The route picture: trunks, rows, passes numbered in driving order, headland transitions,
-tool-active segments, and (after a simulated run) the driven trajectory."""
+tool-active segments, and (after a simulated run) the driven trajectory and the patch passes
+driven over what was missed (labelled P1, P2, ...)."""
 from __future__ import annotations
 
 from typing import Optional
@@ -10,7 +11,7 @@ __all__ = ["draw_route"]
 
 
 def draw_route(route, path: str, trunks: Optional[np.ndarray] = None, trajectory: Optional[np.ndarray] = None,
-               tool_on: Optional[np.ndarray] = None, title: str = "") -> str:
+               tool_on: Optional[np.ndarray] = None, title: str = "", patches=None) -> str:
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -44,6 +45,17 @@ def draw_route(route, path: str, trunks: Optional[np.ndarray] = None, trajectory
                     arrowprops=dict(arrowstyle="->", color="tab:orange"))
         ax.text(mid[0], mid[1], str(k + 1), fontsize=8, ha="center", va="center",
                 bbox=dict(boxstyle="circle,pad=0.2", fc="white", ec="tab:orange"))
+    for k, s in enumerate(patches.segments if patches is not None else []):
+        xy = s.points[:, :2]
+        if s.kind == "pass":
+            ax.plot(xy[:, 0], xy[:, 1], "-", color="tab:purple", lw=3, alpha=0.8,
+                    label="patch passes" if k <= 1 else None)
+        else:
+            ax.plot(xy[:, 0], xy[:, 1], ":", color="tab:purple", lw=1.0)
+    for k, it in enumerate(patches.items if patches is not None else []):
+        mid = it.points[len(it.points) // 2]
+        ax.text(mid[0], mid[1], f"P{k + 1}", fontsize=8, ha="center", va="center",
+                bbox=dict(boxstyle="round,pad=0.2", fc="white", ec="tab:purple"))
     if trajectory is not None:
         tr = np.asarray(trajectory)
         ax.plot(tr[:, 0], tr[:, 1], "-", color="k", lw=0.6, alpha=0.7, label="driven")

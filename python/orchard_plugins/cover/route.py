@@ -40,7 +40,8 @@ import numpy as np
 from ..se2 import wrap_angle
 from .rows import Row, pass_lines
 
-__all__ = ["ToolSpec", "RouteParams", "RouteError", "Item", "Segment", "Route", "plan_route",
+__all__ = ["ToolSpec", "RouteParams", "RouteError", "Item", "Segment", "Route", "plan_route", "route_from_dict",
+           "with_patches",
            "order_items", "snake_items", "make_items", "sequence_cost", "plan_transition"]
 
 SIDES = ("left", "right", "both")
@@ -572,3 +573,41 @@ def plan_route(rows: Sequence[Row], start, occupied: Optional[np.ndarray] = None
     return Route(rows, tool, chosen, segs, method, est, base, (t3 - w0) * 1e3,
                  {"items_ms": (t1 - w0) * 1e3, "order_ms": (t2 - t1) * 1e3, "transitions_ms": (t3 - t2) * 1e3},
                  p.pass_waypoint_spacing)
+
+
+def route_from_dict(d: dict) -> Route:
+    """A Route read back from its ``Route.to_dict()`` (route.json): the rows refitted from their
+    lines, the passes from their segments (points and tool flags), for an executive that has
+    only the file (``orchard_cover_node``'s patch passes)."""
+    from .rows import rows_from_lines
+    try:
+        rows = rows_from_lines([np.asarray(r["points"], dtype=float) for r in d["rows"]])
+        t = d["tool"]
+        tool = ToolSpec(str(t["side"]), float(t["reach"]), float(t["width"]))
+        segs, items = [], []
+        passes = iter(d["passes"])
+        for s in d["segments"]:
+            pts = np.asarray(s["poses"], dtype=float).reshape(-1, 3)
+            act = np.asarray(s["tool_on"], dtype=bool)
+            it = None
+            if s["kind"] == "pass":
+                p = next(passes)
+                it = Item(int(p["pass"]), int(p["direction"]), tuple(int(r) for r in p["rows"]), pts[0, :2].copy(),
+                          pts[-1, :2].copy(), pts, act, float(s["length_m"]))
+                items.append(it)
+            segs.append(Segment(str(s["kind"]), pts, act, it, float(s["length_m"]), int(s.get("turns", 0))))
+    except (KeyError, TypeError, ValueError, StopIteration) as err:
+        raise RouteError(f"not a route (route.json) dict: {err!r}") from None
+    tool.validate()
+    return Route(rows, tool, items, segs, str(d.get("method", "exact")), float(d.get("estimated_cost_m", 0.0)),
+                 float(d.get("snake_cost_m", 0.0)), float(d.get("compute_ms", 0.0)))
+
+
+def with_patches(route: Route, patches: Optional[Route]) -> Route:
+    """The route and its patch passes (``cover.patch``; None: none) as one, items and segments
+    in driving order: the tool command over a whole job (``coverage.tool_command``)."""
+    if patches is None:
+        return route
+    return Route(route.rows, route.tool, list(route.items) + list(patches.items),
+                 list(route.segments) + list(patches.segments), route.method, route.estimated_cost,
+                 route.baseline_cost, route.compute_ms, dict(route.timings), route.pass_waypoint_spacing)

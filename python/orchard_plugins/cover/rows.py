@@ -32,7 +32,7 @@ import yaml
 from ..se2 import wrap_angle
 
 __all__ = ["Row", "RowParams", "RowError", "detect_rows", "rows_from_occupancy", "load_rows_yaml",
-           "rows_from_points", "pass_lines"]
+           "rows_from_points", "rows_from_lines", "pass_lines"]
 
 
 class RowError(ValueError):
@@ -333,6 +333,18 @@ def load_rows_yaml(path, params: Optional[RowParams] = None) -> List[Row]:
         if np.hypot(*(a[-1] - a[0])) < 1e-6:
             raise RowError(f"{pth}: row {i}: first and last point coincide")
         lines.append(a)
+    return rows_from_lines(lines, p)
+
+
+def rows_from_lines(lines: Sequence[np.ndarray], params: Optional[RowParams] = None) -> List[Row]:
+    """Rows from polylines (each (N, 2) [m], first to last tree, roughly parallel), refitted as in
+    the detection (a line or a parabola through the points) in the frame of their mean
+    direction; sorted across the rows. ``load_rows_yaml`` and a route read back from its JSON
+    (``route.route_from_dict``) use it."""
+    p = params or RowParams()
+    lines = [np.asarray(l, dtype=float) for l in lines]
+    if not lines:
+        raise RowError("no rows")
     d = np.array([(l[-1] - l[0]) / np.hypot(*(l[-1] - l[0])) for l in lines])
     d = d * np.sign(d @ d[0])[:, None]
     angle = math.atan2(d[:, 1].mean(), d[:, 0].mean())

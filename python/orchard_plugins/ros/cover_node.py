@@ -15,6 +15,15 @@ a restarted node resumes from it without re-doing finished passes (the interrupt
 driven again). A pass whose goal aborts (move_base gave up after its recovery) is skipped and
 retried once at the end; if it aborts again it is reported as failed.
 
+Patch passes (``~patch_missed``): the node records what the tool weeded, from the robot's pose
+in the action feedback (the tool's reach less 0.05 m for the pose's error), into the progress
+file as each pass completes. When the route's passes are done it drives a patch pass over every
+span at least ``~patch_min_length`` long that was missed (an object that left the tool's side
+too narrow, a person the robot kept its distance from): along the lane on the row's other side,
+entered and left at a block end, one goal per headland gate, then the patch's entry and exit
+(``cover.patch``). It does this once; a restart after that does not patch again. The job's
+summary (log and diagnostics) says what was patched and what is still missed.
+
 Parameters (defaults, units):
 
 | name | default | meaning |
@@ -25,6 +34,8 @@ Parameters (defaults, units):
 | `~frame_id` | `map` | frame of the goals and the route |
 | `~server_timeout` | 30.0 s | wait for the action server |
 | `~goal_timeout` | 0.0 s | cancel a goal after this long (0: never) |
+| `~patch_missed` | true | patch the spans missed, from the rows' other sides, at the end |
+| `~patch_min_length` | 0.2 m | shorter missed spans are not patched |
 """
 from __future__ import annotations
 
@@ -36,9 +47,9 @@ from typing import List, Tuple
 import numpy as np
 
 from ..cover.progress import JobProgress, route_digest
-from ..se2 import quaternion_from_yaw
+from ..se2 import quaternion_from_yaw, yaw_from_quaternion_any_norm
 
-__all__ = ["pass_goals", "tool_on", "CoverNode", "main"]
+__all__ = ["pass_goals", "patch_goals", "tool_on", "CoverNode", "main"]
 
 
 def pass_goals(route: dict) -> List[dict]:
@@ -51,6 +62,44 @@ def pass_goals(route: dict) -> List[dict]:
         out.append({"order": p["order"], "rows": p["rows"], "entry": tuple(pts[0]), "exit": tuple(pts[-1]),
                     "points": pts[:, :2], "active": np.asarray(s["tool_on"], dtype=bool)})
     return out
+
+
+def patch_goals(plan) -> List[dict]:
+    """For each patch pass of a ``cover.patch.PatchPlan``: the goals before it (its headland
+    gates, heading to the next point), its entry and exit poses, its points (N, 2) and
+    tool-active flags (N,), as ``pass_goals``."""
+    out, w0 = [], 0
+    W, tags = plan.waypoints, plan.tags
+    for k, (it, e) in enumerate(zip(plan.route.items, plan.exits)):
+        entry = next(i for i in range(w0, e + 1) if tags[i] == k) - 1   # the waypoint before its first along it
+        gates = []
+        for i in range(w0, entry):
+            nxt = W[i + 1, :2]
+            gates.append((float(W[i, 0]), float(W[i, 1]), float(np.arctan2(nxt[1] - W[i, 1], nxt[0] - W[i, 0]))))
+        out.append({"order": k, "rows": list(it.covers), "gates": gates,
+                    "entry": tuple(float(v) for v in it.points[0]), "exit": tuple(float(v) for v in it.points[-1]),
+                    "points": it.points[:, :2], "active": np.asarray(it.active, dtype=bool)})
+        w0 = e + 1
+    return out
+
+
+def _densify(poses: np.ndarray, step: float = 0.05, max_gap: float = 1.0) -> np.ndarray:
+    """``poses`` (N, 3) with points every ``step`` metres between consecutive ones up to
+    ``max_gap`` apart: feedback at a few hertz still sweeps the tool over the strip between two
+    poses (a larger gap is a jump, not driven, and is left open)."""
+    if len(poses) < 2:
+        return poses
+    out = [poses[:1]]
+    for a, b in zip(poses[:-1], poses[1:]):
+        d = float(np.hypot(*(b[:2] - a[:2])))
+        if step < d <= max_gap:
+            f = np.linspace(0.0, 1.0, int(np.ceil(d / step)) + 1)[1:, None]
+            q = a + f * (b - a)
+            q[:, 2] = a[2] + f[:, 0] * np.arctan2(np.sin(b[2] - a[2]), np.cos(b[2] - a[2]))
+            out.append(q)
+        else:
+            out.append(b[None, :])
+    return np.vstack(out)
 
 
 def tool_on(goal: dict, x: float, y: float) -> bool:
@@ -75,6 +124,14 @@ class CoverNode:
         path = os.path.expanduser(rospy.get_param("~progress_file", "~/.ros/orchard_cover_progress.json"))
         self.progress = JobProgress(path, len(self.goals), route_digest(self.route))
         self.goal_timeout = float(rospy.get_param("~goal_timeout", 0.0))
+        self.patch_missed = bool(rospy.get_param("~patch_missed", True))
+        self.patch_min_length = float(rospy.get_param("~patch_min_length", 0.2))
+        self.route_obj = None
+        if self.patch_missed:
+            from ..cover.route import route_from_dict
+            self.route_obj = route_from_dict(self.route)     # RouteError (a ValueError): a clear exit
+        self.trace: List[Tuple[float, float, float]] = []   # feedback poses of the pass being driven
+        self.last_pose = None
         self.tool_pub = rospy.Publisher("~tool", Bool, queue_size=1, latch=True)
         self.route_pub = rospy.Publisher("~route", Path, queue_size=1, latch=True)
         self.current = None
@@ -141,8 +198,11 @@ class CoverNode:
         from move_base_msgs.msg import MoveBaseGoal
 
         def feedback(fb):
+            p = fb.base_position.pose.position
+            q = fb.base_position.pose.orientation
+            self.last_pose = (p.x, p.y, yaw_from_quaternion_any_norm(q.x, q.y, q.z, q.w))
             if goal is not None:
-                p = fb.base_position.pose.position
+                self.trace.append(self.last_pose)
                 self._set_tool(tool_on(goal, p.x, p.y))
         self.client.send_goal(MoveBaseGoal(target_pose=self._pose_stamped(pose)), feedback_cb=feedback)
         timeout = self.rospy.Duration(self.goal_timeout) if self.goal_timeout > 0 else self.rospy.Duration(0)
@@ -171,14 +231,17 @@ class CoverNode:
             g = self.goals[k]
             rospy.loginfo("orchard_cover_node: pass %d/%d (rows %s)%s", k + 1, len(self.goals), g["rows"],
                           " (retry)" if self.progress.is_retry(k) else "")
+            self.trace = []
             ok = self._drive(g["entry"]) and self._drive(g["exit"], g)
             if rospy.is_shutdown():
                 break
             if ok:
-                self.progress.mark_done(k)
+                self.progress.mark_done(k, self._weeded(k))
             else:
                 rospy.logwarn("orchard_cover_node: pass %d blocked", k + 1)
                 self.progress.mark_blocked(k)
+        if self.patch_missed and not self.progress.patched and not rospy.is_shutdown():
+            self._patch()
         self.current = None
         self._diagnostics()
         s = self.progress.summary()
@@ -186,6 +249,55 @@ class CoverNode:
             rospy.logerr("orchard_cover_node: passes %s failed twice", [k + 1 for k in s["failed"]])
         rospy.loginfo("orchard_cover_node: job finished: %s", s)
         return 0 if not s["failed"] else 1
+
+
+    def _weeded(self, k: int) -> dict:
+        """The intervals the tool weeded along the feedback poses of the pass (route order ``k``;
+        a patch: ``len(route items) + j`` of the patched route) just driven."""
+        if self.route_obj is None or not self.trace:
+            return {}
+        from ..cover.patch import weeded_intervals, weeded_masks
+        route = self._patched_route if k >= len(self.route_obj.items) else self.route_obj
+        poses = _densify(np.asarray(self.trace, dtype=float))
+        return weeded_intervals(route, weeded_masks(route, poses, np.full(len(poses), k)))
+
+    def _patch(self):
+        """The patch passes over the spans missed (``cover.patch``), once; the job's patch report."""
+        from ..cover.patch import masks_from_intervals, patch_route, spans_from_masks
+        from ..cover.route import with_patches
+        rospy, route = self.rospy, self.route_obj
+        spans = spans_from_masks(route, masks_from_intervals(route, self.progress.weeded), self.patch_min_length)
+        report = {"missed": [sp.to_dict() for sp in spans], "planned": 0, "done": 0, "failed": 0}
+        start = self.last_pose
+        if start is None and self.goals:          # resumed with every pass done: where the last one ended
+            start = tuple(self.goals[-1]["exit"])
+        plan = patch_route(route, spans, start) if spans and start is not None else None
+        if plan is not None:
+            self._patched_route = with_patches(route, plan.route)
+            goals = patch_goals(plan)
+            report["planned"] = len(goals)
+            for j, g in enumerate(goals):
+                if rospy.is_shutdown():
+                    return                       # not marked: a restart patches what is left
+                self.current = f"patch {j + 1}/{len(goals)}"
+                rospy.loginfo("orchard_cover_node: patch %d/%d (row %s, %.1f m)", j + 1, len(goals), g["rows"],
+                              float(np.hypot(*np.diff(g["points"], axis=0).T).sum()))
+                self.trace = []
+                ok = all(self._drive(p) for p in g["gates"]) and self._drive(g["entry"]) and self._drive(g["exit"], g)
+                if rospy.is_shutdown():
+                    return
+                if ok:
+                    report["done"] += 1
+                    self.progress.add_weeded(self._weeded(len(route.items) + j))
+                else:
+                    report["failed"] += 1
+                    rospy.logwarn("orchard_cover_node: patch %d failed", j + 1)
+        left = spans_from_masks(route, masks_from_intervals(route, self.progress.weeded), self.patch_min_length)
+        report["still_missed"] = [sp.to_dict() for sp in left]
+        self.progress.mark_patched(report)
+        if left:
+            rospy.logwarn("orchard_cover_node: still missed after the patches: %s",
+                          ", ".join(f"row {sp.row} {sp.s0:.1f}-{sp.s1:.1f} m" for sp in left))
 
 
 def main(argv=None):
