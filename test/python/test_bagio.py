@@ -31,6 +31,8 @@ def write_sample(path):
         bag.markers(100.2, "/obstacles", [[1.0, 2.0, 0.2], [3.0, -1.0, 0.25]])
         bag.pose_with_cov(100.3, "/amcl_pose", 1.5, -0.5, 2.0, covariance=[0.01, 0.02, 0.003])
         bag.pose(100.0, "/move_base_simple/goal", 5.0, 0.0, -1.0)
+        bag.bool_msg(100.1, "/orchard_cover_node/tool", True)
+        bag.bool_msg(100.4, "/orchard_cover_node/tool", False)
     return bag
 
 
@@ -69,6 +71,8 @@ def test_round_trip_every_type(tmp_path):
     amcl = data["/amcl_pose"]
     assert (amcl["x"][0], amcl["y"][0], amcl["yaw"][0]) == pytest.approx((1.5, -0.5, 2.0))
     assert data["/move_base_simple/goal"]["yaw"][0] == pytest.approx(-1.0)
+    tool = data["/orchard_cover_node/tool"]
+    assert tool.msgtype == "std_msgs/msg/Bool" and tool["data"].tolist() == [1.0, 0.0]
 
 
 def test_read_subset_and_missing_topic(tmp_path):
@@ -96,7 +100,7 @@ def _genmsg_md5(msgtype):
                                      "sensor_msgs/LaserScan", "nav_msgs/Path",
                                      "visualization_msgs/MarkerArray",
                                      "geometry_msgs/PoseWithCovarianceStamped",
-                                     "geometry_msgs/PoseStamped"])
+                                     "geometry_msgs/PoseStamped", "std_msgs/Bool"])
 def test_md5_matches_ros_definitions(msgtype):
     """The md5sums in our connection headers equal those genmsg computes from the installed
     .msg files, so rviz/rosbag play accept the bag."""

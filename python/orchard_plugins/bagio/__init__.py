@@ -1,7 +1,7 @@
 """ROS 1 bag input and output without a ROS install, over `rosbags`.
 
 Writing: :class:`BagWriter` records the topics a navigation run produces (``/odom``, ``/cmd_vel``,
-``/scan``, ``/tf``, plans, obstacle markers, ``amcl_pose``) into a ROS 1 bag (format 2.0) with the
+``/scan``, ``/tf``, plans, obstacle markers, ``amcl_pose``, a tool's ``std_msgs/Bool``) into a ROS 1 bag (format 2.0) with the
 ROS Noetic message definitions and md5sums, so the bag opens in rviz, ``rosbag play`` and Foxglove.
 
 Reading: :class:`BagReader` opens a ROS 1 bag (``.bag``) or a ROS 2 bag (a directory, or its

@@ -11,7 +11,7 @@ from typing import Dict, List
 import numpy as np
 
 from ..se2 import yaw_from_quaternion
-from .msgtypes import (LASER_SCAN, MARKER_ARRAY, ODOMETRY, PATH, POSE_STAMPED, POSE_WITH_COV,
+from .msgtypes import (BOOL, LASER_SCAN, MARKER_ARRAY, ODOMETRY, PATH, POSE_STAMPED, POSE_WITH_COV,
                        TF_MESSAGE, TWIST, TWIST_STAMPED)
 
 __all__ = ["TopicData", "TopicCollector", "SUPPORTED_TYPES"]
@@ -138,6 +138,8 @@ class TopicCollector:
                              _stamp(tr.header), tt.x, tt.y,
                              float(yaw_from_quaternion(q.x, q.y, q.z, q.w))))
             self.items.append(rows)
+        elif kind == BOOL:
+            self.col("data", 1.0 if msg.data else 0.0)
         elif kind == MARKER_ARRAY:
             obs = [(m.pose.position.x, m.pose.position.y, 0.5 * max(m.scale.x, m.scale.y))
                    for m in msg.markers if m.action == 0]
@@ -208,4 +210,4 @@ class TopicCollector:
 
 #: message types :class:`BagReader` turns into arrays (others give times only).
 SUPPORTED_TYPES = (ODOMETRY, TWIST, TWIST_STAMPED, LASER_SCAN, TF_MESSAGE, PATH, MARKER_ARRAY,
-                   POSE_WITH_COV, POSE_STAMPED)
+                   POSE_WITH_COV, POSE_STAMPED, BOOL)

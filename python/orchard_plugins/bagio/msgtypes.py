@@ -6,7 +6,7 @@ from __future__ import annotations
 from rosbags.typesys import Stores, get_typestore, get_types_from_msg
 
 __all__ = ["BagError", "ros1_typestore", "ODOMETRY", "TWIST", "TWIST_STAMPED", "LASER_SCAN",
-           "TF_MESSAGE", "PATH", "MARKER_ARRAY", "POSE_WITH_COV", "POSE_STAMPED"]
+           "TF_MESSAGE", "PATH", "MARKER_ARRAY", "POSE_WITH_COV", "POSE_STAMPED", "BOOL"]
 
 
 #: tf2_msgs/TFMessage is not in rosbags' Noetic store; its definition is one line.
@@ -21,6 +21,7 @@ PATH = "nav_msgs/msg/Path"
 MARKER_ARRAY = "visualization_msgs/msg/MarkerArray"
 POSE_WITH_COV = "geometry_msgs/msg/PoseWithCovarianceStamped"
 POSE_STAMPED = "geometry_msgs/msg/PoseStamped"
+BOOL = "std_msgs/msg/Bool"   #: e.g. a weeding tool's on/off command (orchard_cover_node's ~tool)
 
 
 class BagError(RuntimeError):

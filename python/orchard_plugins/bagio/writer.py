@@ -12,7 +12,7 @@ import numpy as np
 from rosbags.rosbag1 import Writer, WriterError
 
 from ..se2 import quaternion_from_yaw
-from .msgtypes import (LASER_SCAN, MARKER_ARRAY, ODOMETRY, PATH, POSE_STAMPED, POSE_WITH_COV,
+from .msgtypes import (BOOL, LASER_SCAN, MARKER_ARRAY, ODOMETRY, PATH, POSE_STAMPED, POSE_WITH_COV,
                        TF_MESSAGE, TWIST, BagError, ros1_typestore)
 
 __all__ = ["BagWriter"]
@@ -309,6 +309,10 @@ class BagWriter:
                                    pose=self._pose(x, y, yaw),
                                    covariance=self._cov(covariance, "pose_with_cov")))
         self.write(topic, POSE_WITH_COV, t, msg)
+
+    def bool_msg(self, t: float, topic: str, value: bool, *, latching: bool = False) -> None:
+        """std_msgs/Bool, e.g. a weeding tool's command on ``/orchard_cover_node/tool``."""
+        self.write(topic, BOOL, t, self._types[BOOL](data=bool(value)), latching=latching)
 
     def pose(self, t: float, topic: str, x: float, y: float, yaw: float, *,
              frame: str = "map") -> None:
