@@ -37,6 +37,12 @@ def _waypoints(text):
     return arr
 
 
+#: ``--route``'s report: set by the cover job's command (``orchard_plugins.cover.cli``), which
+#: owns the coverage code, to a function (args, options, out folder) -> exit status. The
+#: analysis does not import the cover job: the cover job builds on the analysis.
+ROUTE_REPORT = None
+
+
 def _switch(parser, name, text):
     """--NAME / --no-NAME (argparse.BooleanOptionalAction is Python >= 3.9; Noetic has 3.8)."""
     group = parser.add_mutually_exclusive_group()
@@ -89,6 +95,13 @@ def register(subparsers):
                    help="shortest stop counted [s] (default %(default)s)")
     p.add_argument("--oscillation-threshold", type=float, default=d.oscillation_threshold,
                    help="dead band of |w_cmd| [rad/s] (default %(default)s)")
+    p.add_argument("--route", default=None,
+                   help="a cover route (route.json of orchard-nav cover): also each row's coverage, "
+                        "into coverage.yaml and coverage.md")
+    p.add_argument("--tool-topic", default="/orchard_cover_node/tool",
+                   help="--route: the tool command, std_msgs/Bool (default %(default)s; without it "
+                        "in the bag, the command the route defines)")
+    p.add_argument("--route-frame", default="map", help="--route: the route's frame (default %(default)s)")
     p.add_argument("--out", default=None,
                    help="report folder (default: RUN_analysis next to the bag)")
     _switch(p, "plots", "write the PNG plots (default: yes)")
@@ -150,4 +163,11 @@ def run(args):
     if result.missing:
         print(f"  missing: {', '.join(result.missing)} (reasons in summary.md)")
     computed = [k for k, v in f.items() if v is not None]
+    if getattr(args, "route", None):
+        if ROUTE_REPORT is None:
+            print("orchard-nav analyze: --route: the cover job's command is not installed", file=sys.stderr)
+            return 2
+        rc = ROUTE_REPORT(args, opt, out)
+        if rc:
+            return rc
     return 0 if computed else 1

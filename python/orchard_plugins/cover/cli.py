@@ -23,6 +23,10 @@ __all__ = ["register", "run"]
 
 
 def register(subparsers):
+    # `orchard-nav analyze RUN.bag --route route.json`: the rows' coverage of a real run
+    from ..analysis import cli as analysis_cli
+    from .bag_coverage import analyze_route
+    analysis_cli.ROUTE_REPORT = analyze_route
     p = subparsers.add_parser("cover", help="plan (and simulate) the weeding job of an orchard block",
                               description=__doc__.splitlines()[0])
     p.add_argument("map", help="map_server map YAML, or a cover job YAML with a 'world'")
