@@ -153,7 +153,9 @@ def run(args) -> int:
         from .route import with_patches
         from .plot import draw_route
         on = tool_command(with_patches(route, log.patches), log.pose_true, log.pass_of_cycle)
+        from .execute import static_objects
         draw_route(route, str(out / "sim.png"), trunks, log.pose_true, on, patches=log.patches,
+                   objects=static_objects(log),
                    title=f"driven: {rep.distance_m:.1f} m, min row coverage {100 * min(rep.rows):.1f} %"
                    + (f", {len(log.patches.items)} patch passes" if log.patches is not None else ""))
     print(rep.table())

@@ -11,7 +11,9 @@ __all__ = ["draw_route"]
 
 
 def draw_route(route, path: str, trunks: Optional[np.ndarray] = None, trajectory: Optional[np.ndarray] = None,
-               tool_on: Optional[np.ndarray] = None, title: str = "", patches=None) -> str:
+               tool_on: Optional[np.ndarray] = None, title: str = "", patches=None,
+               objects: Optional[np.ndarray] = None) -> str:
+    """``objects`` (K, 3: x, y, radius): objects not in the map that stood still (S5's bins)."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -21,6 +23,8 @@ def draw_route(route, path: str, trunks: Optional[np.ndarray] = None, trajectory
     fig, ax = plt.subplots(figsize=(min(16, 3 + span[0] / 3), min(12, 2 + span[1] / 3)))
     if trunks is not None and len(trunks):
         ax.plot(trunks[:, 0], trunks[:, 1], "o", ms=3, color="saddlebrown", label="trunks")
+    for k, (ox, oy, orad) in enumerate(np.asarray(objects if objects is not None else np.zeros((0, 3))).reshape(-1, 3)):
+        ax.add_patch(plt.Circle((ox, oy), orad, color="0.35", alpha=0.8, label="objects not in the map" if k == 0 else None))
     for j, r in enumerate(route.rows):
         ln = r.line
         ax.plot(ln[:, 0], ln[:, 1], "-", color="green", lw=0.8, alpha=0.6, label="rows" if j == 0 else None)
