@@ -203,3 +203,28 @@ def test_a_route_read_back_from_its_json_is_the_route(tmp_path):
     assert (tool_command(route, pp, poc) == tool_command(back, pp, poc)).all()
     with pytest.raises(RouteError, match="not a route"):
         route_from_dict({"rows": []})
+
+
+def test_a_patch_that_cannot_be_planned_is_reported_not_a_crash(tmp_path, monkeypatch):
+    import pytest
+    pytest.importorskip("actionlib_msgs")
+    pytest.importorskip("move_base_msgs")
+    import orchard_plugins.cover.patch as patch
+    from orchard_plugins.cover.route import RouteError
+    world = OrchardWorld(OrchardSpec(rows=3, trees_per_row=6), np.random.default_rng(1))
+    _, yml = world.write_map(str(tmp_path))
+    assert main(["cover", yml, "--out", str(tmp_path / "o"), "--no-plot"]) == 0
+    route = json.loads((tmp_path / "o" / "route.json").read_text())
+    p1 = route["passes"][1]
+    row_y = np.mean([q[1] for q in route["rows"][p1["rows"][0]]["points"]])
+
+    def no_lane(*a, **k):
+        raise RouteError("pass 3 runs 1.40 m from row 2: beyond the tool reach 1.20 m")
+    monkeypatch.setattr(patch, "patch_route", no_lane)
+    client = _DrivingClient(route["segments"][0]["poses"][0],
+                            (p1["entry"][1], 6.0, 8.0, 0.6 * np.sign(p1["entry"][1] - row_y)))
+    node = _node(route, tmp_path / "progress.json", client)
+    assert node.run() == 0
+    rep = json.loads((tmp_path / "progress.json").read_text())["patch_report"]
+    assert "beyond the tool reach" in rep["error"] and rep["planned"] == 0 and rep["still_missed"]
+    assert any("no patch passes" in m for m in node.rospy.log)

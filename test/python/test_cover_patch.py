@@ -115,3 +115,23 @@ def test_a_route_with_an_end_pose_returns_to_it_after_the_patches(block):
 def test_no_spans_no_patches(block):
     world, occ, route = block
     assert patch_route(route, [], (1.0, 1.0, 0.0), occ, world.resolution) is None
+
+
+def test_the_simulators_patcher_reports_a_patch_it_cannot_plan(block, monkeypatch):
+    """The run_episode hook of a job: spans found, no lane for their patch (RouteError): no
+    waypoints, the reason kept for the report, and the hook does not run twice."""
+    import orchard_plugins.cover.patch as patch
+    from orchard_plugins.cover.execute import _Bars, _Patcher
+    from orchard_plugins.cover.route import RouteError
+    world, occ, route = block
+    poses, poc = _drive(route, list(enumerate(route.items)), drop=(1, 7.0, 9.0))
+    wps, tags, _ = route.waypoints()
+    bars = _Bars(route, False)
+
+    def no_lane(*a, **k):
+        raise RouteError("no lane")
+    monkeypatch.setattr(patch, "patch_route", no_lane)
+    p = _Patcher(route, list(tags), bars, occ, world.resolution, prior_est=poses, prior_poc=poc)
+    assert p(0.0, np.zeros((0, 3)), np.zeros(0)) is None
+    assert p.error == "no lane" and len(p.spans) == 1
+    assert p(1.0, np.zeros((0, 3)), np.zeros(0)) is None

@@ -114,6 +114,7 @@ class CoverageReport:
     patches: List[dict] = field(default_factory=list)  #: the patch passes planned over them (cover.patch)
     patches_done: int = 0                #: patch passes whose exit was reached
     patch_route_m: float = 0.0           #: [m] planned length of the patch passes and their transitions
+    patch_error: str = ""                #: why no patch pass could be planned over the missed spans
 
     def to_dict(self) -> dict:
         extra = {} if self.resumed_from_pass is None else {"resumed_from_pass": self.resumed_from_pass}
@@ -125,6 +126,8 @@ class CoverageReport:
             extra.update(missed_spans=self.missed_spans, patches=self.patches, patches_done=self.patches_done,
                          patch_route_m=round(self.patch_route_m, 3),
                          distance_over_route_and_patches=round(self.distance_m / planned, 4) if planned else None)
+            if self.patch_error:
+                extra["patch_error"] = self.patch_error
         return {**extra, "rows": [round(v, 4) for v in self.rows], "min_row_coverage": round(min(self.rows), 4),
                 "distance_m": round(self.distance_m, 3), "route_length_m": round(self.route_length_m, 3),
                 "distance_over_route": round(self.distance_m / self.route_length_m, 4) if self.route_length_m else None,

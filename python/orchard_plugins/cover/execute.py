@@ -20,7 +20,7 @@ import numpy as np
 
 from ..planner_config import ASTAR, DWA, planner_sections
 from .coverage import coverage_report
-from .route import Route
+from .route import Route, RouteError
 
 __all__ = ["episode_config", "drive_route", "pass_of_cycles", "static_objects"]
 
@@ -140,6 +140,7 @@ class _Patcher:
         self.spans: list = []
         self.patches: Optional[Route] = None
         self.exits: List[int] = []          # waypoint index of each patch's exit
+        self.error = ""                     # why no patch could be planned
         self.called = False
 
     def __call__(self, t, est, wi):
@@ -155,7 +156,11 @@ class _Patcher:
             return None
         start = est[-1] if len(est) else self.route.segments[-1].points[-1]
         end = self.route.segments[-1].points[-1] if self.route.segments[-1].kind == "return" else None
-        plan = patch_route(self.route, self.spans, start, self.occupied, self.resolution, end=end)
+        try:
+            plan = patch_route(self.route, self.spans, start, self.occupied, self.resolution, end=end)
+        except RouteError as err:       # no lane geometry for a patch: the spans stay reported
+            self.error = str(err)
+            return None
         if plan is None:
             return None
         self.patches = plan.route
@@ -275,4 +280,5 @@ def _report(route: Route, t, poses, poc, distance, outcome, done, collisions, ob
     if patcher is not None:
         rep.missed_spans = [sp.to_dict() for sp in patcher.spans]
         rep.patches_done = len(getattr(patcher, "done", []))
+        rep.patch_error = patcher.error
     return rep

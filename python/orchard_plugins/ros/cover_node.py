@@ -271,7 +271,13 @@ class CoverNode:
         start = self.last_pose
         if start is None and self.goals:          # resumed with every pass done: where the last one ended
             start = tuple(self.goals[-1]["exit"])
-        plan = patch_route(route, spans, start) if spans and start is not None else None
+        plan = None
+        if spans and start is not None:
+            try:
+                plan = patch_route(route, spans, start)
+            except ValueError as err:     # RouteError: no lane geometry for a patch
+                report["error"] = str(err)
+                rospy.logerr("orchard_cover_node: no patch passes: %s", err)
         if plan is not None:
             self._patched_route = with_patches(route, plan.route)
             goals = patch_goals(plan)
