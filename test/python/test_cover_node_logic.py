@@ -137,6 +137,21 @@ def _node(route, progress_path, client):
     return node
 
 
+def _detour_job(tmp_path, rows, trees, seed, x0, x1):
+    """The route of a generated block, and a client whose robot is reported 0.6 m off the
+    second pass's lane, away from its row, between x0 and x1: (route dict, client, (lane y,
+    row y))."""
+    world = OrchardWorld(OrchardSpec(rows=rows, trees_per_row=trees), np.random.default_rng(seed))
+    _, yml = world.write_map(str(tmp_path))
+    assert main(["cover", yml, "--out", str(tmp_path / "o"), "--no-plot"]) == 0
+    route = json.loads((tmp_path / "o" / "route.json").read_text())
+    p1 = route["passes"][1]
+    lane_y = p1["entry"][1]
+    row_y = float(np.mean([q[1] for q in route["rows"][p1["rows"][0]]["points"]]))
+    client = _DrivingClient(route["segments"][0]["poses"][0], (lane_y, x0, x1, 0.6 * np.sign(lane_y - row_y)))
+    return route, client, (lane_y, row_y)
+
+
 def test_the_node_patches_a_missed_span_from_the_rows_other_side_once(tmp_path):
     """A detour beyond the tool's reach on the second pass leaves 2 m of its row unweeded; after
     the route the node drives a patch along the row's other lane, entered at a block end, with
@@ -144,15 +159,8 @@ def test_the_node_patches_a_missed_span_from_the_rows_other_side_once(tmp_path):
     import pytest
     pytest.importorskip("actionlib_msgs")
     pytest.importorskip("move_base_msgs")
-    world = OrchardWorld(OrchardSpec(rows=4, trees_per_row=8), np.random.default_rng(0))
-    _, yml = world.write_map(str(tmp_path))
-    assert main(["cover", yml, "--out", str(tmp_path / "o"), "--no-plot"]) == 0
-    route = json.loads((tmp_path / "o" / "route.json").read_text())
+    route, client, (lane_y, row_y) = _detour_job(tmp_path, 4, 8, 0, 7.0, 9.0)
     p1 = route["passes"][1]
-    lane_y = p1["entry"][1]
-    row_y = np.mean([q[1] for q in route["rows"][p1["rows"][0]]["points"]])
-    away = 0.6 * np.sign(lane_y - row_y)
-    client = _DrivingClient(route["segments"][0]["poses"][0], (lane_y, 7.0, 9.0, away))
     node = _node(route, tmp_path / "progress.json", client)
     assert node.run() == 0
     n_pass_goals = 2 * len(route["passes"])
@@ -174,7 +182,7 @@ def test_the_node_patches_a_missed_span_from_the_rows_other_side_once(tmp_path):
         assert gx <= s_lo or gx >= s_hi or abs(gy - ey) < 0.05, (gx, gy, patch)
     assert True in node.tool_pub.msgs and node.tool_pub.msgs[-1] is False
     # restarted: every pass done and the patches driven, nothing more to do
-    client2 = _DrivingClient(client.pose, (lane_y, 7.0, 9.0, away))
+    client2 = _DrivingClient(client.pose, client.detour)
     node2 = _node(route, tmp_path / "progress.json", client2)
     assert node2.progress.resumed and node2.run() == 0
     assert client2.goals == []
@@ -211,18 +219,11 @@ def test_a_patch_that_cannot_be_planned_is_reported_not_a_crash(tmp_path, monkey
     pytest.importorskip("move_base_msgs")
     import orchard_plugins.cover.patch as patch
     from orchard_plugins.cover.route import RouteError
-    world = OrchardWorld(OrchardSpec(rows=3, trees_per_row=6), np.random.default_rng(1))
-    _, yml = world.write_map(str(tmp_path))
-    assert main(["cover", yml, "--out", str(tmp_path / "o"), "--no-plot"]) == 0
-    route = json.loads((tmp_path / "o" / "route.json").read_text())
-    p1 = route["passes"][1]
-    row_y = np.mean([q[1] for q in route["rows"][p1["rows"][0]]["points"]])
+    route, client, _ = _detour_job(tmp_path, 3, 6, 1, 6.0, 8.0)
 
     def no_lane(*a, **k):
         raise RouteError("pass 3 runs 1.40 m from row 2: beyond the tool reach 1.20 m")
     monkeypatch.setattr(patch, "patch_route", no_lane)
-    client = _DrivingClient(route["segments"][0]["poses"][0],
-                            (p1["entry"][1], 6.0, 8.0, 0.6 * np.sign(p1["entry"][1] - row_y)))
     node = _node(route, tmp_path / "progress.json", client)
     assert node.run() == 0
     rep = json.loads((tmp_path / "progress.json").read_text())["patch_report"]
