@@ -114,3 +114,30 @@ def test_the_tool_state_is_held_from_each_message_to_the_next():
     on = tool_from_messages(np.array([1.0, 2.0, 3.0]), np.array([0.0, 1.0, 0.0]), np.array([0.5, 1.5, 2.0, 2.9, 3.5]))
     assert on.tolist() == [False, False, True, True, False]
     assert tool_from_messages(np.zeros(0), np.zeros(0), np.array([1.0])).tolist() == [False]
+
+
+def test_odometry_moved_into_the_map_by_tf_gives_the_same_rows(job, tmp_path):
+    """Without a pose topic: odometry in 'odom', map -> odom on /tf (AMCL's correction, here a
+    fixed 1.5 m, -0.7 m, 0.2 rad), moved into the route's map frame."""
+    from orchard_plugins.se2 import invert, compose
+    route = json.loads(job.read_text())
+    t, poses, on = _drive(route, (1, 7.0, 9.0))
+    m_o = np.array([1.5, -0.7, 0.2])
+    o_m = np.asarray(invert(m_o), dtype=float)
+    with BagWriter(str(tmp_path / "odom.bag"), overwrite=True) as b:
+        for i, (ti, p) in enumerate(zip(t, poses)):
+            q = np.asarray(compose(o_m, p), dtype=float)          # the pose in odom
+            b.odom(float(ti), float(q[0]), float(q[1]), float(q[2]), 0.3, 0.0)
+            if i % 10 == 0:
+                b.tf(float(ti), [("map", "odom", *m_o)])
+        edges = np.flatnonzero(np.diff(np.concatenate([[0], on.astype(int)])))
+        for i in edges:
+            b.bool_msg(float(t[i]) - 0.05, TOOL_TOPIC, bool(on[i]))
+    a = _bag(tmp_path / "amcl.bag", t, poses, on)
+    assert _analyze(a, job, tmp_path / "a") == 0
+    assert main(["analyze", str(tmp_path / "odom.bag"), "--route", str(job), "--out", str(tmp_path / "o"),
+                 "--no-plots", "--no-progress"]) == 0
+    ca = yaml.safe_load((tmp_path / "a" / "coverage.yaml").read_text())
+    co = yaml.safe_load((tmp_path / "o" / "coverage.yaml").read_text())
+    assert "in map" in co["trajectory"]
+    assert np.allclose(ca["rows"], co["rows"], atol=0.01) and min(co["rows"]) < 0.9
