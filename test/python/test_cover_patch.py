@@ -135,3 +135,21 @@ def test_the_simulators_patcher_reports_a_patch_it_cannot_plan(block, monkeypatc
     assert p(0.0, np.zeros((0, 3)), np.zeros(0)) is None
     assert p.error == "no lane" and len(p.spans) == 1
     assert p(1.0, np.zeros((0, 3)), np.zeros(0)) is None
+
+
+@pytest.mark.parametrize("side", ["left", "both"])
+def test_patches_for_other_tool_sides_face_the_row(side):
+    world = OrchardWorld(OrchardSpec(rows=4, trees_per_row=8), np.random.default_rng(3))
+    occ = world.occupancy()
+    rows = rows_from_occupancy(occ, world.resolution, (0.0, 0.0, 0.0))
+    route = plan_route(rows, (1.0, 1.0, 0.0), occ, world.resolution, (0.0, 0.0), tool=ToolSpec(side, 1.2, 0.3))
+    for r in range(len(rows)):
+        (cands,) = patch_items(route, [Span(r, 8.0, 9.0)])
+        assert cands, f"row {r}: no patch"
+        used = {it.p for it in route.items if r in it.covers}
+        for c in cands:
+            assert r in c.covers and (c.p not in used or used == {r, r + 1})
+        if side == "both" and len(used) == 1:
+            assert {c.d for c in cands} == {1, -1}     # either direction weeds it
+        plan = patch_route(route, [Span(r, 8.0, 9.0)], route.segments[-1].points[-1], occ, world.resolution)
+        assert plan is not None and plan.dropped == 0
