@@ -72,6 +72,7 @@ def analyze_bag(path, options: Optional[AnalysisOptions] = None) -> AnalysisResu
     result.inputs["timings_s"] = {"map": round(t1 - t0, 4), "read": round(t2 - t1, 4),
                                   "figures": round(t3 - t2, 4)}
     result.inputs["bag"] = str(path)
+    result.run = run
     if opt.map_path:
         result.inputs["map"] = str(opt.map_path)
     return result

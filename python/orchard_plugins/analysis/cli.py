@@ -38,7 +38,8 @@ def _waypoints(text):
 
 
 #: ``--route``'s report: set by the cover job's command (``orchard_plugins.cover.cli``), which
-#: owns the coverage code, to a function (args, options, out folder) -> exit status. The
+#: owns the coverage code, to a function (args, options, out folder, the loaded run) -> exit
+#: status. The
 #: analysis does not import the cover job: the cover job builds on the analysis.
 ROUTE_REPORT = None
 
@@ -167,7 +168,7 @@ def run(args):
         if ROUTE_REPORT is None:
             print("orchard-nav analyze: --route: the cover job's command is not installed", file=sys.stderr)
             return 2
-        rc = ROUTE_REPORT(args, opt, out)
+        rc = ROUTE_REPORT(args, opt, out, result.run)
         if rc:
             return rc
     return 0 if computed else 1

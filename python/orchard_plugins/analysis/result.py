@@ -9,7 +9,7 @@ from typing import Dict, List, Optional
 import numpy as np
 
 from .mapio import OccupancyMap
-from .run import Plan, Series
+from .run import Plan, RunData, Series
 
 __all__ = ["FIGURE_KEYS", "AnalysisResult", "FigureSheet"]
 
@@ -43,6 +43,7 @@ class AnalysisResult:
     waypoint_errors: Optional[np.ndarray] = None    # (K,) [m]
     plans: List[Plan] = field(default_factory=list)
     occupancy: Optional[OccupancyMap] = None
+    run: Optional[RunData] = None                   # the loaded run (analyze_bag), for further reports
 
     def to_json(self) -> Dict[str, object]:
         out: Dict[str, object] = {k: _json_number(self.figures.get(k)) for k in FIGURE_KEYS}

@@ -59,19 +59,26 @@ class BagCoverage:
 def tool_from_route(route: Route, poses: np.ndarray, max_offset: float = 0.5,
                     max_heading: float = math.radians(45)) -> np.ndarray:
     """(N,) the tool command the route defines at ``poses`` (N, 3): the active flag of the
-    nearest point of a pass within ``max_offset`` whose heading there is within ``max_heading``
-    of the pose's (a pass driven back the other way is another pass)."""
+    nearest pass point within ``max_offset`` whose heading there is within ``max_heading`` of
+    the pose's (a pass driven back the other way is another pass). A KD-tree over the passes'
+    points: a real run has tens of thousands of poses."""
+    from scipy.spatial import cKDTree
     poses = np.asarray(poses, dtype=float)
     on = np.zeros(len(poses), dtype=bool)
-    best = np.full(len(poses), np.inf)
-    for it in route.items:
-        d = np.hypot(poses[:, None, 0] - it.points[None, :, 0], poses[:, None, 1] - it.points[None, :, 1])
-        j = np.argmin(d, axis=1)
-        dj = d[np.arange(len(poses)), j]
-        dyaw = poses[:, 2] - it.points[j, 2]
-        ok = (dj <= max_offset) & (np.abs(np.arctan2(np.sin(dyaw), np.cos(dyaw))) <= max_heading) & (dj < best)
-        on[ok] = it.active[j[ok]]
-        best[ok] = dj[ok]
+    if not route.items or not len(poses):
+        return on
+    pts = np.concatenate([it.points for it in route.items])
+    act = np.concatenate([it.active for it in route.items])
+    k = min(8, len(pts))     # lanes driven both ways share their points: the nearest few, by heading
+    d, j = cKDTree(pts[:, :2]).query(poses[:, :2], k=k, distance_upper_bound=max_offset)
+    d, j = d.reshape(len(poses), k), j.reshape(len(poses), k)
+    found = np.isfinite(d)
+    jj = np.where(found, j, 0)
+    dyaw = poses[:, 2, None] - pts[jj, 2]
+    ok = found & (np.abs(np.arctan2(np.sin(dyaw), np.cos(dyaw))) <= max_heading)
+    first = np.argmax(ok, axis=1)
+    hit = ok[np.arange(len(poses)), first]
+    on[hit] = act[jj[np.arange(len(poses)), first][hit]]
     return on
 
 
@@ -84,15 +91,17 @@ def tool_from_messages(t_msg: np.ndarray, value: np.ndarray, t: np.ndarray) -> n
 
 
 def coverage_from_bag(bag, route_dict: dict, options, tool_topic: str = TOOL_TOPIC,
-                      frame: str = "map") -> BagCoverage:
+                      frame: str = "map", run=None) -> BagCoverage:
     """The coverage of ``route_dict`` (route.json) along the run recorded in ``bag``, with the
-    analysis ``options`` (pose topic, sample rate, gap, time source). Raises ValueError when
-    the bag has no trajectory in ``frame``; BagError when it cannot be read."""
+    analysis ``options`` (pose topic, sample rate, gap, time source); ``run``: the bag already
+    loaded by the analysis (``analysis.loading.load_run``; None: loaded here). Raises
+    ValueError when the bag has no trajectory in ``frame``; BagError when it cannot be read."""
     from ..analysis.loading import load_run
     from ..analysis.trajectory import resample_pose, trajectory, trajectory_in
     from ..bagio import BagReader
     route = route_from_dict(route_dict)
-    run = load_run(bag, options)
+    if run is None:
+        run = load_run(bag, options)
     traj = trajectory(run)
     if traj is None or len(traj) < 2:
         raise ValueError("the bag has no trajectory (no odometry and no pose topic): nothing to cover")
@@ -124,9 +133,10 @@ def coverage_from_bag(bag, route_dict: dict, options, tool_topic: str = TOOL_TOP
                        route.length, source, name, int(keep.sum()), problems)
 
 
-def analyze_route(args, options, out: Path) -> int:
+def analyze_route(args, options, out: Path, run=None) -> int:
     """``orchard-nav analyze ... --route``: writes coverage.yaml and coverage.md into ``out``
-    and prints the table; 0, or 2 with the reason when the coverage cannot be computed."""
+    and prints the table (``run``: the bag as the analysis loaded it); 0, or 2 with the reason
+    when the coverage cannot be computed."""
     import json
     import sys
 
@@ -136,7 +146,7 @@ def analyze_route(args, options, out: Path) -> int:
     from .route import RouteError
     try:
         route_dict = json.loads(Path(args.route).read_text())
-        cov = coverage_from_bag(args.bag, route_dict, options, args.tool_topic, args.route_frame)
+        cov = coverage_from_bag(args.bag, route_dict, options, args.tool_topic, args.route_frame, run)
     except (OSError, ValueError, RouteError, BagError) as err:
         print(f"orchard-nav analyze: --route {args.route}: {err}", file=sys.stderr)
         return 2

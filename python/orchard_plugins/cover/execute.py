@@ -141,6 +141,7 @@ class _Patcher:
         self.patches: Optional[Route] = None
         self.exits: List[int] = []          # waypoint index of each patch's exit
         self.error = ""                     # why no patch could be planned
+        self.done: List[int] = []           # the patches whose exit was reached (set after the episode)
         self.called = False
 
     def __call__(self, t, est, wi):
@@ -279,6 +280,6 @@ def _report(route: Route, t, poses, poc, distance, outcome, done, collisions, ob
     rep = coverage_report(route, t, poses, poc, distance, outcome, done, collisions, objects, patches=pr)
     if patcher is not None:
         rep.missed_spans = [sp.to_dict() for sp in patcher.spans]
-        rep.patches_done = len(getattr(patcher, "done", []))
+        rep.patches_done = len(patcher.done)
         rep.patch_error = patcher.error
     return rep
