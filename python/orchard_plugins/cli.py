@@ -8,6 +8,7 @@ Each sub-command lives beside the code it drives and registers itself through a
 - ``sweep``   (orchard_plugins.bench.sweep): parameter search over a suite
 - ``analyze`` (orchard_plugins.analysis.cli): the paper's tracking figures from a recorded bag
 - ``cover``   (orchard_plugins.cover.cli): the weeding job of an orchard block (route, simulation)
+- ``bench-table`` (orchard_plugins.bench.table): the table of current figures the docs show
 """
 import argparse
 import importlib
@@ -20,6 +21,7 @@ COMMAND_MODULES = (
     "orchard_plugins.bench.sweep",
     "orchard_plugins.analysis.cli",
     "orchard_plugins.cover.cli",
+    "orchard_plugins.bench.table",
 )
 
 
