@@ -145,3 +145,53 @@ def test_world_defaults_unchanged():
     with pytest.raises(ValueError, match="row_bend"):
         OrchardSpec(row_bend=1.5).validate()
     assert math.isfinite(OrchardWorld(OrchardSpec(row_bend=0.2)).bend_offset(6.5))
+
+
+# (rows, trees_per_row, row_spacing, plant_spacing, jitter): blocks wider than they are long,
+# where "the longer lines are the rows" would pick the cross-lines
+WIDE_BLOCKS = [(13, 9, 2.0, 1.5, 0.0), (13, 9, 2.0, 1.5, 0.1), (10, 6, 2.0, 1.8, 0.0),
+               (10, 6, 2.0, 1.8, 0.1)]
+
+
+@pytest.mark.parametrize("case", WIDE_BLOCKS, ids=[f"{c[0]}x{c[1]}-{c[3]}/{c[2]}-jitter{c[4]}"
+                                                  for c in WIDE_BLOCKS])
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_a_block_wider_than_long_gives_its_true_rows(case, seed):
+    """The trunks stand closer along a row than the rows stand apart: that, not the lines'
+    length, tells the rows from the cross-lines."""
+    n_rows, trees, rs, ps, jitter = case
+    spec = OrchardSpec(rows=n_rows, trees_per_row=trees, row_spacing=rs, plant_spacing=ps,
+                       position_jitter=jitter, jitter_distribution="uniform",
+                       missing_probability=0.15 if jitter else 0.0)
+    world = OrchardWorld(spec, np.random.default_rng(seed))
+    rows = rows_from_occupancy(world.occupancy(), world.resolution)
+    assert len(rows) == n_rows
+    assert abs(rows[0].u[1]) < 0.05                     # along the planted rows (+x)
+    assert max(_errors(world, rows)) <= 0.05 + jitter
+
+
+def test_a_square_lattice_in_a_square_block_asks_for_the_rows():
+    """Equal spacing both ways and a block as long as it is wide: nothing in the map tells the
+    rows, so the detection says so instead of guessing."""
+    world = OrchardWorld(OrchardSpec(rows=6, trees_per_row=6, row_spacing=2.0, plant_spacing=2.0),
+                         np.random.default_rng(0))
+    with pytest.raises(RowError, match=r"cannot tell the rows from the cross-lines.*--rows"):
+        rows_from_occupancy(world.occupancy(), world.resolution)
+
+
+def test_the_cover_command_refuses_a_square_block_in_one_line(tmp_path):
+    import subprocess
+    import sys
+
+    import yaml
+
+    job = tmp_path / "job.yaml"
+    job.write_text(yaml.safe_dump({"name": "square", "world": {
+        "rows": 6, "trees_per_row": 6, "row_spacing": 2.0, "plant_spacing": 2.0}}))
+    r = subprocess.run([sys.executable, "-m", "orchard_plugins.cli", "cover", str(job), "--out",
+                        str(tmp_path / "o"), "--no-plot"], capture_output=True, text=True,
+                       timeout=120)
+    assert r.returncode == 2, r.stdout + r.stderr
+    err = r.stderr.strip().splitlines()
+    assert len(err) == 1 and "--rows" in err[0] and "cannot tell the rows" in err[0]
+    assert not (tmp_path / "o" / "route.json").exists()

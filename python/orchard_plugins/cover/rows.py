@@ -3,9 +3,17 @@
 Detection (``detect_rows``): the occupied cells are labelled into blobs (``scipy.ndimage.label``,
 8-connected); blobs no larger than ``max_trunk_diameter`` are trunks, their centroids the trunk
 positions. The row direction is the dominant angle of the vectors between neighbouring trunks
-(a KD-tree, ``scipy.spatial.cKDTree``), refined by the mean doubled angle near the peak; when the plant and row spacings are alike both a direction
-and its normal are candidates, and the one giving fewer, longer rows wins (rows are longer than
-the block is wide, as in every orchard this package is for). Trunks are grouped by their lateral
+(a KD-tree, ``scipy.spatial.cKDTree``), refined by the mean doubled angle near the peak. When the
+plant and row spacings are close, the normal of that direction is a candidate too, and the lattice
+alone does not say which of the two sets of lines are the rows: a block may be wider than it is
+long. What tells a row from a cross-line is that the trunks stand closer along a row than the
+rows stand apart, and that the gap between two rows is a free corridor: a candidate whose
+corridors hold trunks is out, the others are scored by the spacing of their lines over the
+trunk-to-trunk gap along a line (medians), and the clearly higher score wins
+(``_choose_direction``). Only
+when the two are alike (equal spacing) does the block's shape decide, and only when one set of
+lines is clearly the longer; a square block of a square lattice is refused with a
+:class:`RowError` that asks for the rows file (``--rows``). Trunks are grouped by their lateral
 coordinate (gaps wider than ``min_row_gap``), and each group gets a robust low-order fit of the
 lateral offset against the along-row coordinate (a Huber loss by iteratively re-weighted least
 squares, so a trunk far off its row weighs little). Rows are planted parallel, so the block is
@@ -204,8 +212,9 @@ def _group(t: np.ndarray, gap: float) -> List[np.ndarray]:
 
 
 def _dominant_angles(pts: np.ndarray) -> List[float]:
-    """Candidate row directions [rad, 0..pi): the strongest angle of neighbour vectors, and its
-    normal when that is about as strong (a square-ish lattice)."""
+    """Candidate row directions [rad, 0..pi): the strongest angle of neighbour vectors, and the
+    strongest angle near its normal when that is not much weaker (a lattice whose plant and row
+    spacings are close: which of the two are the rows is decided by ``_choose_direction``)."""
     from scipy.spatial import cKDTree
     k = min(5, len(pts))
     d, idx = cKDTree(pts).query(pts, k=k)
@@ -216,13 +225,20 @@ def _dominant_angles(pts: np.ndarray) -> List[float]:
     hist, edges = np.histogram(ang, bins=180, range=(0, math.pi))
     sm = hist + np.roll(hist, 1) + np.roll(hist, -1)
     i = int(np.argmax(sm))
-    main = 0.5 * (edges[i] + edges[i + 1])
-    sel = np.abs(np.angle(np.exp(2j * (ang - main)))) < math.radians(4)
-    main = float(np.mod(0.5 * np.angle(np.exp(2j * ang[sel]).mean()), math.pi)) if sel.any() else main
-    j = (i + 90) % 180
+
+    def refine(guess):
+        """(mean doubled angle of the vectors within 6 degrees of ``guess``, their count)."""
+        sel = np.abs(np.angle(np.exp(2j * (ang - guess)))) < math.radians(6)
+        if not sel.any():
+            return guess, 0
+        return float(np.mod(0.5 * np.angle(np.exp(2j * ang[sel]).mean()), math.pi)), int(sel.sum())
+
+    main, n_main = refine(0.5 * (edges[i] + edges[i + 1]))
+    main, n_main = refine(main)
+    normal, n_normal = refine(np.mod(main + math.pi / 2, math.pi))
     cands = [main]
-    if sm[j] >= 0.5 * sm[i]:
-        cands.append(float(np.mod(main + math.pi / 2, math.pi)))
+    if n_normal >= 0.5 * n_main:
+        cands.append(refine(normal)[0])
     return cands
 
 
@@ -235,18 +251,87 @@ def rows_from_points(trunks: np.ndarray, params: Optional[RowParams] = None,
     pts = pts[np.isfinite(pts).all(axis=1)]
     if len(pts) < p.min_trees:
         raise RowError(f"only {len(pts)} trunks found: need at least {p.min_trees} for a row")
-    best = None
+    options = []
     for a in ([float(angle)] if angle is not None else _dominant_angles(pts)):
         rows = _rows_along(pts, a, p)
-        if not rows:
-            continue
-        mean_len = float(np.mean([r.s1 - r.s0 for r in rows]))
-        key = (-mean_len, len(rows))
-        if best is None or key < best[0]:
-            best = (key, rows)
-    if best is None:
+        if rows:
+            options.append(rows)
+    if not options:
         raise RowError(f"no row of >= {p.min_trees} aligned trunks among {len(pts)} trunks")
-    return best[1]
+    return options[0] if len(options) == 1 else _choose_direction(pts, options[0], options[1])
+
+
+#: a direction's corridor score must beat the other's by this factor to decide
+DIRECTION_MARGIN = 1.1
+#: with alike scores, one set of lines must be this much longer than the other to be the rows
+LENGTH_MARGIN = 1.5
+
+
+def _line_gap(rows: Sequence[Row]) -> float:
+    """[m] median distance between consecutive trunks along the lines (a missing tree makes one
+    gap double, which the median ignores)."""
+    gaps = np.concatenate([np.diff(np.sort(r.trunks @ r.u)) for r in rows])
+    return float(np.median(gaps)) if gaps.size else math.nan
+
+
+#: a corridor whose middle half holds more than this share of the trunks beside it is not free
+CORRIDOR_INTRUDERS = 0.2
+
+
+def _corridors(pts: np.ndarray, rows: Sequence[Row]):
+    """([m] median distance between neighbouring lines, whether every corridor between them is
+    free): free when at most ``CORRIDOR_INTRUDERS`` of the trunks over the span two lines share
+    stand in the middle half of the gap between them (a lone post in an alley is tolerated, a
+    line of trunks is not)."""
+    if len(rows) < 2:
+        return math.nan, False
+    u, n = rows[0].u, rows[0].n
+    s, t = pts @ u, pts @ n
+    apart, free = [], True
+    for a, b in zip(rows[:-1], rows[1:]):
+        lo, hi = max(a.s0, b.s0), min(a.s1, b.s1)
+        sel = (s >= lo) & (s <= hi)
+        if not sel.any():
+            continue
+        ta, tb = a.t(s[sel]), b.t(s[sel])
+        gap = float(np.median(tb - ta))
+        apart.append(gap)
+        inside = np.abs(t[sel] - 0.5 * (ta + tb)) < 0.25 * gap
+        free = free and float(inside.mean()) <= CORRIDOR_INTRUDERS
+    if not apart:
+        return math.nan, False
+    return float(np.median(apart)), free
+
+
+def _choose_direction(pts: np.ndarray, a: List[Row], b: List[Row]) -> List[Row]:
+    """The rows of two candidate directions (a lattice direction and its normal): the lines
+    with free corridors between them (``_corridors``) that stand
+    apart clearly farther than their trunks stand apart along them. The score of a direction is
+    the spacing of its lines over the trunk gap along them (medians, so that a missing tree or
+    a jittered trunk does not sway it). With alike scores (equal spacing) the clearly longer
+    lines are the rows; failing that the map cannot tell, and a RowError asks for the rows."""
+    score = []
+    for rows in (a, b):
+        g = _line_gap(rows)
+        apart, free = _corridors(pts, rows)
+        ok = math.isfinite(g) and g > 0 and math.isfinite(apart) and free
+        score.append(apart / g if ok else math.nan)
+    if all(math.isfinite(x) for x in score):
+        if score[0] > DIRECTION_MARGIN * score[1]:
+            return a
+        if score[1] > DIRECTION_MARGIN * score[0]:
+            return b
+    elif math.isfinite(score[0]) != math.isfinite(score[1]):
+        return a if math.isfinite(score[0]) else b   # only one has free corridors between lines
+    la, lb = (float(np.mean([r.s1 - r.s0 for r in rows])) for rows in (a, b))
+    if la >= LENGTH_MARGIN * lb:
+        return a
+    if lb >= LENGTH_MARGIN * la:
+        return b
+    raise RowError(f"cannot tell the rows from the cross-lines: the trunks stand about as far "
+                   f"apart along both ({_line_gap(a):.2f} m and {_line_gap(b):.2f} m) in a block "
+                   f"about as long as it is wide; give the rows with --rows ROWS.yaml "
+                   f"({{rows: [[[x, y], [x, y]], ...]}})")
 
 
 def _rows_along(pts: np.ndarray, angle: float, p: RowParams) -> List[Row]:
