@@ -141,3 +141,118 @@ def test_odometry_moved_into_the_map_by_tf_gives_the_same_rows(job, tmp_path):
     co = yaml.safe_load((tmp_path / "o" / "coverage.yaml").read_text())
     assert "in map" in co["trajectory"]
     assert np.allclose(ca["rows"], co["rows"], atol=0.01) and min(co["rows"]) < 0.9
+
+
+# --------------------------------------------------------------------------- routes that are not this run's
+ROUTE_TOPIC = "/orchard_cover_node/route"
+
+
+@pytest.fixture(scope="module")
+def run_bag(job, tmp_path_factory):
+    route = json.loads(job.read_text())
+    t, poses, on = _drive(route, (1, 7.0, 9.0))
+    return _bag(tmp_path_factory.mktemp("run") / "run.bag", t, poses, on)
+
+
+def _refused(capfd, bag, route_json, out, *why):
+    """exit 2, one line naming the route file and ``why``, no traceback, no LAPACK noise and
+    no report at all (docs/analysis.md: exit 2 writes no report)."""
+    assert _analyze(bag, route_json, out) == 2
+    o, e = capfd.readouterr()
+    assert "Traceback" not in e and "DLASCL" not in o + e, e
+    lines = [ln for ln in e.splitlines() if ln.strip()]
+    assert len(lines) == 1 and str(route_json.name) in lines[0], e
+    for w in why:
+        assert w in lines[0], lines[0]
+    assert not (out / "summary.md").exists() and not (out / "coverage.yaml").exists()
+
+
+def _edited(job, tmp_path, edit, name="route.json"):
+    d = json.loads(job.read_text())
+    edit(d)
+    (tmp_path / "r").mkdir(exist_ok=True)
+    p = tmp_path / "r" / name
+    p.write_text(json.dumps(d))
+    return p
+
+
+def test_a_route_with_empty_poses_is_refused_in_one_line(job, run_bag, tmp_path, capfd):
+    def edit(d):
+        next(s for s in d["segments"] if s["kind"] == "pass")["poses"] = []
+    _refused(capfd, run_bag, _edited(job, tmp_path, edit), tmp_path / "o", "has no poses")
+
+
+def test_a_one_point_row_is_refused_without_lapack_noise(job, run_bag, tmp_path, capfd):
+    def edit(d):
+        d["rows"][0]["points"] = d["rows"][0]["points"][:1]
+    _refused(capfd, run_bag, _edited(job, tmp_path, edit), tmp_path / "o", "row 0 has 1 point")
+
+
+def test_fewer_pass_segments_than_passes_is_refused(job, run_bag, tmp_path, capfd):
+    def edit(d):
+        k = max(i for i, s in enumerate(d["segments"]) if s["kind"] == "pass")
+        del d["segments"][k]
+    _refused(capfd, run_bag, _edited(job, tmp_path, edit), tmp_path / "o", "pass segments")
+
+
+def test_a_pass_naming_a_row_the_route_lacks_is_refused(job, run_bag, tmp_path, capfd):
+    def edit(d):
+        d["passes"][0]["rows"] = [99]
+    _refused(capfd, run_bag, _edited(job, tmp_path, edit), tmp_path / "o", "row 99")
+
+
+def test_a_route_json_that_is_not_json_is_said_so(run_bag, tmp_path, capfd):
+    p = tmp_path / "route.json"
+    p.write_text("rows: [1, 2]\n")
+    _refused(capfd, run_bag, p, tmp_path / "o", "route.json is not JSON")
+
+
+def test_another_jobs_route_is_refused_by_its_geometry(job, run_bag, tmp_path, capfd):
+    """The route of another block (here: this one 40 m away): the run does not follow it."""
+    def edit(d):
+        for r in d["rows"]:
+            r["points"] = [[x + 40.0, y] for x, y in r["points"]]
+        for p in d["passes"]:
+            p["entry"][0] += 40.0
+            p["exit"][0] += 40.0
+        for s in d["segments"]:
+            s["poses"] = [[x + 40.0, y, a] for x, y, a in s["poses"]]
+    _refused(capfd, run_bag, _edited(job, tmp_path, edit), tmp_path / "o", "does not follow this route")
+
+
+def test_another_jobs_route_is_refused_by_the_route_the_node_published(job, tmp_path, capfd):
+    """The cover node's latched ~route in the bag is the route it drove: a route.json of the
+    same block with the tool on the other side (other passes, other order) is not it."""
+    route = json.loads(job.read_text())
+    t, poses, on = _drive(route, (1, 7.0, 9.0))
+    bag = tmp_path / "run.bag"
+    with BagWriter(str(bag), overwrite=True) as b:
+        b.path(float(t[0]) - 0.5, ROUTE_TOPIC, np.concatenate([np.asarray(s["poses"]) for s in route["segments"]]),
+               latching=True)
+        for ti, p in zip(t, poses):
+            b.pose_with_cov(float(ti), "/amcl_pose", float(p[0]), float(p[1]), float(p[2]))
+    assert _analyze(bag, job, tmp_path / "same") == 0            # its own route: accepted
+    capfd.readouterr()
+    yml = next(job.parent.parent.glob("*.yaml"))
+    assert main(["cover", str(yml), "--out", str(tmp_path / "left"), "--tool-side", "left", "--no-plot"]) == 0
+    capfd.readouterr()
+    _refused(capfd, bag, tmp_path / "left" / "route.json", tmp_path / "o", ROUTE_TOPIC, "not this route")
+
+
+def test_a_route_in_another_frame_writes_no_report(job, run_bag, tmp_path, capfd):
+    assert _analyze(run_bag, job, tmp_path / "o", "--route-frame", "field") == 2
+    assert "no trajectory in the route's frame" in capfd.readouterr().err
+    assert not (tmp_path / "o" / "summary.md").exists()
+
+
+def test_the_same_blocks_route_for_another_side_is_warned_of_by_the_tool_command(job, run_bag, tmp_path):
+    """Without the node's ~route in the bag, a route.json for the other tool side runs the same
+    lanes: the run follows it, but the recorded tool command disagrees with the route's."""
+    yml = next(job.parent.parent.glob("*.yaml"))
+    assert main(["cover", str(yml), "--out", str(tmp_path / "left"), "--tool-side", "left", "--no-plot"]) == 0
+    assert _analyze(run_bag, tmp_path / "left" / "route.json", tmp_path / "o") == 0
+    cov = yaml.safe_load((tmp_path / "o" / "coverage.yaml").read_text())
+    assert any("is this the route the run drove" in p for p in cov["problems"]), cov["problems"]
+    assert _analyze(run_bag, job, tmp_path / "own") == 0
+    own = yaml.safe_load((tmp_path / "own" / "coverage.yaml").read_text())
+    assert not any("route the run drove" in p for p in own["problems"]), own["problems"]

@@ -38,9 +38,11 @@ def _waypoints(text):
 
 
 #: ``--route``'s report: set by the cover job's command (``orchard_plugins.cover.cli``), which
-#: owns the coverage code, to a function (args, options, out folder, the loaded run) -> exit
-#: status. The
-#: analysis does not import the cover job: the cover job builds on the analysis.
+#: owns the coverage code, to a callable (args, options, out folder, the loaded run) -> exit
+#: status. The analysis does not import the cover job: the cover job builds on the analysis.
+#: When it also has ``check(args)`` (the route file, before the bag is read), ``compute(args,
+#: options, run)`` -> (coverage, status) and ``write(coverage, out)`` -> status, a route that
+#: is refused leaves no report at all (exit 2 means no report).
 ROUTE_REPORT = None
 
 
@@ -136,15 +138,34 @@ def run(args):
         flag = "--" + name.replace("_", "-") if hasattr(args, name) else name
         print(f"orchard-nav analyze: {flag}{str(err)[len(name):]}", file=sys.stderr)
         return 2
+    route = getattr(args, "route", None)
+    staged = route and all(hasattr(ROUTE_REPORT, k) for k in ("check", "compute", "write"))
+    if route:
+        if ROUTE_REPORT is None:
+            print("orchard-nav analyze: --route: the cover job's command is not installed", file=sys.stderr)
+            return 2
+        if staged:
+            rc = ROUTE_REPORT.check(args)  # a route file that is no route: before the bag is read
+            if rc:
+                return rc
     created = not out.exists()
+
+    def drop_empty_out():
+        if created and out.is_dir() and not any(out.iterdir()):
+            out.rmdir()  # a bag that cannot be analysed leaves no empty report folder
     try:
         prepare_output_dir(out)  # a bad --out is found before the bag is read
         result = analyze_bag(args.bag, opt)
     except (BagError, MapError, ValueError) as err:
-        if created and out.is_dir() and not any(out.iterdir()):
-            out.rmdir()  # a bag that cannot be analysed leaves no empty report folder
+        drop_empty_out()
         print(f"orchard-nav analyze: {err}", file=sys.stderr)
         return 2
+    coverage = None
+    if staged:
+        coverage, rc = ROUTE_REPORT.compute(args, opt, result.run)
+        if rc:
+            drop_empty_out()
+            return rc
     try:
         write_report(result, out, plots=args.plots)
     except OSError as err:
@@ -164,11 +185,8 @@ def run(args):
     if result.missing:
         print(f"  missing: {', '.join(result.missing)} (reasons in summary.md)")
     computed = [k for k, v in f.items() if v is not None]
-    if getattr(args, "route", None):
-        if ROUTE_REPORT is None:
-            print("orchard-nav analyze: --route: the cover job's command is not installed", file=sys.stderr)
-            return 2
-        rc = ROUTE_REPORT(args, opt, out, result.run)
+    if route:
+        rc = ROUTE_REPORT.write(coverage, out) if staged else ROUTE_REPORT(args, opt, out, result.run)
         if rc:
             return rc
     return 0 if computed else 1

@@ -7,6 +7,14 @@ the recorded ``std_msgs/Bool`` of ``--tool-topic`` (``orchard_cover_node``'s ``~
 from each message to the next. A bag without it gets the command the route defines instead:
 on where the pose is within 0.5 m of a pass, heading along it within 45 deg, at an active
 point. Each row's coverage is then the simulator report's (``coverage.row_coverage``).
+
+A route that cannot be measured, or that is not the one the run drove, gives no report (exit 2,
+one line naming the reason): route.json not JSON or not a drivable route (``progress.check_route``:
+found before the bag is read); the cover node's latched ``~route`` in the bag differing from the
+route's poses; or, without it, a trajectory less than half of which lies within 1 m of the
+route (another block's route.json). Between half and 90 % it is said among the problems, and
+so is a recorded tool command that agrees with the route's on less than 80 % of the samples
+where either is on (the same block's route for another tool side).
 """
 from __future__ import annotations
 
@@ -20,11 +28,18 @@ import numpy as np
 from .coverage import row_coverage
 from .route import Route, route_from_dict
 
-__all__ = ["TOOL_TOPIC", "BagCoverage", "tool_from_route", "tool_from_messages", "coverage_from_bag",
-           "analyze_route"]
+__all__ = ["TOOL_TOPIC", "ROUTE_TOPIC", "BagCoverage", "RouteReport", "tool_from_route", "tool_from_messages",
+           "coverage_from_bag", "route_match", "analyze_route"]
 
 #: the cover node's tool command
 TOOL_TOPIC = "/orchard_cover_node/tool"
+#: the cover node's route (nav_msgs/Path, latched: every segment's poses in order)
+ROUTE_TOPIC = "/orchard_cover_node/route"
+#: a run follows its route when this share of its trajectory lies within ``FOLLOW_DISTANCE``
+FOLLOW_REFUSE, FOLLOW_WARN, FOLLOW_DISTANCE = 0.5, 0.9, 1.0
+#: below this share of agreement (both on, of either on) between the recorded tool command and
+#: the route's, a warning: the same lanes driven for another tool side or order switch it elsewhere
+TOOL_AGREE = 0.8
 
 
 @dataclass
@@ -90,15 +105,55 @@ def tool_from_messages(t_msg: np.ndarray, value: np.ndarray, t: np.ndarray) -> n
         np.zeros(len(t), dtype=bool)
 
 
+def route_match(route_dict: dict, poses: np.ndarray, published: Optional[np.ndarray] = None):
+    """(refusal, warning), each None or a sentence: whether the run (``poses`` (N, 3) in the
+    route's frame) drove ``route_dict``. ``published``: the cover node's ``~route`` from the bag
+    ((M, 3)), which must be the route's poses; without it, the share of ``poses`` within
+    ``FOLLOW_DISTANCE`` of the route: below ``FOLLOW_REFUSE`` refused, below ``FOLLOW_WARN``
+    warned."""
+    ref = np.concatenate([np.asarray(s["poses"], dtype=float).reshape(-1, 3) for s in route_dict["segments"]])
+    if published is not None:
+        pub = np.asarray(published, dtype=float).reshape(-1, 3)
+        if pub.shape[0] != len(ref) or not np.allclose(pub[:, :2], ref[:, :2], atol=1e-3):
+            return (f"the bag's {ROUTE_TOPIC} ({pub.shape[0]} poses) is not this route ({len(ref)} poses): "
+                    "another job's route.json?"), None
+        return None, None
+    frac = _share_near(ref, poses)
+    near = f"{100 * frac:.0f} % of its trajectory lies within {FOLLOW_DISTANCE:g} m of it"
+    if frac < FOLLOW_REFUSE:
+        return f"the run does not follow this route: {near} (another job's route.json?)", None
+    if frac < FOLLOW_WARN:
+        return None, f"the run strays from the route: {near}"
+    return None, None
+
+
+def _share_near(ref: np.ndarray, poses: np.ndarray) -> float:
+    """The share of ``poses`` within ``FOLLOW_DISTANCE`` of the polyline through ``ref``'s
+    points (filled in every 0.2 m: waypoints are metres apart)."""
+    from scipy.spatial import cKDTree
+    if not len(poses):
+        return 1.0
+    pts = [ref[:1, :2]]
+    for a, b in zip(ref[:-1, :2], ref[1:, :2]):
+        n = max(1, int(np.ceil(np.hypot(*(b - a)) / 0.2)))
+        pts.append(a + np.linspace(0.0, 1.0, n + 1)[1:, None] * (b - a))
+    d, _ = cKDTree(np.vstack(pts)).query(np.asarray(poses, dtype=float)[:, :2], distance_upper_bound=FOLLOW_DISTANCE)
+    return float(np.isfinite(d).mean())
+
+
 def coverage_from_bag(bag, route_dict: dict, options, tool_topic: str = TOOL_TOPIC,
                       frame: str = "map", run=None) -> BagCoverage:
     """The coverage of ``route_dict`` (route.json) along the run recorded in ``bag``, with the
     analysis ``options`` (pose topic, sample rate, gap, time source); ``run``: the bag already
     loaded by the analysis (``analysis.loading.load_run``; None: loaded here). Raises
-    ValueError when the bag has no trajectory in ``frame``; BagError when it cannot be read."""
+    RouteError when ``route_dict`` is not a drivable route (``progress.check_route``),
+    ValueError when the bag has no trajectory in ``frame`` or the run is not along this route
+    (``route_match``); BagError when it cannot be read."""
     from ..analysis.loading import load_run
     from ..analysis.trajectory import resample_pose, trajectory, trajectory_in
     from ..bagio import BagReader
+    from .progress import check_route
+    check_route(route_dict)
     route = route_from_dict(route_dict)
     if run is None:
         run = load_run(bag, options)
@@ -112,13 +167,26 @@ def coverage_from_bag(bag, route_dict: dict, options, tool_topic: str = TOOL_TOP
     keep = valid & ok & np.isfinite(poses).all(axis=1)
     problems = list(run.problems)
     with BagReader(bag) as reader:
-        msgs = reader.read([tool_topic]).get(tool_topic)
+        got = reader.read([tool_topic, ROUTE_TOPIC])
+    msgs = got.get(tool_topic)
+    published = got.get(ROUTE_TOPIC)
+    published = published.items[-1] if published is not None and published.items else None
+    refused, warning = route_match(route_dict, poses[keep], published)
+    if refused:
+        raise ValueError(refused)
+    if warning:
+        problems.append(warning)
     if msgs is not None and "data" in msgs.fields and len(msgs):
         on = tool_from_messages(msgs.t, msgs["data"], tg)
         source = tool_topic
         if run.time_base == "header" and (msgs.t[0] > tg[-1] or msgs.t[-1] < tg[0]):
             problems.append(f"{tool_topic}'s record times do not overlap the trajectory's header stamps: "
                             "pass --time-source record")
+        mine, rec = tool_from_route(route, poses[keep]), on[keep]
+        either = int((mine | rec).sum())
+        if either and (mine & rec).sum() / either < TOOL_AGREE:
+            problems.append(f"the recorded tool command and this route's agree on {100 * (mine & rec).sum() / either:.0f} % "
+                            "of the samples where either is on: is this the route the run drove?")
     else:
         on = tool_from_route(route, poses)
         source = "route"
@@ -133,26 +201,58 @@ def coverage_from_bag(bag, route_dict: dict, options, tool_topic: str = TOOL_TOP
                        route.length, source, name, int(keep.sum()), problems)
 
 
-def analyze_route(args, options, out: Path, run=None) -> int:
-    """``orchard-nav analyze ... --route``: writes coverage.yaml and coverage.md into ``out``
-    and prints the table (``run``: the bag as the analysis loaded it); 0, or 2 with the reason
-    when the coverage cannot be computed."""
-    import json
-    import sys
+class RouteReport:
+    """``orchard-nav analyze ... --route``, in the analysis's three steps: ``check`` the route
+    file before the bag is read, ``compute`` the coverage once the analysis has loaded the run
+    (before any report is written: a refusal leaves none), ``write`` coverage.yaml and
+    coverage.md beside the tracking report. Called whole (args, options, out, run) it does the
+    three. Each returns an exit status: 0, or 2 with the reason printed."""
 
-    import yaml
-
-    from ..bagio import BagError
-    from .route import RouteError
-    try:
-        route_dict = json.loads(Path(args.route).read_text())
-        cov = coverage_from_bag(args.bag, route_dict, options, args.tool_topic, args.route_frame, run)
-    except (OSError, ValueError, RouteError, BagError) as err:
-        print(f"orchard-nav analyze: --route {args.route}: {err}", file=sys.stderr)
+    @staticmethod
+    def _fail(msg: str) -> int:
+        import sys
+        print(f"orchard-nav analyze: {msg}", file=sys.stderr)
         return 2
-    out.mkdir(parents=True, exist_ok=True)
-    (out / "coverage.yaml").write_text(yaml.safe_dump(cov.to_dict(), sort_keys=False))
-    (out / "coverage.md").write_text(cov.table() + "\n")
-    print(f"coverage: {out}/coverage.md")
-    print(cov.table())
-    return 0
+
+    def check(self, args) -> int:
+        from .progress import read_route_json
+        try:
+            args.route_dict = read_route_json(args.route)
+        except ValueError as err:      # RouteError too
+            return self._fail(f"--route: {err}")
+        return 0
+
+    def compute(self, args, options, run=None):
+        """(BagCoverage, 0), or (None, 2) with the reason printed."""
+        from ..bagio import BagError
+        from .route import RouteError
+        route_dict = getattr(args, "route_dict", None)
+        if route_dict is None:
+            rc = self.check(args)
+            if rc:
+                return None, rc
+            route_dict = args.route_dict
+        try:
+            return coverage_from_bag(args.bag, route_dict, options, args.tool_topic, args.route_frame, run), 0
+        except (OSError, ValueError, RouteError, BagError) as err:
+            return None, self._fail(f"--route {args.route}: {err}")
+
+    def write(self, cov: BagCoverage, out: Path) -> int:
+        import yaml
+        try:
+            out.mkdir(parents=True, exist_ok=True)
+            (out / "coverage.yaml").write_text(yaml.safe_dump(cov.to_dict(), sort_keys=False))
+            (out / "coverage.md").write_text(cov.table() + "\n")
+        except OSError as err:
+            return self._fail(f"cannot write the coverage into {out}: {err.strerror or err}")
+        print(f"coverage: {out}/coverage.md")
+        print(cov.table())
+        return 0
+
+    def __call__(self, args, options, out: Path, run=None) -> int:
+        cov, rc = self.compute(args, options, run)
+        return rc or self.write(cov, Path(out))
+
+
+#: ``orchard-nav analyze ... --route`` (``analysis.cli.ROUTE_REPORT``)
+analyze_route = RouteReport()
