@@ -2,6 +2,7 @@
 import json
 
 import numpy as np
+import pytest
 
 from orchard_plugins.cli import main
 from orchard_plugins.ros.cover_node import pass_goals, tool_on
@@ -229,3 +230,85 @@ def test_a_patch_that_cannot_be_planned_is_reported_not_a_crash(tmp_path, monkey
     rep = json.loads((tmp_path / "progress.json").read_text())["patch_report"]
     assert "beyond the tool reach" in rep["error"] and rep["planned"] == 0 and rep["still_missed"]
     assert any("no patch passes" in m for m in node.rospy.log)
+
+
+# --------------------------------------------------------------------------- a job it cannot trust
+class _ParamRospy(_FakeRospy):
+    """_FakeRospy with parameters (get_param) and the time the diagnostics stamp."""
+
+    def __init__(self, params):
+        super().__init__()
+        self.params = params
+
+    def get_param(self, name, default=None):
+        if name not in self.params and default is None:
+            raise KeyError(name)
+        return self.params.get(name, default)
+
+
+@pytest.fixture(scope="module")
+def route_file(tmp_path_factory):
+    d = tmp_path_factory.mktemp("job")
+    world = OrchardWorld(OrchardSpec(rows=3, trees_per_row=5), np.random.default_rng(3))
+    _, yml = world.write_map(str(d))
+    assert main(["cover", yml, "--out", str(d / "o"), "--no-plot"]) == 0
+    return d / "o" / "route.json"
+
+
+def _load(route_path, progress_path):
+    from orchard_plugins.ros.cover_node import CoverNode
+    node = object.__new__(CoverNode)
+    node.rospy = _ParamRospy({"~route_file": str(route_path), "~progress_file": str(progress_path)})
+    node._load_job()
+    return node
+
+
+def test_pass_goals_refuses_a_route_whose_passes_lack_segments(route_file):
+    from orchard_plugins.cover.route import RouteError
+    route = json.loads(route_file.read_text())
+    k = max(i for i, s in enumerate(route["segments"]) if s["kind"] == "pass")
+    del route["segments"][k]
+    with pytest.raises(RouteError, match="3 passes but 2 pass segments"):
+        pass_goals(route)
+    route = json.loads(route_file.read_text())
+    route["passes"][1]["rows"] = [99]
+    with pytest.raises(RouteError, match="names row 99"):
+        pass_goals(route)
+
+
+def test_the_node_refuses_a_route_file_that_is_not_a_route_at_start(route_file, tmp_path):
+    bad = tmp_path / "route.json"
+    bad.write_text("not: json")
+    with pytest.raises(ValueError, match="route.json is not JSON"):
+        _load(bad, tmp_path / "p.json")
+    route = json.loads(route_file.read_text())
+    next(s for s in route["segments"] if s["kind"] == "pass")["poses"] = []
+    bad.write_text(json.dumps(route))
+    with pytest.raises(ValueError, match="has no poses"):
+        _load(bad, tmp_path / "p.json")
+
+
+def test_the_node_refuses_a_progress_file_that_is_a_directory_at_start(route_file, tmp_path):
+    (tmp_path / "p.json").mkdir()
+    with pytest.raises(ValueError, match="is a directory"):
+        _load(route_file, tmp_path / "p.json")
+
+
+def test_a_damaged_progress_file_is_logged_and_in_the_diagnostics(route_file, tmp_path):
+    pytest.importorskip("diagnostic_msgs")
+    from diagnostic_msgs.msg import DiagnosticStatus
+    (tmp_path / "p.json").write_text('{"digest": "0123", "passes": 3, "done": [0, 1')      # cut mid-write
+    node = _load(route_file, tmp_path / "p.json")
+    assert not node.progress.resumed and node.progress.next_pass() == 0
+    warned = [m for m in node.rospy.log if "not resumed" in m]
+    assert len(warned) == 1 and "p.json.damaged-" in warned[0], node.rospy.log
+    assert list(tmp_path.glob("p.json.damaged-*"))
+
+    class Pub:
+        def publish(self, m):
+            self.msg = m
+    node._diag_pub, node.current = Pub(), None
+    node._diagnostics()
+    (st,) = node._diag_pub.msg.status
+    values = {kv.key: kv.value for kv in st.values}
+    assert st.level == DiagnosticStatus.WARN and "not JSON" in values["damaged"] and "damaged-" in values["set_aside"]

@@ -10,9 +10,14 @@ exactly while the robot drives a pass and its position, from the action feedback
 into the span of a row the pass weeds), ``/diagnostics`` (diagnostic_msgs/DiagnosticArray at
 1 Hz: passes done, skipped, failed, the current pass).
 
-Progress: written to ``~progress_file`` as each pass completes (``cover.progress.JobProgress``);
-a restarted node resumes from it without re-doing finished passes (the interrupted pass is
-driven again). A pass whose goal aborts (move_base gave up after its recovery) is skipped and
+Progress: written to ``~progress_file`` as each pass completes (``cover.progress.JobProgress``,
+atomic: a power cut leaves the old record or the new one); a restarted node resumes from it
+without re-doing finished passes (the interrupted pass is driven again). A record it cannot
+vouch for (damaged, wrong types, another route or tool) is kept aside as
+``NAME.damaged-<time>``, logged (logwarn) and reported in the diagnostics (``damaged``,
+``set_aside``, level WARN), and the job starts afresh. A route.json that is not a drivable
+route (not JSON, empty poses, passes without segments, rows it does not have) and a
+``~progress_file`` that is a directory are refused at start (logfatal, exit 2). A pass whose goal aborts (move_base gave up after its recovery) is skipped and
 retried once at the end; if it aborts again it is reported as failed.
 
 Patch passes (``~patch_missed``): the node records what the tool weeded, from the robot's pose
@@ -39,14 +44,13 @@ Parameters (defaults, units):
 """
 from __future__ import annotations
 
-import json
 import os
 import sys
 from typing import List, Tuple
 
 import numpy as np
 
-from ..cover.progress import JobProgress, route_digest
+from ..cover.progress import JobProgress, check_route, read_route_json, route_digest
 from ..se2 import quaternion_from_yaw, yaw_from_quaternion_any_norm
 
 __all__ = ["pass_goals", "patch_goals", "tool_on", "CoverNode", "main"]
@@ -54,7 +58,10 @@ __all__ = ["pass_goals", "patch_goals", "tool_on", "CoverNode", "main"]
 
 def pass_goals(route: dict) -> List[dict]:
     """For each pass of a route dict (route.json): its entry and exit poses (x, y, yaw), its
-    points (N, 2) and tool-active flags (N,)."""
+    points (N, 2) and tool-active flags (N,). A route whose passes and pass segments do not
+    pair one to one, or that names rows it does not have, raises RouteError
+    (``progress.check_route``): dropping a pass would report the job done without it."""
+    check_route(route)
     segs = [s for s in route["segments"] if s["kind"] == "pass"]
     out = []
     for p, s in zip(route["passes"], segs):
@@ -116,13 +123,7 @@ class CoverNode:
         from nav_msgs.msg import Path
         from std_msgs.msg import Bool
         self.rospy = rospy
-        route_file = rospy.get_param("~route_file")
-        with open(route_file) as f:
-            self.route = json.load(f)
-        self.goals = pass_goals(self.route)
-        self.frame = rospy.get_param("~frame_id", "map")
-        path = os.path.expanduser(rospy.get_param("~progress_file", "~/.ros/orchard_cover_progress.json"))
-        self.progress = JobProgress(path, len(self.goals), route_digest(self.route))
+        self._load_job()
         self.goal_timeout = float(rospy.get_param("~goal_timeout", 0.0))
         self.patch_missed = bool(rospy.get_param("~patch_missed", True))
         self.patch_min_length = float(rospy.get_param("~patch_min_length", 0.2))
@@ -150,6 +151,18 @@ class CoverNode:
         rospy.Timer(rospy.Duration(1.0), lambda _e: self._diagnostics())
         if self.progress.resumed:
             rospy.loginfo("orchard_cover_node: resuming, passes done %s", sorted(self.progress.done))
+
+    def _load_job(self):
+        """The route (checked: ``progress.check_route``) and the progress file (a damaged
+        record set aside with a warning): every reason to refuse the job is found here, before
+        the node waits for the action server or drives anything (ValueError naming it)."""
+        rospy = self.rospy
+        self.route = read_route_json(rospy.get_param("~route_file"))
+        self.goals = pass_goals(self.route)
+        self.frame = rospy.get_param("~frame_id", "map")
+        path = os.path.expanduser(rospy.get_param("~progress_file", "~/.ros/orchard_cover_progress.json"))
+        self.progress = JobProgress(path, len(self.goals), route_digest(self.route),
+                                    log=lambda m: rospy.logwarn("orchard_cover_node: %s", m))
 
     def _pose_stamped(self, pose: Tuple[float, float, float]):
         from geometry_msgs.msg import PoseStamped
@@ -183,7 +196,7 @@ class CoverNode:
         from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
         s = self.progress.summary()
         st = DiagnosticStatus(name="orchard_cover_node: job", hardware_id="cover")
-        st.level = DiagnosticStatus.WARN if s["failed"] else DiagnosticStatus.OK
+        st.level = DiagnosticStatus.WARN if s["failed"] or s.get("damaged") else DiagnosticStatus.OK
         st.message = f"{len(s['done'])}/{s['passes']} passes done"
         st.values = [KeyValue(key=k, value=str(v)) for k, v in s.items()]
         st.values.append(KeyValue(key="current_pass", value=str(self.current)))
