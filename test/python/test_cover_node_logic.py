@@ -312,3 +312,50 @@ def test_a_damaged_progress_file_is_logged_and_in_the_diagnostics(route_file, tm
     (st,) = node._diag_pub.msg.status
     values = {kv.key: kv.value for kv in st.values}
     assert st.level == DiagnosticStatus.WARN and "not JSON" in values["damaged"] and "damaged-" in values["set_aside"]
+
+
+def test_a_power_cut_during_the_nodes_passes_leaves_a_record_that_resumes(tmp_path):
+    """50 times: the node (its job loop, on a robot that drives each goal at once) resumes the
+    detoured job from the progress file and is SIGKILLed after a random delay, during a pass,
+    a write or the patch. The record left is never damaged, never loses a pass it had, and the
+    job, resumed cut after cut, ends with every pass done and the missed span patched."""
+    import os
+    import signal
+    import time
+    pytest.importorskip("actionlib_msgs")
+    pytest.importorskip("move_base_msgs")
+    from orchard_plugins.cover.progress import JobProgress, route_digest
+    route, client, _ = _detour_job(tmp_path, 3, 6, 1, 6.0, 8.0)
+    n, digest = len(route["passes"]), route_digest(route)
+    t0 = time.perf_counter()
+    ref = _node(route, tmp_path / "ref.json", _DrivingClient(client.pose, client.detour))
+    assert ref.run() == 0 and ref.progress.patch_report["planned"] == 1
+    span = time.perf_counter() - t0
+    f = tmp_path / "progress.json"
+    rng = np.random.default_rng(11)
+    before, finished, cut_mid_job = [], 0, 0
+    for _ in range(50):
+        pid = os.fork()
+        if pid == 0:                                       # the child: never back into pytest
+            try:
+                node = _node(route, f, _DrivingClient(client.pose, client.detour))
+                os._exit(0 if not node.progress.damaged and node.run() == 0 else 3)
+            finally:
+                os._exit(4)
+        time.sleep(float(rng.uniform(0.0, span)))
+        os.kill(pid, signal.SIGKILL)
+        _, status = os.waitpid(pid, 0)
+        assert not os.WIFEXITED(status) or os.WEXITSTATUS(status) == 0, "the child found a damaged record"
+        said = []
+        q = JobProgress(f, n, digest, log=said.append)
+        assert not said and q.damaged is None
+        assert set(before) <= set(q.done), (before, q.done)           # a pass once done stays done
+        before = list(q.done)
+        if q.patched:                                      # the job is over: its outcome, then afresh
+            assert q.finished and sorted(q.done) == list(range(n)) and q.patch_report["still_missed"] == []
+            finished += 1
+            f.unlink()
+            before = []
+        else:
+            cut_mid_job += 1
+    assert finished >= 2 and cut_mid_job >= 10, (finished, cut_mid_job)
