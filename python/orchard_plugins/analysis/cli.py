@@ -1,7 +1,8 @@
 """`orchard-nav analyze RUN.bag`: the paper's tracking figures from a recorded run.
 
 Exit status: 0 when the report was written (even with missing figures, listed in summary.md),
-1 when not a single figure could be computed, 2 when the bag, map or options are unusable.
+1 when not a single figure could be computed, 2 when the bag, map, options or ``--route`` are
+unusable (then no report is written).
 """
 import argparse
 import sys
