@@ -15,7 +15,7 @@ from .obstacles import ObstacleSpec
 from .robot import RobotSpec
 from .world import OrchardSpec
 
-__all__ = ["EpisodeConfig", "EpisodeLog", "OUTCOMES"]
+__all__ = ["EpisodeConfig", "EpisodeLog", "OUTCOMES", "SafetySeries"]
 
 OUTCOMES = ("success", "collision", "timeout", "no_plan")
 
@@ -153,6 +153,14 @@ class EpisodeLog:
     waypoint), collision_time [s] or NaN,
     collision_speed [m/s] (the robot's true speed at contact: ~0 when an obstacle walked into a
     stopped robot), seed.
+
+    Per physics step (50 Hz, S steps up to the first contact), for the safety figures
+    (docs/benchmark_definition.md): step_t (S,) [s] the step's end time; step_trunk_clearance
+    (S,) [m] footprint to the nearest trunk; step_static_clearance (S,) [m] to the nearest static
+    object the map does not have (unknown objects, parked obstacles; inf if none);
+    step_person_clearance (S, P) [m] to each person (the moving obstacles ``person_names``);
+    step_person_approach (S, P) [m/s] the robot's true speed toward each person (centre to
+    centre; <= 0 while it stands or moves away). None when the loop that made the log kept none.
     """
 
     t: np.ndarray
@@ -197,6 +205,12 @@ class EpisodeLog:
     tracks: Optional[List[Tuple[float, np.ndarray]]] = None
     laser_mount: Tuple[float, float, float] = (0.0, 0.0, 0.0)
     plan_name: str = "ImprovedAStarPlanner"  #: EpisodeConfig.plan_name (bag topic of the plan)
+    step_t: Optional[np.ndarray] = None
+    step_trunk_clearance: Optional[np.ndarray] = None
+    step_static_clearance: Optional[np.ndarray] = None
+    step_person_clearance: Optional[np.ndarray] = None
+    step_person_approach: Optional[np.ndarray] = None
+    person_names: List[str] = field(default_factory=list)
 
     @property
     def success(self) -> bool:
@@ -209,3 +223,38 @@ class EpisodeLog:
         ``record=True``."""
         from .bag import write_episode_bag
         return write_episode_bag(self, path, plan_name or self.plan_name)
+
+
+class SafetySeries:
+    """Collects the per-physics-step safety series of an episode from ``Physics.step`` results
+    (``add``), and hands them to the EpisodeLog (``fields``)."""
+
+    def __init__(self):
+        self._parts: List[Any] = []
+        self._names: List[str] = []
+
+    def add(self, ph, last: int) -> None:
+        """The steps ``0 .. last`` of one ``PhysicsSteps`` (the rest come after a contact)."""
+        k = int(last) + 1
+        S = len(ph.times)
+        P = 0 if ph.person_clearance is None else ph.person_clearance.shape[1]
+        self._names = list(ph.person_names)
+        static = ph.static_clearance if ph.static_clearance is not None else np.full(S, np.inf)
+        person = ph.person_clearance if ph.person_clearance is not None else np.zeros((S, 0))
+        approach = ph.person_approach if ph.person_approach is not None else np.zeros((S, P))
+        self._parts.append((ph.times[:k], ph.trunk_clearance[:k], static[:k], person[:k],
+                            approach[:k]))
+
+    def fields(self) -> Dict[str, Any]:
+        """The EpisodeLog's ``step_*`` fields and ``person_names``."""
+        P = len(self._names)
+        if not self._parts:
+            return dict(step_t=np.zeros(0), step_trunk_clearance=np.zeros(0),
+                        step_static_clearance=np.zeros(0), step_person_clearance=np.zeros((0, P)),
+                        step_person_approach=np.zeros((0, P)), person_names=list(self._names))
+        cols = list(zip(*self._parts))
+        return dict(step_t=np.concatenate(cols[0]), step_trunk_clearance=np.concatenate(cols[1]),
+                    step_static_clearance=np.concatenate(cols[2]),
+                    step_person_clearance=np.concatenate(cols[3], axis=0),
+                    step_person_approach=np.concatenate(cols[4], axis=0),
+                    person_names=list(self._names))

@@ -27,7 +27,7 @@ from ..se2 import compose, relative, wrap_angle
 from ..costmaps import LETHAL_POSES, OrchardCostmaps, path_blocked, standing_track_layer_on
 from ..planner_config import planner_sections, split_planner_params
 from ..planning_gate import PlanningGate, local_planner_cause
-from .episode import EpisodeConfig, EpisodeLog
+from .episode import EpisodeConfig, EpisodeLog, SafetySeries
 from .ground_truth import GroundTruthPerception
 from .lidar import Lidar
 from .obstacles import MovingObstacle, draw_obstacles
@@ -154,6 +154,7 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
         ("path_distance", ()), ("min_trunk_clearance", ()), ("min_obstacle_clearance", ()),
         ("obstacle_xy", (K, 2)), ("waypoint_index", ()), ("lateral_error", ()))}
     modes: List[str] = []
+    safety = SafetySeries()   # per physics step, for the safety figures
     plan_index = np.full(n_max, -1, dtype=np.int64)   # global plan in use at each cycle
     odom_log = np.full((n_max, 3), np.nan) if record else None
     scans_log = [] if record else None
@@ -364,6 +365,7 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
         distance += float(ph.distances[:last + 1].sum())
         min_trunk = float(ph.trunk_clearance[:last + 1].min())
         min_obs = float(ph.other_clearance[:last + 1].min())
+        safety.add(ph, last)
         if hit is not None:
             cause = ("collision:trunk" if ph.trunk_clearance[hit] <= 0.0
                      else f"collision:obstacle:{ph.nearest_other[hit]}")
@@ -390,7 +392,7 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
             time_increment=lidar.spec.time_increment, scan_time=lidar.spec.period,
             range_min=lidar.spec.range_min, range_max=lidar.spec.range_max),
         laser_mount=(config.lidar.mount_x, config.lidar.mount_y, config.lidar.mount_yaw),
-        plan_name=config.plan_name)
+        plan_name=config.plan_name, **safety.fields())
     return log
 
 

@@ -6,8 +6,10 @@ Per physics step of ``dt`` from time ``t``, in this order: every obstacle's meet
 obstacle by obstacle; the robot's motion (latency, limits, slip, odometry); the true pose and
 the odometry appended to their histories at ``t + dt``; every lidar revolution completed by
 ``t + dt`` (its beams cast at their own times, from the pose history). After the steps of one
-call, the footprint clearances of all of them in one batched ``step_clearances`` call (the
-loop advances the five steps of a control cycle in one call for that batch).
+call, the footprint clearances of all of them in one batched ``step_clearance_table`` call (the
+loop advances the five steps of a control cycle in one call for that batch): to the nearest
+trunk and object for the contact check, and per kind of object for the safety figures (the
+nearest static object the map does not have; every person, with the robot's speed toward them).
 
 Localisation is not part of the step: each caller advances it where it always has (the loop
 once per control cycle, the node after every physics step, for its map -> odom TF). Its error
@@ -17,12 +19,12 @@ draw of an episode.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import List, Optional, Sequence
 
 import numpy as np
 
-from .collision import step_clearances
+from .collision import approach_speeds, known_flags, step_clearance_table
 from .lidar import Lidar, Scan
 from .obstacles import MovingObstacle
 from .pose_history import PoseHistory
@@ -37,7 +39,12 @@ class PhysicsSteps:
     """What one ``Physics.step`` call did. Per step (S,): its end time, the robot's true pose,
     true speed and distance driven, the footprint's clearance [m] to the nearest trunk (inf
     when no trunk is within 2 m) and to the nearest other object (known or not, parked or
-    moving) with that object's id; and the revolutions completed, oldest first."""
+    moving) with that object's id; and the revolutions completed, oldest first.
+
+    For the safety figures: the clearance to the nearest static object the map does not have
+    (S,) (unknown world objects and parked obstacles; inf when there is none), to each person
+    (S, P) (the moving obstacles, named ``person_names``) and the robot's true speed toward each
+    person (S, P) [m/s] (``collision.approach_speeds``)."""
 
     times: np.ndarray
     poses: np.ndarray
@@ -47,6 +54,10 @@ class PhysicsSteps:
     other_clearance: np.ndarray
     nearest_other: List[str]
     scans: List[Scan]
+    static_clearance: Optional[np.ndarray] = None
+    person_clearance: Optional[np.ndarray] = None
+    person_approach: Optional[np.ndarray] = None
+    person_names: List[str] = field(default_factory=list)
 
     def first_contact(self) -> Optional[int]:
         """Index of the first step whose footprint touches a trunk or an object, or None."""
@@ -75,6 +86,7 @@ class Physics:
         n_trunks = len(world.trunks)
         self._obj_discs, self._obj_disc_ids = self._discs[n_trunks:], disc_ids[n_trunks:]
         self._boxes, self._box_ids = world.boxes()
+        self._disc_known, self._box_known = known_flags(world)
         window = None if window_s is None else int(math.ceil(window_s / self.dt)) + 1
         self.history = PoseHistory(capacity, window)        # true poses, for the ray casting
         self.odom_history = PoseHistory(capacity, window)   # wheel odometry, for the per-beam TF
@@ -110,7 +122,11 @@ class Physics:
                                                  self._boxes, self.obstacles))
                 self.next_scan += period
         times = t + dt * np.arange(1, n + 1)
-        ct, co, names = step_clearances(poses, times, self.world.trunks, self._obj_discs,
-                                        self._obj_disc_ids, self._boxes, self._box_ids,
-                                        self.obstacles, hl, hw)
-        return PhysicsSteps(times, poses, speeds, distances, ct, co, names, scans)
+        table = step_clearance_table(poses, times, self.world.trunks, self._obj_discs,
+                                     self._obj_disc_ids, self._boxes, self._box_ids, self.obstacles,
+                                     hl, hw, self._disc_known, self._box_known)
+        co, names = table.nearest()
+        return PhysicsSteps(times, poses, speeds, distances, table.trunk, co, names, scans,
+                            static_clearance=table.least("static"), person_clearance=table.person,
+                            person_approach=approach_speeds(poses, speeds, table.person_xy),
+                            person_names=[table.ids[i] for i in table.person_cols])
