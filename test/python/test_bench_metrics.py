@@ -109,7 +109,8 @@ def _series(n=101, dt=0.1):
 
 def test_episode_figures_known_answers():
     f = m.episode_figures_from_series(**_series())
-    assert set(f) == set(m.FIGURES)
+    assert set(f) == set(m.FIGURES) | set(m.SAFETY_KEYS)
+    assert f["safe_success_rate"] == 1.0 and f["floors_broken"] == [] and f["safety_cause"] is None
     assert f["success_rate"] == 1.0 and f["collision_rate"] == 0.0 and f["trunk_collisions"] == 0
     assert f["max_lateral_deviation_m"] == pytest.approx(0.02)
     assert f["mean_lateral_deviation_m"] == pytest.approx(0.02)

@@ -13,6 +13,11 @@ checked on hand-made series with known answers; :mod:`.sim_adapter` reads the si
   10 Hz, mean and max; angular velocity tracking error mean |w_cmd - w_actual|.
 - clearance: smallest distance of the footprint to a trunk surface over the episode.
 - success: goal reached within the tolerances and three times the nominal time, no collision.
+- safety (:func:`safety_figures`, from the simulator's per-physics-step series): least
+  clearance to a trunk, to a static object the map does not have, to a person while the robot
+  drives toward them faster than the scenario's approach speed (and, apart, at any time: a
+  person who walks into a standing robot), the time under each of the scenario's floors
+  (:class:`SafetyFloors`), and safe success: success with no floor broken, the headline.
 
 Summaries: a rate (success, collision) gets the Wilson score interval, every other figure the
 Student-t interval of its mean; figures that do not exist for an episode (time to goal of a failed
@@ -21,12 +26,17 @@ run) are ``None`` and left out of that figure's mean, never replaced by a number
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 from typing import Any, Dict, Iterable, List, Optional, Sequence
 
 import numpy as np
 from scipy import stats
 
 __all__ = [
+    "SafetyFloors",
+    "FLOOR_NAMES",
+    "SAFETY_KEYS",
+    "safety_figures",
     "FIGURES",
     "RATE_FIGURES",
     "WORST_FIGURES",
@@ -42,8 +52,32 @@ __all__ = [
     "summarize",
 ]
 
+@dataclass(frozen=True)
+class SafetyFloors:
+    """The distances [m] a run must keep to count as a safe success (docs/benchmark_definition.md,
+    the scenario's ``safety`` section): to a trunk, to a static object the map does not have,
+    and to a person while the robot drives toward them faster than ``approach_speed`` [m/s]."""
+
+    trunk_floor: float = 0.10
+    static_floor: float = 0.10
+    person_floor: float = 0.30
+    approach_speed: float = 0.05
+
+    def validate(self):
+        for n in ("trunk_floor", "static_floor", "person_floor", "approach_speed"):
+            v = getattr(self, n)
+            if not (isinstance(v, (int, float)) and math.isfinite(v) and v >= 0):
+                raise ValueError(f"SafetyFloors.{n} must be a finite number >= 0, got {v!r}")
+
+
+#: Per-episode keys beside the figures that say which floors broke (:func:`safety_figures`).
+SAFETY_KEYS = ("floors_broken", "first_breach_t", "safety_cause")
+#: Floor -> the word failure causes use for it (``floor:person``).
+FLOOR_NAMES = {"trunk_floor": "trunk", "static_floor": "static", "person_floor": "person"}
+
 #: Every per-episode figure in results.json, in report order.
 FIGURES = (
+    "safe_success_rate",
     "success_rate",
     "collision_rate",
     "trunk_collisions",
@@ -55,6 +89,14 @@ FIGURES = (
     "mean_tracking_error_m",
     "max_tracking_error_m",
     "mean_w_tracking_error_rad_s",
+    "min_trunk_clearance_m",
+    "min_static_clearance_m",
+    "min_person_clearance_approach_m",
+    "min_person_clearance_m",
+    "person_contact_while_stopped",
+    "time_under_trunk_floor_s",
+    "time_under_static_floor_s",
+    "time_under_person_floor_s",
     "min_clearance_m",
     "min_obstacle_clearance_m",
     "time_to_goal_s",
@@ -63,11 +105,14 @@ FIGURES = (
     "distance_m",
 )
 #: Figures that are 0/1 per episode and summarised as a rate with the Wilson interval.
-RATE_FIGURES = ("success_rate", "collision_rate")
-#: Figures whose worst episode is reported too (``<figure>_worst``: the max of a maximum, the
-#: min of a minimum); goals on them are judged on the worst episode.
+RATE_FIGURES = ("safe_success_rate", "success_rate", "collision_rate", "person_contact_while_stopped")
+#: Figures whose worst episode is reported too (``<figure>_worst``: the min of a minimum, the
+#: max of anything else); goals on them are judged on the worst episode.
 WORST_FIGURES = ("max_lateral_deviation_m", "max_tracking_error_m", "min_clearance_m",
-                 "min_obstacle_clearance_m")
+                 "min_obstacle_clearance_m", "min_trunk_clearance_m", "min_static_clearance_m",
+                 "min_person_clearance_approach_m", "min_person_clearance_m",
+                 "time_under_trunk_floor_s", "time_under_static_floor_s",
+                 "time_under_person_floor_s")
 #: Lateral deviation and tracking error are sampled at this rate (docs/benchmark_definition.md), Hz.
 SAMPLE_RATE_HZ = 10.0
 
@@ -166,11 +211,69 @@ def wilson_ci95(successes: int, n: int):
     return successes / n, [float(ci.low), float(ci.high)]
 
 
+def _least(a) -> Optional[float]:
+    v = _finite(a)
+    return float(v.min()) if v.size else None
+
+
+def safety_figures(*, step_t, trunk, static=None, person=None, approach=None,
+                   floors: Optional[SafetyFloors] = None, dt: Optional[float] = None) -> Dict[str, Any]:
+    """The safety figures of one episode from its per-physics-step series.
+
+    Args:
+        step_t: (S,) [s] step times, increasing.
+        trunk: (S,) [m] footprint clearance to the nearest trunk (inf: none near).
+        static: (S,) [m] to the nearest static object the map does not have (None: none).
+        person: (S, P) [m] to each person (None: no person).
+        approach: (S, P) [m/s] the robot's speed toward each person.
+        floors: the scenario's :class:`SafetyFloors` (None: the defaults).
+        dt: [s] the step length (None: the median step of ``step_t``).
+
+    Returns the figures ``min_trunk_clearance_m``, ``min_static_clearance_m``,
+    ``min_person_clearance_approach_m`` (over the steps where the robot's speed toward that
+    person exceeds ``floors.approach_speed``), ``min_person_clearance_m`` (every step),
+    ``person_contact_while_stopped`` (1 when a person touched the footprint while the robot was
+    not driving toward them), ``time_under_*_floor_s`` and, not figures, ``floors_broken`` (the
+    floors broken, in the order they were first broken) and ``safety_cause`` (``floor:<first>``,
+    or None).
+    """
+    floors = floors or SafetyFloors()
+    t = np.asarray(step_t, dtype=float).reshape(-1)
+    S = t.size
+    if dt is None:
+        dt = float(np.median(np.diff(t))) if S > 1 else 0.0
+    ct = np.asarray(trunk, dtype=float).reshape(S)
+    cs = np.full(S, np.inf) if static is None else np.asarray(static, dtype=float).reshape(S)
+    cp = np.zeros((S, 0)) if person is None else np.asarray(person, dtype=float).reshape(S, -1)
+    ap = np.zeros_like(cp) if approach is None else np.asarray(approach, dtype=float).reshape(cp.shape)
+    closing = ap > floors.approach_speed
+    cpa = np.where(closing, cp, np.inf).min(axis=1) if cp.shape[1] else np.full(S, np.inf)
+    under = {"trunk_floor": ct < floors.trunk_floor, "static_floor": cs < floors.static_floor,
+             "person_floor": cpa < floors.person_floor}
+    first = {n: int(np.flatnonzero(u)[0]) for n, u in under.items() if u.any()}
+    broken = sorted(first, key=lambda n: (first[n], list(FLOOR_NAMES).index(n)))
+    walked_in = bool(((cp <= 0.0) & ~closing).any())
+    return {
+        "min_trunk_clearance_m": _least(ct),
+        "min_static_clearance_m": _least(cs),
+        "min_person_clearance_approach_m": _least(cpa),
+        "min_person_clearance_m": _least(cp),
+        "person_contact_while_stopped": 1.0 if walked_in else 0.0,
+        "time_under_trunk_floor_s": float(under["trunk_floor"].sum() * dt),
+        "time_under_static_floor_s": float(under["static_floor"].sum() * dt),
+        "time_under_person_floor_s": float(under["person_floor"].sum() * dt),
+        "floors_broken": [FLOOR_NAMES[n] for n in broken],
+        "first_breach_t": float(t[first[broken[0]]]) if broken else None,
+        "safety_cause": f"floor:{FLOOR_NAMES[broken[0]]}" if broken else None,
+    }
+
+
 def episode_figures_from_series(*, t, lateral_distance, path_distance, w_cmd, w_actual, v_cmd,
                                 decision_ms, clearance, obstacle_clearance=None,
                                 distance_m: float, outcome: str,
                                 cause: str, time_to_goal_s: Optional[float], replans: int,
-                                success: bool) -> Dict[str, Any]:
+                                success: bool, safety: Optional[Dict[str, Any]] = None,
+                                floors: Optional[SafetyFloors] = None) -> Dict[str, Any]:
     """Every figure of :data:`FIGURES` for one episode, from its time series.
 
     Args:
@@ -185,15 +288,31 @@ def episode_figures_from_series(*, t, lateral_distance, path_distance, w_cmd, w_
         time_to_goal_s: simulated time to the goal, None when it was not reached.
         replans: global re-plans after the first plan.
         success: goal reached within tolerance and time limit without collision.
+        safety: the keyword arguments of :func:`safety_figures` but ``floors`` (the per-physics-
+            step series); None: only the trunk figures, from ``clearance``.
+        floors: the scenario's :class:`SafetyFloors` (None: the defaults).
+
+    Safe success (``safe_success_rate``) is success with no floor broken; besides the figures
+    the dict has ``floors_broken``, ``first_breach_t`` and ``safety_cause`` (see
+    :func:`safety_figures`).
     """
     max_lat, mean_lat = deviation_stats(t, lateral_distance)
     max_trk, mean_trk = deviation_stats(t, path_distance)
     dm, dp = decision_stats(decision_ms)
     w_err = _finite(np.abs(np.asarray(w_cmd, float) - np.asarray(w_actual, float)))
-    clear = _finite(clearance)
     oclear = _finite([] if obstacle_clearance is None else obstacle_clearance)
     collided = outcome == "collision" or cause.startswith("collision")
+    if safety is None:   # no per-step series: the cycle minima stand in for the steps
+        tt = np.asarray(t, dtype=float).reshape(-1)
+        safety = dict(step_t=tt, trunk=np.asarray(clearance, dtype=float).reshape(-1),
+                      static=None, person=None, approach=None)
+    safe = safety_figures(floors=floors, **safety)
+    if safety.get("static") is None:
+        safe["min_static_clearance_m"] = None
+    if safety.get("person") is None or np.asarray(safety["person"]).size == 0:
+        safe["min_person_clearance_m"] = safe["min_person_clearance_approach_m"] = None
     return {
+        "safe_success_rate": 1.0 if success and not safe["floors_broken"] else 0.0,
         "success_rate": 1.0 if success else 0.0,
         "collision_rate": 1.0 if collided else 0.0,
         "trunk_collisions": 1 if collided and "trunk" in cause else 0,
@@ -205,19 +324,41 @@ def episode_figures_from_series(*, t, lateral_distance, path_distance, w_cmd, w_
         "mean_tracking_error_m": mean_trk,
         "max_tracking_error_m": max_trk,
         "mean_w_tracking_error_rad_s": float(w_err.mean()) if w_err.size else None,
-        "min_clearance_m": float(clear.min()) if clear.size else None,
+        **{k: v for k, v in safe.items() if k in FIGURES},
+        "min_clearance_m": safe["min_trunk_clearance_m"],   # the former name, kept for old readers
         "min_obstacle_clearance_m": float(oclear.min()) if oclear.size else None,
         "time_to_goal_s": None if time_to_goal_s is None or not success else float(time_to_goal_s),
         "replans": int(replans),
         "stops": count_stops(t, v_cmd),
         "distance_m": float(distance_m),
+        "floors_broken": safe["floors_broken"],
+        "first_breach_t": safe["first_breach_t"],
+        "safety_cause": safe["safety_cause"],
     }
+
+
+def _safe_ok(e: Dict[str, Any]) -> bool:
+    """An episode's safe success (its plain success in documents from before the floors)."""
+    v = e.get("safe_success_rate")
+    return bool(e.get("success_rate") if v is None else v)
+
+
+def _failure_cause(e: Dict[str, Any]) -> str:
+    """A failure's cause: the simulator's, or the first floor broken for a run that arrived."""
+    if e.get("success_rate") and e.get("safety_cause"):
+        return str(e["safety_cause"])
+    return str(e.get("cause"))
 
 
 def summarize(episodes: Sequence[Dict[str, Any]]) -> Dict[str, Any]:
     """Summary of per-episode figure dicts: each figure's mean and ``<figure>_ci95`` [low, high],
     ``<figure>_n`` (episodes that have the figure), plus episode and failure counts, the
-    failure list (seed, outcome, cause) and the count of each failure cause."""
+    failure list (seed, outcome, cause) and the count of each failure cause.
+
+    A failure is an episode without safe success: a run that reached the goal but broke a floor
+    is one, with the cause ``floor:<trunk|static|person>`` (``unsafe_successes`` counts them);
+    a classified failure carries its class (``unavoidable:<floor>`` for an unavoidable one
+    whose floor the oracle named)."""
     out: Dict[str, Any] = {"episodes": len(episodes)}
     for name in FIGURES:
         values = [e.get(name) for e in episodes]
@@ -230,13 +371,19 @@ def summarize(episodes: Sequence[Dict[str, Any]]) -> Dict[str, Any]:
             out[name], out[f"{name}_ci95"], out[f"{name}_n"] = mean, ci, n
     for name in WORST_FIGURES:
         v = _finite([np.nan if e.get(name) is None else e[name] for e in episodes])
-        worst = (v.max() if name.startswith("max") else v.min()) if v.size else None
+        worst = (v.min() if name.startswith("min") else v.max()) if v.size else None
         out[f"{name}_worst"] = None if worst is None else float(worst)
     out["trunk_collisions_total"] = int(sum(e.get("trunk_collisions") or 0 for e in episodes))
-    failures: List[Dict[str, Any]] = [
-        {"seed": e.get("seed"), "outcome": e.get("outcome"), "cause": e.get("cause"),
-         **({"class": e["failure_class"]} if e.get("failure_class") else {})}
-        for e in episodes if not e.get("success_rate")]
+    out["unsafe_successes"] = int(sum(1 for e in episodes if e.get("success_rate") and not _safe_ok(e)))
+    failures: List[Dict[str, Any]] = []
+    for e in episodes:
+        if _safe_ok(e):
+            continue
+        f = {"seed": e.get("seed"), "outcome": e.get("outcome"), "cause": _failure_cause(e)}
+        if e.get("failure_class"):
+            floor = e.get("unavoidable_floor")
+            f["class"] = f"{e['failure_class']}:{floor}" if floor else e["failure_class"]
+        failures.append(f)
     out["failures"] = failures
     out["failed"] = len(failures)
     classes: Dict[str, int] = {}

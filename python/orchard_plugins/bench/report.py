@@ -3,10 +3,14 @@
 ``results.json`` is exactly ``{"scenario": NAME, "configs": {CONFIG: {"summary": {...},
 "episodes": [{...}, ...]}}}``, plus ``"partial": true`` when the run was interrupted: every figure of :data:`~.metrics.FIGURES` per episode (with its
 seed, outcome and cause) and, in the summary, each figure's mean with ``<figure>_ci95`` beside it
-(``None`` where no episode has the figure; JSON has no NaN).
+(``None`` where no episode has the figure; JSON has no NaN) and the scenario's ``safety_floors``.
+
+The headline is safe success (``safe_success_rate``: the goal reached in time with no safety
+floor broken); plain success is the second row of every table.
 """
 from __future__ import annotations
 
+import dataclasses
 import json
 import pathlib
 from typing import Any, Dict, List, Optional, Sequence
@@ -23,6 +27,7 @@ __all__ = ["FIGURE_LABELS", "build_results", "write_results", "write_report", "w
 
 #: Row label and unit of every figure in the tables.
 FIGURE_LABELS = {
+    "safe_success_rate": ("safe success (no floor broken)", "%"),
     "success_rate": ("success", "%"),
     "collision_rate": ("collisions", "%"),
     "trunk_collisions": ("trunk collisions per episode", ""),
@@ -34,7 +39,15 @@ FIGURE_LABELS = {
     "mean_tracking_error_m": ("mean tracking error", "m"),
     "max_tracking_error_m": ("max tracking error", "m"),
     "mean_w_tracking_error_rad_s": ("mean angular velocity tracking error", "rad/s"),
-    "min_clearance_m": ("min trunk clearance", "m"),
+    "min_trunk_clearance_m": ("min trunk clearance", "m"),
+    "min_static_clearance_m": ("min clearance to unmapped static objects", "m"),
+    "min_person_clearance_approach_m": ("min person clearance while approaching", "m"),
+    "min_person_clearance_m": ("min person clearance (any time)", "m"),
+    "person_contact_while_stopped": ("person walked into the robot", "%"),
+    "time_under_trunk_floor_s": ("time under the trunk floor", "s"),
+    "time_under_static_floor_s": ("time under the static-object floor", "s"),
+    "time_under_person_floor_s": ("time under the person floor", "s"),
+    "min_clearance_m": ("min trunk clearance (former name)", "m"),
     "min_obstacle_clearance_m": ("min obstacle clearance", "m"),
     "time_to_goal_s": ("time to goal (successes)", "s"),
     "replans": ("re-plans", ""),
@@ -46,9 +59,13 @@ FIGURE_LABELS = {
 def build_results(bench: BenchResult) -> Dict[str, Any]:
     """The results.json document of a run."""
     configs = {}
+    floors = getattr(bench.scenario, "safety", None)
     for name, episodes in bench.results.items():
         eps = [dict(r.figures) for r in episodes]
-        configs[name] = {"summary": summarize(eps), "episodes": eps}
+        summary = summarize(eps)
+        if floors is not None:
+            summary["safety_floors"] = dataclasses.asdict(floors)
+        configs[name] = {"summary": summary, "episodes": eps}
     doc = {"scenario": bench.scenario.name, "configs": configs}
     if bench.partial:  # interrupted: some episodes missing (an uninterrupted run has no key)
         doc["partial"] = True
@@ -84,9 +101,16 @@ def _cell(summary: Dict[str, Any], name: str) -> str:
     return f"{_fmt(name, mean)} [{_fmt(name, ci[0])}, {_fmt(name, ci[1])}]{count}"
 
 
+#: Always the first two rows: the headline and plain success beside it.
+HEADLINE = ("safe_success_rate", "success_rate")
+#: Not a row of the tables: the former name of min_trunk_clearance_m (kept in results.json).
+HIDDEN = ("min_clearance_m",)
+
+
 def _order(figures: Sequence[str]) -> List[str]:
-    main = [f for f in figures if f in FIGURES]
-    return main + [f for f in FIGURES if f not in main]
+    main = [f for f in figures if f in FIGURES and f not in HEADLINE]
+    return list(HEADLINE) + main + [f for f in FIGURES if f not in main and f not in HEADLINE
+                                    and f not in HIDDEN]
 
 
 def _change(name: str, base: Dict[str, Any], other: Dict[str, Any]) -> str:
@@ -112,7 +136,7 @@ def table_rows(doc: Dict[str, Any], figures: Sequence[str] = ()) -> List[List[st
         header.append(f"{other} vs traditional")
     rows = [header]
     sums = {n: doc["configs"][n]["summary"] for n in names}
-    main = set(figures)
+    main = set(figures) | {HEADLINE[0]}
     for fig in _order(figures):
         label, unit = FIGURE_LABELS[fig]
         if fig in RATE_FIGURES:
@@ -261,16 +285,29 @@ def write_report(bench: BenchResult, doc: Dict[str, Any], path, *, command: str 
              f"{_timing(bench)}"]
     if command:
         lines.append(f"- command: `{command}`")
+    fl = getattr(sc, "safety", None)
+    if fl is not None:
+        lines.append(f"- safety floors: trunk {fl.trunk_floor:g} m, unmapped static object "
+                     f"{fl.static_floor:g} m, person {fl.person_floor:g} m while the robot drives "
+                     f"toward them faster than {fl.approach_speed:g} m/s")
     lines += ["", "Mean [95% interval] per configuration: Wilson interval for rates, Student-t "
-                  "for the other figures; the scenario's main figures are in bold; time to goal "
-                  "over successful episodes only.", "", _markdown(table_rows(doc, sc.figures)), ""]
+                  "for the other figures; the headline is safe success (the goal reached in time "
+                  "with no safety floor broken), plain success beside it; the scenario's main "
+                  "figures are in bold; time to goal over successful episodes only.", "",
+              _markdown(table_rows(doc, sc.figures)), ""]
     for name, cfg in doc["configs"].items():
         s = cfg["summary"]
         lines.append(f"- {name}: worst episode: max lateral deviation "
                      f"{_fmt('x', s.get('max_lateral_deviation_m_worst'))} m, min trunk "
-                     f"clearance {_fmt('x', s.get('min_clearance_m_worst'))} m, min obstacle "
+                     f"clearance {_fmt('x', s.get('min_trunk_clearance_m_worst'))} m, min "
+                     f"unmapped static object clearance "
+                     f"{_fmt('x', s.get('min_static_clearance_m_worst'))} m, min person "
+                     f"clearance while approaching "
+                     f"{_fmt('x', s.get('min_person_clearance_approach_m_worst'))} m (any time "
+                     f"{_fmt('x', s.get('min_person_clearance_m_worst'))} m), min obstacle "
                      f"clearance {_fmt('x', s.get('min_obstacle_clearance_m_worst'))} m; trunk "
-                     f"collisions in all episodes: {s.get('trunk_collisions_total')}")
+                     f"collisions in all episodes: {s.get('trunk_collisions_total')}; arrived "
+                     f"but broke a floor: {s.get('unsafe_successes', 0)}")
     if goals:
         lines += ["", goals_markdown(doc, goals)]
     lines += ["", "## Failed episodes", "", failures_markdown(doc), ""]
@@ -303,9 +340,10 @@ def _classes_section(doc: Dict[str, Any], failure_plots: Sequence[str]) -> List[
     text = classes_markdown(doc)
     if not text:
         return []
-    out = ["## Failure classes", "", "unavoidable: the clairvoyant oracle found no way; "
-           "perception: the ground-truth twin succeeded on the seed; planner: the rest "
-           "(docs/benchmarks.md).", "", text, ""]
+    out = ["## Failure classes", "", "A failure is a run without safe success (a run that "
+           "arrived but broke a floor is one). unavoidable: the clairvoyant oracle found no safe "
+           "way (the floor that made it so beside it); perception: the ground-truth twin "
+           "succeeded safely on the seed; planner: the rest (docs/benchmarks.md).", "", text, ""]
     if failure_plots:
         out += [f"![{p}]({p})" for p in failure_plots] + [""]
     return out

@@ -165,6 +165,13 @@ class Scenario:
     configs: Dict[str, PlannerConfig]
     figures: Tuple[str, ...] = field(default=())
     goals: Dict[str, str] = field(default_factory=dict)
+    safety: Any = None   #: the SafetyFloors a run must keep for a safe success (None: defaults)
+
+    def __post_init__(self):
+        if self.safety is None:
+            from .metrics import SafetyFloors
+
+            object.__setattr__(self, "safety", SafetyFloors())
 
     def seeds(self, episodes: Optional[int] = None) -> List[int]:
         """The seed list ``seed .. seed + episodes - 1`` (the same for every configuration)."""
@@ -257,6 +264,19 @@ def _check_values(sec: Section, keys) -> None:
             sec.fail(key, f"expected a finite number, got {value!r}")
 
 
+def _parse_safety(sec: Section):
+    """The ``safety`` section: the floors [m] of a safe success and the approach speed [m/s]
+    above which a person's floor applies (defaults: metrics.SafetyFloors)."""
+    from .metrics import SafetyFloors
+
+    d = SafetyFloors()
+    floors = SafetyFloors(**{n: sec.number(n, getattr(d, n), minimum=0.0)
+                             for n in ("trunk_floor", "static_floor", "person_floor",
+                                       "approach_speed")})
+    sec.finish()
+    return floors
+
+
 def parse_scenario(data: Any, source: str = "<scenario>", *, geometry: bool = True) -> Scenario:
     """Check a scenario mapping (as read from YAML) and build a :class:`Scenario`.
 
@@ -330,6 +350,7 @@ def parse_scenario(data: Any, source: str = "<scenario>", *, geometry: bool = Tr
     for i, fig in enumerate(raw_fig):
         if fig not in FIGURES:
             top.fail(f"figures[{i}]", f"unknown figure {fig!r} (known: {', '.join(FIGURES)})")
+    safety = _parse_safety(top.section("safety", {}))
     goals = top.mapping("goals", {})
     for fig, text in goals.items():
         if fig not in FIGURES and fig not in GOAL_ONLY_FIGURES:
@@ -343,7 +364,7 @@ def parse_scenario(data: Any, source: str = "<scenario>", *, geometry: bool = Tr
                         time_limit_factor, goal_xy, goal_yaw, sections["world"],
                         sections["robot"], sections["sensor"], sections["costmap"],
                         sections["sim"], route, reference, tuple(obstacles), configs,
-                        tuple(raw_fig), goals)
+                        tuple(raw_fig), goals, safety)
     if geometry:
         check_geometry(scenario, **sim_adapter.world_geometry(scenario))
     return scenario

@@ -12,7 +12,8 @@ from typing import Any, Dict, List, Optional, Tuple
 import numpy as np
 
 __all__ = ["section_targets", "check_planner_config", "obstacle_kinds", "world_geometry", "episode_config", "run_one",
-           "error_figures", "reference_polyline", "config_of", "episode_log"]
+           "error_figures", "reference_polyline", "config_of", "episode_log", "figures_from_log",
+           "safety_series"]
 
 
 def _sim():
@@ -98,8 +99,9 @@ def error_figures(cause: str) -> Dict[str, Any]:
     from .metrics import FIGURES
 
     figs: Dict[str, Any] = {name: None for name in FIGURES}
-    figs.update(success_rate=0.0, collision_rate=0.0, trunk_collisions=0, replans=0, stops=0,
-                outcome="error", cause=cause)
+    figs.update(safe_success_rate=0.0, success_rate=0.0, collision_rate=0.0, trunk_collisions=0,
+                replans=0, stops=0, outcome="error", cause=cause, floors_broken=[],
+                first_breach_t=None, safety_cause=None)
     return figs
 
 
@@ -121,8 +123,18 @@ def episode_config(scenario):
     return sim.EpisodeConfig.from_dict(d)
 
 
-def figures_from_log(log) -> Dict[str, Any]:
-    """Every figure of one EpisodeLog, plus its outcome and cause."""
+def safety_series(log) -> Optional[Dict[str, Any]]:
+    """The per-physics-step series of an EpisodeLog as :func:`~.metrics.safety_figures` takes
+    them (None for a log without them)."""
+    if getattr(log, "step_t", None) is None:
+        return None
+    return dict(step_t=log.step_t, trunk=log.step_trunk_clearance, static=log.step_static_clearance,
+                person=log.step_person_clearance, approach=log.step_person_approach)
+
+
+def figures_from_log(log, floors=None) -> Dict[str, Any]:
+    """Every figure of one EpisodeLog, plus its outcome and cause; ``floors``: the scenario's
+    SafetyFloors (None: the defaults)."""
     from .metrics import episode_figures_from_series
 
     ttg = float(log.time_to_goal)
@@ -133,7 +145,7 @@ def figures_from_log(log) -> Dict[str, Any]:
         obstacle_clearance=log.min_obstacle_clearance, distance_m=float(log.distance),
         outcome=str(log.outcome), cause=str(log.cause),
         time_to_goal_s=ttg if np.isfinite(ttg) else None, replans=int(log.replans),
-        success=log.outcome == "success")
+        success=log.outcome == "success", safety=safety_series(log), floors=floors)
     figs["outcome"] = str(log.outcome)
     figs["cause"] = str(log.cause)
     return figs
@@ -197,7 +209,7 @@ def run_one(scenario, config: str, seed: int, *, bag_path: Optional[str] = None,
     episode is then recorded).
     """
     _, log = episode_log(scenario, config, seed, record=bag_path is not None, planners=planners)
-    figures = figures_from_log(log)
+    figures = figures_from_log(log, getattr(scenario, "safety", None))
     bag = None
     if bag_path is not None:
         import pathlib

@@ -105,7 +105,8 @@ def combined_summary(summaries: Sequence[Tuple[Dict[str, Any], float, float]]) -
     collision rate, mean max lateral deviation, time to goal over nominal time (successes), and
     the trunk collisions of every episode (any one is a failure of the suite)."""
     out: Dict[str, Any] = {}
-    keys = {"success_rate": "success_rate", "collision_rate": "collision_rate",
+    keys = {"safe_success_rate": "safe_success_rate", "success_rate": "success_rate",
+            "collision_rate": "collision_rate",
             "max_lateral_deviation_m": "max_lateral_deviation_m",
             "time_to_goal_ratio": "time_to_goal_s"}
     for fig, src in keys.items():

@@ -165,11 +165,30 @@ def candidate_config(base: PlannerConfig, name: str, params: Dict[str, Any]) -> 
     return PlannerConfig(name, base.preset, planners)
 
 
+def candidate_problem(suite: Suite, spec: SweepSpec, params: Dict[str, Any]) -> Optional[str]:
+    """Why the planners refuse the candidate's parameters (on the base configuration of any
+    suite scenario), or None. The planners judge (``sim_adapter.check_planner_config`` builds
+    them as an episode would, so the core's own parameter validation answers), so the sweep
+    never spends episodes on a candidate every episode of which would end in that error."""
+    from . import sim_adapter
+
+    for e in suite.entries:
+        cfg = candidate_config(e.scenario.configs[spec.base], "check", params)
+        problem = sim_adapter.check_planner_config(cfg.planner_params())
+        if problem is not None:
+            return f"{problem[0]}: {problem[1].strip().rstrip(';')}"
+    return None
+
+
+#: draws per wanted candidate before a random or TPE search gives up on finding valid ones
+MAX_DRAWS_PER_CANDIDATE = 20
+
+
 def score_of(c: Dict[str, Any]) -> float:
     """The scalar the model-based search maximises (see the module docstring)."""
     if c.get("trunk_collisions_total"):
         return -1.0
-    s = c.get("success_rate") or 0.0
+    s = (c.get("success_rate") if c.get("safe_success_rate") is None else c["safe_success_rate"]) or 0.0
     d = c.get("max_lateral_deviation_m")
     r = c.get("time_to_goal_ratio")
     return float(s - 0.1 * min(1.0 if d is None else d, 1.0)
@@ -177,11 +196,14 @@ def score_of(c: Dict[str, Any]) -> float:
 
 
 def rank_key(c: Dict[str, Any]):
-    """Sort key: allowed first, then success (high), max lateral deviation, time (low)."""
+    """Sort key: allowed first, then safe success (high; plain success for figures from before
+    the safety floors), plain success, max lateral deviation, time (low)."""
     inf = float("inf")
     d, r = c.get("max_lateral_deviation_m"), c.get("time_to_goal_ratio")
-    return (bool(c.get("trunk_collisions_total")), -(c.get("success_rate") or 0.0),
-            inf if d is None else d, inf if r is None else r)
+    safe = c.get("safe_success_rate")
+    return (bool(c.get("trunk_collisions_total")),
+            -((c.get("success_rate") if safe is None else safe) or 0.0),
+            -(c.get("success_rate") or 0.0), inf if d is None else d, inf if r is None else r)
 
 
 def pareto_front(rows: Sequence[Dict[str, Any]]) -> List[int]:
@@ -259,7 +281,7 @@ class _Evaluator:
         for e, sc, seeds in parts:
             eps = [r.figures for t, r in zip(tasks, results) if t.scenario is sc]
             s = summarize(eps)
-            per[sc.name] = {k: s.get(k) for k in ("episodes", "success_rate", "collision_rate",
+            per[sc.name] = {k: s.get(k) for k in ("episodes", "safe_success_rate", "success_rate", "collision_rate",
                                                   "max_lateral_deviation_m", "time_to_goal_s",
                                                   "trunk_collisions_total", "failed")}
             summaries.append((s, e.weight, sc.nominal_time()))
@@ -284,7 +306,22 @@ def run_sweep(suite: Suite, spec: SweepSpec, *, engine, store, out_dir, progress
                disable=not progress, dynamic_ncols=True)
     ev = _Evaluator(suite, spec, engine, store, bar, episodes, planners)
     rows: List[Dict[str, Any]] = []
+    rejected: List[Dict[str, Any]] = []
     best = [None]
+
+    def valid(params) -> bool:
+        """False (and the candidate reported as rejected) if the planners refuse it."""
+        problem = candidate_problem(suite, spec, params)
+        if problem is not None:
+            name = candidate_name(params)
+            if all(r["name"] != name for r in rejected):
+                rejected.append({"name": name, "params": params, "reason": problem})
+        return problem is None
+
+    def out_of_draws(drawn):
+        raise ValueError(f"{suite.source}: sweep.params: {drawn} candidate(s) drawn, "
+                         f"{len(rejected)} refused by the planner, not one valid left to run "
+                         f"(first: {rejected[0]['reason'] if rejected else '-'})")
 
     def record(row):
         rows.append(row)
@@ -302,11 +339,20 @@ def run_sweep(suite: Suite, spec: SweepSpec, *, engine, store, out_dir, progress
                 sampler = optuna.samplers.TPESampler(seed=spec.sampler_seed,
                                                      n_startup_trials=max(2, min(5, n // 2)))
                 study = optuna.create_study(direction="maximize", sampler=sampler)
+            draws = 0
             for _ in range(n):
-                with warnings.catch_warnings():
-                    warnings.simplefilter("ignore")
-                    trial = study.ask()
-                    params = {p.key: p.suggest(trial) for p in spec.params}
+                while True:
+                    if draws >= MAX_DRAWS_PER_CANDIDATE * n:
+                        out_of_draws(draws)
+                    draws += 1
+                    with warnings.catch_warnings():
+                        warnings.simplefilter("ignore")
+                        trial = study.ask()
+                        params = {p.key: p.suggest(trial) for p in spec.params}
+                        if valid(params):
+                            break
+                        # below a forbidden candidate's -1: the model learns to avoid it
+                        study.tell(trial, -2.0)
                 row = ev.evaluate(candidate_name(params), params)
                 if row is None:
                     break
@@ -314,10 +360,19 @@ def run_sweep(suite: Suite, spec: SweepSpec, *, engine, store, out_dir, progress
                 record(row)
         else:
             if grid is not None:
-                cands = grid[:n]
-            else:
+                cands = [c for c in grid if valid(c)][:n]
+                if not cands:
+                    out_of_draws(len(grid))
+            else:                       # a refused draw is replaced by the next one
                 rng = np.random.default_rng(spec.sampler_seed)
-                cands = [{p.key: p.draw(rng) for p in spec.params} for _ in range(n)]
+                cands, draws = [], 0
+                while len(cands) < n:
+                    if draws >= MAX_DRAWS_PER_CANDIDATE * n:
+                        out_of_draws(draws)
+                    draws += 1
+                    params = {p.key: p.draw(rng) for p in spec.params}
+                    if valid(params):
+                        cands.append(params)
             for params in cands:
                 row = ev.evaluate(candidate_name(params), params)
                 if row is None:
@@ -344,7 +399,8 @@ def run_sweep(suite: Suite, spec: SweepSpec, *, engine, store, out_dir, progress
                     holdout.append(base)
     finally:
         bar.close()
-    doc = write_outputs(suite, spec, rows, holdout, out_dir, ev.interrupted, command, episodes)
+    doc = write_outputs(suite, spec, rows, holdout, out_dir, ev.interrupted, command, episodes,
+                        rejected=rejected)
     return doc, ev.interrupted
 
 
@@ -361,7 +417,8 @@ def _row_md(rank, r, keys):
             f"{c['trunk_collisions_total']} | {vals} |")
 
 
-def write_outputs(suite, spec, rows, holdout, out_dir, interrupted, command, episodes=None):
+def write_outputs(suite, spec, rows, holdout, out_dir, interrupted, command, episodes=None,
+                  rejected=()):
     keys = [p.key for p in spec.params]
     head = ("| rank | candidate | score | success % | max lateral deviation m | time to goal / "
             "nominal | trunk collisions | " + " | ".join(keys) + " |")
@@ -397,6 +454,16 @@ def write_outputs(suite, spec, rows, holdout, out_dir, interrupted, command, epi
             lines += ["", f"Winner `{winner['name']}` vs the shipped defaults (`{spec.base}`) on "
                           f"the hold-out seeds: "
                           f"{'better' if better else 'NOT better (keep the defaults)'}."]
+    if rejected:
+        lines += ["", "## Rejected by the planner (no episode run)", "",
+                  f"{len(rejected)} candidate(s) drawn with parameters the planner refuses; "
+                  f"{'skipped' if spec.method == 'grid' else 'each replaced by a new draw'}.",
+                  "", "| candidate | " + " | ".join(keys) + " | reason |",
+                  "|" + "---|" * (2 + len(keys))]
+        lines += ["| " + r["name"] + " | " + " | ".join(
+            f"{r['params'].get(k):.4g}" if isinstance(r["params"].get(k), float)
+            else str(r["params"].get(k, "")) for k in keys) + " | "
+            + r["reason"].replace("|", "/") + " |" for r in rejected]
     lines += ["", "![Pareto front](pareto.png)"]
     lines = [x for x in lines if x is not None]
     (out_dir / "ranking.md").write_text("\n".join(lines) + "\n")
@@ -417,7 +484,7 @@ def write_outputs(suite, spec, rows, holdout, out_dir, interrupted, command, epi
     from .store import clean
 
     doc = clean({"suite": suite.name, "method": spec.method, "objective": "see ranking.md",
-                 "candidates": ranked, "holdout": holdout,
+                 "candidates": ranked, "rejected": list(rejected), "holdout": holdout,
                  "winner": None if winner is None else winner["name"], "overlays": written})
     if interrupted:
         doc["partial"] = True
