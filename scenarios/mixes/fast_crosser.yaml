@@ -1,8 +1,7 @@
-# Beyond the shipped cut-in (docs/benchmarks.md, "Session 10"): S3's world and route, one crosser
-# at 0.3 m/s (S3's walks at 0.2) from the left row, released when the robot is 3 s from its gap.
-# Not one of the benchmark definition's scenarios: a mix the planners are also run on. Measured
-# at the session-10 head: improved 87.5 %, improved_gt 100 % (every failure class perception);
-# at the session-11 head (bae6204): improved 97.5 %.
+# Beyond the shipped cut-in: S3's world and route, one crosser at 0.3 m/s (S3's walks at 0.2)
+# from the left row, released when the robot is 3 s from its gap. Not one of the benchmark
+# definition's scenarios: a mix the planners are also run on. Its figures are in the table of
+# docs/benchmarks.md, "Current figures" (docs/results/summary.json).
 name: fast_crosser
 description: one crosser at 0.3 m/s from the left row, released 3 s before the robot reaches their gap
 episodes: 40

@@ -1,8 +1,7 @@
-# Beyond the shipped head-on (docs/benchmarks.md, "Session 11"): S4's world and route, a walker
-# toward the robot who walks 1-3 s at 0.3-0.5 m/s, stands 2-6 s, and walks on, within 0.3 m of the
-# centre line, never yielding (issue 11's "stop-and-go people"). Not one of the benchmark
-# definition's scenarios: a mix the planners are also run on. Measured at the session-11 head on
-# seeds 98000-98099: improved 94 of 100 (session 10's planners 93).
+# Beyond the shipped head-on: S4's world and route, a walker toward the robot who walks 1-3 s at
+# 0.3-0.5 m/s, stands 2-6 s, and walks on, within 0.3 m of the centre line, never yielding. Not
+# one of the benchmark definition's scenarios: a mix the planners are also run on. Its figures
+# are in the table of docs/benchmarks.md, "Current figures" (docs/results/summary.json).
 name: stop_and_go
 description: a stop-and-go walker toward the robot
 episodes: 100

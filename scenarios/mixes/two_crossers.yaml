@@ -1,8 +1,7 @@
-# Beyond the shipped cut-in (docs/benchmarks.md, "Session 10"): S3's world and route, two
-# crossers at 0.3 m/s from opposite rows (issue 11's "two movers from opposite sides within a few
-# seconds"), each released when the robot is 3 s from its gap. Not one of the benchmark
-# definition's scenarios. Measured at the session-10 head: improved 77.5 %, improved_gt 100 %;
-# at the session-11 head (bae6204): improved 95.0 %.
+# Beyond the shipped cut-in: S3's world and route, two crossers at 0.3 m/s from opposite rows,
+# each released when the robot is 3 s from its gap. Not one of the benchmark definition's
+# scenarios: a mix the planners are also run on. Its figures are in the table of
+# docs/benchmarks.md, "Current figures" (docs/results/summary.json).
 name: two_crossers
 description: two crossers from opposite rows, 3 m apart along the alley, both released 3 s before the robot reaches their gap
 episodes: 40

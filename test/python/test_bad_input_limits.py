@@ -1,5 +1,6 @@
-"""Issue 13, items 8 and 9: upper bounds on every size and rate a user can type, and one-line
-errors (naming the option, file or parameter) where a traceback or a pybind11 dump came out."""
+"""Upper bounds on every size and rate a user can type, checked before anything is allocated (a
+huge map or rate must not exhaust memory or hang the run), and one-line errors (naming the
+option, file or parameter) where a traceback or a pybind11 dump came out."""
 import copy
 import pathlib
 

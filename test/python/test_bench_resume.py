@@ -1,4 +1,4 @@
-"""Nothing lost (issue 13, items 5-7): episodes on disk as they finish, Ctrl-C writes a partial
+"""Nothing lost when a long run is interrupted or killed: episodes on disk as they finish, Ctrl-C writes a partial
 report, --resume runs only the missing episodes and gives the results.json of an uninterrupted
 run; a bad --out or scenario name is refused before the first episode."""
 import json

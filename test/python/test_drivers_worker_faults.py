@@ -1,4 +1,5 @@
-"""Driver worker threads under faults (issue 13): a failing callback or cycle is logged, counted
+"""Driver worker threads under faults (a robot must not lose its base or lidar to one bad
+callback): a failing callback or cycle is logged, counted
 and survived; a worker that dies anyway sends zero speed and shows as an error in the driver's
 status and the nodes' diagnostics. Against the pty emulators, end to end through pyserial."""
 import logging

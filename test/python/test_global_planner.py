@@ -303,7 +303,7 @@ def test_goal_inside_obstacle_within_tolerance_is_moved(small):
 
 @pytest.mark.parametrize("tol", [10.0, 1.08e8, 1e300])
 def test_huge_goal_tolerance_is_a_large_finite_one(tol):
-    # At 0.05 m, ceil(1.08e8 / 0.05) overflowed the int search radius (issue 13): goal_occupied
+    # At 0.05 m, ceil(1.08e8 / 0.05) overflowed the int search radius: goal_occupied
     # instead of the adjusted goal a 10 m tolerance gives.
     costs = np.zeros((40, 40), np.uint8)
     costs[20, 20] = 254

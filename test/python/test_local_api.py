@@ -183,8 +183,9 @@ def test_accepts_the_global_planners_costmap():
     dict(vx=math.nan), dict(vy=math.inf), dict(radius=math.nan), dict(radius=math.inf),
     dict(radius=-0.3)])
 def test_malformed_obstacle_in_the_way_is_taken_as_a_static_disc_and_reported(bad):
-    # Issue 13: a finite position with a NaN / infinite velocity or a bad radius used to be
-    # dropped silently; now it is a static disc of the largest plausible radius (0.8 m).
+    # A finite position with a NaN / infinite velocity or a bad radius is something there that
+    # could not be measured: dropped silently, it would be driven into, so it is taken as a
+    # static disc of the largest plausible radius (0.8 m).
     dwa = dict(use_lateral_braking=False)
     grid, path = free_grid(), straight_path()
     fields = dict(x=1.7, y=0.0, vx=0.0, vy=0.0, radius=0.2)

@@ -1,8 +1,8 @@
 """The closed loop with people who move in ways a single crosser does not: one who steps into the
 lane and stands there, one who walks down the alley toward the robot in stretches with pauses,
 and two crossers from opposite tree rows a few seconds apart. Each test drives six seeds and
-asks for the rate the project reaches today with margin below it (docs/benchmarks.md, "Session
-9", has the rates over more seeds and what the failures are); every episode must be free of
+asks for the rate the project reaches today with margin below it (scenarios/mixes/ runs such
+people over more seeds: docs/benchmarks.md, "Current figures" and "Known limits"); every episode must be free of
 trunk collisions and re-plan storms, and the ones that succeed must show the behaviour."""
 import numpy as np
 

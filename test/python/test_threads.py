@@ -1,4 +1,5 @@
-"""Core objects shared between Python threads (issue 13): the bindings release the GIL, so every
+"""Core objects shared between Python threads (a ROS node calls one planner from several
+callback threads): the bindings release the GIL, so every
 call on one object runs under that object's own lock. Concurrent calls must neither crash nor
 give other answers than the same calls made one after the other; separate objects still run
 in parallel (no global lock; the speed-up is measured by scripts, not asserted here)."""
