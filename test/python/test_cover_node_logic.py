@@ -317,7 +317,7 @@ def test_a_damaged_progress_file_is_logged_and_in_the_diagnostics(route_file, tm
 def test_a_power_cut_during_the_nodes_passes_leaves_a_record_that_resumes(tmp_path):
     """50 times: the node (its job loop, on a robot that drives each goal at once) resumes the
     detoured job from the progress file and is SIGKILLed after a random delay, during a pass,
-    a write or the patch. The record left is never damaged, never loses a pass it had, and the
+    a write or the patch. The record left is never damaged and never loses a pass it had; the
     job, resumed cut after cut, ends with every pass done and the missed span patched."""
     import os
     import signal
@@ -358,4 +358,7 @@ def test_a_power_cut_during_the_nodes_passes_leaves_a_record_that_resumes(tmp_pa
             before = []
         else:
             cut_mid_job += 1
-    assert finished >= 2 and cut_mid_job >= 10, (finished, cut_mid_job)
+    assert cut_mid_job >= 10, (finished, cut_mid_job)           # the cuts fell inside the job
+    node = _node(route, f, _DrivingClient(client.pose, client.detour))     # the last one, uncut
+    assert not node.progress.damaged and node.run() == 0
+    assert sorted(node.progress.done) == list(range(n)) and node.progress.patch_report["still_missed"] == []
