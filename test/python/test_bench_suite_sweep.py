@@ -209,3 +209,46 @@ def test_shipped_sweep_suite_loads():
     spec = sw.parse_sweep(suite.sweep, suite.source)
     sw.check_spec(suite, spec, None)
     assert [e.scenario.name for e in suite.entries] == ["s3_lateral_cut_in", "s4_head_on"]
+
+
+def threat_sweep(method, **extra):
+    """threat_warn_on above threat_stop_on is refused by the planner: (0.7, 0.45) of the grid,
+    and about one draw in seven of the ranges."""
+    values = method == "grid"
+    spec = {"method": method, "candidates": 3, "holdout_seed": 500, "holdout_episodes": 1,
+            "top": 1, "sampler_seed": 5, "params": {
+                "ImprovedDWAPlanner.threat_warn_on": ({"values": [0.2, 0.7]} if values else
+                                                      {"low": 0.2, "high": 0.7}),
+                "ImprovedDWAPlanner.threat_stop_on": ({"values": [0.45, 0.9]} if values else
+                                                      {"low": 0.45, "high": 0.9})}}
+    spec.update(extra)
+    return spec
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("method, candidates", [("grid", 4), ("random", 8), ("tpe", 6)])
+def test_candidates_the_planner_rejects_never_run_and_are_reported(tmp_path, method, candidates):
+    suite = load_suite(write_suite(tmp_path, threat_sweep(method, candidates=candidates),
+                                   episodes=(1, 1)))
+    spec = sw.parse_sweep(suite.sweep, suite.source)
+    out = tmp_path / "o"
+    out.mkdir()
+    with LocalEngine(1) as engine, EpisodeStore(out) as store:
+        doc, cut = sw.run_sweep(suite, spec, engine=engine, store=store, out_dir=out,
+                                progress=False, planners=make_planners)
+    assert not cut
+    key_w, key_s = "ImprovedDWAPlanner.threat_warn_on", "ImprovedDWAPlanner.threat_stop_on"
+    assert doc["rejected"], "no candidate was rejected: the test does not test anything"
+    for r in doc["rejected"]:
+        assert r["params"][key_w] > r["params"][key_s]
+        assert "invalid DWA parameters" in r["reason"] and "ImprovedDWAPlanner" in r["reason"]
+    ran = {json.loads(x)["config"] for x in (out / "episodes.jsonl").read_text().splitlines()}
+    assert not ran & {r["name"] for r in doc["rejected"]}
+    assert all(c["params"][key_w] <= c["params"][key_s] for c in doc["candidates"])
+    assert not any("error" in str(c["combined"].get("failure_classes", "")) for c in doc["candidates"])
+    # the budget goes to valid candidates: the grid's 3 valid points, the others redrawn
+    assert len(doc["candidates"]) == (3 if method == "grid" else candidates)
+    md = (out / "ranking.md").read_text()
+    assert "## Rejected by the planner" in md
+    assert all(r["name"] in md for r in doc["rejected"])
+
