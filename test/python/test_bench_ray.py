@@ -60,5 +60,77 @@ def test_ray_address_that_does_not_answer_is_a_one_line_error(tmp_path):
                         "--quiet", "--ray", "127.0.0.1:1", "--out", str(tmp_path / "o")],
                        env=env, capture_output=True, text=True, timeout=120)
     assert r.returncode == 2, r.stderr
-    assert r.stderr.strip().splitlines()[-1].startswith("orchard-nav: --ray 127.0.0.1:1: cannot")
+    assert r.stderr.strip().splitlines()[-1].startswith(
+        "orchard-nav: --ray 127.0.0.1:1: nothing listening at 127.0.0.1:1")
     assert not (tmp_path / "o" / "episodes.jsonl").exists()
+
+
+def bench_on_ray(tmp_path, address, **kw):
+    path = write_short(tmp_path, episodes=1)
+    env = dict(os.environ, RAY_USAGE_STATS_ENABLED="0", RAY_AUTH_TOKEN="0123456789abcdef" * 4)
+    return subprocess.Popen([sys.executable, "-m", "orchard_plugins.cli", "bench", str(path),
+                             "--quiet", "--ray", address, "--out", str(tmp_path / "o")],
+                            env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            **kw)
+
+
+def test_nothing_listening_with_an_auth_token_set_is_refused_at_once(tmp_path):
+    """With a token Ray's own connect retries for minutes; the probe of the GCS port fails
+    first (the bound is the subprocess timeout, far below Ray's retry loop)."""
+    proc = bench_on_ray(tmp_path, "127.0.0.1:1")
+    try:
+        out, err = proc.communicate(timeout=60)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.communicate()
+    assert proc.returncode == 2, err
+    assert err.strip().splitlines()[-1] == ("orchard-nav: --ray 127.0.0.1:1: nothing listening "
+                                            "at 127.0.0.1:1 (is 'ray start --head --port 1' "
+                                            "running there?)")
+    assert not (tmp_path / "o" / "episodes.jsonl").exists()
+
+
+def test_ctrl_c_while_ray_tries_a_port_that_is_no_cluster_stops_the_run(tmp_path):
+    """A port that accepts connections but is no Ray head: Ray retries inside its own code,
+    and Ctrl-C still ends the run with a one-line error."""
+    import socket
+    import signal
+    import threading
+
+    srv = socket.socket()
+    srv.bind(("127.0.0.1", 0))
+    srv.listen(16)
+    port = srv.getsockname()[1]
+    probed = threading.Event()
+    conns = []
+
+    def accept():
+        while True:
+            try:
+                conn = srv.accept()[0]
+            except OSError:
+                return
+            conns.append(conn)
+            if len(conns) == 1:
+                conn.settimeout(60)
+                conn.recv(1)          # the probe connects and hangs up: Ray's turn next
+                probed.set()
+
+    threading.Thread(target=accept, daemon=True).start()
+    proc = bench_on_ray(tmp_path, f"127.0.0.1:{port}")
+    try:
+        assert probed.wait(60), "the run never probed the port"
+        proc.send_signal(signal.SIGINT)
+        out, err = proc.communicate(timeout=60)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.communicate()
+        srv.close()
+        for c in conns:
+            c.close()
+    assert proc.returncode == 2, err
+    assert err.strip().splitlines()[-1] == (f"orchard-nav: --ray 127.0.0.1:{port}: interrupted "
+                                            f"while connecting to the cluster")
+    assert "Traceback" not in err

@@ -18,7 +18,7 @@ import signal
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from typing import Iterator, List, Optional, Sequence, Tuple
 
-__all__ = ["LocalEngine", "RayEngine", "make_engine", "EngineError"]
+__all__ = ["LocalEngine", "RayEngine", "make_engine", "EngineError", "probe"]
 
 
 class EngineError(RuntimeError):
@@ -105,6 +105,85 @@ def _ray():
     return ray
 
 
+PROBE_TIMEOUT_S = 3.0  #: [s] how long the TCP probe of the cluster's GCS port waits
+
+
+def _split_address(address: str) -> Optional[Tuple[str, int]]:
+    """(host, port) of ``HOST:PORT`` or ``ray://HOST:PORT``; None for ``auto`` (Ray looks it
+    up), with ``RAY_ADDRESS`` taking its place when set, as Ray itself does."""
+    text = address.strip()
+    if text == "auto":
+        text = os.environ.get("RAY_ADDRESS", "").strip()
+        if not text or text == "auto":
+            return None
+    if text.startswith("ray://"):
+        text = text[len("ray://"):]
+    host, sep, port = text.rpartition(":")
+    host = host.strip("[]")
+    if not sep or not host or not port.isdigit() or not 0 < int(port) < 65536:
+        raise EngineError(f"--ray {address}: expected HOST:PORT (of 'ray start --head') or auto")
+    return host, int(port)
+
+
+def probe(address: str, timeout: float = PROBE_TIMEOUT_S) -> None:
+    """A TCP connect to the cluster's GCS port before Ray is asked to join it: Ray's own connect
+    retries for minutes (longer still with an auth token set) and cannot be interrupted with
+    Ctrl-C, so an address with nothing behind it must fail here, in seconds."""
+    import socket
+
+    where = _split_address(address)
+    if where is None:
+        return
+    host, port = where
+    try:
+        with socket.create_connection((host, port), timeout=timeout):
+            pass
+    except ConnectionRefusedError:
+        raise EngineError(f"--ray {address}: nothing listening at {host}:{port} (is "
+                          f"'ray start --head --port {port}' running there?)") from None
+    except socket.timeout:
+        raise EngineError(f"--ray {address}: no answer from {host}:{port} within {timeout:g} s "
+                          f"(a wrong address, or a firewall)") from None
+    except socket.gaierror as exc:
+        raise EngineError(f"--ray {address}: unknown host {host} ({exc.strerror})") from None
+    except OSError as exc:
+        raise EngineError(f"--ray {address}: cannot reach {host}:{port} "
+                          f"({exc.strerror or type(exc).__name__})") from None
+
+
+CONNECT_TIMEOUT_S = 60.0  #: [s] for Ray to join a cluster whose port accepts connections
+
+
+def _connect(ray, address: str, kwargs, timeout: float = CONNECT_TIMEOUT_S) -> None:
+    """``ray.init(**kwargs)`` in a helper thread, waited for here: Ray blocks in its own code
+    while it retries, where a Ctrl-C is not seen until it gives up, so the main thread keeps
+    the signal and the deadline (a port that accepts but is no Ray head, e.g. another server)."""
+    import threading
+    import time
+
+    box = {}
+
+    def join():
+        try:
+            ray.init(**kwargs)
+        except BaseException as exc:  # reported by the waiting thread
+            box["error"] = exc
+
+    thread = threading.Thread(target=join, name="ray-init", daemon=True)
+    thread.start()
+    deadline = time.monotonic() + timeout
+    while thread.is_alive():   # a Ctrl-C here reaches the caller at once
+        thread.join(0.2)
+        if thread.is_alive() and time.monotonic() > deadline:
+            raise EngineError(f"--ray {address}: the port answers but no Ray cluster joined "
+                              f"within {timeout:g} s (not the GCS port of 'ray start --head'?)")
+    exc = box.get("error")
+    if exc is not None:  # ConnectionError, ValueError, RuntimeError, an auth error, ...
+        first = str(exc).splitlines()[0] if str(exc) else ""
+        raise EngineError(f"--ray {address}: cannot connect to the cluster "
+                          f"({type(exc).__name__}: {first})") from None
+
+
 class RayEngine:
     """The episodes as Ray tasks (one CPU each) on the cluster at ``address`` (``HOST:PORT`` of
     a ``ray start --head``, or ``auto``). Every node needs the package installed in the Python
@@ -115,15 +194,16 @@ class RayEngine:
         ray = _ray()
         os.environ.setdefault("RAY_USAGE_STATS_ENABLED", "0")
         if not ray.is_initialized():
+            host = address.rsplit(":", 1)[0]
+            local = {"_node_ip_address": "127.0.0.1"} if host in ("127.0.0.1",
+                                                                   "localhost") else {}
             try:
-                host = address.rsplit(":", 1)[0]
-                local = {"_node_ip_address": "127.0.0.1"} if host in ("127.0.0.1",
-                                                                       "localhost") else {}
-                ray.init(address=address, logging_level="ERROR", log_to_driver=False, **local)
-            except Exception as exc:  # ConnectionError, ValueError, RuntimeError, ...
-                raise EngineError(f"--ray {address}: cannot connect to the cluster "
-                                  f"({type(exc).__name__}: {str(exc).splitlines()[0] if str(exc) else ''})"
-                                  ) from None
+                probe(address)
+                _connect(ray, address, dict(address=address, logging_level="ERROR",
+                                            log_to_driver=False, **local))
+            except KeyboardInterrupt:
+                raise EngineError(f"--ray {address}: interrupted while connecting to the "
+                                  f"cluster") from None
         self.workers = max(1, int(ray.cluster_resources().get("CPU", 1)))
         self.name = f"ray {address} ({self.workers} CPU)"
         self._remote = ray.remote(num_cpus=1, max_retries=0)(_ray_task)
