@@ -99,9 +99,9 @@ def test_cover_sim_patches_what_an_object_left_unweeded(tmp_path):
     job.write_text("world: {rows: 3, trees_per_row: 6}\nseed: 1\nstart: [1.0, 1.0, 0.0]\ntool: {side: left}\n"
                    "obstacles:\n  - {kind: parked, name: bin, alley: 0, count: 1, radius: 0.2, x: 9.0, lateral: 0.3}\n")
     reps = {}
-    for name, extra in (("without", ["--no-patches"]), ("with", [])):
+    for name, extra, rc in (("without", ["--no-patches"], 1), ("with", [], 0)):   # 1: below the 99 % goal
         out = tmp_path / name
-        assert main(["cover", str(job), "--out", str(out), "--sim", "--no-progress", "--no-plot", *extra]) == 0
+        assert main(["cover", str(job), "--out", str(out), "--sim", "--no-progress", "--no-plot", *extra]) == rc
         reps[name] = yaml.safe_load((out / "coverage.yaml").read_text())
     without, with_ = reps["without"], reps["with"]
     assert without["rows"][1] < 0.9 and "patches" not in without

@@ -22,7 +22,7 @@ from ..planner_config import ASTAR, DWA, planner_sections
 from .coverage import coverage_report
 from .route import Route, RouteError
 
-__all__ = ["episode_config", "drive_route", "pass_of_cycles", "static_objects"]
+__all__ = ["episode_config", "drive_route", "pass_of_cycles", "static_objects", "INTERRUPTED"]
 
 
 def episode_config(route: Route, world_spec, obstacles: Sequence = (), time_factor: float = 3.0,
@@ -124,6 +124,38 @@ def job_planner_params(route: Route) -> dict:
             DWA: dict(JOB_PLANNER_PARAMS[DWA])}
 
 
+class _Trace:
+    """The run_episode ``progress`` hook of a job: the progress bars, and the true poses and
+    waypoint indices of every cycle, kept for the report of a job stopped by Ctrl-C (the
+    episode's own log is lost with the exception)."""
+
+    def __init__(self, bars):
+        self.bars = bars
+        self.t: List[float] = []
+        self.pose: List[np.ndarray] = []
+        self.wi: List[int] = []
+
+    def __call__(self, t, pose, wp_i):
+        self.t.append(float(t))
+        self.pose.append(np.array(pose[:3], dtype=float))
+        self.wi.append(int(wp_i))
+        self.bars(t, pose, wp_i)
+
+    def partial_log(self):
+        """An EpisodeLog-like record of the cycles driven (outcome and cause ``interrupted``)."""
+        from types import SimpleNamespace
+        n = min(len(self.t), len(self.pose), len(self.wi))   # the signal may land mid-append
+        poses = np.array(self.pose[:n], dtype=float).reshape(-1, 3)
+        dist = float(np.hypot(*np.diff(poses[:, :2], axis=0).T).sum()) if n > 1 else 0.0
+        return SimpleNamespace(t=np.array(self.t[:n], dtype=float), pose_true=poses, pose_est=poses.copy(),
+                               waypoint_index=np.array(self.wi[:n], dtype=float), distance=dist,
+                               outcome=INTERRUPTED, cause=INTERRUPTED)
+
+
+#: the outcome and cause of a job stopped by Ctrl-C
+INTERRUPTED = "interrupted"
+
+
 class _Patcher:
     """The run_episode ``extend`` hook of a job: once the route's last waypoint is reached, the
     spans the robot missed by its own pose estimate (``patch.missed_spans``) become patch passes
@@ -193,8 +225,13 @@ def _drive(route: Route, world_spec, seed: int, obstacles, planner_params, progr
     if patch_map is not None:
         patcher = _Patcher(route, sub_tags, bars, patch_map[0], patch_map[1],
                            *(prior if prior is not None else (None, None)))
+    trace = _Trace(bars)
     try:
-        log = run_episode(cfg, seed, planner_params, record=record, progress=bars, extend=patcher)
+        log = run_episode(cfg, seed, planner_params, record=record, progress=trace, extend=patcher)
+    except KeyboardInterrupt:
+        # Ctrl-C: the job stops where the robot stands, and what it drove is reported, as an
+        # interrupted bench or sweep keeps its finished episodes
+        log = trace.partial_log()
     finally:
         bars.close()
     wi = np.nan_to_num(np.asarray(log.waypoint_index, dtype=float), nan=0).astype(int)
@@ -236,7 +273,11 @@ def drive_route(route: Route, world_spec, seed: int, obstacles: Sequence = (), p
     file, by a second episode from where the robot stood: the passes whose exit was reached are
     not driven again, the interrupted one is, from its entry. The report is over both
     trajectories; the log returned is the last episode's (its ``pose_true``, ``t`` and
-    ``pass_of_cycle`` are those of the two joined, ``resumed_at_s`` the time of the restart)."""
+    ``pass_of_cycle`` are those of the two joined, ``resumed_at_s`` the time of the restart).
+
+    Ctrl-C (KeyboardInterrupt) while an episode runs stops the job there: the log returned is a
+    record of the cycles driven (``outcome`` and ``cause`` ``INTERRUPTED``) and the report covers
+    them; no resumed episode follows."""
     planner_params = (job_planner_params(route) if planner_params is None
                       else planner_sections(planner_params, stacklevel=2))  # the former shape, converted
     patch_map = None
@@ -253,7 +294,7 @@ def drive_route(route: Route, world_spec, seed: int, obstacles: Sequence = (), p
                             int(log.cause == "collision:trunk"), static_objects(log), pt)
     log1, poc1, done1, pt1 = _drive(route, world_spec, seed, obstacles, planner_params, progress, record,
                                     time_limit_s=float(interrupt_at_s), patch_map=patch_map, **fields)
-    if log1.outcome == "success" or log1.cause == "collision:trunk":
+    if log1.outcome in ("success", INTERRUPTED) or log1.cause == "collision:trunk":
         log1.pass_of_cycle = poc1
         return log1, _report(route, log1.t, log1.pose_true, poc1, log1.distance, log1.cause, done1,
                              int(log1.cause == "collision:trunk"), static_objects(log1), pt1)

@@ -42,7 +42,7 @@ from .rows import Row, pass_lines
 
 __all__ = ["ToolSpec", "RouteParams", "RouteError", "Item", "Segment", "Route", "plan_route", "route_from_dict",
            "with_patches",
-           "order_items", "snake_items", "make_items", "sequence_cost", "plan_transition"]
+           "order_items", "snake_items", "make_items", "sequence_cost", "plan_transition", "check_pass_clearance"]
 
 SIDES = ("left", "right", "both")
 _REACH_MARGIN = 0.1   #: [m] a one-sided lane is moved toward its row to keep it this far within reach
@@ -526,12 +526,60 @@ def plan_transition(grid: _Grid, a: np.ndarray, b: np.ndarray, params: RoutePara
     return Segment(what, pts, np.zeros(len(pts), dtype=bool), None, float(res.length), len(turns))
 
 
+def check_pass_clearance(items: Sequence[Item], rows: Sequence[Row], params: RouteParams,
+                         trunks: Optional[np.ndarray] = None) -> None:
+    """Raises a RouteError naming the first of ``items`` whose footprint would not clear a row:
+    a pass closer than the footprint's half width to a row's line (within the row's span) or to
+    a trunk's surface. ``trunks`` (K, 2 or 3: x, y[, radius]) are the block's trunks (a
+    simulator world's); None: the rows' own trunk points. Rows that coincide or lie closer than
+    the robot's width put the pass between them onto the trunks, and a route that drove it would
+    report its rows weeded."""
+    hw = params.half_width
+    if trunks is None:
+        trunks = np.concatenate([np.asarray(r.trunks, dtype=float).reshape(-1, 2) for r in rows] or [np.zeros((0, 2))])
+    tr = np.asarray(trunks, dtype=float)
+    tr = np.column_stack([tr.reshape(len(tr), -1)[:, :2], tr[:, 2] if tr.ndim == 2 and tr.shape[1] > 2
+                          else np.zeros(len(tr))]) if len(tr) else np.zeros((0, 3))
+    for it in items:
+        xy = it.points[:, :2]
+        for j, r in enumerate(rows):
+            s, t = xy @ r.u, xy @ r.n
+            inside = (s >= r.s0) & (s <= r.s1)
+            if not inside.any():
+                continue
+            d = np.abs(t[inside] - r.t(s[inside]))
+            k = int(np.argmin(d))
+            if d[k] < hw - 1e-6:
+                at = xy[inside][k]
+                raise RouteError(f"pass {it.p} runs {d[k]:.2f} m from row {j}'s line at ({at[0]:.2f}, {at[1]:.2f}): "
+                                 f"{d[k]:.2f} m clearance, less than the footprint's half width {hw:.2f} m "
+                                 "(rows that coincide or lie closer than the robot's width cannot be driven between)")
+        if not len(tr):
+            continue
+        lo, hi = xy.min(axis=0) - hw - tr[:, 2].max(), xy.max(axis=0) + hw + tr[:, 2].max()
+        near = tr[((tr[:, :2] >= lo) & (tr[:, :2] <= hi)).all(axis=1)]
+        if not len(near):
+            continue
+        a, b = xy[:-1], xy[1:]                       # the pass's segments, each against each trunk
+        ab = b - a
+        L2 = np.maximum((ab ** 2).sum(axis=1), 1e-12)
+        w = np.clip(((near[:, None, :2] - a[None]) * ab[None]).sum(axis=2) / L2[None], 0.0, 1.0)
+        d = np.hypot(*(a[None] + w[..., None] * ab[None] - near[:, None, :2]).transpose(2, 0, 1)).min(axis=1)
+        d -= near[:, 2]
+        k = int(np.argmin(d))
+        if d[k] < hw - 1e-6:
+            raise RouteError(f"pass {it.p} runs {max(d[k], 0.0):.2f} m from the trunk at ({near[k, 0]:.2f}, "
+                             f"{near[k, 1]:.2f}): {max(d[k], 0.0):.2f} m clearance, less than the footprint's half "
+                             f"width {hw:.2f} m (are the rows where the trunks are?)")
+
+
 def plan_route(rows: Sequence[Row], start, occupied: Optional[np.ndarray] = None, resolution: float = 0.05,
                origin=(0.0, 0.0), end=None, tool: Optional[ToolSpec] = None,
-               params: Optional[RouteParams] = None) -> Route:
+               params: Optional[RouteParams] = None, trunks: Optional[np.ndarray] = None) -> Route:
     """Plans the coverage route of ``rows`` from ``start`` (x, y, yaw) (to ``end``, optional).
     ``occupied`` (H, W bool, row 0 at y = origin[1]) is the map the transitions are planned on;
-    None (or ``params.plan_transitions`` False) joins the passes with straight lines."""
+    None (or ``params.plan_transitions`` False) joins the passes with straight lines. The passes
+    chosen must clear the rows and ``trunks`` (``check_pass_clearance``)."""
     w0 = time.perf_counter()
     tool = tool or ToolSpec()
     p = params or RouteParams()
@@ -549,6 +597,7 @@ def plan_route(rows: Sequence[Row], start, occupied: Optional[np.ndarray] = None
     seq, method, est, base = order_items(items, len(rows), st, en, p)
     t2 = time.perf_counter()
     chosen = [items[i] for i in seq]
+    check_pass_clearance(chosen, rows, p, trunks)
     grid = None
     if occupied is not None and p.plan_transitions:
         grid = _Grid(occupied, resolution, origin)
