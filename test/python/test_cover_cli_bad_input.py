@@ -114,6 +114,21 @@ def test_the_shipped_job_still_loads(tmp_path, capsys):
 
 
 # --------------------------------------------------------------------------- command line
+@pytest.mark.parametrize("argv,msg", [
+    (["--seed", "-1"], "--seed must be >= 0"),
+    (["--start", "3", "2", "0"], "--start: (3, 2) is inside the trunk"),
+    (["--end", "3", "4", "0"], "--end: (3, 4) is inside the trunk"),
+    (["--min-row-coverage", "1.5", "--sim"], "--min-row-coverage must be in [0, 1]"),
+    (["--min-row-coverage", "0.5"], "--min-row-coverage needs --sim"),
+])
+def test_command_line_errors_before_planning(tmp_path, capsys, argv, msg):
+    out = tmp_path / "o"
+    assert main(["cover", str(_job(tmp_path)), "--out", str(out), "--no-plot", *argv]) == 2
+    cap = capsys.readouterr()
+    assert msg in _one_line_error(cap.err)
+    assert "rows " not in cap.out and not out.exists()
+
+
 def test_interrupt_at_without_sim_is_refused(tmp_path, capsys):
     job = _job(tmp_path)
     assert main(["cover", str(job), "--out", str(tmp_path / "o"), "--interrupt-at", "30"]) == 2
@@ -242,6 +257,31 @@ def test_ctrl_c_during_sim_writes_a_partial_report(tmp_path, capsys, monkeypatch
     assert 0 < rep["passes_done"] < rep["passes_total"] and rep["distance_m"] > 3.0
     assert (out / "coverage.md").read_text().startswith("| row |")
     assert json.loads((out / "route.json").read_text())["passes"]
+
+
+def test_sigint_during_sim_stops_cleanly(tmp_path):
+    """A real SIGINT once the first pass's progress bar is up: exit 130, no traceback, the
+    partial report written."""
+    out = tmp_path / "o"
+    cmd = [sys.executable, "-m", "orchard_plugins.cli", "cover", str(_job(tmp_path)), "--out", str(out), "--sim",
+           "--no-plot"]
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    seen = b""
+    try:
+        while b"pass 1/" not in seen:
+            chunk = os.read(proc.stderr.fileno(), 4096)
+            assert chunk, (seen, proc.communicate())
+            seen += chunk
+        proc.send_signal(signal.SIGINT)
+        _, err = proc.communicate()
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    err = (seen + err).decode()
+    assert proc.returncode == 130, err
+    assert "Traceback" not in err and "PARTIAL: interrupted" in err
+    rep = yaml.safe_load((out / "coverage.yaml").read_text())
+    assert rep["outcome"] == "interrupted" and rep["passes_done"] < rep["passes_total"]
 
 
 # --------------------------------------------------------------------------- one --out, two runs
