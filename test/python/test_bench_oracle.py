@@ -229,9 +229,161 @@ def test_classes_written_and_counted(tmp_path):
 def test_change_column_compares_improved_with_traditional():
     from orchard_plugins.bench import metrics, report
 
-    eps = {"traditional": [{"success_rate": 0.0}], "improved": [{"success_rate": 1.0}],
-           "improved_gt": [{"success_rate": 0.0}]}
+    eps = {"traditional": [{"success_rate": 0.0, "safe_success_rate": 0.0}],
+           "improved": [{"success_rate": 1.0, "safe_success_rate": 1.0}],
+           "improved_gt": [{"success_rate": 0.0, "safe_success_rate": 0.0}]}
     doc = {"configs": {n: {"summary": metrics.summarize(e), "episodes": e} for n, e in eps.items()}}
     rows = report.table_rows(doc, ["success_rate"])
     assert rows[0][-1] == "improved vs traditional"
-    assert rows[1][-1] == "+100.0 pt"
+    # the headline first, plain success beside it
+    assert rows[1][0] == "**safe success (no floor broken)**" and rows[1][-1] == "+100.0 pt"
+    assert rows[2][0] == "**success**" and rows[2][-1] == "+100.0 pt"
+
+
+# ------------------------------------------------------------------------------ safe wins
+from orchard_plugins.bench import metrics, sim_adapter  # noqa: E402
+from orchard_plugins.sim import StaticObject  # noqa: E402
+
+FLOORS = metrics.SafetyFloors()
+
+
+def _crate_cfg():
+    """An unknown crate whose side is 0.05 m from a robot driving the alley's centre line."""
+    y = OrchardWorld(OrchardSpec(rows=3, trees_per_row=8)).alley_y(0)
+    world = OrchardSpec(rows=3, trees_per_row=8, extra_objects=[
+        StaticObject(x=9.0, y=y + 0.25 + 0.2 + 0.05, radius=0.2, name="crate")])
+    return EpisodeConfig(world=world, route=[(3.0, y, 0.0), (15.0, y, 0.0)], time_limit_s=40.0)
+
+
+def _corridor_world():
+    """Dense rows (no gap to leave the alley by) and two unknown walls across it that leave a
+    corridor 0.07 m wider than the robot on each side: the only way on breaks the 0.10 m floor
+    of a static object, without contact."""
+    dense = dict(rows=3, trees_per_row=24, plant_spacing=0.5, trunk_diameter=0.3)
+    y = OrchardWorld(OrchardSpec(**dense)).alley_y(0)
+    gap = 0.5 + 2 * 0.07
+    walls = [StaticObject(x=9.0, y=y + gap / 2 + 0.5, length=1.0, width=1.0, radius=None, name="wallL"),
+             StaticObject(x=9.0, y=y - gap / 2 - 0.5, length=1.0, width=1.0, radius=None, name="wallR")]
+    return OrchardSpec(**dense, extra_objects=walls), y
+
+
+#: a short search for the corridor (it is exhausted within a few hundred segments)
+CORRIDOR_ORACLE = dict(backs=(1.0,), horizon_s=1.5, pass_m=0.1, node_budget=20000)
+
+
+def test_an_unsafe_arrival_is_escaped_by_a_safe_win():
+    cfg = _crate_cfg()
+    log = run_episode(cfg, 2, planners=BlindPlanners())
+    f = sim_adapter.figures_from_log(log)
+    assert log.outcome == "success" and f["safe_success_rate"] == 0.0
+    assert f["floors_broken"] == ["static"] and f["min_static_clearance_m"] < 0.10
+    res = oracle.explain_failure(cfg, 2, log, oracle.OracleParams(floors=FLOORS))
+    assert res.status == "escaped" and res.breach and res.floor is None
+    assert res.failure_t == pytest.approx(f["first_breach_t"])
+    assert oracle.first_breach_time(log, FLOORS) == pytest.approx(f["first_breach_t"])
+    # the escape, driven again cycle by cycle, keeps every floor and touches nothing
+    ep, robot, obstacles, _, _ = oracle.replay(cfg, 2, log, res.start_t)
+    oracle._no_slip(robot)
+    rules = oracle.Rules(0.0, FLOORS)
+    for t, v, w in res.commands:
+        for c in range(res.segment_cycles):
+            assert ep.cycle(robot, obstacles, t + c * ep.dt_c, v, w, v == 0.0, rules) == ""
+    # a floor nobody broke is no failure to search: the same log with a lower floor is safe
+    low = metrics.SafetyFloors(static_floor=0.01)
+    assert oracle.first_breach_time(log, low) is None
+
+
+def test_a_squeeze_with_no_safe_win_is_unavoidable_with_its_floor():
+    world, y = _corridor_world()
+    cfg = EpisodeConfig(world=world, route=[(3.0, y, 0.0), (12.0, y, 0.0)], time_limit_s=40.0)
+    log = run_episode(cfg, 1, planners=BlindPlanners())
+    f = sim_adapter.figures_from_log(log)
+    assert log.outcome == "success" and f["floors_broken"] == ["static"]
+    assert 0.0 < f["min_static_clearance_m"] < 0.07 + 1e-3
+    res = oracle.explain_failure(cfg, 1, log, oracle.OracleParams(floors=FLOORS, **CORRIDOR_ORACLE))
+    assert res.status == "exhausted" and res.unavoidable and res.breach
+    assert res.floor == "static_floor" and res.pruned["static_floor"] > 0
+    assert res.as_dict()["floor"] == "static_floor"
+    # without floors the same start has a contact-free way through
+    free = oracle.explain_failure(cfg, 1, log, oracle.OracleParams(
+        floors=metrics.SafetyFloors(0.0, 0.0, 0.0), **CORRIDOR_ORACLE))
+    assert free.status != "exhausted"
+
+
+def test_an_exhausted_search_with_no_way_even_without_floors_names_contact():
+    # the trapped robot of test_oracle_finds_no_way_when_the_robot_is_trapped, with floors
+    world = OrchardSpec(rows=3, trees_per_row=24, plant_spacing=0.5, trunk_diameter=0.3)
+    y = OrchardWorld(world).alley_y(0)
+    cfg = EpisodeConfig(world=world, route=[(3.0, y, 0.0), (12.0, y, 0.0)], time_limit_s=40.0,
+                        obstacles=[ObstacleSpec(kind="walker", name="cart", x=8.0, length=0.6,
+                                                width=1.5, speed=1.5, meet_time=None,
+                                                start_time=4.0)])
+    log = run_episode(cfg, 1, planners=BlindPlanners())
+    res = oracle.explain_failure(cfg, 1, log, oracle.OracleParams(backs=(1.0,), floors=FLOORS))
+    assert res.status == "exhausted" and res.floor == "contact"
+
+
+def _safe_scenario(world, y, goal_x, configs, seed=2, **extra):
+    return parse_scenario({
+        "name": "safe", "episodes": 1, "seed": seed, "world": world,
+        "route": {"start": [3.0, y, 0.0], "waypoints": [[goal_x, y, 0.0]]},
+        "reference": {"kind": "alley", "alley": 0}, "sim": {"time_limit_s": 40.0},
+        "configs": configs, **extra}, "safe.yaml")
+
+
+BLIND3 = {"traditional": {}, "improved": {}, "improved_gt": {"perception": "ground_truth"}}
+
+
+def test_classes_are_judged_on_safe_success():
+    # every configuration arrives but passes the crate too close: the twin's arrival is no safe
+    # success, so the sensor configuration's failure is the planner's, not perception's
+    y = OrchardWorld(OrchardSpec(rows=3, trees_per_row=8)).alley_y(0)
+    world = {"rows": 3, "trees_per_row": 8,
+             "extra_objects": [{"x": 9.0, "y": y + 0.5, "radius": 0.2, "name": "crate"}]}
+    sc = _safe_scenario(world, y, 15.0, BLIND3)
+    assert sc.safety == FLOORS
+    bench = run_benchmark(sc, jobs=1, progress=False, planners=make_planners)
+    for name in BLIND3:
+        f = bench.results[name][0].figures
+        assert f["outcome"] == "success" and f["safe_success_rate"] == 0.0
+    classify.classify_failures(bench, planners=make_planners)
+    f = bench.results["improved"][0].figures
+    assert f["failure_class"] == "planner" and f["oracle"]["status"] == "escaped"
+    assert f["oracle"]["breach"] is True
+    assert bench.results["improved_gt"][0].figures["failure_class"] == "planner"
+    # with a floor the runs keep, nothing is a failure and nothing is classified
+    lax = _safe_scenario(world, y, 15.0, BLIND3, safety={"static_floor": 0.01})
+    bench = run_benchmark(lax, jobs=1, progress=False, planners=make_planners)
+    assert all(bench.results[n][0].figures["safe_success_rate"] == 1.0 for n in BLIND3)
+    classify.classify_failures(bench, planners=make_planners)
+    assert all("failure_class" not in bench.results[n][0].figures for n in BLIND3)
+
+
+def test_unavoidable_classes_carry_their_floor_into_the_report(tmp_path):
+    from orchard_plugins.bench import report
+
+    world, y = _corridor_world()
+    wd = {"rows": 3, "trees_per_row": 24, "plant_spacing": 0.5, "trunk_diameter": 0.3,
+          "extra_objects": [dict(x=o.x, y=o.y, length=o.length, width=o.width, radius=None,
+                                 name=o.name) for o in world.extra_objects]}
+    sc = _safe_scenario(wd, y, 12.0, {"traditional": {}, "improved": {},
+                                      "improved_gt": {"perception": "ground_truth"}}, seed=1)
+    bench = run_benchmark(sc, jobs=1, progress=False, planners=make_planners)
+    classify.classify_failures(bench, planners=make_planners,
+                               params=oracle.OracleParams(**CORRIDOR_ORACLE))
+    f = bench.results["improved"][0].figures
+    assert f["failure_class"] == "unavoidable" and f["unavoidable_floor"] == "static_floor"
+    doc = report.write_all(bench, tmp_path, plots=False)
+    s = doc["configs"]["improved"]["summary"]
+    assert s["failure_classes"] == {"unavoidable:static_floor": 1}
+    assert s["failures"] == [{"seed": 1, "outcome": "success", "cause": "floor:static",
+                              "class": "unavoidable:static_floor"}]
+    assert s["safety_floors"] == {"trunk_floor": 0.1, "static_floor": 0.1, "person_floor": 0.3,
+                                  "approach_speed": 0.05}
+    text = (tmp_path / "report.md").read_text()
+    assert "- improved: unavoidable 1 (static_floor 1), perception 0, planner 0" in text
+    assert "seed 1: success (floor:static), class unavoidable:static_floor" in text
+    assert "- safety floors: trunk 0.1 m, unmapped static object 0.1 m, person 0.3 m" in text
+    rows = [r for r in text.splitlines() if r.startswith("| ")]
+    assert rows[1].startswith("| **safe success (no floor broken)** | % | 0.0 [")
+    assert rows[2].startswith("| success | % | 100.0 [")

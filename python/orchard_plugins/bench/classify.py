@@ -1,12 +1,17 @@
 """Where each failure comes from: a post-pass over a finished benchmark run.
 
-Every failed episode of a classified configuration is run again (the same seed gives the same
-log), the clairvoyant oracle (:mod:`.oracle`) searches it, and the episode gets a class:
+A failure is an episode without safe success (docs/benchmark_definition.md): a run that reached
+the goal but broke a safety floor is one. Every failed episode of a classified configuration is
+run again (the same seed gives the same log), the clairvoyant oracle (:mod:`.oracle`) searches it
+for a safe win (with the scenario's floors), and the episode gets a class:
 
 * ``unavoidable``: the oracle's search was exhausted (no command sequence within the robot's
-  limits avoids the failure under the oracle's rules);
+  limits avoids the failure and keeps the floors under the oracle's rules); the floor that made
+  it so goes beside it (``unavoidable_floor``: ``person_floor``, ..., ``contact`` when not even a
+  contact-free way exists), and the summary counts it as ``unavoidable:<floor>``;
 * ``perception``: otherwise, when the configuration's ground-truth twin (the configuration with
-  the same preset and parameters and ``perception: ground_truth``) succeeded on the same seed;
+  the same preset and parameters and ``perception: ground_truth``) succeeded SAFELY on the same
+  seed;
 * ``planner``: otherwise (also every avoidable failure of a ground-truth configuration).
 
 The class goes into the episode's figures as ``failure_class`` and the oracle's result as
@@ -14,6 +19,7 @@ The class goes into the episode's figures as ``failure_class`` and the oracle's 
 """
 from __future__ import annotations
 
+import dataclasses
 import time
 from typing import Dict, List, Optional, Sequence
 
@@ -88,14 +94,17 @@ def classify_failures(bench: BenchResult, *, configs: Optional[Sequence[str]] = 
 
     scenario = bench.scenario
     twins = ground_truth_twins(scenario)
+    params = params or OracleParams()
+    if params.floors is None:     # the scenario's floors: a safe win is searched for
+        params = dataclasses.replace(params, floors=getattr(scenario, "safety", None))
     # a sensor configuration is classified only when its twin ran (else perception and planner
     # cannot be told apart)
     names = [n for n in classified_configs(scenario, configs) if n in bench.results
              and (n not in twins or twins[n] in bench.results)]
-    success = {n: {r.seed: bool(r.figures.get("success_rate")) for r in res}
+    success = {n: {r.seed: _safe_success(r.figures) for r in res}
                for n, res in bench.results.items()}
     by_key = {(n, r.seed): r for n in names for r in bench.results[n]
-              if not r.figures.get("success_rate") and r.figures.get("outcome") != "error"}
+              if not _safe_success(r.figures) and r.figures.get("outcome") != "error"}
     tasks = [(scenario, n, seed, params, planners) for n, seed in by_key]
     bar = tqdm(total=len(tasks), desc=f"{scenario.name} oracle", unit="ep", disable=not progress,
                dynamic_ncols=True)
@@ -126,6 +135,10 @@ def classify_failures(bench: BenchResult, *, configs: Optional[Sequence[str]] = 
         info["rerun_outcome"] = rerun
         info["total_seconds"] = round(secs, 3)
         res.figures["failure_class"] = cls
+        if cls == "unavoidable" and oracle.floor:
+            res.figures["unavoidable_floor"] = oracle.floor
+        else:
+            res.figures.pop("unavoidable_floor", None)
         res.figures["oracle"] = info
         ranked.setdefault(name, []).append((bad, res, oracle))
     kept: Dict[str, list] = {}
@@ -134,6 +147,12 @@ def classify_failures(bench: BenchResult, *, configs: Optional[Sequence[str]] = 
             _, log = sim_adapter.episode_log(scenario, name, res.seed, planners=planners)
             kept.setdefault(name, []).append((res, log, oracle))
     return kept
+
+
+def _safe_success(figures) -> bool:
+    """Safe success of an episode's figures (plain success in figures from before the floors)."""
+    v = figures.get("safe_success_rate")
+    return bool(figures.get("success_rate") if v is None else v)
 
 
 def badness(log):
@@ -166,7 +185,13 @@ def classes_markdown(doc) -> str:
             st = (e.get("oracle") or {}).get("status", "?")
             status[st] = status.get(st, 0) + 1
         secs = [float((e.get("oracle") or {}).get("seconds") or 0.0) for e in eps]
-        lines.append(f"- {name}: " + ", ".join(f"{c} {counts[c]}" for c in CLASSES)
+        floors: Dict[str, int] = {}
+        for e in eps:
+            if e["failure_class"] == "unavoidable" and e.get("unavoidable_floor"):
+                floors[e["unavoidable_floor"]] = floors.get(e["unavoidable_floor"], 0) + 1
+        why = (" (" + ", ".join(f"{k} {v}" for k, v in sorted(floors.items())) + ")") if floors else ""
+        lines.append(f"- {name}: " + ", ".join(f"{c} {counts[c]}" + (why if c == "unavoidable" else "")
+                                               for c in CLASSES)
                      + f" (oracle: " + ", ".join(f"{k} {v}" for k, v in sorted(status.items()))
                      + f"; {sum(secs) / len(secs):.1f} s per failed episode, max {max(secs):.1f} s)")
     return "\n".join(lines)
@@ -241,7 +266,8 @@ def write_failure_plots(kept: Dict[str, list], scenario, out_dir) -> List[str]:
             ax.set_aspect("equal")
             ax.set_xlabel("x [m]")
             ax.set_ylabel("y [m]")
-            ax.set_title(f"{scenario.name} {name} seed {res.seed}: {log.cause}; class "
+            cause = res.figures.get("safety_cause") if log.outcome == "success" else log.cause
+            ax.set_title(f"{scenario.name} {name} seed {res.seed}: {cause}; class "
                          f"{res.figures.get('failure_class')} (oracle {oracle.status})", fontsize=9)
             ax.legend(fontsize=7, loc="upper left")
             fname = f"failure_{name}_seed{res.seed}.png"

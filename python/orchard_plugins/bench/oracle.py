@@ -1,13 +1,23 @@
 """Clairvoyant oracle: could ANY command sequence within the robot's limits have avoided a
-failed episode? (the physical limit, docs/benchmarks.md "Where failures come from").
+failed episode, and kept the safety floors while doing so? (the physical limit,
+docs/benchmarks.md "Where failures come from").
+
+A failure is a run without safe success (docs/benchmark_definition.md): a collision, a timeout,
+no plan, or a run that broke a safety floor on the way, whether it arrived or not. With
+``OracleParams.floors`` (the scenario's; the failure classes always pass them) the oracle searches
+for a SAFE win: a branch ends where the footprint touches anything or comes under a floor (a
+trunk under ``trunk_floor``, a static object the map does not have under ``static_floor``, a
+person under ``person_floor`` while the robot's speed toward them exceeds ``approach_speed``: the
+figures' own rules, on ``sim.collision.step_clearance_table`` and ``approach_speeds``). Without
+floors it searches for a contact-free way, as it always did.
 
 The oracle replays the failed episode exactly (same seed, the logged commands) up to a start
 time shortly before the failure, then searches command sequences from the true state there,
 knowing every obstacle's future motion:
 
-* **Start:** the logged true state ``back_s`` seconds before the failure (for a collision the
-  collision time; for a timeout or no_plan the time the robot's progress along its path
-  stopped, i.e. first came within 0.1 m of its final maximum). Each start of ``backs`` (4 s, then
+* **Start:** the logged true state ``back_s`` seconds before the failure (the first floor
+  breach when the run broke one before it failed otherwise; for a collision the collision time;
+  for a timeout or no_plan the time the robot stalled, :func:`failure_time`). Each start of ``backs`` (4 s, then
   8 s) is tried in turn until one escapes.
 * **Robot:** the simulator's own :class:`~orchard_plugins.sim.robot.Robot` (speed, acceleration
   and yaw-rate limits, wheel-speed limit, emergency braking, the 0.1 s command latency with the
@@ -17,12 +27,14 @@ knowing every obstacle's future motion:
 * **Obstacles:** the episode's own draws (same seed), stepped against the oracle's candidate
   trajectory at the physics rate (``maybe_trigger`` and ``yield_to`` see the oracle's robot, not
   the logged one), so a reacting obstacle reacts to what the oracle does.
-* **Contact:** :func:`orchard_plugins.sim.collision.step_clearances`, the closed loop's own check,
-  per control cycle; a clearance <= ``clearance_m`` ends the branch.
+* **Contact:** :func:`orchard_plugins.sim.collision.step_clearance_table`, the closed loop's own
+  check, per control cycle; a clearance <= ``clearance_m`` ends the branch, and so does a floor
+  broken (with ``floors``).
 * **Escape:** the robot's progress along the global path in use at the start exceeds the
-  conflict point by ``pass_m`` (the conflict point: the collision pose, or for a timeout the far
-  side of the non-map objects within 3 m of where the robot stalled), and from there a
-  pure-pursuit continuation along the path for ``continue_s`` is contact-free.
+  conflict point by ``pass_m`` (or comes within 0.1 m of the path's end; the conflict point: the
+  collision or first breach pose, or for a timeout the far side of the non-map objects within
+  3 m of where the robot stalled), and from there a pure-pursuit continuation along the path
+  for ``continue_s`` (braking at its end) keeps the same rules.
 * **Search:** best-first over (time, progress still needed / v_max), one node per command
   segment, pruned by bins of (segment index, x, y, yaw, v); at most ``node_budget`` segments
   simulated per start; at most ``horizon_s`` after the start (and never past the time limit).
@@ -31,11 +43,19 @@ knowing every obstacle's future motion:
   stands at the end of the episode, does a disc of the robot's circumscribed radius (+ 0.02 m)
   fit along some way from the stall pose to the goal, short enough to drive at v_max in the
   time left? If so, the episode was avoidable by re-routing (or by passing with room to spare);
-  if not, the branch search above decides (a squeeze past with the real footprint).
+  if not, the branch search above decides (a squeeze past with the real footprint). With floors
+  each kind of object is kept its floor farther off (trunks, static objects not in the map,
+  people).
 
 Results: ``escaped`` (a way was found), ``route`` (timeout, a way around exists),
-``exhausted`` (every branch ended in contact or at the horizon: physically unavoidable under
-these rules) or ``budget`` (the node budget ran out first: undecided, not counted unavoidable).
+``exhausted`` (every branch ended in contact, under a floor or at the horizon: unavoidable
+under these rules) or ``budget`` (the node budget ran out first: undecided, not counted
+unavoidable). An exhausted search with floors names the floor that made it so
+(``OracleResult.floor``): the search is run again from the same start with the floors that cut
+branches relaxed to contact only, one at a time, most cutting first; the first that opens a way
+is named; when none alone does but all together do, their names joined by ``+``; when no way
+exists even then, ``contact`` (unavoidable with no floors at all); ``undecided`` when that last
+search ran out of budget.
 """
 from __future__ import annotations
 
@@ -51,8 +71,11 @@ import numpy as np
 
 from ..se2 import wrap_angle
 
-__all__ = ["OracleParams", "OracleResult", "replay", "explain_failure", "failure_time",
-           "escape_trajectory"]
+__all__ = ["OracleParams", "OracleResult", "Rules", "replay", "explain_failure", "failure_time",
+           "first_breach_time", "escape_trajectory", "FLOORS"]
+
+#: The floors an exhausted search can name, and the reason a branch ended by contact.
+FLOORS = ("trunk_floor", "static_floor", "person_floor")
 
 
 @dataclass
@@ -74,6 +97,7 @@ class OracleParams:
     bin_yaw: float = math.radians(15.0)     #: [rad]
     bin_v: float = 0.1                      #: [m/s]
     route_margin: float = 0.02              #: [m] added to the circumscribed radius (route check)
+    floors: Any = None                      #: metrics.SafetyFloors to keep (None: contact only)
 
     def validate(self):
         for n in ("segment_s", "horizon_s", "continue_s", "lookahead_m", "bin_xy", "bin_yaw",
@@ -87,6 +111,8 @@ class OracleParams:
             raise ValueError("OracleParams.node_budget must be >= 1")
         if not self.speeds or not self.yaw_rates:
             raise ValueError("OracleParams.speeds and yaw_rates must not be empty")
+        if self.floors is not None:
+            self.floors.validate()
 
 
 @dataclass
@@ -104,15 +130,39 @@ class OracleResult:
     seconds: float = 0.0
     replay_error_m: float = math.nan
     segment_cycles: int = 5
+    #: why branches ended: {"contact" | floor name: count}
+    pruned: Dict[str, int] = dataclasses.field(default_factory=dict)
+    #: exhausted with floors: the floor that made it so (module docstring), else None
+    floor: Optional[str] = None
+    #: the failure searched was the run's first floor breach
+    breach: bool = False
 
     @property
     def unavoidable(self) -> bool:
         return self.status == "exhausted"
 
     def as_dict(self) -> Dict[str, Any]:
-        return {"status": self.status, "nodes": int(self.nodes), "start_t": self.start_t,
-                "failure_t": self.failure_t, "escape_t": self.escape_t,
-                "seconds": round(self.seconds, 3), "replay_error_m": self.replay_error_m}
+        out = {"status": self.status, "nodes": int(self.nodes), "start_t": self.start_t,
+               "failure_t": self.failure_t, "escape_t": self.escape_t,
+               "seconds": round(self.seconds, 3), "replay_error_m": self.replay_error_m}
+        if self.floor is not None:
+            out["floor"] = self.floor
+        if self.breach:
+            out["breach"] = True
+        return out
+
+
+@dataclass(frozen=True)
+class Rules:
+    """What ends a branch: a clearance <= ``margin`` to anything, and with ``floors`` (a
+    metrics.SafetyFloors) a floor broken as the safety figures count it."""
+
+    margin: float = 0.0
+    floors: Any = None
+
+    def relaxed(self, names) -> "Rules":
+        """These rules with the floors ``names`` down to contact only."""
+        return Rules(self.margin, dataclasses.replace(self.floors, **{n: 0.0 for n in names}))
 
 
 # ------------------------------------------------------------------------------ the episode
@@ -140,25 +190,31 @@ class _Episode:
         n = len(self.world.trunks)
         self.obj_discs, self.obj_ids = discs[n:], ids[n:]
         self.boxes, self.box_ids = self.world.boxes()
+        from orchard_plugins.sim.collision import known_flags
+
+        self.disc_known, self.box_known = known_flags(self.world)
         self.dt_c = 1.0 / config.controller_hz
         self.n_sub = int(round(config.physics_hz / config.controller_hz))
         self.dt_p = self.dt_c / self.n_sub
         self.t_limit = config.time_limit()
 
-    def cycle(self, robot, obstacles, t: float, v: float, w: float, brake: bool, margin: float):
+    def cycle(self, robot, obstacles, t: float, v: float, w: float, brake: bool,
+              rules: Optional[Rules]) -> str:
         """One control cycle from time t with command (v, w) as the closed loop runs it;
-        returns True when the footprint touched something."""
-        return self.cycles(robot, obstacles, t, v, w, brake, margin, 1)
+        returns why it broke ``rules`` ("" when it did not; None rules: nothing checked)."""
+        return self.cycles(robot, obstacles, t, v, w, brake, rules, 1)
 
-    def cycles(self, robot, obstacles, t: float, v: float, w: float, brake: bool, margin: float,
-               n: int) -> bool:
-        """``n`` control cycles with the same command; True on contact. The contact check is
-        the closed loop's: step_clearances over a cycle's physics steps with the obstacles'
-        state at the cycle's end; cycles in which no obstacle paused (so their positions do not
-        depend on which of those ends) are checked in one batch."""
+    def cycles(self, robot, obstacles, t: float, v: float, w: float, brake: bool,
+               rules: Optional[Rules], n: int) -> str:
+        """``n`` control cycles with the same command; the rule broken ("contact" or a floor's
+        name, "" when none). The check is the closed loop's: the clearance table over a cycle's
+        physics steps with the obstacles' state at the cycle's end; cycles in which no obstacle
+        paused (so their positions do not depend on which of those ends) are checked in one
+        batch."""
         ns = self.n_sub
         steps = np.empty((n * ns, 3))
         times = np.empty(n * ns)
+        speeds = np.empty(n * ns)
         first = 0
         before = [o.paused for o in obstacles]
         for c in range(n):
@@ -172,27 +228,48 @@ class _Episode:
                 robot.step(tp, self.dt_p)
                 steps[c * ns + j] = robot.pose
                 times[c * ns + j] = tp + self.dt_p
+                speeds[c * ns + j] = robot.true_v
             now = [o.paused for o in obstacles]
+            if rules is None:
+                continue
             if now != before and c * ns > first:
                 # an obstacle paused in this cycle: the pending cycles are checked with the
                 # state they ended in, then this one with its own
                 for o, p in zip(obstacles, before):
                     o.paused = p
-                hit = self._contact(steps[first:c * ns], times[first:c * ns], obstacles, margin)
+                hit = self._broken(steps[first:c * ns], times[first:c * ns], speeds[first:c * ns],
+                                   obstacles, rules)
                 for o, p in zip(obstacles, now):
                     o.paused = p
                 if hit:
-                    return True
+                    return hit
                 first = c * ns
             before = now
-        return self._contact(steps[first:], times[first:], obstacles, margin)
+        if rules is None:
+            return ""
+        return self._broken(steps[first:], times[first:], speeds[first:], obstacles, rules)
 
-    def _contact(self, steps, times, obstacles, margin) -> bool:
-        from orchard_plugins.sim.collision import step_clearances
+    def _broken(self, steps, times, speeds, obstacles, rules: Rules) -> str:
+        """The rule these steps break: "contact", a floor's name, or ""."""
+        from orchard_plugins.sim.collision import approach_speeds, step_clearance_table
 
-        ct, co, _ = step_clearances(steps, times, self.world.trunks, self.obj_discs, self.obj_ids,
-                                    self.boxes, self.box_ids, obstacles, self.hl, self.hw)
-        return bool((ct <= margin).any() or (co <= margin).any())
+        tb = step_clearance_table(steps, times, self.world.trunks, self.obj_discs, self.obj_ids,
+                                  self.boxes, self.box_ids, obstacles, self.hl, self.hw,
+                                  self.disc_known, self.box_known)
+        if (tb.trunk <= rules.margin).any() or (tb.objects <= rules.margin).any():
+            return "contact"
+        f = rules.floors
+        if f is None:
+            return ""
+        if (tb.trunk < f.trunk_floor).any():
+            return "trunk_floor"
+        if (tb.least("static") < f.static_floor).any():
+            return "static_floor"
+        if tb.person_cols.size:
+            closing = approach_speeds(steps, speeds, tb.person_xy) > f.approach_speed
+            if (closing & (tb.person < f.person_floor)).any():
+                return "person_floor"
+        return ""
 
 
 def replay(config, seed: int, log, t_stop: float):
@@ -212,7 +289,7 @@ def replay(config, seed: int, log, t_stop: float):
         if not (math.isfinite(v) and math.isfinite(w)):
             v, w = 0.0, 0.0
         brake = str(log.mode[k]) in ("stop", "no_valid_command", "no_plan")
-        ep.cycle(robot, obstacles, t, v, w, brake, -math.inf)
+        ep.cycle(robot, obstacles, t, v, w, brake, None)
     err = max(err, float(np.hypot(*(robot.pose[:2] - log.pose_true[k_stop, :2]))))
     return ep, robot, obstacles, k_stop, err
 
@@ -275,12 +352,26 @@ def failure_time(log) -> float:
     return float(log.t[k])
 
 
-def _conflict_progress(ep: _Episode, log, path: _Path, t_fail: float, obstacles) -> float:
-    """Progress [m] along the path of the conflict point (module docstring)."""
+def first_breach_time(log, floors) -> Optional[float]:
+    """[s] the first physics step at which the run broke one of ``floors`` (the safety figures'
+    own rules on the log's per-step series), or None (none broken, or a log without the series)."""
+    from .metrics import safety_figures
+    from .sim_adapter import safety_series
+
+    series = safety_series(log)
+    if floors is None or series is None or len(series["step_t"]) == 0:
+        return None
+    return safety_figures(floors=floors, **series)["first_breach_t"]
+
+
+def _conflict_progress(ep: _Episode, log, path: _Path, t_fail: float, obstacles,
+                       at_pose: bool) -> float:
+    """Progress [m] along the path of the conflict point (module docstring); ``at_pose``: the
+    pose at ``t_fail`` is the conflict (a collision, a floor breach)."""
     k = min(int(round(t_fail / ep.dt_c)), len(log.t) - 1)
     pose = log.pose_true[k]
     s = path.progress(pose)
-    if str(log.outcome) == "collision":
+    if at_pose:
         return s
     far = s
     things = [(o.x, o.y, o.radius if not o.is_box else math.hypot(o.length, o.width) / 2)
@@ -314,26 +405,36 @@ def _actions(spec, params: OracleParams) -> List[Tuple[float, float]]:
     return [(v, w) for v in vs for w in ws]
 
 
+#: [m] a branch this close to the end of its path has arrived (the escape, the continuation's stop)
+END_M = 0.1
+
+
 def _continuation_clear(ep: _Episode, robot, obstacles, t: float, path: _Path, v: float,
-                        params: OracleParams) -> bool:
-    """Pure pursuit along the path for continue_s from this state without contact."""
+                        rules: Rules, params: OracleParams) -> bool:
+    """Pure pursuit along the path for continue_s from this state, braking at the path's end,
+    without breaking ``rules``."""
     robot, obstacles = _clone(robot, obstacles)
     spec = robot.spec
     v = v if v > 0 else 0.5 * spec.v_max
     for c in range(int(round(params.continue_s / ep.dt_c))):
         tc = t + c * ep.dt_c
         p = robot.pose
-        target = path.point(path.progress(p) + params.lookahead_m)
+        s = path.progress(p)
+        if s >= path.cum[-1] - END_M:     # arrived: it stands (and a person may still come)
+            if ep.cycle(robot, obstacles, tc, 0.0, 0.0, True, rules):
+                return False
+            continue
+        target = path.point(s + params.lookahead_m)
         alpha = math.atan2(target[1] - p[1], target[0] - p[0]) - p[2]
         alpha = wrap_angle(alpha)
         w = max(-spec.w_max, min(spec.w_max, 2.0 * v * math.sin(alpha) / params.lookahead_m))
-        if ep.cycle(robot, obstacles, tc, v, w, False, params.clearance_m):
+        if ep.cycle(robot, obstacles, tc, v, w, False, rules):
             return False
     return True
 
 
 def _search(ep: _Episode, robot, obstacles, t0: float, path: _Path, s_escape: float,
-            params: OracleParams) -> OracleResult:
+            params: OracleParams, rules: Rules) -> OracleResult:
     spec = robot.spec
     n_cyc = max(1, int(round(params.segment_s / ep.dt_c)))
     seg_t = n_cyc * ep.dt_c
@@ -344,16 +445,20 @@ def _search(ep: _Episode, robot, obstacles, t0: float, path: _Path, s_escape: fl
     seen = set()
     nodes = 0
     budget = int(params.node_budget)
+    pruned: Dict[str, int] = {}
+    s_escape = min(s_escape, path.cum[-1] - END_M)
     while heap:
         _, _, t, rb, obs, cmds = heapq.heappop(heap)
         if t + seg_t > t_end + 1e-9:
             continue
         for v, w in actions:
             if nodes >= budget:
-                return OracleResult("budget", nodes, t0)
+                return OracleResult("budget", nodes, t0, pruned=pruned)
             nodes += 1
             r2, o2 = _clone(rb, obs)
-            if ep.cycles(r2, o2, t, v, w, v == 0.0, params.clearance_m, n_cyc):
+            why = ep.cycles(r2, o2, t, v, w, v == 0.0, rules, n_cyc)
+            if why:
+                pruned[why] = pruned.get(why, 0) + 1
                 continue
             tn = t + seg_t
             p = r2.pose
@@ -366,38 +471,59 @@ def _search(ep: _Episode, robot, obstacles, t0: float, path: _Path, s_escape: fl
             seen.add(key)
             s = path.progress(p)
             new_cmds = cmds + ((t, v, w),)
-            if s >= s_escape and _continuation_clear(ep, r2, o2, tn, path, v, params):
+            if s >= s_escape and _continuation_clear(ep, r2, o2, tn, path, v, rules, params):
                 return OracleResult("escaped", nodes, t0, escape_t=tn, commands=list(new_cmds),
-                                    segment_cycles=n_cyc)
+                                    segment_cycles=n_cyc, pruned=pruned)
             counter += 1
             f = (tn - t0) + params.weight * max(0.0, s_escape - s) / spec.v_max
             heapq.heappush(heap, (f, counter, tn, r2, o2, new_cmds))
-    return OracleResult("exhausted", nodes, t0)
+    return OracleResult("exhausted", nodes, t0, pruned=pruned)
 
 
 def _route_exists(ep: _Episode, log, t_fail: float, obstacles, params: OracleParams) -> bool:
-    """Timeout route check (module docstring) on the map grid with scipy."""
+    """Timeout route check (module docstring) on the map grid with scipy: each kind of object
+    (trunks, objects the map has, static objects it does not have, people, the world's edge)
+    is rasterised on its own and kept the circumscribed radius plus its floor off."""
     from scipy import ndimage
     from scipy.sparse import csgraph, csr_matrix
+    from orchard_plugins.sim.collision import PERSON_KINDS
     from orchard_plugins.sim.world import rasterize_static
 
     world = ep.world
     res = world.resolution
-    discs, _ = world.discs()
-    boxes, _ = world.boxes()
+    fl = params.floors
+    floor = {"trunk": 0.0, "map": 0.0, "static": 0.0, "person": 0.0, "edge": 0.0} if fl is None else \
+        {"trunk": fl.trunk_floor, "map": 0.0, "static": fl.static_floor, "person": fl.person_floor,
+         "edge": 0.0}
+    groups = {k: ([], []) for k in floor}        # kind -> (discs, boxes)
+    groups["trunk"][0].extend(world.trunks)
+    for o in world.objects:
+        g = groups["map" if o.known else "static"]
+        if o.is_box:
+            g[1].append([o.x, o.y, o.length / 2, o.width / 2, o.yaw])
+        else:
+            g[0].append([o.x, o.y, o.radius])
     last = np.asarray(log.obstacle_xy)[-1]        # where each obstacle stands at the end
-    mov = []
     for j, o in enumerate(obstacles):
         g = o.geometry(0.0)
         g[:2] = last[j]
-        mov.append(g)
-    discs = np.vstack([discs] + [g[None, :] for g in mov if g.size == 3])
-    boxes = np.vstack([boxes.reshape(-1, 5)] + [g[None, :] for g in mov if g.size == 5])
-    occ = rasterize_static(discs, boxes, world.width, world.height, res, (0.0, 0.0))
-    occ[0, :] = occ[-1, :] = True
-    occ[:, 0] = occ[:, -1] = True
+        groups["person" if o.kind in PERSON_KINDS else "static"][0 if g.size == 3 else 1].append(g)
     r_c = math.hypot(ep.hl, ep.hw) + params.route_margin
-    free = ndimage.distance_transform_edt(~occ) * res > r_c
+    free = None
+    for kind, (d, b) in groups.items():
+        if kind == "edge":
+            occ = rasterize_static(np.zeros((0, 3)), np.zeros((0, 5)), world.width, world.height,
+                                   res, (0.0, 0.0))
+            occ[0, :] = occ[-1, :] = True
+            occ[:, 0] = occ[:, -1] = True
+        elif not d and not b:
+            continue
+        else:
+            occ = rasterize_static(np.asarray(d, dtype=float).reshape(-1, 3),
+                                   np.asarray(b, dtype=float).reshape(-1, 5), world.width,
+                                   world.height, res, (0.0, 0.0))
+        ok = ndimage.distance_transform_edt(~occ) * res > r_c + floor[kind]
+        free = ok if free is None else free & ok
     k = min(int(round(t_fail / ep.dt_c)), len(log.t) - 1)
     start, goal = log.pose_true[k], ep.route[-1]
     h, w = free.shape
@@ -429,15 +555,22 @@ def _route_exists(ep: _Episode, log, t_fail: float, obstacles, params: OraclePar
 
 
 def explain_failure(config, seed: int, log, params: Optional[OracleParams] = None) -> OracleResult:
-    """Runs the oracle on one failed episode (its EpisodeConfig, seed and EpisodeLog)."""
+    """Runs the oracle on one failed episode (its EpisodeConfig, seed and EpisodeLog): with
+    ``params.floors`` it searches for a safe win (module docstring)."""
     params = params or OracleParams()
     params.validate()
     wall = time.perf_counter()
+    rules = Rules(params.clearance_m, params.floors)
     t_fail = failure_time(log)
+    breach_t = first_breach_time(log, params.floors)
+    breach = breach_t is not None and (str(log.outcome) == "success" or breach_t <= t_fail)
+    if breach:
+        t_fail = breach_t
+    at_pose = breach or str(log.outcome) == "collision"
     nodes = 0
     result = None
     err = math.nan
-    if str(log.outcome) != "collision":
+    if not at_pose:
         ep = _Episode(config, seed)
         if _route_exists(ep, log, t_fail, ep.obstacles, params):
             return OracleResult("route", 0, math.nan, t_fail, seconds=time.perf_counter() - wall)
@@ -447,16 +580,40 @@ def explain_failure(config, seed: int, log, params: Optional[OracleParams] = Non
         _no_slip(robot)
         t0 = k0 * ep.dt_c
         path = _Path(_path_at(log, t0))
-        s_escape = _conflict_progress(ep, log, path, t_fail, obstacles) + params.pass_m
-        result = _search(ep, robot, obstacles, t0, path, s_escape, params)
+        s_escape = _conflict_progress(ep, log, path, t_fail, obstacles, at_pose) + params.pass_m
+        result = _search(ep, robot, obstacles, t0, path, s_escape, params, rules)
         nodes += result.nodes
         if result.status == "escaped" or t0 == 0.0:
             break
+    if result.status == "exhausted" and params.floors is not None:
+        result.floor, extra = _name_floor(ep, robot, obstacles, t0, path, s_escape, params, rules,
+                                          result.pruned)
+        nodes += extra
     result.nodes = nodes
     result.failure_t = t_fail
     result.replay_error_m = err
+    result.breach = breach
     result.seconds = time.perf_counter() - wall
     return result
+
+
+def _name_floor(ep, robot, obstacles, t0, path, s_escape, params, rules: Rules, pruned):
+    """(the floor that made an exhausted search so, segments simulated): the module docstring's
+    relaxed searches from the same start (the search only ever clones its root state)."""
+    cut = sorted((n for n in FLOORS if pruned.get(n)), key=lambda n: (-pruned[n], FLOORS.index(n)))
+    nodes = 0
+    if not cut:
+        return "contact", 0
+    for name in cut if len(cut) > 1 else []:
+        res = _search(ep, robot, obstacles, t0, path, s_escape, params, rules.relaxed([name]))
+        nodes += res.nodes
+        if res.status == "escaped":
+            return name, nodes
+    res = _search(ep, robot, obstacles, t0, path, s_escape, params, rules.relaxed(cut))
+    nodes += res.nodes
+    if res.status == "escaped":
+        return "+".join(cut), nodes
+    return ("contact" if res.status == "exhausted" else "undecided"), nodes
 
 
 def escape_trajectory(config, seed: int, log, result: OracleResult) -> np.ndarray:
@@ -469,6 +626,6 @@ def escape_trajectory(config, seed: int, log, result: OracleResult) -> np.ndarra
     out = [robot.pose[:2].copy()]
     for t, v, w in result.commands:
         for c in range(n_cyc):
-            ep.cycle(robot, obstacles, t + c * ep.dt_c, v, w, v == 0.0, -math.inf)
+            ep.cycle(robot, obstacles, t + c * ep.dt_c, v, w, v == 0.0, None)
             out.append(robot.pose[:2].copy())
     return np.array(out)
