@@ -387,3 +387,13 @@ def test_unavoidable_classes_carry_their_floor_into_the_report(tmp_path):
     rows = [r for r in text.splitlines() if r.startswith("| ")]
     assert rows[1].startswith("| **safe success (no floor broken)** | % | 0.0 [")
     assert rows[2].startswith("| success | % | 100.0 [")
+
+
+def test_the_replay_brakes_where_the_safety_layer_stopped_the_robot():
+    # the loop brakes in a cycle the safety layer stopped, whatever the planner's mode said; the
+    # replay reads those cycles from the layer's summary in the log
+    log = SimpleNamespace(safety_layer={"t": np.array([0.0, 0.1, 0.2, 0.3]),
+                                        "state": np.array(["pass", "stop", "slow", "stop"], dtype=object)})
+    assert oracle._guard_stops(log, 0.1) == {1, 3}
+    assert oracle._guard_stops(SimpleNamespace(), 0.1) == set()
+    assert oracle._guard_stops(SimpleNamespace(safety_layer=None), 0.1) == set()

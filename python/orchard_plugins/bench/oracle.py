@@ -272,6 +272,16 @@ class _Episode:
         return ""
 
 
+def _guard_stops(log, dt_c: float) -> set:
+    """The control cycles in which the simulator's safety layer (its summary in the log, when it
+    ran) stopped the robot: the loop braked then whatever the planner's mode said."""
+    summary = getattr(log, "safety_layer", None)
+    if not isinstance(summary, dict) or "t" not in summary or "state" not in summary:
+        return set()
+    return {int(round(float(t) / dt_c)) for t, st in zip(summary["t"], summary["state"])
+            if str(st) == "stop"}
+
+
 def replay(config, seed: int, log, t_stop: float):
     """The episode replayed with its logged commands up to the cycle at ``t_stop``: (episode,
     robot, obstacles, k, largest distance [m] between the replayed and the logged true poses)."""
@@ -280,6 +290,7 @@ def replay(config, seed: int, log, t_stop: float):
     k_stop = int(math.floor(t_stop / ep.dt_c + 1e-9))
     k_stop = max(0, min(k_stop, len(log.t) - 1))
     err = 0.0
+    guard_stop = _guard_stops(log, ep.dt_c)
     for k in range(k_stop):
         t = k * ep.dt_c
         if k > 0:
@@ -288,7 +299,7 @@ def replay(config, seed: int, log, t_stop: float):
         v, w = (float(c) for c in log.cmd[k])
         if not (math.isfinite(v) and math.isfinite(w)):
             v, w = 0.0, 0.0
-        brake = str(log.mode[k]) in ("stop", "no_valid_command", "no_plan")
+        brake = str(log.mode[k]) in ("stop", "no_valid_command", "no_plan") or k in guard_stop
         ep.cycle(robot, obstacles, t, v, w, brake, None)
     err = max(err, float(np.hypot(*(robot.pose[:2] - log.pose_true[k_stop, :2]))))
     return ep, robot, obstacles, k_stop, err
