@@ -216,3 +216,96 @@ def test_cli_refuses_a_scenario_name_with_a_path_in_one_line(tmp_path, capsys):
     assert rc == 2 and len(err.splitlines()) == 1 and "plain file name" in err
     assert not (tmp_path.parent.parent / "escaped").exists()
     assert not pathlib.Path("reports/../../escaped").exists()
+
+
+def one_scenario_suite(tmp_path, name="solo", low=0.2, high=0.4):
+    write_short(tmp_path, name="near", episodes=1, goal=7.0)
+    path = tmp_path / f"{name}.yaml"
+    path.write_text(
+        f"name: {name}\nscenarios: [{{file: near.yaml}}]\n"
+        f"sweep: {{method: random, candidates: 1, top: 1, holdout_seed: 500, "
+        f"holdout_episodes: 1, params: {{ImprovedDWAPlanner.target_vel_x: "
+        f"{{low: {low}, high: {high}}}}}}}\n")
+    return path
+
+
+@pytest.fixture(scope="module")
+def finished_runs(tmp_path_factory):
+    """A bench of scenario near and a sweep over it, each finished in its own folder."""
+    from orchard_plugins.cli import main
+
+    tmp = tmp_path_factory.mktemp("runs")
+    near = write_short(tmp, name="near", episodes=1, goal=7.0)
+    bench_out, sweep_out = tmp / "bench_near", tmp / "sweep_solo"
+    assert main(["bench", str(near), "--jobs", "1", "--quiet", "--no-plots", "--no-classify",
+                 "--configs", "improved", "--out", str(bench_out)]) == 0
+    assert main(["sweep", str(one_scenario_suite(tmp)), "--jobs", "1", "--quiet",
+                 "--out", str(sweep_out)]) == 0
+    return tmp, bench_out, sweep_out
+
+
+def snapshot(folder):
+    return {p.name: p.read_bytes() for p in pathlib.Path(folder).iterdir() if p.is_file()}
+
+
+@pytest.mark.parametrize("case", ["bench_other_scenario", "sweep_other_sweep",
+                                  "sweep_other_suite", "bench_into_sweep", "sweep_into_bench"])
+def test_resume_into_another_runs_folder_is_refused_and_leaves_it_alone(finished_runs, capsys,
+                                                                        tmp_path, case):
+    from orchard_plugins.cli import main
+
+    tmp, bench_out, sweep_out = finished_runs
+    far = write_short(tmp_path, name="far", episodes=1, goal=9.0)
+    near = tmp / "near.yaml"
+    cases = {   # (command line, the folder it resumes, a word the refusal must name)
+        "bench_other_scenario": lambda: (["bench", str(far), "--configs", "improved",
+                                          "--no-plots"], bench_out, "near"),
+        "sweep_other_sweep": lambda: (["sweep", str(one_scenario_suite(tmp_path, low=0.25,
+                                                                       high=0.35))],
+                                      sweep_out, "sweep"),
+        "sweep_other_suite": lambda: (["sweep", str(one_scenario_suite(tmp_path, name="duo"))],
+                                      sweep_out, "solo"),
+        "bench_into_sweep": lambda: (["bench", str(near), "--configs", "improved",
+                                      "--no-plots"], sweep_out, "sweep"),
+        "sweep_into_bench": lambda: (["sweep", str(one_scenario_suite(tmp_path))], bench_out,
+                                     "bench"),
+    }
+    argv, folder, names = cases[case]()
+    before = snapshot(folder)
+    capsys.readouterr()
+    rc = main(argv + ["--jobs", "1", "--quiet", "--resume", str(folder)])
+    err = capsys.readouterr().err.strip()
+    assert rc == 2 and len(err.splitlines()) == 1, err
+    assert err.startswith(f"orchard-nav: --resume {folder}: ") and names in err
+    assert snapshot(folder) == before
+
+
+def test_resume_of_the_same_finished_run_still_works(finished_runs, capsys):
+    from orchard_plugins.cli import main
+
+    tmp, bench_out, _ = finished_runs
+    before = (bench_out / EPISODES_FILE).read_text()
+    rc = main(["bench", str(tmp / "near.yaml"), "--configs", "improved", "--no-plots",
+               "--no-classify", "--jobs", "1", "--quiet", "--resume", str(bench_out)])
+    assert rc == 0, capsys.readouterr().err
+    assert (bench_out / EPISODES_FILE).read_text() == before     # nothing ran again
+
+
+def test_a_folder_from_before_the_run_file_is_judged_by_its_episodes(finished_runs, capsys,
+                                                                     tmp_path):
+    """A bench folder written before run.json existed: its episodes name its scenario."""
+    import shutil
+
+    from orchard_plugins.cli import main
+
+    tmp, bench_out, _ = finished_runs
+    old = tmp_path / "old"
+    shutil.copytree(bench_out, old)
+    (old / "run.json").unlink()
+    before = snapshot(old)
+    far = write_short(tmp_path, name="far", episodes=1, goal=9.0)
+    rc = main(["bench", str(far), "--configs", "improved", "--no-plots", "--jobs", "1",
+               "--quiet", "--resume", str(old)])
+    err = capsys.readouterr().err.strip()
+    assert rc == 2 and len(err.splitlines()) == 1 and "scenario near" in err, err
+    assert snapshot(old) == before

@@ -91,8 +91,10 @@ def _fail(message) -> int:
     return 2
 
 
-def _out_and_store(out, resume, default):
-    """The checked output folder and its episode store (before any episode runs)."""
+def _out_and_store(out, resume, default, identity=None):
+    """The checked output folder and its episode store (before any episode runs); with
+    ``identity`` (:func:`~.store.run_identity`) the folder is claimed for this run, and a
+    ``--resume`` of a folder that holds another run is refused."""
     from ..outdir import prepare_output_dir
     from .store import EpisodeStore
 
@@ -103,7 +105,10 @@ def _out_and_store(out, resume, default):
     if resume and not pathlib.Path(resume).is_dir():
         raise ValueError(f"--resume {resume}: no such folder (resume the --out of an earlier run)")
     out_dir = prepare_output_dir(resume or out or default, option)
-    return out_dir, EpisodeStore(out_dir, resume=bool(resume))
+    store = EpisodeStore(out_dir, resume=bool(resume))
+    if identity is not None:
+        store.claim(identity)
+    return out_dir, store
 
 
 def _engine(jobs, ray):
@@ -160,7 +165,13 @@ def _run(scenario_path, *, episodes, jobs, out, configs, bags, plots, progress, 
                           ray=ray, bags=bags)
     names = [c.strip() for c in configs.split(",") if c.strip()] if configs else None
     try:
-        out_dir, store = _out_and_store(out, resume, pathlib.Path("reports") / scenario.name)
+        from .runner import select_configs
+        from .store import run_identity
+
+        identity = run_identity("bench", scenario.name,
+                                [(scenario, select_configs(scenario, names))])
+        out_dir, store = _out_and_store(out, resume, pathlib.Path("reports") / scenario.name,
+                                        identity)
         with store, _engine(jobs, ray) as engine:
             bench = run_benchmark(scenario, episodes=episodes, configs=names, bags=bags,
                                   bag_dir=str(out_dir / "bags"), traces=1, progress=progress,
@@ -198,7 +209,11 @@ def _run_suite(suite, *, episodes, jobs, out, configs, plots, progress, command,
         for e in suite.entries:
             sel = select_configs(e.scenario, names)
             plan.append((e, sel, e.scenario.seeds(episodes or e.episodes)))
-        out_dir, store = _out_and_store(out, resume, pathlib.Path("reports") / suite.name)
+        from .store import run_identity
+
+        identity = run_identity("bench", suite.name, [(e.scenario, sel) for e, sel, _ in plan])
+        out_dir, store = _out_and_store(out, resume, pathlib.Path("reports") / suite.name,
+                                        identity)
         tasks = []
         for e, sel, seeds in plan:
             tasks += scenario_tasks(e.scenario, seeds=seeds, configs=sel, bags=bags,

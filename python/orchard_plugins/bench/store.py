@@ -15,14 +15,19 @@ from __future__ import annotations
 import hashlib
 import json
 import math
+import os
 import pathlib
 from typing import Any, Dict, Iterable, Optional, Tuple
 
 import numpy as np
 
-__all__ = ["EPISODES_FILE", "EpisodeStore", "StoreError", "clean", "fingerprint"]
+__all__ = ["EPISODES_FILE", "RUN_FILE", "EpisodeStore", "StoreError", "clean", "fingerprint",
+           "run_identity"]
 
 EPISODES_FILE = "episodes.jsonl"
+#: what the folder's run is: kind (bench or sweep), scenario or suite name, and per scenario
+#: its first seed and each configuration's fingerprint (a sweep: the base and its search)
+RUN_FILE = "run.json"
 
 Key = Tuple[str, str, int]
 
@@ -61,6 +66,15 @@ def fingerprint(scenario, config: str) -> str:
     doc["planner"] = _planner_arguments(cfg.planner_params())
     text = json.dumps(clean(_plain(doc)), sort_keys=True, default=str)
     return hashlib.sha1(text.encode()).hexdigest()[:16]
+
+
+def run_identity(kind: str, name: str, scenarios, search: Optional[str] = None) -> Dict[str, Any]:
+    """The identity of a run (``RUN_FILE``): ``scenarios`` is a list of (scenario, configuration
+    names) pairs; ``search`` the fingerprint of a sweep's search (parameters and settings)."""
+    return {"kind": kind, "name": name, "search": search,
+            "scenarios": {sc.name: {"seed": int(sc.seed),
+                                    "configs": {c: fingerprint(sc, c) for c in configs}}
+                          for sc, configs in scenarios}}
 
 
 def _planner_arguments(params) -> Dict[str, Any]:
@@ -107,6 +121,7 @@ class EpisodeStore:
 
     def __init__(self, out_dir, *, resume: bool = False):
         self.path = pathlib.Path(out_dir) / EPISODES_FILE
+        self.resume = resume
         self.done: Dict[Key, Dict[str, Any]] = {}
         self.skipped_lines = 0
         if resume:
@@ -128,6 +143,52 @@ class EpisodeStore:
                     self.skipped_lines += 1
                     continue
                 self.done[key] = rec
+
+    def claim(self, identity: Dict[str, Any]) -> None:
+        """Record which run this folder holds (``RUN_FILE``) before any episode runs; on resume
+        first refuse a folder that holds another run (another kind, scenario or suite, another
+        first seed, a configuration with other parameters, another sweep), so that its
+        episodes, results and ranking are never appended to or replaced."""
+        folder = self.path.parent
+        run_file = folder / RUN_FILE
+        if self.resume:
+            old = None
+            if run_file.exists():
+                try:
+                    old = json.loads(run_file.read_text())
+                    if not isinstance(old, dict):
+                        raise ValueError
+                except (OSError, ValueError):
+                    raise StoreError(f"--resume {folder}: {RUN_FILE} is damaged; resume only a "
+                                     f"folder written by bench or sweep (or use a new --out)"
+                                     ) from None
+                _same_run(folder, old, identity)
+                merged = dict(identity, scenarios={
+                    n: {"seed": v["seed"], "configs": {
+                        **(old.get("scenarios", {}).get(n, {}).get("configs") or {}),
+                        **v["configs"]}} for n, v in identity["scenarios"].items()})
+                identity = merged
+            else:
+                self._legacy_check(folder, identity)
+        folder.mkdir(parents=True, exist_ok=True)
+        tmp = run_file.with_name(f".{RUN_FILE}.{os.getpid()}.tmp")
+        tmp.write_text(json.dumps(identity, indent=1, sort_keys=True) + "\n")
+        os.replace(tmp, run_file)
+
+    def _legacy_check(self, folder: pathlib.Path, identity: Dict[str, Any]) -> None:
+        """A folder written before ``RUN_FILE`` existed: its kind from the files a sweep or a
+        bench writes, its scenarios from its episodes."""
+        kind = identity["kind"]
+        if kind == "bench" and (folder / "sweep.json").exists():
+            raise StoreError(_other(folder, "a sweep", kind))
+        if kind == "sweep" and (folder / "results.json").exists() and not (
+                folder / "sweep.json").exists():
+            raise StoreError(_other(folder, "a bench run", kind))
+        foreign = sorted({k[0] for k in self.done} - set(identity["scenarios"]))
+        if foreign:
+            raise StoreError(f"--resume {folder}: the folder holds episodes of scenario "
+                             f"{', '.join(foreign)}, not of {', '.join(identity['scenarios'])}; "
+                             f"resume only the same run (or use a new --out)")
 
     def get(self, scenario, config: str, seed: int) -> Optional[Dict[str, Any]]:
         """The stored record of this episode, or None; a record of the same key made with other
@@ -168,6 +229,42 @@ class EpisodeStore:
 
     def __exit__(self, *exc):
         self.close()
+
+
+def _other(folder, holds: str, kind: str) -> str:
+    return (f"--resume {folder}: the folder holds {holds}, not a {kind} run; resume it with the "
+            f"command that wrote it (or use a new --out)")
+
+
+def _same_run(folder, old: Dict[str, Any], new: Dict[str, Any]) -> None:
+    """Refuse (StoreError) when ``old`` (the folder's RUN_FILE) is not the run ``new``."""
+    kind, name = old.get("kind"), old.get("name")
+    what = f"a {kind} of {name}" if kind == "sweep" else f"the bench run of {name}"
+    if kind != new["kind"]:
+        raise StoreError(_other(folder, what, new["kind"]))
+    if name != new["name"]:
+        raise StoreError(f"--resume {folder}: the folder holds {what}, not of {new['name']}; "
+                         f"resume only the same run (or use a new --out)")
+    if old.get("search") != new.get("search"):
+        raise StoreError(f"--resume {folder}: the folder holds another sweep of {name} (other "
+                         f"parameters to search or other search settings); resume only the same "
+                         f"sweep (or use a new --out)")
+    scen = old.get("scenarios") or {}
+    if set(scen) != set(new["scenarios"]):
+        raise StoreError(f"--resume {folder}: the folder's run has the scenarios "
+                         f"{', '.join(sorted(scen))}, not {', '.join(sorted(new['scenarios']))}; "
+                         f"resume only the same run (or use a new --out)")
+    for sname, v in new["scenarios"].items():
+        was = scen[sname] or {}
+        if was.get("seed") != v["seed"]:
+            raise StoreError(f"--resume {folder}: {sname} was run from seed {was.get('seed')}, "
+                             f"not {v['seed']}; resume only the same run (or use a new --out)")
+        for cname, fp in v["configs"].items():
+            old_fp = (was.get("configs") or {}).get(cname)
+            if old_fp is not None and old_fp != fp:
+                raise StoreError(f"--resume {folder}: {sname} / {cname} was run with another "
+                                 f"scenario file or other parameters; resume only the same run "
+                                 f"(or use a new --out)")
 
 
 def records(path) -> Iterable[Dict[str, Any]]:

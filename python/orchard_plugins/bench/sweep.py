@@ -565,7 +565,8 @@ def cmd_sweep(args) -> int:
         else args.command_line
     try:
         out_dir, store = _out_and_store(args.out, args.resume,
-                                        pathlib.Path("reports") / f"sweep_{suite.name}")
+                                        pathlib.Path("reports") / f"sweep_{suite.name}",
+                                        sweep_identity(suite, spec))
         with store, _engine(args.jobs, args.ray) as engine:
             start = time.perf_counter()
             doc, interrupted = run_sweep(suite, spec, engine=engine, store=store,
@@ -585,6 +586,20 @@ def cmd_sweep(args) -> int:
               file=sys.stderr)
         return INTERRUPTED
     return 0
+
+
+def sweep_identity(suite: Suite, spec: SweepSpec) -> Dict[str, Any]:
+    """What a ``--resume`` of a sweep folder must match (``store.run_identity``): the suite,
+    its scenarios' base configuration, and the search (parameters, method, base, sampler and
+    hold-out seeds; not the candidate, top or hold-out counts, which extend the same search)."""
+    from .store import run_identity
+
+    search = json.dumps({"params": [dataclasses.asdict(p) for p in spec.params],
+                         "method": spec.method, "base": spec.base,
+                         "sampler_seed": spec.sampler_seed, "holdout_seed": spec.holdout_seed},
+                        sort_keys=True, default=str)
+    return run_identity("sweep", suite.name, [(e.scenario, [spec.base]) for e in suite.entries],
+                        hashlib.sha1(search.encode()).hexdigest()[:16])
 
 
 def check_spec(suite: Suite, spec: SweepSpec, episodes: Optional[int]) -> None:
