@@ -349,11 +349,12 @@ def test_two_concurrent_runs_leave_one_runs_files(tmp_path):
 
 def test_a_later_run_removes_the_earlier_runs_sim_outputs(tmp_path):
     """A plan-only run into the folder of a --sim run: coverage.yaml, coverage.md and sim.png
-    were about the earlier route and go; files that are not cover's stay."""
+    were about the earlier route and go, and so does a killed run's staging folder; files that
+    are not cover's stay."""
     out = tmp_path / "o"
-    out.mkdir()
+    (out / ".cover-tmp-killed").mkdir(parents=True)      # the staging folder of a run killed mid-way
     for name in ("coverage.yaml", "coverage.md", "sim.png", "notes.txt"):
         (out / name).write_text("old\n")
     assert main(["cover", str(_job(tmp_path)), "--out", str(out), "--no-plot"]) == 0
-    assert sorted(p.name for p in out.iterdir() if not p.name.startswith(".")) == [
-        "notes.txt", "route.bag", "route.json", "route.yaml"]
+    assert sorted(p.name for p in out.iterdir()) == [
+        ".cover.lock", "notes.txt", "route.bag", "route.json", "route.yaml"]

@@ -148,6 +148,9 @@ class OutFolder:
                              "wait for it to finish or choose another --out") from None
         os.ftruncate(self.fd, 0)
         os.write(self.fd, f"{os.getpid()}\n".encode())
+        import shutil
+        for old in p.glob(".cover-tmp-*"):      # a killed run's staging: with the lock held, no one's
+            shutil.rmtree(old, ignore_errors=True)
 
     def stage(self) -> Path:
         """An empty staging folder inside --out (same file system: the moves are renames)."""
@@ -310,9 +313,12 @@ def _plan_and_drive(args, kind, job, m, out: "OutFolder") -> int:
     if not args.sim:
         return 0
     from .execute import INTERRUPTED as STOPPED, drive_route
-    log, rep = drive_route(route, spec, seed, [] if args.no_obstacles else obstacles,
-                           progress=not args.no_progress, interrupt_at_s=args.interrupt_at,
-                           patches=not args.no_patches)
+    try:
+        log, rep = drive_route(route, spec, seed, [] if args.no_obstacles else obstacles,
+                               progress=not args.no_progress, interrupt_at_s=args.interrupt_at,
+                               patches=not args.no_patches)
+    except ValueError as err:      # the simulator refused the episode (the route files stay written)
+        return _fail(f"the simulated job could not run: {err}")
     interrupted = log.outcome == STOPPED
     goal = args.min_row_coverage if args.min_row_coverage is not None else job.min_row_coverage
     worst = int(np.argmin(rep.rows))
