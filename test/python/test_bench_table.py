@@ -49,13 +49,13 @@ def test_the_docs_show_the_summarys_table(doc):
 def test_an_absent_figure_is_a_dash_and_a_present_one_is_shown():
     line = table.render(summary(ROW)).splitlines()[2]
     cells = [c.strip() for c in line.strip("|").split("|")]
-    assert cells[3] == "99.25 % [97.8, 99.7]"
-    assert cells[4] == "-"  # safe success not measured
+    assert cells[4] == "99.25 % [97.8, 99.7]"
+    assert cells[3] == "-"  # safe success not measured
     assert cells[5] == "-"  # no main figure besides success
     assert cells[8] == ">= 99 %: met"
     row = dict(ROW, safe_success_rate=0.97, safe_success_rate_ci95=[0.948, 0.983])
     cells = [c.strip() for c in table.render(summary(row)).splitlines()[2].strip("|").split("|")]
-    assert cells[4] == "97 % [94.8, 98.3]"
+    assert cells[3] == "97 % [94.8, 98.3]"
 
 
 def test_a_goal_is_judged_on_the_row():

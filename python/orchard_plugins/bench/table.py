@@ -16,7 +16,8 @@ at and the command that reproduces it::
      "commit": "b0e1bfd", "date": "2026-12-24",
      "command": "orchard-nav bench scenarios/s3_lateral_cut_in.yaml --configs improved --jobs 2"}
 
-A figure a row does not have (``null`` or absent) shows as ``-``, so a column can be filled in
+Safe success (success with no safety floor broken) is the headline and comes first. A figure a
+row does not have (``null`` or absent) shows as ``-``, so a column can be filled in
 later runs without touching this code. The ``through`` column is shown once any row is not
 ``sim``.
 
@@ -63,7 +64,7 @@ FIGURES = {
     "trunk_collisions_total": ("trunk collisions", "", 1.0, 0),
 }
 
-HEADER = ["scenario", "configuration", "episodes", "success [95 %]", "safe success",
+HEADER = ["scenario", "configuration", "episodes", "safe success [95 %]", "success [95 %]",
           "main figure", "time / nominal", "trunk collisions", "goal", "measured at", "command"]
 
 OPS = {">=": lambda a, b: a >= b, "<=": lambda a, b: a <= b}
@@ -141,8 +142,8 @@ def _cells(row, through: bool) -> List[str]:
         cells.append(row.get("through", "sim"))
     trunk = row.get("trunk_collisions_total")
     ratio = row.get("time_to_goal_ratio")
-    cells += [str(row.get("episodes", "-")), _rate(row, "success_rate"),
-              _rate(row, "safe_success_rate"), _main(row),
+    cells += [str(row.get("episodes", "-")), _rate(row, "safe_success_rate"),
+              _rate(row, "success_rate"), _main(row),
               "-" if ratio is None else _value("time_to_goal_ratio", ratio),
               "-" if trunk is None else str(int(trunk)), _goal(row),
               f"`{row.get('commit', '?')}` {row.get('date', '')}".rstrip(),
