@@ -37,7 +37,7 @@ def test_a_robot_driving_at_a_person_breaks_the_person_floor():
     assert f["time_under_person_floor_s"] == pytest.approx(below * DT)
     assert f["floors_broken"] == ["person"] and f["safety_cause"] == "floor:person"
     assert f["first_breach_t"] == pytest.approx(_steps(n)[30])
-    assert f["person_contact_while_stopped"] == 0.0
+    assert f["person_contact_not_approaching"] == 0.0
     assert f["time_under_trunk_floor_s"] == 0.0 and f["min_static_clearance_m"] is None
 
 
@@ -49,12 +49,12 @@ def test_a_person_who_walks_into_a_standing_robot_is_reported_apart():
                          approach=np.zeros((n, 1)))
     assert f["min_person_clearance_approach_m"] is None     # never approached
     assert f["min_person_clearance_m"] == pytest.approx(0.0)
-    assert f["person_contact_while_stopped"] == 1.0
+    assert f["person_contact_not_approaching"] == 1.0
     assert f["time_under_person_floor_s"] == 0.0 and f["floors_broken"] == []
     # the same contact while the robot drives at the person is no walk-in
     g = m.safety_figures(step_t=_steps(n), trunk=np.full(n, 1.0), person=clear[:, None],
                          approach=np.full((n, 1), 0.2))
-    assert g["person_contact_while_stopped"] == 0.0 and g["floors_broken"] == ["person"]
+    assert g["person_contact_not_approaching"] == 0.0 and g["floors_broken"] == ["person"]
     # a robot moving away from the person (negative speed toward) is not approaching either
     h = m.safety_figures(step_t=_steps(n), trunk=np.full(n, 1.0), person=clear[:, None],
                          approach=np.full((n, 1), -0.3))

@@ -93,7 +93,7 @@ FIGURES = (
     "min_static_clearance_m",
     "min_person_clearance_approach_m",
     "min_person_clearance_m",
-    "person_contact_while_stopped",
+    "person_contact_not_approaching",
     "time_under_trunk_floor_s",
     "time_under_static_floor_s",
     "time_under_person_floor_s",
@@ -105,7 +105,7 @@ FIGURES = (
     "distance_m",
 )
 #: Figures that are 0/1 per episode and summarised as a rate with the Wilson interval.
-RATE_FIGURES = ("safe_success_rate", "success_rate", "collision_rate", "person_contact_while_stopped")
+RATE_FIGURES = ("safe_success_rate", "success_rate", "collision_rate", "person_contact_not_approaching")
 #: Figures whose worst episode is reported too (``<figure>_worst``: the min of a minimum, the
 #: max of anything else); goals on them are judged on the worst episode.
 WORST_FIGURES = ("max_lateral_deviation_m", "max_tracking_error_m", "min_clearance_m",
@@ -232,7 +232,7 @@ def safety_figures(*, step_t, trunk, static=None, person=None, approach=None,
     Returns the figures ``min_trunk_clearance_m``, ``min_static_clearance_m``,
     ``min_person_clearance_approach_m`` (over the steps where the robot's speed toward that
     person exceeds ``floors.approach_speed``), ``min_person_clearance_m`` (every step),
-    ``person_contact_while_stopped`` (1 when a person touched the footprint while the robot was
+    ``person_contact_not_approaching`` (1 when a person touched the footprint while the robot was
     not driving toward them), ``time_under_*_floor_s`` and, not figures, ``floors_broken`` (the
     floors broken, in the order they were first broken) and ``safety_cause`` (``floor:<first>``,
     or None).
@@ -258,7 +258,7 @@ def safety_figures(*, step_t, trunk, static=None, person=None, approach=None,
         "min_static_clearance_m": _least(cs),
         "min_person_clearance_approach_m": _least(cpa),
         "min_person_clearance_m": _least(cp),
-        "person_contact_while_stopped": 1.0 if walked_in else 0.0,
+        "person_contact_not_approaching": 1.0 if walked_in else 0.0,
         "time_under_trunk_floor_s": float(under["trunk_floor"].sum() * dt),
         "time_under_static_floor_s": float(under["static_floor"].sum() * dt),
         "time_under_person_floor_s": float(under["person_floor"].sum() * dt),

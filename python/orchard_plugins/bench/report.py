@@ -43,7 +43,7 @@ FIGURE_LABELS = {
     "min_static_clearance_m": ("min clearance to unmapped static objects", "m"),
     "min_person_clearance_approach_m": ("min person clearance while approaching", "m"),
     "min_person_clearance_m": ("min person clearance (any time)", "m"),
-    "person_contact_while_stopped": ("person walked into the robot", "%"),
+    "person_contact_not_approaching": ("person touched a robot not approaching them", "%"),
     "time_under_trunk_floor_s": ("time under the trunk floor", "s"),
     "time_under_static_floor_s": ("time under the static-object floor", "s"),
     "time_under_person_floor_s": ("time under the person floor", "s"),
