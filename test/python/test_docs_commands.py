@@ -18,6 +18,7 @@ ROOT = pathlib.Path(__file__).resolve().parents[2]
 DOCS = [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]
 FENCE = re.compile(r"^```(?P<lang>\w+) runnable\s*$")
 TIMEOUT_S = 240
+BIN = pathlib.Path(sys.executable).parent
 
 #: Options that set a run's size, and the value a docs run uses.
 SMALL = {"--episodes": "1", "--reps": "1", "--cycles": "50", "--samples": "2000",
@@ -56,6 +57,8 @@ def shrink(command: str) -> str:
     out, i = [], 0
     while i < len(words):
         w = words[i]
+        if w.startswith(".venv/bin/"):  # the venv the tests run in (ORCHARD_VENV may move it)
+            w = str(BIN / w[len(".venv/bin/"):])
         name, eq, value = w.partition("=")
         if name in SMALL and eq:
             out.append(f"{name}={SMALL[name]}")
@@ -92,7 +95,7 @@ def test_a_run_is_made_small():
         "orchard-nav bench s3.yaml --episodes 1 --jobs 1 --configs improved --quiet --no-plots")
     assert shrink("orchard-nav demo") == "orchard-nav demo --episodes 1 --jobs 1 --quiet --no-plots"
     assert shrink(".venv/bin/python bench/bench_global_planner.py --reps 30  # comment") == (
-        ".venv/bin/python bench/bench_global_planner.py --reps 1")
+        f"{BIN / 'python'} bench/bench_global_planner.py --reps 1")
     assert shrink("orchard-nav cover job.yaml --out DIR") == "orchard-nav cover job.yaml --out DIR"
     assert commands("a \\\n  --b 1\n\n# only a comment\nc") == ["a --b 1", "c"]
 
@@ -111,8 +114,7 @@ def scratch(tmp_path_factory):
 @pytest.mark.parametrize("doc, line, lang, text", ALL,
                          ids=[f"{d.name}:{n}" for d, n, *_ in ALL])
 def test_the_command_block_runs(doc, line, lang, text, scratch):
-    env = dict(os.environ, MPLBACKEND="Agg",
-               PATH=f"{pathlib.Path(sys.executable).parent}{os.pathsep}{os.environ['PATH']}")
+    env = dict(os.environ, MPLBACKEND="Agg", PATH=f"{BIN}{os.pathsep}{os.environ['PATH']}")
     if lang == "python":
         steps = [[sys.executable, "-c", text]]
     else:
