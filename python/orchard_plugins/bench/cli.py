@@ -106,6 +106,9 @@ def _out_and_store(out, resume, default, identity=None):
         raise ValueError(f"--resume {resume}: no such folder (resume the --out of an earlier run)")
     out_dir = prepare_output_dir(resume or out or default, option)
     store = EpisodeStore(out_dir, resume=bool(resume))
+    for line, problem in store.problems:
+        print(f"orchard-nav: warning: {store.path} line {line}: {problem}; skipped, the episode "
+              f"runs again", file=sys.stderr)
     if identity is not None:
         store.claim(identity)
     return out_dir, store
@@ -114,7 +117,24 @@ def _out_and_store(out, resume, default, identity=None):
 def _engine(jobs, ray):
     from .engines import make_engine
 
-    return make_engine(jobs, ray)
+    engine = make_engine(jobs, ray)
+    if getattr(engine, "note", None):
+        print(f"orchard-nav: {engine.note}", file=sys.stderr)
+    return engine
+
+
+def _config_names(configs, scenarios):
+    """The ``--configs`` names, each once (None: all); an empty list is refused, as it would
+    otherwise silently mean every configuration."""
+    if configs is None:
+        return None
+    names = list(dict.fromkeys(c.strip() for c in configs.split(",") if c.strip()))
+    if not names:
+        have = list(dict.fromkeys(c for sc in scenarios for c in sc.configs))
+        raise ValueError(f"--configs: expected comma-separated configuration names, got "
+                         f"{configs!r} (the file has {', '.join(have)}; leave the option out "
+                         f"for all)")
+    return names
 
 
 def _print_scenario(bench, doc, out_dir, figures, plots):
@@ -163,9 +183,10 @@ def _run(scenario_path, *, episodes, jobs, out, configs, bags, plots, progress, 
         return _run_suite(suite, episodes=episodes, jobs=jobs, out=out, configs=configs,
                           plots=plots, progress=progress, command=command, resume=resume,
                           ray=ray, bags=bags)
-    names = [c.strip() for c in configs.split(",") if c.strip()] if configs else None
     try:
         from .runner import select_configs
+
+        names = _config_names(configs, [scenario])
         from .store import run_identity
 
         identity = run_identity("bench", scenario.name,
@@ -178,8 +199,10 @@ def _run(scenario_path, *, episodes, jobs, out, configs, bags, plots, progress, 
                                   store=store, engine=engine)
     except (ValueError, EngineError, StoreError) as exc:
         return _fail(exc)
+    from .engines import capped_jobs
+
     fplots = _classify(bench, out_dir, classify=classify, failure_plots=failure_plots,
-                       plots=plots, progress=progress, jobs=jobs)
+                       plots=plots, progress=progress, jobs=capped_jobs(jobs)[0])
     doc = write_all(bench, out_dir, plots=plots, command=command, goals=scenario.goals,
                     failure_plots=fplots)
     _print_scenario(bench, doc, out_dir, figures, plots)
@@ -203,8 +226,8 @@ def _run_suite(suite, *, episodes, jobs, out, configs, plots, progress, command,
     from .report import write_results
     from .suite import combined_for, combined_markdown
 
-    names = [c.strip() for c in configs.split(",") if c.strip()] if configs else None
     try:
+        names = _config_names(configs, [e.scenario for e in suite.entries])
         plan = []
         for e in suite.entries:
             sel = select_configs(e.scenario, names)

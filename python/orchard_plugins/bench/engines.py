@@ -18,7 +18,8 @@ import signal
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from typing import Iterator, List, Optional, Sequence, Tuple
 
-__all__ = ["LocalEngine", "RayEngine", "make_engine", "EngineError", "probe"]
+__all__ = ["LocalEngine", "RayEngine", "make_engine", "EngineError", "probe", "usable_cpus",
+           "capped_jobs"]
 
 
 class EngineError(RuntimeError):
@@ -29,11 +30,29 @@ def _ignore_sigint():
     signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
+def usable_cpus() -> int:
+    """The CPUs this process may run on (its affinity mask: a container's or taskset's limit)."""
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except (AttributeError, OSError):
+        return max(1, os.cpu_count() or 1)
+
+
+def capped_jobs(jobs: int) -> Tuple[int, Optional[str]]:
+    """(worker processes, note): more workers than usable CPUs only add processes that wait
+    (one per pending episode with the pool's lazy start), so ``jobs`` is capped there."""
+    jobs, cpus = max(1, int(jobs)), usable_cpus()
+    if jobs > cpus:
+        return cpus, f"--jobs {jobs}: capped at the {cpus} CPU(s) this process may use"
+    return jobs, None
+
+
 class LocalEngine:
-    """``jobs`` spawned worker processes on this machine (1: in this process)."""
+    """``jobs`` spawned worker processes on this machine (1: in this process), at most one per
+    usable CPU (``note`` says when ``jobs`` was capped)."""
 
     def __init__(self, jobs: int = 2):
-        self.jobs = max(1, int(jobs))
+        self.jobs, self.note = capped_jobs(jobs)
         self.workers = self.jobs
         self.name = f"local ({self.jobs} job{'s' if self.jobs > 1 else ''})"
         self._pool = None

@@ -44,9 +44,11 @@ class BenchResult:
 
 
 def select_configs(scenario: Scenario, names: Optional[Sequence[str]]) -> List[str]:
-    """The configurations to run: all of the scenario's, or the named ones (in that order)."""
+    """The configurations to run: all of the scenario's, or the named ones (in that order, each
+    once: a name given twice would run every seed twice)."""
     if not names:
         return list(scenario.configs)
+    names = list(dict.fromkeys(names))
     unknown = [n for n in names if n not in scenario.configs]
     if unknown:
         raise ValueError(f"{scenario.source}: configs: no configuration named "

@@ -17,7 +17,7 @@ import json
 import math
 import os
 import pathlib
-from typing import Any, Dict, Iterable, Optional, Tuple
+from typing import Any, Dict, Iterable, List, Optional, Tuple
 
 import numpy as np
 
@@ -112,6 +112,45 @@ def _decision(ms) -> Optional[list]:
             for x in np.asarray(ms, float).ravel()]
 
 
+def _number(v) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool)
+
+
+def record_problem(rec) -> Optional[str]:
+    """What makes an ``episodes.jsonl`` record unusable (the field and what it holds), or None.
+    A record is JSON written by this module, but a file edited, merged or written by another
+    version can hold any JSON; such a record is skipped and its episode runs again rather than
+    failing deep in the report."""
+    if not isinstance(rec, dict):
+        return f"expected a JSON object, got {type(rec).__name__}"
+    for name in ("scenario", "config"):
+        if not isinstance(rec.get(name), str):
+            return f"{name}: expected a string, got {rec.get(name)!r:.40}"
+    seed = rec.get("seed")
+    if not isinstance(seed, int) or isinstance(seed, bool):
+        return f"seed: expected an integer, got {seed!r:.40}"
+    figs = rec.get("figures")
+    if not isinstance(figs, dict):
+        return f"figures: expected a mapping of figures, got {figs!r:.40}"
+    from .metrics import FIGURES, RATE_FIGURES, WORST_FIGURES
+
+    numeric = set(FIGURES) | set(RATE_FIGURES) | set(WORST_FIGURES) | {"trunk_collisions"}
+    for k, v in figs.items():
+        if k in numeric and v is not None and not _number(v):
+            return f"figures.{k}: expected a number or null, got {v!r:.40}"
+        if isinstance(v, dict):
+            return f"figures.{k}: expected a number, string or list, got a mapping"
+    ms = rec.get("decision_ms")
+    if ms is not None and not (isinstance(ms, list) and all(x is None or _number(x) for x in ms)):
+        return f"decision_ms: expected a list of numbers, got {ms!r:.40}"
+    if rec.get("bag") is not None and not isinstance(rec["bag"], str):
+        return f"bag: expected a path or null, got {rec['bag']!r:.40}"
+    for name in ("wall_s", "cpu_s"):
+        if name in rec and not _number(rec[name]):
+            return f"{name}: expected a number, got {rec[name]!r:.40}"
+    return None
+
+
 class EpisodeStore:
     """``DIR/episodes.jsonl``, appended to line by line (flushed after every episode).
 
@@ -124,6 +163,7 @@ class EpisodeStore:
         self.resume = resume
         self.done: Dict[Key, Dict[str, Any]] = {}
         self.skipped_lines = 0
+        self.problems: List[Tuple[int, str]] = []   #: (line number, why it was skipped)
         if resume:
             self._load()
         elif self.path.exists():
@@ -134,15 +174,20 @@ class EpisodeStore:
         if not self.path.exists():
             return
         with self.path.open() as fh:
-            for line in fh:
+            for number, line in enumerate(fh, 1):
+                if not line.strip():
+                    continue
                 try:
                     rec = json.loads(line)
-                    key = (str(rec["scenario"]), str(rec["config"]), int(rec["seed"]))
-                    rec["figures"]
-                except (ValueError, KeyError, TypeError):
+                except ValueError:
+                    rec, problem = None, "not a JSON record (cut short by a kill?)"
+                else:
+                    problem = record_problem(rec)
+                if problem is not None:
                     self.skipped_lines += 1
+                    self.problems.append((number, problem))
                     continue
-                self.done[key] = rec
+                self.done[(rec["scenario"], rec["config"], rec["seed"])] = rec
 
     def claim(self, identity: Dict[str, Any]) -> None:
         """Record which run this folder holds (``RUN_FILE``) before any episode runs; on resume
