@@ -310,6 +310,26 @@ def test_a_squeeze_with_no_safe_win_is_unavoidable_with_its_floor():
     assert free.status != "exhausted"
 
 
+def test_a_pass_that_only_comes_too_close_to_a_person_is_unavoidable_by_the_person_floor():
+    # a person stands in a dense alley 0.22 m left of the centre line: the room beside them
+    # (trunk floor kept on the right) leaves at most 0.25 m to their side, under the 0.30 m
+    # floor while the robot drives at them; without the person floor there is a way past
+    world = OrchardSpec(rows=3, trees_per_row=24, plant_spacing=0.5, trunk_diameter=0.3)
+    y = OrchardWorld(world).alley_y(0)
+    cfg = EpisodeConfig(world=world, route=[(3.0, y, 0.0), (12.0, y, 0.0)], time_limit_s=40.0,
+                        obstacles=[ObstacleSpec(kind="walker", name="picker", x=8.0, radius=0.2,
+                                                lateral=0.22, meet_time=None, start_time=1000.0)])
+    log = run_episode(cfg, 1, planners=BlindPlanners())
+    assert log.outcome == "collision"
+    breach = oracle.first_breach_time(log, FLOORS)
+    assert breach < log.collision_time
+    params = oracle.OracleParams(floors=FLOORS, backs=(1.5,), horizon_s=3.0, pass_m=0.3,
+                                 speeds=(0.0, 1.0), yaw_rates=(-0.5, 0.0, 0.5), node_budget=20000)
+    res = oracle.explain_failure(cfg, 1, log, params)
+    assert res.status == "exhausted" and res.breach and res.failure_t == pytest.approx(breach)
+    assert res.floor == "person_floor"
+
+
 def test_an_exhausted_search_with_no_way_even_without_floors_names_contact():
     # the trapped robot of test_oracle_finds_no_way_when_the_robot_is_trapped, with floors
     world = OrchardSpec(rows=3, trees_per_row=24, plant_spacing=0.5, trunk_diameter=0.3)
