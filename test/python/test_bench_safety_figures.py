@@ -305,3 +305,14 @@ def test_the_episode_log_keeps_the_series_per_physics_step():
     assert f["min_person_clearance_m"] == pytest.approx(log.step_person_clearance.min())
     assert f["min_person_clearance_approach_m"] >= f["min_person_clearance_m"]
     assert "static" in f["floors_broken"] and f["safe_success_rate"] == 0.0
+
+
+def test_an_episode_with_no_physics_step_has_no_safety_figures():
+    # a run that starts on its goal ends before its first physics step
+    f = m.safety_figures(step_t=np.zeros(0), trunk=np.zeros(0), static=np.zeros(0),
+                         person=np.zeros((0, 1)), approach=np.zeros((0, 1)))
+    assert f["min_trunk_clearance_m"] is None and f["min_person_clearance_m"] is None
+    assert f["floors_broken"] == [] and f["time_under_person_floor_s"] == 0.0
+    # one step lasts from 0 to its stamp
+    g = m.safety_figures(step_t=np.array([DT]), trunk=np.array([0.05]))
+    assert g["time_under_trunk_floor_s"] == pytest.approx(DT)

@@ -240,11 +240,12 @@ def safety_figures(*, step_t, trunk, static=None, person=None, approach=None,
     floors = floors or SafetyFloors()
     t = np.asarray(step_t, dtype=float).reshape(-1)
     S = t.size
-    if dt is None:
-        dt = float(np.median(np.diff(t))) if S > 1 else 0.0
+    if dt is None:   # one step: it ran from 0 (the simulator's steps are stamped at their ends)
+        dt = float(np.median(np.diff(t))) if S > 1 else (float(t[0]) if S else 0.0)
     ct = np.asarray(trunk, dtype=float).reshape(S)
     cs = np.full(S, np.inf) if static is None else np.asarray(static, dtype=float).reshape(S)
-    cp = np.zeros((S, 0)) if person is None else np.asarray(person, dtype=float).reshape(S, -1)
+    cp = np.zeros((S, 0)) if person is None else np.asarray(person, dtype=float)
+    cp = cp.reshape(S, 1) if cp.ndim == 1 else cp.reshape(S, cp.shape[-1] if cp.ndim == 2 else -1)
     ap = np.zeros_like(cp) if approach is None else np.asarray(approach, dtype=float).reshape(cp.shape)
     closing = ap > floors.approach_speed
     cpa = np.where(closing, cp, np.inf).min(axis=1) if cp.shape[1] else np.full(S, np.inf)
