@@ -7,8 +7,10 @@
   <arg name="global_planner" default="orchard_plugins/ImprovedAStarPlanner"/>
   <arg name="local_planner" default="orchard_plugins/ImprovedDWAPlanner"/>
   <arg name="odom_topic" default="odom"/>
+  <arg name="safety_layer" default="true" doc="orchard_safety_node between move_base (cmd_vel_in) and the base (cmd_vel)"/>
 
   <node clear_params="true" pkg="move_base" type="move_base" name="move_base" output="screen">
+    <remap if="$(arg safety_layer)" from="cmd_vel" to="cmd_vel_in"/>
     <rosparam file="$(find orchard_plugins)/config/costmap.yaml" command="load" ns="global_costmap"/>
     <rosparam file="$(find orchard_plugins)/config/costmap.yaml" command="load" ns="local_costmap"/>
     <rosparam file="$(find orchard_plugins)/config/global_costmap.yaml" command="load"/>
@@ -23,5 +25,10 @@
     <param name="local_costmap/global_frame" value="$(arg odom_frame)"/>
     <param name="local_costmap/robot_base_frame" value="$(arg base_frame)"/>
     <param name="ImprovedDWAPlanner/odom_topic" value="$(arg odom_topic)"/>
+  </node>
+  <node if="$(arg safety_layer)" clear_params="true" pkg="orchard_plugins" type="orchard_safety_node" name="orchard_safety" output="screen">
+    <param name="footprint_param" value="/move_base/local_costmap/footprint"/>
+    <param name="base_frame" value="$(arg base_frame)"/>
+    <remap from="odom" to="$(arg odom_topic)"/>
   </node>
 </launch>

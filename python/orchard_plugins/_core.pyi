@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['AStarParams', 'COST_FREE', 'COST_INSCRIBED', 'COST_LETHAL', 'COST_UNKNOWN', 'DWAParams', 'DWAResult', 'DistanceField', 'DynamicWindow', 'Footprint', 'FusionParams', 'GlobalPath', 'Heuristic', 'ImprovedAStar', 'ImprovedDWA', 'InflationParams', 'KinematicLimits', 'Obstacle', 'ObstacleTracker', 'ObstacleTrackerParams', 'PathCheckResult', 'PathPoint', 'PathProjection', 'PlanResult', 'PlanStatus', 'RollingSubGoal', 'SmoothStats', 'SmootherParams', 'TrackerResult', 'beam_poses', 'braking_distance', 'dynamic_window', 'goal_reached', 'inflate_costs', 'plan_status_name', 'polygon_radii', 'propagate', 'replan_needed', 'simplify_path', 'smooth_path']
+__all__: list[str] = ['AStarParams', 'COST_FREE', 'COST_INSCRIBED', 'COST_LETHAL', 'COST_UNKNOWN', 'DWAParams', 'DWAResult', 'DistanceField', 'DynamicWindow', 'Footprint', 'FusionParams', 'GlobalPath', 'Heuristic', 'ImprovedAStar', 'ImprovedDWA', 'InflationParams', 'KinematicLimits', 'Obstacle', 'ObstacleTracker', 'ObstacleTrackerParams', 'PathCheckResult', 'PathPoint', 'PathProjection', 'PlanResult', 'PlanStatus', 'RollingSubGoal', 'SafetyLayer', 'SafetyLayerParams', 'SafetyResult', 'SmoothStats', 'SmootherParams', 'TrackerResult', 'beam_poses', 'braking_distance', 'dynamic_window', 'goal_reached', 'inflate_costs', 'plan_status_name', 'polygon_radii', 'propagate', 'replan_needed', 'simplify_path', 'smooth_path']
 class DistanceField:
     """
     Exact Euclidean distance [m] of every cell centre to the nearest obstacle cell centre (Felzenszwalb-Huttenlocher), cached by content.
@@ -2029,6 +2029,179 @@ class ImprovedDWA:
         """
     @property
     def params(self) -> DWAParams:
+        ...
+class SafetyLayerParams:
+    """
+    Safety layer parameters (stop and slow-down zones)
+    """
+    def __init__(self) -> None:
+        ...
+    def validate(self) -> str:
+        ...
+    @property
+    def accel_v(self) -> float:
+        """
+        [m/s^2] linear acceleration toward the command
+        """
+    @accel_v.setter
+    def accel_v(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def accel_w(self) -> float:
+        """
+        [rad/s^2] angular acceleration
+        """
+    @accel_w.setter
+    def accel_w(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def bisection_steps(self) -> int:
+        """
+        halvings of the largest safe fraction
+        """
+    @bisection_steps.setter
+    def bisection_steps(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def brake_decel(self) -> float:
+        """
+        [m/s^2] emergency deceleration
+        """
+    @brake_decel.setter
+    def brake_decel(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def horizon(self) -> float:
+        """
+        [s] how long the command is rolled forward
+        """
+    @horizon.setter
+    def horizon(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def latency(self) -> float:
+        """
+        [s] cmd_vel to wheels
+        """
+    @latency.setter
+    def latency(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_invalid_fraction(self) -> float:
+        """
+        [-] NaN beams above this share -> zero command
+        """
+    @max_invalid_fraction.setter
+    def max_invalid_fraction(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def scan_timeout(self) -> float:
+        """
+        [s] an older scan -> zero command
+        """
+    @scan_timeout.setter
+    def scan_timeout(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def sim_dt(self) -> float:
+        """
+        [s] rollout sample period
+        """
+    @sim_dt.setter
+    def sim_dt(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def slow_margin(self) -> float:
+        """
+        [m] clearance below which the speed is scaled down
+        """
+    @slow_margin.setter
+    def slow_margin(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def slow_min_scale(self) -> float:
+        """
+        [-] speed fraction at the slow zone's inner edge
+        """
+    @slow_min_scale.setter
+    def slow_min_scale(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def stop_margin(self) -> float:
+        """
+        [m] clearance the footprint must keep to every scan point
+        """
+    @stop_margin.setter
+    def stop_margin(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+class SafetyResult:
+    """
+    The command the safety layer lets through, and why
+    """
+    @property
+    def fraction(self) -> float:
+        """
+        [-] sent over asked (0 on a stop)
+        """
+    @property
+    def min_clearance(self) -> float:
+        """
+        [m] least point distance over the sent command's rollout, of the points within reach (inf: none)
+        """
+    @property
+    def nearest(self) -> typing.Any:
+        """
+        (x, y, footprint distance) [m] of the nearest scan point in base_link at the scan stamp, or None
+        """
+    @property
+    def reason(self) -> str:
+        """
+        empty when clear, else why
+        """
+    @property
+    def state(self) -> str:
+        """
+        'clear', 'slow' or 'stop'
+        """
+    @property
+    def v(self) -> float:
+        """
+        [m/s] command to send
+        """
+    @property
+    def w(self) -> float:
+        """
+        [rad/s]
+        """
+class SafetyLayer:
+    """
+    Stop and slow-down zones around the footprint on the raw scan
+    """
+    def __init__(self, params: SafetyLayerParams = ..., footprint: Footprint = ...) -> None:
+        ...
+    def clear_scan(self) -> None:
+        ...
+    def filter(self, v: typing.SupportsFloat | typing.SupportsIndex, w: typing.SupportsFloat | typing.SupportsIndex, velocity: tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex], now: typing.SupportsFloat | typing.SupportsIndex) -> SafetyResult:
+        """
+        The command to send for the planner's (v, w), the current twist (v0, w0), at time now [s]
+        """
+    def invalidate(self, why: str) -> None:
+        """
+        Forgets the scan as unusable: every command is a stop with this reason
+        """
+    def set_points(self, xs: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], ys: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], stamp: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        """
+        Scan points already in base_link at stamp
+        """
+    def set_scan(self, ranges: typing.Any, angle_min: typing.SupportsFloat | typing.SupportsIndex, angle_increment: typing.SupportsFloat | typing.SupportsIndex, range_min: typing.SupportsFloat | typing.SupportsIndex, range_max: typing.SupportsFloat | typing.SupportsIndex, mount: typing.Any, stamp: typing.SupportsFloat | typing.SupportsIndex) -> str:
+        """
+        A scan in its laser frame (mount: the laser in base_link, one pose or one per beam); returns '' or why it is unusable
+        """
+    @property
+    def params(self) -> SafetyLayerParams:
+        ...
+    @property
+    def point_count(self) -> int:
         ...
 def beam_poses(first: tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex], last: tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex], n: typing.SupportsInt | typing.SupportsIndex) -> numpy.typing.NDArray[numpy.float64]:
     """

@@ -12,6 +12,7 @@ void defineGrid(py::module& m);            // bind_grid.cpp: Costmap views, dist
 void defineGlobalPlanner(py::module& m);   // bind_global_planner.cpp: improved A*, smoother
 void defineFootprint(py::module& m);       // bind_footprint.cpp: robot footprint and its collision test
 void defineLocalPlanner(py::module& m);    // bind_local_planner.cpp: DWA, tracker, fusion, kinematics
+void defineSafetyLayer(py::module& m);     // bind_safety_layer.cpp: stop / slow-down zones on the raw scan
 }  // namespace bindings
 }  // namespace orchard_plugins
 
@@ -22,4 +23,5 @@ PYBIND11_MODULE(_core, m) {
   orchard_plugins::bindings::defineGlobalPlanner(m);
   orchard_plugins::bindings::defineFootprint(m);
   orchard_plugins::bindings::defineLocalPlanner(m);
+  orchard_plugins::bindings::defineSafetyLayer(m);
 }

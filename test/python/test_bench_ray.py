@@ -65,19 +65,26 @@ def test_ray_address_that_does_not_answer_is_a_one_line_error(tmp_path):
     assert not (tmp_path / "o" / "episodes.jsonl").exists()
 
 
-def bench_on_ray(tmp_path, address, **kw):
+TOKEN = "0123456789abcdef" * 4
+
+
+def bench_on_ray(tmp_path, address, auth=None, **kw):
     path = write_short(tmp_path, episodes=1)
-    env = dict(os.environ, RAY_USAGE_STATS_ENABLED="0", RAY_AUTH_TOKEN="0123456789abcdef" * 4)
+    env = dict(os.environ, RAY_USAGE_STATS_ENABLED="0",
+               **(auth if auth is not None else {"RAY_AUTH_TOKEN": TOKEN}))
     return subprocess.Popen([sys.executable, "-m", "orchard_plugins.cli", "bench", str(path),
                              "--quiet", "--ray", address, "--out", str(tmp_path / "o")],
                             env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                             **kw)
 
 
-def test_nothing_listening_with_an_auth_token_set_is_refused_at_once(tmp_path):
+@pytest.mark.parametrize("auth", [{"RAY_AUTH_TOKEN": TOKEN},
+                                  {"RAY_AUTH_MODE": "token", "RAY_AUTH_TOKEN": TOKEN}],
+                         ids=["token", "token-mode"])
+def test_nothing_listening_with_an_auth_token_set_is_refused_at_once(tmp_path, auth):
     """With a token Ray's own connect retries for minutes; the probe of the GCS port fails
     first (the bound is the subprocess timeout, far below Ray's retry loop)."""
-    proc = bench_on_ray(tmp_path, "127.0.0.1:1")
+    proc = bench_on_ray(tmp_path, "127.0.0.1:1", auth)
     try:
         out, err = proc.communicate(timeout=60)
     finally:

@@ -43,7 +43,7 @@ def test_robot_launch_brings_up_the_paper_stack():
     types = {(p, t) for p, t, _ in node_types(cfg)}
     assert types == {("map_server", "map_server"), ("amcl", "amcl"), ("move_base", "move_base"),
                      ("orchard_plugins", "stm32_base_node"), ("orchard_plugins", "rplidar_a1_node"),
-                     ("tf2_ros", "static_transform_publisher")}
+                     ("tf2_ros", "static_transform_publisher"), ("orchard_plugins", "orchard_safety_node")}
     p = cfg.params
     assert p["/move_base/base_global_planner"].value == "orchard_plugins/ImprovedAStarPlanner"
     assert p["/move_base/base_local_planner"].value == "orchard_plugins/ImprovedDWAPlanner"

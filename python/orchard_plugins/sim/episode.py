@@ -13,6 +13,7 @@ from .ground_truth import PERCEPTIONS
 from .lidar import LidarSpec
 from .obstacles import ObstacleSpec
 from .robot import RobotSpec
+from .safety import SafetyLayerSpec
 from .world import OrchardSpec
 
 __all__ = ["EpisodeConfig", "EpisodeLog", "OUTCOMES", "SafetySeries"]
@@ -53,9 +54,13 @@ class EpisodeConfig:
     lookahead_check_m: Optional[float] = None  #: [m] blocked-path test length (None: rest of path)
     perception: str = "sensor"          #: "sensor" (scans -> obstacle layer + tracker) or
                                         #: "ground_truth" (true obstacle states, sim/ground_truth.py)
+    safety_layer: SafetyLayerSpec = field(default_factory=SafetyLayerSpec)  #: the independent
+                                        #: safety layer between the planner and the wheels (sim/safety.py)
 
     def validate(self):
-        for s in (self.world, self.robot, self.lidar, self.costmap):
+        if not isinstance(self.safety_layer, SafetyLayerSpec):   # a plain mapping given
+            self.safety_layer = SafetyLayerSpec.from_dict(self.safety_layer)
+        for s in (self.world, self.robot, self.lidar, self.costmap, self.safety_layer):
             s.validate()
         for o in self.obstacles:
             o.validate()
@@ -118,6 +123,8 @@ class EpisodeConfig:
             d["lidar"] = LidarSpec.from_dict(d["lidar"])
         if isinstance(d.get("costmap"), dict):
             d["costmap"] = CostmapSpec.from_dict(d["costmap"])
+        if "safety_layer" in d:
+            d["safety_layer"] = SafetyLayerSpec.from_dict(d["safety_layer"])
         if "obstacles" in d:
             d["obstacles"] = [o if isinstance(o, ObstacleSpec) else ObstacleSpec.from_dict(o)
                               for o in (d["obstacles"] or [])]
@@ -204,6 +211,9 @@ class EpisodeLog:
     odom_pose: Optional[np.ndarray] = None
     tracks: Optional[List[Tuple[float, np.ndarray]]] = None
     laser_mount: Tuple[float, float, float] = (0.0, 0.0, 0.0)
+    #: the safety layer's counts when it ran (sim/safety.py SimSafetyLayer.summary): cycles and
+    #: events slowed / stopped, the reasons, per cycle (t, state, nearest point distance)
+    safety_layer: Optional[Dict[str, Any]] = None
     plan_name: str = "ImprovedAStarPlanner"  #: EpisodeConfig.plan_name (bag topic of the plan)
     step_t: Optional[np.ndarray] = None
     step_trunk_clearance: Optional[np.ndarray] = None

@@ -29,6 +29,7 @@ from ..planner_config import planner_sections, split_planner_params
 from ..planning_gate import PlanningGate, local_planner_cause
 from .episode import EpisodeConfig, EpisodeLog, SafetySeries
 from .ground_truth import GroundTruthPerception
+from .safety import SimSafetyLayer
 from .lidar import Lidar
 from .obstacles import MovingObstacle, draw_obstacles
 from .physics import Physics
@@ -136,6 +137,8 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
     track_max_speed = _tracker_param(planner_params, "moving_speed_on")
     P = planners if planners is not None else DefaultPlanners(planner_params)
     P.reset()
+    # the independent safety layer between the planner's command and the wheels (raw scan)
+    guard = SimSafetyLayer(config.safety_layer, config.robot, config.lidar) if config.safety_layer.enabled else None
 
     dt_c = 1.0 / config.controller_hz
     n_sub = int(round(config.physics_hz / config.controller_hz))
@@ -144,7 +147,7 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
     n_max = int(math.ceil(t_limit / dt_c)) + 1
     # with ground-truth perception a scan is only recorded (for the bag): not cast unless it is
     physics = Physics(world, robot, obstacles, lidar, dt_p, t0=0.0, capacity=n_max * n_sub + 2,
-                      cast_scans=config.perception != "ground_truth" or record)
+                      cast_scans=config.perception != "ground_truth" or record or guard is not None)
 
     # logs (preallocated; trimmed at the end)
     K = len(obstacles)
@@ -350,6 +353,10 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
         if not (math.isfinite(v_cmd) and math.isfinite(w_cmd)):
             v_cmd, w_cmd = 0.0, 0.0
         brake = cmd.mode in ("stop", "no_valid_command", "no_plan")
+        if guard is not None:   # whatever the planner decided: the latest raw scan has the last word
+            guard.update(pending_scans, physics.odom_history)
+            v_cmd, w_cmd, stopped = guard.filter(t, v_cmd, w_cmd, (robot.enc_v, robot.enc_w))
+            brake = brake or stopped
         robot.command(t, v_cmd, w_cmd, brake)
         if cmd.trajectory is not None:
             local_plans.append((t, cmd.trajectory))
@@ -393,6 +400,8 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
             range_min=lidar.spec.range_min, range_max=lidar.spec.range_max),
         laser_mount=(config.lidar.mount_x, config.lidar.mount_y, config.lidar.mount_yaw),
         plan_name=config.plan_name, **safety.fields())
+    if guard is not None:
+        log.safety_layer = guard.summary()
     return log
 
 
