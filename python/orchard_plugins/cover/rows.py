@@ -10,18 +10,18 @@ long. What tells a row from a cross-line is that the trunks stand closer along a
 rows stand apart, and that the gap between two rows is a free corridor: a candidate whose
 corridors hold trunks is out, the others are scored by the spacing of their lines over the
 trunk-to-trunk gap along a line (medians), and the clearly higher score wins
-(``_choose_direction``). Only
-when the two are alike (equal spacing) does the block's shape decide, and only when one set of
-lines is clearly the longer; a square block of a square lattice is refused with a
-:class:`RowError` that asks for the rows file (``--rows``). Trunks are grouped by their lateral
-coordinate (gaps wider than ``min_row_gap``), and each group gets a robust low-order fit of the
-lateral offset against the along-row coordinate (a Huber loss by iteratively re-weighted least
-squares, so a trunk far off its row weighs little). Rows are planted parallel, so the block is
-fitted as one shape: an offset per row, a shared slope, and a shared curvature (a bow of the
-whole block) when the Bayesian information criterion prefers it; a row whose own line or
-parabola beats the shared shape by the same criterion (a row that bends on its own) gets its
-own fit. Trunks are then re-assigned to
-their nearest fit once and the fits repeated. Groups of fewer than ``min_trees`` trunks are not
+(``_choose_direction``). Only when the two are alike (equal spacing) does the block's shape
+decide, and only when one set of lines is clearly the longer; a square block of a square lattice
+is refused with a :class:`RowError` that asks for the rows file (``--rows``).
+
+Trunks are grouped by their lateral coordinate (gaps wider than ``min_row_gap``), and each group
+gets a robust low-order fit of the lateral offset against the along-row coordinate (a Huber loss
+by iteratively re-weighted least squares, so a trunk far off its row weighs little). Rows are
+planted parallel, so the block is fitted as one shape: an offset per row, a shared slope, and a
+shared curvature (a bow of the whole block) when the Bayesian information criterion prefers it;
+a row whose own line or parabola beats the shared shape by the same criterion (a row that bends
+on its own) gets its own fit. Trunks are then re-assigned to their nearest fit once and the fits
+repeated. Groups of fewer than ``min_trees`` trunks are not
 rows (a lone post, a parked object drawn into the map).
 
 Frame: every row carries the block frame ``u`` (unit vector along the rows) and ``n`` (its left
