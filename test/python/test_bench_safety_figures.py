@@ -316,3 +316,15 @@ def test_an_episode_with_no_physics_step_has_no_safety_figures():
     # one step lasts from 0 to its stamp
     g = m.safety_figures(step_t=np.array([DT]), trunk=np.array([0.05]))
     assert g["time_under_trunk_floor_s"] == pytest.approx(DT)
+
+
+def test_a_main_figure_by_the_former_name_is_the_trunk_clearance_row():
+    from orchard_plugins.bench import report
+
+    eps = [{"safe_success_rate": 1.0, "success_rate": 1.0, "min_clearance_m": 0.2,
+            "min_trunk_clearance_m": 0.2}]
+    doc = {"configs": {"improved": {"summary": m.summarize(eps), "episodes": eps}}}
+    rows = report.table_rows(doc, ["success_rate", "min_clearance_m"])
+    labels = [r[0] for r in rows[1:]]
+    assert labels[:3] == ["**safe success (no floor broken)**", "**success**", "**min trunk clearance**"]
+    assert not any("former name" in lab for lab in labels)

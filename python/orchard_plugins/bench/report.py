@@ -107,7 +107,14 @@ HEADLINE = ("safe_success_rate", "success_rate")
 HIDDEN = ("min_clearance_m",)
 
 
+def _current(figures: Sequence[str]) -> List[str]:
+    """A scenario's main figures, the trunk clearance's former name by its current row."""
+    return list(dict.fromkeys("min_trunk_clearance_m" if f == "min_clearance_m" else f
+                              for f in figures))
+
+
 def _order(figures: Sequence[str]) -> List[str]:
+    figures = _current(figures)
     main = [f for f in figures if f in FIGURES and f not in HEADLINE]
     return list(HEADLINE) + main + [f for f in FIGURES if f not in main and f not in HEADLINE
                                     and f not in HIDDEN]
@@ -136,7 +143,7 @@ def table_rows(doc: Dict[str, Any], figures: Sequence[str] = ()) -> List[List[st
         header.append(f"{other} vs traditional")
     rows = [header]
     sums = {n: doc["configs"][n]["summary"] for n in names}
-    main = set(figures) | {HEADLINE[0]}
+    main = set(_current(figures)) | {HEADLINE[0]}
     for fig in _order(figures):
         label, unit = FIGURE_LABELS[fig]
         if fig in RATE_FIGURES:
