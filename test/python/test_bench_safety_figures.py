@@ -328,3 +328,24 @@ def test_a_main_figure_by_the_former_name_is_the_trunk_clearance_row():
     labels = [r[0] for r in rows[1:]]
     assert labels[:3] == ["**safe success (no floor broken)**", "**success**", "**min trunk clearance**"]
     assert not any("former name" in lab for lab in labels)
+
+
+def test_sweeps_rank_by_safe_success():
+    from orchard_plugins.bench.suite import combined_summary
+    from orchard_plugins.bench.sweep import rank_key, score_of
+
+    shaving = {"safe_success_rate": 0.80, "success_rate": 1.00, "max_lateral_deviation_m": 0.05,
+               "time_to_goal_ratio": 1.1}
+    careful = {"safe_success_rate": 0.90, "success_rate": 0.90, "max_lateral_deviation_m": 0.10,
+               "time_to_goal_ratio": 1.3}
+    assert sorted([shaving, careful], key=rank_key)[0] is careful
+    assert score_of(careful) > score_of(shaving)
+    # equal safe success: plain success decides
+    a, b = dict(careful, success_rate=0.95), careful
+    assert sorted([b, a], key=rank_key)[0] is a
+    # figures from before the floors rank by plain success
+    assert rank_key({"success_rate": 1.0}) < rank_key({"success_rate": 0.5})
+    # the suite's combined figures carry safe success, weighted
+    c = combined_summary([({"safe_success_rate": 1.0, "success_rate": 1.0}, 1.0, 10.0),
+                          ({"safe_success_rate": 0.5, "success_rate": 1.0}, 3.0, 10.0)])
+    assert c["safe_success_rate"] == pytest.approx(0.625) and c["success_rate"] == 1.0
