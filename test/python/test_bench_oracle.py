@@ -400,7 +400,11 @@ def test_unavoidable_classes_carry_their_floor_into_the_report(tmp_path):
                               "class": "unavoidable:static_floor"}]
     assert s["safety_floors"] == {"trunk_floor": 0.1, "static_floor": 0.1, "person_floor": 0.3,
                                   "approach_speed": 0.05}
+    assert (s["no_safe_win"], s["no_safe_win_floors"]) == (1, {"static_floor": 1})
+    assert s["winnable_safe_success_rate"] is None and s["winnable_safe_success_rate_n"] == 0
     text = (tmp_path / "report.md").read_text()
+    assert "- improved: safe success over the 0 episodes that have a safe win: -; no safe win: 1 " \
+           "(static_floor 1)" in text
     assert "- improved: unavoidable 1 (static_floor 1), perception 0, planner 0" in text
     assert "seed 1: success (floor:static), class unavoidable:static_floor" in text
     assert "- safety floors: trunk 0.1 m, unmapped static object 0.1 m, person 0.3 m" in text

@@ -139,9 +139,19 @@ def test_safe_success_in_the_episode_figures_and_the_summary():
     assert s["failure_causes"] == {"floor:person": 1}
     assert s["min_person_clearance_approach_m_worst"] == pytest.approx(0.12)
     assert s["time_under_person_floor_s_worst"] > 0.0
-    # a classified failure carries the floor that made it unavoidable
+    assert "no_safe_win" not in s           # not classified: nothing known about safe wins
+    # a classified failure carries the floor that made it unavoidable, and is left out of the
+    # safe success over the episodes that have a safe win
     eps[1].update(failure_class="unavoidable", unavoidable_floor="person_floor")
-    assert m.summarize(eps)["failure_classes"] == {"unavoidable:person_floor": 1}
+    s = m.summarize(eps)
+    assert s["failure_classes"] == {"unavoidable:person_floor": 1}
+    assert (s["no_safe_win"], s["no_safe_win_floors"]) == (1, {"person_floor": 1})
+    assert s["winnable_safe_success_rate"] == 1.0 and s["winnable_safe_success_rate_n"] == 3
+    assert len(s["winnable_safe_success_rate_ci95"]) == 2
+    # an avoidable failure counts against it
+    eps[1].update(failure_class="planner", unavoidable_floor=None)
+    s = m.summarize(eps)
+    assert s["no_safe_win"] == 0 and s["winnable_safe_success_rate"] == 0.75
 
 
 def test_without_per_step_series_the_trunk_floor_is_judged_on_the_cycles():

@@ -359,7 +359,9 @@ def summarize(episodes: Sequence[Dict[str, Any]]) -> Dict[str, Any]:
     A failure is an episode without safe success: a run that reached the goal but broke a floor
     is one, with the cause ``floor:<trunk|static|person>`` (``unsafe_successes`` counts them);
     a classified failure carries its class (``unavoidable:<floor>`` for an unavoidable one
-    whose floor the oracle named)."""
+    whose floor the oracle named). With classes, also ``no_safe_win`` (the unavoidable
+    failures), ``no_safe_win_floors`` ({floor: count}) and ``winnable_safe_success_rate``
+    (with ``_ci95`` and ``_n``): safe success over the episodes that have a safe win."""
     out: Dict[str, Any] = {"episodes": len(episodes)}
     for name in FIGURES:
         values = [e.get(name) for e in episodes]
@@ -397,4 +399,19 @@ def summarize(episodes: Sequence[Dict[str, Any]]) -> Dict[str, Any]:
     for f in failures:
         causes[str(f["cause"])] = causes.get(str(f["cause"]), 0) + 1
     out["failure_causes"] = dict(sorted(causes.items(), key=lambda kv: (-kv[1], kv[0])))
+    if any(e.get("failure_class") for e in episodes):
+        # the goals count safe success over the episodes that have a safe win: an unavoidable
+        # one has none (an undecided search, oracle status "budget", counts as having one)
+        none = [e for e in episodes if e.get("failure_class") == "unavoidable" and not _safe_ok(e)]
+        floors: Dict[str, int] = {}
+        for e in none:
+            k = str(e.get("unavoidable_floor") or "contact")
+            floors[k] = floors.get(k, 0) + 1
+        n = len(episodes) - len(none)
+        ok = sum(1 for e in episodes if _safe_ok(e))
+        rate, ci = wilson_ci95(ok, n)
+        out["no_safe_win"] = len(none)
+        out["no_safe_win_floors"] = dict(sorted(floors.items()))
+        out["winnable_safe_success_rate"], out["winnable_safe_success_rate_ci95"] = rate, ci
+        out["winnable_safe_success_rate_n"] = n
     return out

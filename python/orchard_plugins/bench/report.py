@@ -315,6 +315,14 @@ def write_report(bench: BenchResult, doc: Dict[str, Any], path, *, command: str 
                      f"clearance {_fmt('x', s.get('min_obstacle_clearance_m_worst'))} m; trunk "
                      f"collisions in all episodes: {s.get('trunk_collisions_total')}; arrived "
                      f"but broke a floor: {s.get('unsafe_successes', 0)}")
+        if s.get("winnable_safe_success_rate_n") is not None:
+            why = ", ".join(f"{k} {v}" for k, v in s.get("no_safe_win_floors", {}).items())
+            rate, ci = s.get("winnable_safe_success_rate"), s.get("winnable_safe_success_rate_ci95")
+            shown = "-" if rate is None else f"{100 * rate:.1f} %" + (
+                "" if ci is None else f" [{100 * ci[0]:.1f}, {100 * ci[1]:.1f}]")
+            lines.append(f"- {name}: safe success over the {s['winnable_safe_success_rate_n']} "
+                         f"episodes that have a safe win: {shown}; no safe win: "
+                         f"{s['no_safe_win']}" + (f" ({why})" if why else ""))
     if goals:
         lines += ["", goals_markdown(doc, goals)]
     lines += ["", "## Failed episodes", "", failures_markdown(doc), ""]
