@@ -207,3 +207,62 @@ def test_the_launch_files_put_the_node_between_move_base_and_the_base(monkeypatc
         if on:
             src = cfg.params["/orchard_safety/footprint_param"].value
             assert src == "/move_base/local_costmap/footprint" and src in cfg.params
+
+
+@pytest.mark.ros
+def test_node_takes_the_costmaps_footprint_and_the_laser_pose_from_tf(rospy_node):
+    import tf2_ros
+    from geometry_msgs.msg import TransformStamped, Twist
+    from sensor_msgs.msg import LaserScan
+    from std_msgs.msg import String
+
+    rospy = rospy_node
+    # a tool 0.3 m beyond the bumper, as a costmap's footprint parameter
+    rospy.set_param("/tf_test_costmap/footprint", [[0.6, 0.25], [0.6, -0.25], [-0.3, -0.25], [-0.3, 0.25]])
+    # the laser looks backwards: its beam 180 (angle 0) points along -x of base_link
+    tf = TransformStamped()
+    tf.header.stamp = rospy.Time.now()
+    tf.header.frame_id, tf.child_frame_id = "base_link", "laser"
+    tf.transform.rotation.z, tf.transform.rotation.w = 1.0, 0.0
+    broadcaster = tf2_ros.StaticTransformBroadcaster()
+    broadcaster.sendTransform(tf)
+    out, state = Latest(), Latest()
+    subs = [rospy.Subscriber("/cmd_vel", Twist, out), rospy.Subscriber("/safety_tf/state", String, state)]
+    feeder = Feeder(rospy, rospy.Publisher("/scan", LaserScan, queue_size=2),
+                    rospy.Publisher("/cmd_vel_in", Twist, queue_size=2))
+    proc = start_node("safety_tf", {"footprint_param": "/tf_test_costmap/footprint"})
+    try:
+        feeder.ranges = ring(0.65)    # 0.65 m behind base_link: 0.35 m behind the rear
+        feeder.cmd = (0.3, 0.0)
+        feeder.start()
+        assert wait_for(lambda: state.msg is not None and state.msg.data == "clear", timeout=20.0), stop_node(proc)
+        assert out.msg.linear.x == pytest.approx(0.3)
+        feeder.cmd = (-0.3, 0.0)      # toward it: cut
+        assert wait_for(lambda: state.msg.data.split(":")[0] in ("slow", "stop") and out.msg.linear.x > -0.3)
+    finally:
+        feeder.stop.set()
+        for s in subs:
+            s.unregister()
+        log = stop_node(proc)
+    assert "Traceback" not in log, log
+    # the same node with the laser at base_link looking forward and the tool's footprint
+    out, state = Latest(), Latest()
+    subs = [rospy.Subscriber("/cmd_vel", Twist, out), rospy.Subscriber("/safety_fp/state", String, state)]
+    feeder = Feeder(rospy, rospy.Publisher("/scan", LaserScan, queue_size=2),
+                    rospy.Publisher("/cmd_vel_in", Twist, queue_size=2))
+    proc = start_node("safety_fp", {"footprint_param": "/tf_test_costmap/footprint", "laser_pose": "[0.0, 0.0, 0.0]"})
+    try:
+        feeder.ranges = ring(0.65)    # 0.05 m before the tool
+        feeder.cmd = (0.3, 0.0)
+        feeder.start()
+        assert wait_for(lambda: state.msg is not None and state.msg.data.startswith("stop: stop zone"),
+                        timeout=20.0), stop_node(proc)
+        assert out.msg.linear.x == 0.0
+        feeder.cmd = (-0.2, 0.0)      # backing away from it
+        assert wait_for(lambda: state.msg.data == "clear" and out.msg.linear.x == pytest.approx(-0.2))
+    finally:
+        feeder.stop.set()
+        for s in subs:
+            s.unregister()
+        log = stop_node(proc)
+    assert "Traceback" not in log, log
