@@ -131,10 +131,13 @@ class SafetyLayer:
     def filter(self, v, w, velocity=(0.0, 0.0), now=0.0):
         """The command to send at ``now`` [s] for the planner's (v, w) [m/s, rad/s], with the
         robot's current twist ``velocity`` (v0, w0). Non-numbers are a stop, not an error."""
+        def number(x):
+            try:
+                return float(x)
+            except (TypeError, ValueError):
+                return math.nan
         try:
-            v, w, now = float(v), float(w), float(now)
-            v0, w0 = (float(x) for x in velocity)
-        except (TypeError, ValueError):
-            v = w = math.nan
-            v0 = w0 = 0.0
-        return self._layer.filter(v, w, (v0, w0), now)
+            v0, w0 = (number(x) for x in velocity)
+        except (TypeError, ValueError):   # not a pair
+            v0 = w0 = math.nan
+        return self._layer.filter(number(v), number(w), (v0, w0), number(now))

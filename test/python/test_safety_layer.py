@@ -101,9 +101,12 @@ def test_a_stale_scan_and_non_numbers_stop():
     r = layer.filter(0.3, 0.2, now=10.55)
     assert (r.v, r.w, r.state) == (0.0, 0.0, "stop") and r.reason.startswith("scan stale: 0.550 s old")
     assert SafetyLayer().filter(0.3, 0.0).reason == "no scan"
-    for bad in (dict(v="fast"), dict(v=float("nan")), dict(velocity=None)):
-        args = {**dict(v=0.3, w=0.0, velocity=(0.0, 0.0), now=10.1), **bad}
-        assert layer.filter(**args).state == "stop"
+    for bad, reason in ((dict(v="fast"), "command not finite"), (dict(v=float("nan")), "command not finite"),
+                        (dict(velocity=None), "current velocity not finite"),
+                        (dict(velocity=(0.0, "x")), "current velocity not finite"),
+                        (dict(now=None), "time not finite")):
+        r = layer.filter(**{**dict(v=0.3, w=0.0, velocity=(0.0, 0.0), now=10.1), **bad})
+        assert (r.v, r.w, r.state, r.reason) == (0.0, 0.0, "stop", reason)
 
 
 def test_turning_in_place_next_to_a_point_and_backing_away():
