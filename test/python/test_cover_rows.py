@@ -179,19 +179,41 @@ def test_a_square_lattice_in_a_square_block_asks_for_the_rows():
         rows_from_occupancy(world.occupancy(), world.resolution)
 
 
-def test_the_cover_command_refuses_a_square_block_in_one_line(tmp_path):
+def test_the_cover_command_refuses_a_square_block_map_in_one_line(tmp_path):
+    """A map of a square lattice in a square block: the command asks for the rows in one line
+    and writes no route."""
     import subprocess
     import sys
 
-    import yaml
-
-    job = tmp_path / "job.yaml"
-    job.write_text(yaml.safe_dump({"name": "square", "world": {
-        "rows": 6, "trees_per_row": 6, "row_spacing": 2.0, "plant_spacing": 2.0}}))
-    r = subprocess.run([sys.executable, "-m", "orchard_plugins.cli", "cover", str(job), "--out",
+    world = OrchardWorld(OrchardSpec(rows=6, trees_per_row=6, row_spacing=2.0, plant_spacing=2.0),
+                         np.random.default_rng(0))
+    _, yml = world.write_map(str(tmp_path))
+    r = subprocess.run([sys.executable, "-m", "orchard_plugins.cli", "cover", yml, "--out",
                         str(tmp_path / "o"), "--no-plot"], capture_output=True, text=True,
                        timeout=120)
     assert r.returncode == 2, r.stdout + r.stderr
     err = r.stderr.strip().splitlines()
     assert len(err) == 1 and "--rows" in err[0] and "cannot tell the rows" in err[0]
     assert not (tmp_path / "o" / "route.json").exists()
+
+
+def test_a_job_world_of_a_square_lattice_plans_its_rows(tmp_path):
+    """A job's simulated world plants its rows along x: the same square block as a job file
+    plans its 4 rows of 5 trees (the end-to-end cover test's block), where its map could not
+    tell them from the cross-lines."""
+    import json
+
+    import yaml
+
+    from orchard_plugins.cli import main
+
+    job = tmp_path / "job.yaml"
+    job.write_text(yaml.safe_dump({"name": "square", "start": [1.0, 1.0, 0.0], "world": {
+        "rows": 4, "trees_per_row": 5, "row_spacing": 2.0, "plant_spacing": 2.0}}))
+    assert main(["cover", str(job), "--out", str(tmp_path / "o"), "--no-plot"]) == 0
+    passes = json.loads((tmp_path / "o" / "route.json").read_text())["passes"]
+    assert sorted(r for p in passes for r in p["rows"]) == [0, 1, 2, 3]
+    world = OrchardWorld(OrchardSpec(rows=4, trees_per_row=5, row_spacing=2.0, plant_spacing=2.0),
+                         np.random.default_rng(0))
+    with pytest.raises(RowError, match="cannot tell the rows"):
+        rows_from_occupancy(world.occupancy(), world.resolution)

@@ -269,7 +269,11 @@ def _plan_and_drive(args, kind, job, m, out: "OutFolder") -> int:
         else:
             occ, res, origin = m.occupied, m.resolution, m.origin
             seed, obstacles, trunks = 0, [], None
-        rows = load_rows_yaml(args.rows) if args.rows else rows_from_occupancy(occ, res, origin)
+        # A job's simulated world plants its rows along x, so their direction is known, not
+        # guessed: a square lattice in a block about as long as it is wide looks the same both
+        # ways, and a map of it is refused until the rows are given (--rows).
+        angle = 0.0 if kind == "job" else None
+        rows = load_rows_yaml(args.rows) if args.rows else rows_from_occupancy(occ, res, origin, angle=angle)
         tool = ToolSpec(side=args.tool_side or tool_doc.get("side", "right"),
                         reach=args.reach if args.reach is not None else float(tool_doc.get("reach", 1.2)),
                         width=args.tool_width if args.tool_width is not None else float(tool_doc.get("width", 0.3)))
