@@ -12,11 +12,96 @@ jobs="${ORCHARD_JOBS:-2}"
 export PATH="$VENV/bin:$PATH"
 mkdir -p build
 
+# The package in a catkin workspace over the navigation stack's ($1: its setup.bash; $2: the
+# workspace, outside the checkout: roslib's resource search walks the whole package folder and
+# would follow the workspace's link back into it), then plugins.test and pluginlib's list.
+movebase_checks() {
+  local nav_setup="$1" ws="$2" t0 log out
+  mkdir -p "$ws/src"
+  ln -sfn "$here" "$ws/src/orchard_plugins"
+  # Debian's ROS and the stack's only, with catkin on the system Python (a python3 first on PATH
+  # breaks catkin's CMake; see scripts/navigation.sh). The venv's Python runs the node wrappers.
+  in_ws() {
+    local setup="$1"
+    shift
+    mkdir -p "$ws/ros_home"
+    env -i HOME="$HOME" PATH=/usr/bin:/bin LANG=C.UTF-8 ROS_HOME="$ws/ros_home" ROS_IP=127.0.0.1 \
+      bash -c 'source "$0" && export ROS_PACKAGE_PATH="$ROS_PACKAGE_PATH:/usr/share" && exec "$@"' \
+      "$setup" "$@"
+  }
+  echo "[test] move_base plugins: catkin build over $(dirname "$nav_setup")"
+  t0=$(date +%s)
+  log="$ws/catkin.log"
+  if ! in_ws "$nav_setup" catkin_make -C "$ws" -DPYTHON_EXECUTABLE="$VENV/bin/python" \
+      -DCMAKE_BUILD_TYPE=Release -DORCHARD_BUILD_PYTHON=OFF -DORCHARD_BUILD_TESTS=OFF \
+      -DCATKIN_ENABLE_TESTING=ON -j"$jobs" all tests > "$log" 2>&1; then
+    tail -60 "$log"; echo "[test] catkin build with the navigation stack FAILED"; exit 1
+  fi
+  grep -q "navigation stack found, building the move_base plugins" "$log" \
+    || { grep "orchard_plugins:" "$log"; echo "[test] the move_base plugins were not configured"; exit 1; }
+  grep -q "dynamic_reconfigure configs: ON" "$log" \
+    || { echo "[test] dynamic_reconfigure configs were not generated"; exit 1; }
+  for f in "$ws/devel/lib/liborchard_global_planner.so" "$ws/devel/lib/liborchard_local_planner.so" \
+           "$ws/devel/include/orchard_plugins/ImprovedAStarPlannerConfig.h" \
+           "$ws/devel/include/orchard_plugins/ImprovedDWAPlannerConfig.h" \
+           "$ws/devel/lib/orchard_plugins/orchard_ros_plugins_gtest"; do
+    [ -e "$f" ] || { echo "[test] missing after the catkin build: $f"; exit 1; }
+  done
+  echo "[test] catkin build: nav_core plugins and dynamic_reconfigure configs built ($(( $(date +%s) - t0 )) s)"
+
+  # pluginlib finds both plugins through the package's nav_core exports.
+  out="$(in_ws "$ws/devel/setup.bash" rospack plugins --attrib=plugin nav_core)"
+  echo "$out" | sed 's/^/[test]   rospack plugins nav_core: /'
+  for xml in orchard_plugins_global.xml orchard_plugins_local.xml; do
+    echo "$out" | grep -q "^orchard_plugins .*/$xml$" \
+      || { echo "[test] rospack plugins --attrib=plugin nav_core does not list $xml"; exit 1; }
+  done
+
+  # plugins.test: judged from gtest's own summary (rostest --text can exit 0 when a gtest
+  # fails), and rostest's exit code as well.
+  t0=$(date +%s)
+  log="$ws/plugins_test.log"
+  set +e
+  in_ws "$ws/devel/setup.bash" rostest --text orchard_plugins plugins.test > "$log" 2>&1
+  local rc=$? ran passed failed
+  set -e
+  ran="$(sed -n 's/^\[==========\] \([0-9]*\) tests\? from .* ran\..*/\1/p' "$log" | tail -1)"
+  passed="$(sed -n 's/^\[  PASSED  \] \([0-9]*\) tests\?\..*/\1/p' "$log" | tail -1)"
+  failed="$(sed -n 's/^\[  FAILED  \] \([0-9]*\) tests\?, listed below.*/\1/p' "$log" | tail -1)"
+  echo "[test] plugins.test: ${ran:-?} tests ran, ${passed:-0} passed, ${failed:-0} failed, rostest exit $rc ($(( $(date +%s) - t0 )) s)"
+  if [ $rc -ne 0 ] || [ -z "$ran" ] || [ "$ran" -eq 0 ] || [ "${passed:-0}" != "$ran" ] || [ -n "$failed" ]; then
+    tail -80 "$log"; echo "[test] plugins.test FAILED"; exit 1
+  fi
+}
+
 echo "[test] C++ core: build and gtest"
 cmake -S . -B build/core -DORCHARD_NO_ROS=ON -DORCHARD_BUILD_PYTHON=OFF -DCMAKE_BUILD_TYPE=Release > build/core.log \
   || { tail -50 build/core.log; exit 1; }
 cmake --build build/core -j"$jobs" >> build/core.log || { tail -50 build/core.log; exit 1; }
 ctest --test-dir build/core --output-on-failure --no-tests=error -j"$jobs"
+
+# The move_base plugins against the real navigation stack (scripts/navigation.sh: built from
+# the upstream sources in ORCHARD_NAVIGATION_SRC, or an installed stack): the catkin build of
+# this package with the plugins, their gtests over the real costmap_2d, pluginlib's view, and
+# (in pytest) move_base closed loops. The workspace's environment is sourced only in subshells:
+# pytest's other tests keep Debian's ROS alone.
+echo "[test] navigation stack"
+set +e
+nav_setup="$(bash scripts/navigation.sh)"
+nav_rc=$?
+set -e
+unset ORCHARD_MOVEBASE_SETUP
+if [ $nav_rc -eq 3 ]; then
+  echo "[test] move_base checks SKIPPED: no navigation stack; set ORCHARD_NAVIGATION_SRC to the folder of its upstream tarballs (../shared/vendor)"
+elif [ $nav_rc -ne 0 ]; then
+  echo "[test] scripts/navigation.sh failed (exit $nav_rc)"
+  exit 1
+else
+  # One workspace per checkout and stack, built incrementally.
+  ws="${ORCHARD_CACHE:-$HOME/.cache/orchard_plugins}/catkin-$(echo "$here $nav_setup" | sha256sum | cut -c1-12)"
+  movebase_checks "$nav_setup" "$ws"
+  export ORCHARD_MOVEBASE_SETUP="$ws/devel/setup.bash"
+fi
 
 echo "[test] Python: pytest"
 # Exit code 5 (no tests collected) is a failure here, as every other non-zero code.
