@@ -109,6 +109,20 @@ def test_resume_refuses_episodes_of_other_parameters(tmp_path):
                           configs=["improved"])
 
 
+
+def test_resume_refuses_episodes_judged_by_other_safety_floors(tmp_path):
+    """The floors decide an episode's safe success: episodes stored under other floors are
+    not reused."""
+    sc = short_scenario(episodes=1)
+    with EpisodeStore(tmp_path) as store:
+        run_benchmark(sc, jobs=1, progress=False, planners=make_planners, store=store,
+                      configs=["improved"])
+    other = short_scenario(episodes=1, safety={"person_floor": 0.5})
+    with pytest.raises(ValueError, match="other parameters"):
+        with EpisodeStore(tmp_path, resume=True) as store:
+            run_benchmark(other, jobs=1, progress=False, planners=make_planners, store=store,
+                          configs=["improved"])
+
 def test_a_torn_last_line_is_skipped_on_resume(tmp_path):
     sc = short_scenario(episodes=1)
     with EpisodeStore(tmp_path) as store:

@@ -58,11 +58,12 @@ def roundtrip(value: Any) -> Any:
 
 def fingerprint(scenario, config: str) -> str:
     """What decides an episode besides its seed: the scenario's world, robot, sensor, costmap,
-    sim, route, reference and obstacles, and the configuration's planner parameters."""
+    sim, route, reference and obstacles, the safety floors that judge a safe success, and the
+    configuration's planner parameters."""
     cfg = scenario.configs[config]
     doc = {k: getattr(scenario, k) for k in (
         "nominal_speed", "time_limit_factor", "goal_tolerance_xy", "goal_tolerance_yaw", "world",
-        "robot", "sensor", "costmap", "sim", "route", "reference", "obstacles")}
+        "robot", "sensor", "costmap", "sim", "route", "reference", "obstacles", "safety")}
     doc["planner"] = _planner_arguments(cfg.planner_params())
     text = json.dumps(clean(_plain(doc)), sort_keys=True, default=str)
     return hashlib.sha1(text.encode()).hexdigest()[:16]
