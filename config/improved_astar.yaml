@@ -10,6 +10,7 @@ ImprovedAStarPlanner:
   alpha: 10.0             # [1/m] growth rate of P inside r_safe
   r_safe: 0.4             # [m] safety distance (paper)
   inscribed_radius: 0.33  # [m] cells closer than this to an obstacle are never on a path
+  min_trunk_clearance: 0.10  # [m] trunk floor where room exists: first d >= inscribed_radius + this, else inscribed_radius alone (0 = off; traditional 0)
   path_check_clearance: 0.3  # [m] blocked-path test: a path point closer than this to an obstacle re-plans (0 = lethal only)
   allow_unknown: true     # unknown cells are traversable
   allow_inscribed: false  # cells of cost INSCRIBED (253) may be on a path (search and smoothing)

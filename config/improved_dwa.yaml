@@ -14,6 +14,8 @@ ImprovedDWAPlanner:
   footprint_width: 0.50             # [m] rectangle along y
   footprint_padding: 0.02           # [m] added on every side
   unwedge_depth: 0.05               # [m] wedged inside the padding (at most this deep): may take a rollout whose clearance only grows (0: off)
+  min_trunk_clearance: 0.10         # [m] hard floor to lethal cells (trunks, objects not in the map) and standing tracks (0: the padding alone; traditional preset 0)
+  min_person_clearance: 0.30        # [m] hard floor to a moving track while approaching it; with min_vel_x < 0 a stopped robot backs away from one that keeps coming (0: off; traditional preset 0)
   footprint_circle_spacing: 0.25    # [m] pitch of the covering circles
   # trajectory sampling
   vx_samples: 20                    # linear velocity samples of the window

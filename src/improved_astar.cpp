@@ -66,6 +66,8 @@ std::string AStarParams::validate() const {
   finite_ge("keep_side_band", keep_side_band, 0.0);
   if (keep_side < -1 || keep_side > 1) e << "keep_side must be -1 (right), 0 (either) or 1 (left); ";
   finite_ge("path_check_clearance", path_check_clearance, 0.0);
+  finite_ge("min_trunk_clearance", min_trunk_clearance, 0.0);
+  if (min_trunk_clearance > 1.0) e << "min_trunk_clearance must be <= 1; ";
   if (l1 > 1e6 || l2 > 1e6 || l3 > 1e6) e << "l1, l2 and l3 must be <= 1e6; ";
   if (lethal_cost < 1 || lethal_cost > 254) e << "lethal_cost must be in 1..254 (got " << lethal_cost << "); ";
   if (max_expansions < 0) e << "max_expansions must be >= 0 (got " << max_expansions << "); ";
@@ -85,6 +87,7 @@ AStarParams AStarParams::preset(const std::string& name) {
     p.smooth = false;
     p.inscribed_radius = 0.25;    // the robot's half width: the clearance of move_base's planner
     p.path_check_clearance = 0.0;  // blocked only by a lethal cell on the path
+    p.min_trunk_clearance = 0.0;   // the paper's baseline: the inscribed radius alone
     return p;
   }
   throw std::invalid_argument("unknown preset '" + name + "' (known: improved, traditional)");
@@ -304,6 +307,29 @@ void ImprovedAStar::search(PlanResult& r, std::int32_t s_idx, std::int32_t g_idx
 }
 
 PlanResult ImprovedAStar::plan(const GridView& grid, const Pose2D& start, const Pose2D& goal) {
+  if (!(params_.min_trunk_clearance > 0.0) || !params_.validate().empty()) return planOnce(grid, start, goal);
+  // The trunk floor where room exists: a search with the inscribed radius raised by it first.
+  const AStarParams keep = params_;
+  AStarParams floor = keep;
+  floor.inscribed_radius = keep.inscribed_radius + keep.min_trunk_clearance;
+  params_ = floor;
+  smoother_.setParams(floor.smootherParams());
+  PlanResult r = planOnce(grid, start, goal);
+  params_ = keep;
+  smoother_.setParams(keep.smootherParams());
+  if (r.ok()) return r;
+  PlanResult r2 = planOnce(grid, start, goal);
+  r2.compute_ms += r.compute_ms;
+  if (r2.ok()) {
+    std::ostringstream m;
+    m << r2.message << "; no path keeps min_trunk_clearance (" << keep.min_trunk_clearance
+      << " m beyond inscribed_radius): planned on inscribed_radius alone";
+    r2.message = m.str();
+  }
+  return r2;
+}
+
+PlanResult ImprovedAStar::planOnce(const GridView& grid, const Pose2D& start, const Pose2D& goal) {
   const auto t0 = Clock::now();
   PlanResult r;
   auto fail = [&](PlanStatus s, const std::string& msg) {

@@ -140,7 +140,11 @@ void ImprovedDWA::compute(const DistanceField& field, const GridView& grid, cons
   out.sample_costs.clear();
   out.steps = steps_;
 
+  cycle_valid_ = false;
   cycle(field, grid, pose, v, w, path, n_path, obstacles, out);
+  if (cycle_valid_ && (out.mode == DWAMode::kStop || out.mode == DWAMode::kNoValidCommand) && out.v == 0.0 &&
+      out.w == 0.0)
+    retreat(pose, v, w, obstacles, out);
 
   if (!obstacle_report.clean()) out.reason += (out.reason.empty() ? "" : "; ") + obstacle_report.note();
   if (out.trajectory.empty() && pose.finite()) out.trajectory.push_back(toTrajPose(pose));
@@ -159,6 +163,7 @@ void ImprovedDWA::cycle(const DistanceField& field, const GridView& grid, const 
     stopWith(DWAMode::kNoValidCommand, n_path == 0 ? "empty global path" : "global path has no finite pose", out);
     return;
   }
+  cycle_valid_ = true;
   // Fusion with the global path: projection, lateral error, sub-goal, re-plan trigger.
   const PathProjection proj = followPath(field, grid, pose, v, w, obstacles, out);
   // The robot already in collision: nothing is safe to command.
@@ -262,7 +267,7 @@ bool ImprovedDWA::atGoal(const Pose2D& pose, const TrajPose& cur, const DynamicW
   const double err = normalizeAngle(goal.yaw - pose.yaw);
   if (std::fabs(err) <= p.yaw_goal_tolerance) {
     stopWith(DWAMode::kGoalReached, "goal reached", out);
-  } else if (RotateInPlace::turn(err, cur, win, sampler_.context().horizon, sampler_.clearance(), footprint_.padding,
+  } else if (RotateInPlace::turn(err, cur, win, sampler_.context().horizon, sampler_.clearance(), turnFloor(cur),
                                  p, out)) {
     out.mode = DWAMode::kRotate;
     out.reason = "at the goal position: rotating to the goal yaw";
@@ -309,7 +314,7 @@ bool ImprovedDWA::rotateInPlace(const Pose2D& pose, const TrajPose& cur, const D
   const double bearing = (gx * gx + gy * gy > 0.01) ? std::atan2(gy, gx) : proj.tangent_yaw;
   const double err = normalizeAngle(bearing - pose.yaw);
   if (!rotate_.update(err, p)) return false;
-  if (RotateInPlace::turn(err, cur, win, ctx.horizon, sampler_.clearance(), footprint_.padding, p, out)) {
+  if (RotateInPlace::turn(err, cur, win, ctx.horizon, sampler_.clearance(), turnFloor(cur), p, out)) {
     out.mode = out.replan_needed ? DWAMode::kReplan : DWAMode::kRotate;
     out.reason = out.replan_needed ? "lateral error above replan_lateral_error (rotating)"
                                    : "heading error to the path above rotate_heading_threshold";
@@ -408,7 +413,12 @@ void ImprovedDWA::commit(const Choice& choice, bool blocked, DWAResult& out) con
   const DWAParams& p = params_;
   if (choice.best < 0) {
     std::ostringstream r;
-    r << "no admissible trajectory (" << out.n_rejected << " of " << out.n_samples << " samples collide)";
+    r << "no admissible trajectory (" << out.n_rejected << " of " << out.n_samples << " samples collide";
+    const int nf = sampler_.clearance().floorRejections();
+    if (nf > 0)
+      r << " or break a safety floor, " << nf << " only a floor: min_trunk_clearance " << p.min_trunk_clearance
+        << " m, min_person_clearance " << p.min_person_clearance << " m";
+    r << ")";
     stopWith(DWAMode::kNoValidCommand, r.str(), out);
     if (p.use_replan_trigger) out.replan_needed = true;
     return;
@@ -423,6 +433,152 @@ void ImprovedDWA::commit(const Choice& choice, bool blocked, DWAResult& out) con
   out.trajectory = sampler_.bestPoses();
   out.scores.assign(sampler_.bestTerms().begin(), sampler_.bestTerms().end());
   if (p.publish_samples) sampler_.copySamples(static_cast<std::size_t>(out.n_samples), out);
+}
+
+double ImprovedDWA::turnFloor(const TrajPose& cur) const {
+  const ClearanceCritic& c = sampler_.clearance();
+  const double required = c.staticRequired();
+  if (required <= footprint_.padding) return footprint_.padding;
+  return std::max(footprint_.padding, std::min(required, c.staticClearance(cur) - 1e-3));
+}
+
+// A person who keeps walking at a stopped robot: standing is all the sampler can offer (every
+// forward sample approaches them), and the floor they asked for is gone within seconds. Backing
+// away, where the space behind keeps the trunk floor, gives them the room back.
+bool ImprovedDWA::retreat(const Pose2D& pose, double v, double w, const std::vector<Obstacle>& obstacles,
+                          DWAResult& out) {
+  const DWAParams& p = params_;
+  if (p.min_person_clearance <= 0.0 || v >= ClearanceCritic::kApproachSpeed) return false;
+  const TrajPose cur = toTrajPose(pose);
+  const double dt = p.sim_granularity;
+  const int n_t = std::max(1, static_cast<int>(std::ceil(p.threat_horizon / dt - 1e-9)));
+  // How much room a robot that follows `poses` (n of them, one per dt) and then stands at the
+  // last leaves the closing tracks: the sum over time of each one's
+  // clearance, capped at min_person_clearance (the room wanted; beyond it nothing is gained).
+  // A sum, not the least value: a person who would reach the robot either way is reached later
+  // and for less time by a robot that backs off, and the least value (contact) is the same.
+  std::vector<std::size_t> closing;
+  std::vector<char> is_closing(obstacles.size(), 0);
+  for (std::size_t i = 0; i < obstacles.size(); ++i) {
+    const Obstacle& o = obstacles[i];
+    if (!isMovingTrack(o, p.moving_speed_min)) continue;
+    const double dx = pose.x - o.x, dy = pose.y - o.y, dn = std::hypot(dx, dy);
+    if (dn < 1e-9 || (o.vx * dx + o.vy * dy) / dn < p.moving_speed_min) continue;  // not coming at the robot
+    closing.push_back(i);
+    is_closing[i] = 1;
+  }
+  // Each track is counted until its closest approach to where the robot stands now: the
+  // constant-velocity prediction walks it on through the robot, and beyond that point a robot
+  // that backed off would be nearer the receding prediction than one that stood.
+  std::vector<int> k_close(obstacles.size(), n_t);
+  for (std::size_t i = 0; i < obstacles.size(); ++i) {
+    const Obstacle& o = obstacles[i];
+    const double vv = o.vx * o.vx + o.vy * o.vy;
+    if (!o.finite() || vv < 1e-12) continue;
+    const double t_close = ((pose.x - o.x) * o.vx + (pose.y - o.y) * o.vy) / vv;
+    k_close[i] = std::max(0, std::min(n_t, static_cast<int>(std::ceil(t_close / dt))));
+  }
+  auto room = [&](const TrajPose* poses, int n) {
+    double m = 0.0;
+    for (std::size_t i : closing) {
+      const Obstacle& o = obstacles[i];
+      for (int k = 0; k <= k_close[i]; ++k) {
+        const double t = k * dt;
+        const TrajPose& q = n == 0 || k == 0 ? cur : poses[std::min(k, n) - 1];
+        m += std::min(p.min_person_clearance, footprint_.distanceTo(q, o.x + o.vx * t, o.y + o.vy * t) - o.radius);
+      }
+    }
+    return m;
+  };
+  // Standing, the least clearance to a closing track over the horizon: below the floor, it keeps coming.
+  double stand_min = 1e9;
+  for (std::size_t i : closing) {
+    const Obstacle& o = obstacles[i];
+    for (int k = 0; k <= n_t; ++k)
+      stand_min = std::min(stand_min, footprint_.distanceTo(cur, o.x + o.vx * k * dt, o.y + o.vy * k * dt) - o.radius);
+  }
+  if (closing.empty() || stand_min >= p.min_person_clearance) return false;
+  const double stand = room(nullptr, 0);
+  const DynamicWindow win = dynamicWindow(v, w, limits_, p.controller_period);
+  if (win.v_min >= 0.0) {
+    std::ostringstream r;
+    r << "; a moving obstacle keeps closing on the stopped robot, but reversing is outside the limits (min_vel_x "
+      << p.min_vel_x << ")";
+    out.reason += r.str();
+    return false;
+  }
+  const ClearanceCritic& clear = sampler_.clearance();
+  const double required = clear.staticRequired();
+  const int steps = steps_;
+  std::vector<TrajPose> poses(static_cast<std::size_t>(steps));
+  std::vector<double> vs, ws;
+  const double v_hi = std::min(win.v_max, 0.5 * win.v_min);  // backwards, at least half the window's reach
+  TrajectoryGenerator::samples(win.v_min, v_hi, 3, win.w_min, win.w_max, std::min(p.vth_samples, 21), vs, ws);
+  TrajectoryGenerator gen;
+  gen.configure(dt, steps);
+  const double c0 = clear.staticClearance(cur);
+  double best = stand + 1e-3, best_v = 0.0, best_w = 0.0;
+  bool found = false, blocked_behind = false;
+  for (double vs_i : vs) {
+    for (double ws_j : ws) {
+      gen.rollout(pose, vs_i, ws_j, poses.data(), vs_i, 0.0);
+      // Behind: every pose keeps the trunk floor (inside it, what the robot has: it may only grow).
+      double floor_k = std::min(required, c0 - 1e-3);
+      bool ok = true;
+      for (int k = 0; k < steps && ok; ++k) {
+        const double c = clear.staticClearance(poses[k]);
+        if (c < floor_k) ok = false;
+        floor_k = std::max(floor_k, std::min(required, c - 1e-4));
+        // Every other track: no contact, and the person floor toward any it backs at (the
+        // closing ones are what the candidates are ranked by: backing off is better than
+        // standing even when they would still reach the robot).
+        const double t = (k + 1) * dt;
+        for (std::size_t i = 0; i < obstacles.size() && ok; ++i) {
+          const Obstacle& o = obstacles[i];
+          if (!o.finite() || is_closing[i]) continue;
+          const double ox = o.x + o.vx * t, oy = o.y + o.vy * t;
+          const double d = footprint_.distanceTo(poses[k], ox, oy) - o.radius;
+          const double rx = ox - poses[k].x, ry = oy - poses[k].y, rn = std::hypot(rx, ry);
+          const double toward = rn > 1e-9 ? vs_i * (poses[k].c * rx + poses[k].s * ry) / rn : 0.0;
+          if (d <= footprint_.padding || (toward > ClearanceCritic::kApproachSpeed && d < p.min_person_clearance))
+            ok = false;
+        }
+      }
+      if (!ok) {
+        blocked_behind = true;
+        continue;
+      }
+      const double m = room(poses.data(), steps);
+      // The most room to the closing tracks; between equals (1 mm), the straighter.
+      if (m > best + 1e-3 || (found && m > best - 1e-3 && std::fabs(ws_j) < std::fabs(best_w))) {
+        best = std::max(best, m);
+        best_v = vs_i;
+        best_w = ws_j;
+        found = true;
+      }
+    }
+  }
+  if (!found) {
+    out.reason += blocked_behind ? "; a moving obstacle keeps closing on the stopped robot, and the space behind is "
+                                   "not free (min_trunk_clearance): staying"
+                                 : "; a moving obstacle keeps closing on the stopped robot, and backing away gains no room";
+    return false;
+  }
+  out.v = best_v;
+  out.w = best_w;
+  out.mode = DWAMode::kEscape;
+  std::ostringstream r;
+  r << "a moving obstacle keeps closing on the stopped robot (" << stand_min << " m standing, min_person_clearance "
+    << p.min_person_clearance << " m): backing away";
+  out.reason = r.str();
+  out.trajectory.clear();
+  out.trajectory.push_back(cur);
+  gen.rollout(pose, best_v, best_w, poses.data(), best_v, 0.0);
+  out.trajectory.insert(out.trajectory.end(), poses.begin(), poses.end());
+  out.scores.clear();
+  out.total_cost = 0.0;
+  out.min_clearance = stand_min;
+  return true;
 }
 
 }  // namespace orchard_plugins

@@ -40,6 +40,10 @@ struct AStarParams {
   double r_safe = 0.4;            ///< [m] safety distance of eq. 6 (paper default)
   double inscribed_radius = 0.33; ///< [m] hard constraint: cells with d < this are never on a path
                                   ///< (half width 0.25 + 0.05 to every surface + a lidar cell's spread)
+  /// [m] the trunk floor where room exists: the search first keeps d >= inscribed_radius + this
+  /// (the footprint's side this much farther from every lethal cell); when no path does, it plans
+  /// on inscribed_radius alone and its message says so. 0: inscribed_radius alone (traditional)
+  double min_trunk_clearance = 0.10;
   double path_check_clearance = 0.3;  ///< [m] blocked-path test (checkPath): a remaining path point
                                       ///< closer than this to a lethal cell makes the path blocked;
                                       ///< 0 = off (only lethal cells on the path, the old test)
@@ -169,6 +173,8 @@ class ImprovedAStar {
   static constexpr int kBytesPerCell = 13;
 
  private:
+  /// One search and smoothing with the hard constraint d >= params_.inscribed_radius.
+  PlanResult planOnce(const GridView& grid, const Pose2D& start, const Pose2D& goal);
   struct Node {
     double f;
     float h;

@@ -116,6 +116,16 @@ class ImprovedDWA {
   bool expandWindow(const PathProjection& proj, Choice& choice, DWAResult& out);
   /// The chosen command into the result (or no valid command).
   void commit(const Choice& choice, bool blocked, DWAResult& out) const;
+  /// The static clearance a turn on the spot must keep: the trunk floor (or the padding), or
+  /// just below the robot's own clearance when it already stands inside the floor.
+  double turnFloor(const TrajPose& cur) const;
+  /// After a stop of a robot that is not driving forward: when a moving track keeps closing on
+  /// it (its predicted disc within min_person_clearance of the standing footprint over
+  /// threat_horizon), the reverse sample of the window (min_vel_x < 0) that keeps the trunk floor
+  /// behind and every track's floors and leaves the most room to the closing tracks, if it
+  /// leaves more than standing does. True when it commanded one; else the stop stays and its
+  /// reason says why the robot does not back away.
+  bool retreat(const Pose2D& pose, double v, double w, const std::vector<Obstacle>& obstacles, DWAResult& out);
 
   DWAParams params_;
   std::string param_error_;
@@ -141,6 +151,7 @@ class ImprovedDWA {
 
   // State.
   bool have_projection_ = false;
+  bool cycle_valid_ = false;  // this cycle's inputs and path are usable (a retreat may follow a stop)
   double last_s_ = 0.0;
   CallMutex call_mutex_;
 };

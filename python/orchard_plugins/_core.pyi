@@ -387,6 +387,14 @@ class AStarParams:
     def max_expansions(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
+    def min_trunk_clearance(self) -> float:
+        """
+        [m] trunk floor where room exists: the search first keeps d >= inscribed_radius + this, else plans on inscribed_radius alone (0: off; traditional preset 0)
+        """
+    @min_trunk_clearance.setter
+    def min_trunk_clearance(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def path_check_clearance(self) -> float:
         """
         [m] blocked-path test clearance (check_path); 0 = lethal cells only
@@ -1576,6 +1584,22 @@ class DWAParams:
         """
     @min_vel_x.setter
     def min_vel_x(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def min_person_clearance(self) -> float:
+        """
+        [m] hard floor to a moving track while the robot approaches it; a stopped robot a track keeps closing on backs away when min_vel_x < 0 (0: off; traditional preset 0)
+        """
+    @min_person_clearance.setter
+    def min_person_clearance(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def min_trunk_clearance(self) -> float:
+        """
+        [m] hard floor to lethal cells and standing tracks: a rollout whose footprint comes closer (or within the padding) is rejected (0: the padding alone; traditional preset 0)
+        """
+    @min_trunk_clearance.setter
+    def min_trunk_clearance(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def moving_speed_min(self) -> float:

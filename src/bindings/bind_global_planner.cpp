@@ -80,6 +80,8 @@ void defineGlobalPlanner(py::module& m) {
       .def_readwrite("alpha", &AStarParams::alpha, "[1/m] growth rate of P inside r_safe")
       .def_readwrite("r_safe", &AStarParams::r_safe, "[m] safety distance of eq. 6")
       .def_readwrite("inscribed_radius", &AStarParams::inscribed_radius, "[m] hard clearance floor")
+      .def_readwrite("min_trunk_clearance", &AStarParams::min_trunk_clearance,
+                     "[m] trunk floor where room exists: the search first keeps d >= inscribed_radius + this, else plans on inscribed_radius alone (0: off; traditional preset 0)")
       .def_readwrite("path_check_clearance", &AStarParams::path_check_clearance,
                      "[m] blocked-path test clearance (check_path); 0 = lethal cells only")
       .def_readwrite("allow_unknown", &AStarParams::allow_unknown, "unknown cells are traversable")

@@ -328,6 +328,10 @@ void defineLocalPlanner(py::module& m) {
       .def_readwrite("footprint_width", &DWAParams::footprint_width, "[m] rectangle along y")
       .def_readwrite("footprint_padding", &DWAParams::footprint_padding, "[m] added on every side")
       .def_readwrite("unwedge_depth", &DWAParams::unwedge_depth, "[m] wedged inside the padding (at most this deep), the robot may take a rollout whose clearance only grows (0: off)")
+      .def_readwrite("min_trunk_clearance", &DWAParams::min_trunk_clearance,
+                     "[m] hard floor to lethal cells and standing tracks: a rollout whose footprint comes closer (or within the padding) is rejected (0: the padding alone; traditional preset 0)")
+      .def_readwrite("min_person_clearance", &DWAParams::min_person_clearance,
+                     "[m] hard floor to a moving track while the robot approaches it; a stopped robot a track keeps closing on backs away when min_vel_x < 0 (0: off; traditional preset 0)")
       .def_readwrite("footprint_circle_spacing", &DWAParams::footprint_circle_spacing, "[m] pitch of the covering circles")
       .def_readwrite("vx_samples", &DWAParams::vx_samples, "linear velocity samples of the window")
       .def_readwrite("vth_samples", &DWAParams::vth_samples, "angular velocity samples of the window")

@@ -19,14 +19,17 @@ void ClearanceCritic::prepare(const CriticContext& ctx) {
   // robot cannot reverse): every rollout starts inside the padding and would be rejected, and
   // the robot would stand there for good. It may take a rollout whose clearance only grows from
   // where it starts (1 mm of slack for the interpolation; the ratchet is in score()); deeper
-  // than unwedge_depth it is in collision.
-  const double padding = fp_ ? fp_->padding : 0.0;
+  // than unwedge_depth it is in collision. The same holds inside the trunk floor (a robot the
+  // localisation, a person or a swerve put closer than min_trunk_clearance leaves the way it can),
+  // without unwedge_depth as long as the padding is still kept.
+  const double padding = staticRequired();
   static_floor_ = padding;
   wedge_cells_.clear();
-  if (unwedge_depth > 0.0 && d_ && fp_) {
+  const double fp_padding = fp_ ? fp_->padding : 0.0;
+  if ((unwedge_depth > 0.0 || padding > fp_padding) && d_ && fp_) {
     const TrajPose start = toTrajPose(ctx.robot);
-    const double c0 = staticClearance(start);
-    if (c0 < padding && c0 >= -unwedge_depth) {
+    const double c0 = floorClearance(start, staticClearance(start));
+    if (c0 < padding && c0 >= (unwedge_depth > 0.0 ? -unwedge_depth : fp_padding)) {
       static_floor_ = c0 - 1e-3;
       // The covering circles cannot resolve the last centimetres (a turn swings the far end of
       // the side against a round trunk while the circles' clearance holds): the lethal cells
@@ -53,6 +56,9 @@ void ClearanceCritic::prepare(const CriticContext& ctx) {
   // Keep the obstacles whose constant-velocity path comes within reach of the robot.
   dyn_.clear();
   moving_.clear();
+  dyn_floor_.clear();
+  floor_rejections_ = 0;
+  const TrajPose start = toTrajPose(ctx.robot);
   if (ctx.obstacles) {
     for (const Obstacle& o : *ctx.obstacles) {
       if (!o.finite()) continue;
@@ -61,7 +67,7 @@ void ClearanceCritic::prepare(const CriticContext& ctx) {
       // A moving track checked after the rollout may meet the robot later and farther away:
       // the robot drives on at most at max_vel_x until the terminal horizon.
       const double horizon = (terminal_check && moving) ? std::max(ctx.horizon, terminal_horizon) : ctx.horizon;
-      const double reach = ctx.max_vel_x * horizon + fp_->reach + max_range_ +
+      const double reach = ctx.max_vel_x * horizon + fp_->reach + std::max(max_range_, floorRange()) +
                            (moving ? moving_margin + moving_margin_rate * horizon : 0.0);
       // Closest approach of the segment o.p + t o.v, t in [0, horizon], to the robot.
       const double rx = o.x - ctx.robot.x, ry = o.y - ctx.robot.y;
@@ -71,9 +77,54 @@ void ClearanceCritic::prepare(const CriticContext& ctx) {
       if (d <= reach + o.radius) {
         dyn_.push_back(o);
         moving_.push_back(moving ? 1 : 0);
+        // A standing object keeps the trunk floor; a robot that starts inside it keeps what it has.
+        double f = fp_->padding;
+        if (!moving && trunk_floor > fp_->padding) {
+          const double c0 = fp_->distanceTo(start, o.x, o.y) - o.radius;
+          f = std::max(fp_->padding, std::min(trunk_floor, c0 - 1e-3));
+        }
+        dyn_floor_.push_back(f);
       }
     }
   }
+}
+
+double ClearanceCritic::staticRequired() const {
+  // The floor is measured to the obstacle's surface; the distance field to the centres of its
+  // lethal cells, which a costmap marks where the obstacle overlaps the cell: a surface may be up
+  // to half a cell nearer than the centre of the cell that holds it.
+  const double half_cell = inv_res_ > 0.0 ? 0.5 / inv_res_ : 0.0;
+  return std::max(fp_ ? fp_->padding : 0.0, trunk_floor > 0.0 ? trunk_floor + half_cell : 0.0);
+}
+
+double ClearanceCritic::floorClearance(const TrajPose& p, double c) const {
+  // Only inside the floor band: below the padding the circles decide as ever (contact), above
+  // the floor they are clear anyway.
+  const double required = staticRequired();
+  if (!d_ || !fp_ || c >= required || c < fp_->padding) return c;
+  // The covering circles overhang the outline (up to a few centimetres on a rectangle's sides):
+  // against the floor they would turn a gap with room for it into a wall. The exact footprint
+  // distance to the lethal cell centres near the pose decides (the distance field's own measure).
+  const double res = 1.0 / inv_res_;
+  const double reach = fp_->circumradius + required + res;
+  const int x0 = static_cast<int>(std::floor((p.x - reach - ox_) * inv_res_));
+  const int x1 = static_cast<int>(std::floor((p.x + reach - ox_) * inv_res_));
+  const int y0 = static_cast<int>(std::floor((p.y - reach - oy_) * inv_res_));
+  const int y1 = static_cast<int>(std::floor((p.y + reach - oy_) * inv_res_));
+  if (x0 < 0 || y0 < 0 || x1 >= width_ || y1 >= height_) return c;  // unknown space near: the circles' value
+  double best = required + res;
+  for (int iy = y0; iy <= y1; ++iy) {
+    const float* row = d_ + static_cast<std::size_t>(iy) * static_cast<std::size_t>(width_);
+    for (int ix = x0; ix <= x1; ++ix) {
+      if (row[ix] > 0.0f) continue;
+      best = std::min(best, fp_->distanceTo(p, ox_ + (ix + 0.5) * res, oy_ + (iy + 0.5) * res));
+    }
+  }
+  return std::max(c, best);
+}
+
+double ClearanceCritic::floorRange() const {
+  return std::max(trunk_floor, person_floor + moving_margin);
 }
 
 double ClearanceCritic::wedgeDistance(const TrajPose& p) const {
@@ -112,14 +163,14 @@ double ClearanceCritic::staticClearance(const TrajPose& p, int* circle) const {
   for (int j = 0; j < nc; ++j) {
     const double wx = p.x + p.c * fp.cx[j] - p.s * fp.cy[j];
     const double wy = p.y + p.s * fp.cx[j] + p.c * fp.cy[j];
-    // Nearest cell first (one read); near contact the bilinear value decides, so that the
+    // Nearest cell first (one read); near contact or the trunk floor the bilinear value decides, so that the
     // admissibility threshold is continuous in the pose.
     const double fx = (wx - ox_) * inv_res_, fy = (wy - oy_) * inv_res_;
     double d = 0.0;  // outside the local costmap = unknown = not admissible
     if (fx >= 0.0 && fy >= 0.0 && fx < width_ && fy < height_)
       d = d_[static_cast<std::size_t>(fy) * static_cast<std::size_t>(width_) + static_cast<std::size_t>(fx)];
     double c = d - fp.circle_radius;
-    if (c < fp.padding + res) c = interpolate(wx, wy) - fp.circle_radius;
+    if (c < staticRequired() + res) c = interpolate(wx, wy) - fp.circle_radius;
     if (c < best) {
       best = c;
       if (circle) *circle = j;
@@ -166,7 +217,7 @@ double ClearanceCritic::score(const Trajectory& traj, const CriticContext& /*ctx
   const double static_range =
       use_conflict_cone ? std::max(lateral_clearance, forward_clearance + closing_gain * std::fabs(traj.v))
                         : clearance_cap;
-  const double quick = fp.reach + static_range + (inv_res_ > 0.0 ? 1.0 / inv_res_ : 0.0);
+  const double quick = fp.reach + std::max(static_range, staticRequired()) + (inv_res_ > 0.0 ? 1.0 / inv_res_ : 0.0);
   // Wedged, the floor ratchets up with the clearance the rollout has reached (up to the
   // padding): it may only lead away from the lethal cells it starts inside the padding of. Held
   // level (sliding along a trunk, or turning so that the far end swings toward it), the covering
@@ -176,7 +227,8 @@ double ClearanceCritic::score(const Trajectory& traj, const CriticContext& /*ctx
   // The same ratchet on the exact distance to the cells it is wedged against, until clear of
   // them by the padding and a cell.
   double exact_k = wedge_d0_ - 1e-4;
-  const double exact_clear = fp.padding + (inv_res_ > 0.0 ? 1.0 / inv_res_ : 0.0);
+  const double required = staticRequired();
+  const double exact_clear = required + (inv_res_ > 0.0 ? 1.0 / inv_res_ : 0.0);
   for (int k = 0; k < traj.n; ++k) {
     const TrajPose& p = traj.poses[k];
     if (!wedge_cells_.empty() && exact_k < exact_clear) {
@@ -196,16 +248,17 @@ double ClearanceCritic::score(const Trajectory& traj, const CriticContext& /*ctx
       dc = 1e9;
     if (dc < quick) {
       int j = 0;
-      const double c = staticClearance(p, &j);
+      const double c = floorClearance(p, staticClearance(p, &j));
       if (c < floor_k) {
+        if (c >= std::min(floor_k, fp.padding)) ++floor_rejections_;
         last_min_clearance_ = c;
         return -1.0;
       }
-      if (floor_k < fp.padding) floor_k = std::min(fp.padding, std::max(floor_k, c - 1e-4));
+      if (floor_k < required) floor_k = std::min(required, std::max(floor_k, c - 1e-4));
       min_clear = std::min(min_clear, c);
-      // Wedged, the poses inside the padding cost as much as contact with it: what follows
+      // Wedged, the poses inside the floor cost as much as contact with it: what follows
       // them ranks the ways out.
-      if (!reject_only) worst = std::max(worst, staticCost(p, j, std::max(c, fp.padding), traj.v));
+      if (!reject_only) worst = std::max(worst, staticCost(p, j, std::max(c, required), traj.v));
     }
     // Tracked obstacles at the same future time t_k (constant-velocity prediction).
     const double t = (k + 1) * traj.dt;
@@ -214,12 +267,26 @@ double ClearanceCritic::score(const Trajectory& traj, const CriticContext& /*ctx
       const double ox = o.x + o.vx * t, oy = o.y + o.vy * t;
       const double rx = ox - p.x, ry = oy - p.y;
       const double radius = o.radius + (moving_[i] ? moving_margin + moving_margin_rate * t : 0.0);
-      const double lim = fp.circumradius + radius + max_range_;
+      const double lim = fp.circumradius + radius + std::max(max_range_, floorRange());
       if (rx * rx + ry * ry > lim * lim) continue;
       const double c = fp.distanceTo(p, ox, oy) - radius;
-      if (c <= fp.padding) {
+      if (c <= fp.padding || (!moving_[i] && c < dyn_floor_[i])) {
+        if (c > fp.padding) ++floor_rejections_;
         last_min_clearance_ = c;
         return -1.0;
+      }
+      if (moving_[i] && person_floor > 0.0) {
+        // The person floor holds while this pose drives toward the track: its speed here (a
+        // pass-ahead rollout ramps from v to v_end) along the line of sight to the track.
+        const double vk = traj.v_end > traj.v ? traj.v + (traj.v_end - traj.v) * (k + 1) / traj.n : traj.v;
+        const double n = std::hypot(rx, ry);
+        const double toward = n > 1e-9 ? vk * (p.c * rx + p.s * ry) / n : std::fabs(vk);
+        if (toward > kApproachSpeed &&
+            fp.distanceTo(p, ox, oy) - o.radius - moving_margin < person_floor) {
+          ++floor_rejections_;
+          last_min_clearance_ = c;
+          return -1.0;
+        }
       }
       min_clear = std::min(min_clear, c);
       if (!reject_only) {
@@ -247,7 +314,7 @@ double ClearanceCritic::score(const Trajectory& traj, const CriticContext& /*ctx
       p.y += ds * p.s;
       int j = 0;
       const double c = staticClearance(p, &j);
-      worst = c < floor_k ? 1.0 : std::max(worst, staticCost(p, j, std::max(c, fp.padding), traj.v_end));
+      worst = c < floor_k ? 1.0 : std::max(worst, staticCost(p, j, std::max(c, required), traj.v_end));
     }
   }
   if (terminal_check && traj.n > 0 && !terminalSafe(traj)) {

@@ -45,6 +45,10 @@ bool DWAParams::preset(const std::string& name, DWAParams& out) {
     out.use_pass_ahead = false;
     out.use_lane_choice = false;
     out.unwedge_depth = 0.0;
+    // The paper's baseline as published: no safety floors beyond the padding (the benchmark
+    // measures it against the floors all the same).
+    out.min_trunk_clearance = 0.0;
+    out.min_person_clearance = 0.0;
     return true;
   }
   return false;
@@ -56,7 +60,7 @@ std::string DWAParams::validate() const {
   if (!lim.empty()) err << lim;
   const double finite_fields[] = {
       target_vel_x, footprint_length, footprint_width, footprint_padding, footprint_circle_spacing,
-      unwedge_depth, sim_time, sim_granularity, controller_period, xy_goal_tolerance, yaw_goal_tolerance,
+      unwedge_depth, min_trunk_clearance, min_person_clearance, sim_time, sim_granularity, controller_period, xy_goal_tolerance, yaw_goal_tolerance,
       heading_weight, clearance_weight, velocity_weight, path_distance_weight,
       path_alignment_weight, escape_heading_weight, clearance_cap, conflict_angle,
       forward_clearance, closing_gain, lateral_clearance, path_distance_scale, lookahead,
@@ -103,6 +107,8 @@ std::string DWAParams::validate() const {
     err << "threat_hold_time >= 0, threat_range, threat_horizon, threat_min_lateral > 0 required; ";
   if (emergency_decel < acc_lim_x) err << "emergency_decel must be >= acc_lim_x; ";
   if (unwedge_depth < 0.0 || unwedge_depth > 0.5) err << "unwedge_depth must be in [0, 0.5]; ";
+  if (min_trunk_clearance < 0.0 || min_trunk_clearance > 1.0) err << "min_trunk_clearance must be in [0, 1]; ";
+  if (min_person_clearance < 0.0 || min_person_clearance > 2.0) err << "min_person_clearance must be in [0, 2]; ";
   if (obstacle_margin < 0.0 || moving_speed_min < 0.0 || prediction_margin_rate < 0.0)
     err << "obstacle_margin, moving_speed_min and prediction_margin_rate must be >= 0; ";
   if (warn_speed_ratio < 0.0 || warn_speed_ratio > 1.0) err << "warn_speed_ratio must be in [0, 1]; ";
@@ -130,7 +136,10 @@ LaneChoiceParams DWAParams::laneChoice() const {
   l.standing_distance = lane_standing_distance;
   l.standing_static_gap = lane_standing_static_gap;
   l.half_width = 0.5 * footprint_width + footprint_padding;
-  l.static_clearance = l.half_width + 0.05;  // 0.05 m to every surface on the shifted reference
+  // The shifted reference keeps the footprint's side 0.05 m beyond the larger of the padding and
+  // the trunk floor from every lethal cell: a reference on the floor would have the rollouts
+  // that follow it rejected.
+  l.static_clearance = 0.5 * footprint_width + std::max(footprint_padding, min_trunk_clearance) + 0.05;
   l.speed_min = moving_speed_min;
   l.nominal_speed = target_vel_x;
   return l;

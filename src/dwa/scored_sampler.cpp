@@ -39,6 +39,8 @@ void ScoredSampler::configure(const DWAParams& p, int steps) {
   clearance_.commit_time = p.controller_period;
   clearance_.moving_speed_min = p.moving_speed_min;
   clearance_.unwedge_depth = p.unwedge_depth;
+  clearance_.trunk_floor = p.min_trunk_clearance;
+  clearance_.person_floor = p.min_person_clearance;
   clearance_.moving_margin = p.use_terminal_check ? p.obstacle_margin : 0.0;
   clearance_.moving_margin_rate = p.use_terminal_check ? p.prediction_margin_rate : 0.0;
   best_terms_.resize(critics().size());

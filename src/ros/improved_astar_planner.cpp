@@ -48,6 +48,7 @@ AStarParams loadParams(const ros::NodeHandle& nh) {
   loadParam(nh, "keep_side_weight", p.keep_side_weight);
   loadParam(nh, "keep_side_band", p.keep_side_band);
   loadParam(nh, "path_check_clearance", p.path_check_clearance);
+  loadParam(nh, "min_trunk_clearance", p.min_trunk_clearance);
   loadParam(nh, "escape_start", p.escape_start);
   std::string h = heuristicName(p.heuristic);
   nh.param("heuristic", h, h);

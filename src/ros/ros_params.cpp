@@ -32,6 +32,8 @@ DWAParams loadDWAParams(const ros::NodeHandle& nh) {
   ORCHARD_LOAD(p, footprint_width);
   ORCHARD_LOAD(p, footprint_padding);
   ORCHARD_LOAD(p, unwedge_depth);
+  ORCHARD_LOAD(p, min_trunk_clearance);
+  ORCHARD_LOAD(p, min_person_clearance);
   ORCHARD_LOAD(p, footprint_circle_spacing);
   ORCHARD_LOAD(p, vx_samples);
   ORCHARD_LOAD(p, vth_samples);
@@ -157,12 +159,13 @@ const char* heuristicName(Heuristic h) {
 #define ORCHARD_ASTAR_CONFIG_FIELDS(X)                                                          \
   X(l1) X(l2) X(l3) X(alpha) X(r_safe) X(inscribed_radius) X(allow_unknown) X(allow_inscribed) X(default_tolerance) \
   X(keep_side) X(keep_side_weight) X(keep_side_band)                                                            \
-  X(path_check_clearance)                                                                       \
+  X(path_check_clearance) X(min_trunk_clearance)                                                \
   X(escape_start) X(lethal_cost) X(max_expansions) X(smooth) X(resample_step)                   \
   X(corner_fraction) X(max_corner_cut)
 #define ORCHARD_DWA_CONFIG_FIELDS(X)                                                            \
   X(max_vel_x) X(min_vel_x) X(max_vel_theta) X(acc_lim_x) X(acc_lim_theta) X(target_vel_x)      \
   X(footprint_length) X(footprint_width) X(footprint_padding) X(footprint_circle_spacing) X(unwedge_depth)       \
+  X(min_trunk_clearance) X(min_person_clearance)                                                \
   X(vx_samples) X(vth_samples) X(sim_time) X(sim_granularity) X(controller_period)              \
   X(publish_samples) X(xy_goal_tolerance) X(yaw_goal_tolerance) X(heading_weight)               \
   X(clearance_weight) X(velocity_weight) X(path_distance_weight) X(path_alignment_weight)       \

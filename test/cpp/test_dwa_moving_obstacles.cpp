@@ -21,6 +21,7 @@ DWAParams improvedNoThreat() {
   // (swerving away from the crosser is a legitimate way out that these cases do not test).
   p.use_lateral_braking = false;
   p.vth_samples = 1;
+  p.min_person_clearance = 0.0;  // the terminal check's own rejections, not the person floor's
   return p;
 }
 

@@ -387,6 +387,7 @@ TEST(ImprovedAStar, KeepSideTakesTheDetourOnTheKeptSideWhereTheFootprintFits) {
     AStarParams p;
     p.keep_side = side;
     p.default_tolerance = tol;
+    p.min_trunk_clearance = 0.0;  // the gaps are measured against inscribed_radius alone
     ImprovedAStar a(p);
     return a.plan(grid, start, to);
   };
@@ -441,6 +442,7 @@ TEST(ImprovedAStar, KeepSideBandLeavesTheKeptSideWhenItsGapIsClosedAndTheWayRoun
     p.keep_side = -1;
     p.keep_side_weight = 20.0;  // the left of the object costs more than the detour's length
     p.keep_side_band = band;
+    p.min_trunk_clearance = 0.0;  // the gaps are measured against inscribed_radius alone
     ImprovedAStar a(p);
     const auto r = a.plan(g, Pose2D(0.5, 3.0, 0.0), Pose2D(7.5, 3.0, 0.0));
     EXPECT_TRUE(r.ok()) << r.message;

@@ -146,7 +146,8 @@ def test_improved_astar_minimises_the_penalised_cost(seed):
 
     graph, trav, d = reference_graph(costs, res, 0.1, True, penalty)
     cm = Costmap(costs, resolution=res)
-    planner = ImprovedAStar(l3=l3, alpha=alpha, inscribed_radius=0.1, smooth=False)
+    # The reference graph's hard constraint is inscribed_radius alone (no trunk floor on top).
+    planner = ImprovedAStar(l3=l3, alpha=alpha, inscribed_radius=0.1, smooth=False, min_trunk_clearance=0.0)
     free = np.flatnonzero(trav.ravel())
     for _ in range(5):
         s, g = rng.choice(free, size=2, replace=False)

@@ -157,11 +157,18 @@ def test_narrow_gap_traditional_deadlocks_window_expansion_passes():
     path = straight(0.0, 5.0)
     trad = closed_loop(ImprovedDWA(preset="traditional"), w, path, (0.0, 0.0, 0.0), 400)
     assert trad[-1]["mode"] != "goal_reached" and trad[-1]["x"] < 2.0  # stuck before the gap
-    no_exp = closed_loop(ImprovedDWA(use_window_expansion=False), w, path, (0.0, 0.0, 0.0), 400)
+    # The expansion's escape, with the padding alone (0.07 m is inside the trunk floor).
+    no_exp = closed_loop(ImprovedDWA(use_window_expansion=False, min_trunk_clearance=0.0), w, path,
+                         (0.0, 0.0, 0.0), 400)
     assert no_exp[-1]["x"] < 2.0
-    imp = closed_loop(ImprovedDWA(), w, path, (0.0, 0.0, 0.0), 400)
+    imp = closed_loop(ImprovedDWA(min_trunk_clearance=0.0), w, path, (0.0, 0.0, 0.0), 400)
     assert imp[-1]["mode"] == "goal_reached"
     assert "escape" in [r["mode"] for r in imp]
+    # With the trunk floor (0.10 m) the gap has no room: the robot stops before it and asks for
+    # another path.
+    floor = closed_loop(ImprovedDWA(), w, path, (0.0, 0.0, 0.0), 400)
+    assert floor[-1]["x"] < 2.0 - 0.3 + 1e-6
+    assert any(r["replan"] for r in floor)
 
 
 def test_a_gap_with_room_is_driven_through_without_stalling():
@@ -173,7 +180,10 @@ def test_a_gap_with_room_is_driven_through_without_stalling():
     path = straight(0.0, 5.0)
     trad = closed_loop(ImprovedDWA(preset="traditional"), w, path, (0.0, 0.0, 0.0), 400)
     assert trad[-1]["mode"] != "goal_reached" and trad[-1]["x"] < 2.0
-    no_exp = closed_loop(ImprovedDWA(use_window_expansion=False), w, path, (0.0, 0.0, 0.0), 400)
+    # The common arc on the padding alone: 0.11 m is within half a cell of the trunk floor, which
+    # the floor keeps to the lethal cells' centres (0.125 m here) with that half cell added.
+    no_exp = closed_loop(ImprovedDWA(use_window_expansion=False, min_trunk_clearance=0.0), w, path,
+                         (0.0, 0.0, 0.0), 400)
     assert no_exp[-1]["mode"] == "goal_reached"
     assert "escape" not in [r["mode"] for r in no_exp]
 

@@ -45,11 +45,29 @@ class ClearanceCritic : public TrajectoryCritic {
   /// near such a trunk is the slowest, and the robot slows to a standstill with every sample
   /// admissible.
   double common_arc = 0.0;
+  /// [m] floor to lethal cells and standing tracks (DWAParams::min_trunk_clearance): a pose
+  /// closer than this or the padding, whichever is larger, is inadmissible; a robot that starts
+  /// closer is wedged (above) against that floor instead of the padding. 0: the padding alone.
+  double trunk_floor = 0.0;
+  /// [m] floor to a moving track while the pose approaches it (DWAParams::min_person_clearance):
+  /// the robot's speed toward the track's predicted centre above kApproachSpeed and its
+  /// footprint closer than this to the track's disc (radius and obstacle margin) rejects the
+  /// rollout. 0: off.
+  double person_floor = 0.0;
+  /// [m/s] the speed toward a track above which the robot approaches it (the benchmark's own
+  /// threshold for the person floor).
+  static constexpr double kApproachSpeed = 0.05;
+  /// [m] the static clearance to lethal cell centres every pose must keep when not wedged:
+  /// max(padding, trunk_floor + half a cell), 0 floor: the padding.
+  double staticRequired() const;
 
   const char* name() const override { return "clearance"; }
   bool canReject() const override { return true; }
   void prepare(const CriticContext& ctx) override;
   double score(const Trajectory& traj, const CriticContext& ctx) override;
+  /// Trajectories rejected since prepare() that only a safety floor (trunk_floor, the standing
+  /// tracks' floor, person_floor) rejected: without it they would have been admissible so far.
+  int floorRejections() const { return floor_rejections_; }
   /// Smallest footprint clearance [m] of the last scored trajectory (static and dynamic).
   double lastMinClearance() const { return last_min_clearance_; }
   /// [m] footprint clearance of one pose against the static field (negative = collision).
@@ -57,6 +75,11 @@ class ClearanceCritic : public TrajectoryCritic {
 
  private:
   double interpolate(double wx, double wy) const;
+  /// [m] the static clearance `c` (the covering circles') of pose p, or inside the floor band
+  /// [padding, staticRequired()) the exact footprint distance to the lethal cell centres near it.
+  double floorClearance(const TrajPose& p, double c) const;
+  /// [m] how far beyond a track's disc the floors reach (the range a track must be looked at within).
+  double floorRange() const;
   double rangeFor(double ux, double uy, const TrajPose& p, double closing) const;
   /// The conflict-cone cost (1 - c / range, 0 beyond the range) of the static obstacle nearest
   /// footprint circle j of pose p at clearance c, for a robot at speed v.
@@ -74,7 +97,11 @@ class ClearanceCritic : public TrajectoryCritic {
   double robot_speed_ = 0.0;
   std::vector<Obstacle> dyn_;  // obstacles that can reach the robot within the horizon
   std::vector<char> moving_;   // per dyn_ entry: fast enough for the margin and terminal check
+  /// Per dyn_ entry, the footprint clearance a standing one must keep: trunk_floor, or (the
+  /// robot already closer at the start) just below the start's clearance, never below the padding.
+  std::vector<double> dyn_floor_;
   double last_min_clearance_ = 0.0;
+  int floor_rejections_ = 0;
   /// Poses with less static clearance than this are inadmissible: the padding, or (wedged) just
   /// below the robot's own clearance at the start of the cycle.
   double static_floor_ = 0.0;

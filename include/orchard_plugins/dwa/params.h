@@ -33,6 +33,16 @@ struct DWAParams {
   /// contact, may take a rollout whose clearance only grows (0: it stays; the traditional
   /// preset)
   double unwedge_depth = 0.05;
+  /// [m] hard floor to the surfaces of the costmap (trunks, objects not in the map) and to
+  /// standing tracks: a rollout whose footprint comes closer than this (or than
+  /// footprint_padding, whichever is larger) is rejected; a robot already closer may only take
+  /// rollouts that lead out (as wedged). 0: the padding alone (the traditional preset)
+  double min_trunk_clearance = 0.10;
+  /// [m] hard floor to a moving track while the robot approaches it (its speed toward the track
+  /// above 0.05 m/s): a rollout pose closer than this to the track's predicted disc is rejected;
+  /// with min_vel_x < 0 a stopped robot a track keeps closing on backs away where the space
+  /// behind keeps min_trunk_clearance. 0: off (the traditional preset)
+  double min_person_clearance = 0.30;
 
   // --- trajectory sampling ---
   int vx_samples = 20;              ///< linear velocity samples of the window

@@ -128,14 +128,15 @@ def combined_summary(summaries: Sequence[Tuple[Dict[str, Any], float, float]]) -
 
 def combined_markdown(suite: Suite, docs: Dict[str, Dict[str, Any]], configs: Sequence[str]) -> str:
     """The combined table: one row per scenario and configuration, then the weighted rows."""
-    head = ("| scenario | weight | config | episodes | success % | collisions % | max lateral "
-            "deviation m | time to goal / nominal | trunk collisions |")
-    lines = [head, "|" + "---|" * 9]
+    head = ("| scenario | weight | config | episodes | safe success % | success % | collisions % | "
+            "max lateral deviation m | time to goal / nominal | trunk collisions |")
+    lines = [head, "|" + "---|" * 10]
 
     def row(label, weight, cfg, s):
         def f(v, scale=1.0, d=3):
             return "-" if v is None else f"{scale * v:.{d}f}"
         return (f"| {label} | {weight} | {cfg} | {s.get('episodes')} | "
+                f"{f(s.get('safe_success_rate'), 100, 1)} | "
                 f"{f(s.get('success_rate'), 100, 1)} | {f(s.get('collision_rate'), 100, 1)} | "
                 f"{f(s.get('max_lateral_deviation_m'))} | {f(s.get('time_to_goal_ratio'))} | "
                 f"{s.get('trunk_collisions_total')} |")

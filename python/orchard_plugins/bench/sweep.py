@@ -208,7 +208,8 @@ def rank_key(c: Dict[str, Any]):
 
 def pareto_front(rows: Sequence[Dict[str, Any]]) -> List[int]:
     """Indices of the allowed rows no other allowed row beats on all three figures."""
-    pts = [(-(r.get("success_rate") or 0.0), r.get("max_lateral_deviation_m") or math.inf,
+    pts = [(-((r.get("success_rate") if r.get("safe_success_rate") is None else r["safe_success_rate"]) or 0.0),
+            r.get("max_lateral_deviation_m") or math.inf,
             r.get("time_to_goal_ratio") or math.inf) if not r.get("trunk_collisions_total")
            else None for r in rows]
     front = []
@@ -412,7 +413,8 @@ def _row_md(rank, r, keys):
     c = r["combined"]
     vals = " | ".join(str(r["params"].get(k, "")) if not isinstance(r["params"].get(k), float)
                       else f"{r['params'][k]:.4g}" for k in keys)
-    return (f"| {rank} | {r['name']} | {c['score']:.4f} | {_fmt(c['success_rate'], 100, 1)} | "
+    return (f"| {rank} | {r['name']} | {c['score']:.4f} | {_fmt(c.get('safe_success_rate'), 100, 1)} | "
+            f"{_fmt(c['success_rate'], 100, 1)} | "
             f"{_fmt(c['max_lateral_deviation_m'])} | {_fmt(c['time_to_goal_ratio'])} | "
             f"{c['trunk_collisions_total']} | {vals} |")
 
@@ -420,9 +422,9 @@ def _row_md(rank, r, keys):
 def write_outputs(suite, spec, rows, holdout, out_dir, interrupted, command, episodes=None,
                   rejected=()):
     keys = [p.key for p in spec.params]
-    head = ("| rank | candidate | score | success % | max lateral deviation m | time to goal / "
-            "nominal | trunk collisions | " + " | ".join(keys) + " |")
-    sep = "|" + "---|" * (7 + len(keys))
+    head = ("| rank | candidate | score | safe success % | success % | max lateral deviation m | "
+            "time to goal / nominal | trunk collisions | " + " | ".join(keys) + " |")
+    sep = "|" + "---|" * (8 + len(keys))
     ranked = sorted(rows, key=lambda r: rank_key(r["combined"]))
     lines = [f"# sweep {suite.name}", ""]
     if interrupted:
@@ -436,7 +438,8 @@ def write_outputs(suite, spec, rows, holdout, out_dir, interrupted, command, epi
         f"- hold-out seeds {spec.holdout_seed}..{spec.holdout_seed + spec.holdout_episodes - 1} "
         f"per scenario, best {spec.top} and the base",
         f"- command: `{command}`" if command else "", "",
-        "Objective: trunk collisions forbidden; then weighted success rate (high), max lateral "
+        "Objective: trunk collisions forbidden; then weighted safe success rate (high; then plain "
+        "success), max lateral "
         "deviation (low), time to goal over nominal (low); score = S - 0.1 min(D, 1) - "
         "0.01 min(R, 3).", "", "## Tuning seeds, ranked", "", head, sep]
     lines += [_row_md(i + 1, r, keys) for i, r in enumerate(ranked)]
