@@ -39,7 +39,7 @@ TEST(SafetyLayerParams, DefaultsAndValidate) {
   SafetyLayerParams p;
   EXPECT_EQ(p.validate(), "");
   EXPECT_DOUBLE_EQ(p.stop_margin, 0.05);
-  EXPECT_DOUBLE_EQ(p.slow_margin, 0.30);
+  EXPECT_DOUBLE_EQ(p.slow_margin, 0.15);
   EXPECT_DOUBLE_EQ(p.horizon, 1.0);
   EXPECT_DOUBLE_EQ(p.scan_timeout, 0.5);
   p.stop_margin = -0.1;
@@ -190,9 +190,11 @@ TEST(SafetyLayer, CutsToTheLargestSafeFraction) {
 }
 
 TEST(SafetyLayer, SlowZoneScalesLinearly) {
-  // A point 0.175 m beside where the footprint's side will pass (the middle of the slow zone
+  // A point 0.175 m beside where the footprint's side will pass (the middle of a slow zone
   // [0.05, 0.30]): scale 0.3 + 0.7 * 0.5 = 0.65, and that command keeps the stop zone.
-  SafetyLayer l = layerWith(instant(), {0.5}, {0.425});
+  SafetyLayerParams p = instant();
+  p.slow_margin = 0.30;
+  SafetyLayer l = layerWith(p, {0.5}, {0.425});
   const SafetyResult r = l.filter(0.5, 0.0, 0.0, 0.0, 0.0);
   EXPECT_EQ(r.state, SafetyState::Slow);
   EXPECT_EQ(r.reason, "slow zone");
@@ -200,7 +202,7 @@ TEST(SafetyLayer, SlowZoneScalesLinearly) {
   EXPECT_NEAR(r.v, 0.325, 1e-9);
   EXPECT_NEAR(r.min_clearance, 0.175, 1e-9);
   // Beyond the slow margin: untouched.
-  SafetyLayer far = layerWith(instant(), {0.5}, {0.56});
+  SafetyLayer far = layerWith(p, {0.5}, {0.56});
   EXPECT_EQ(far.filter(0.5, 0.0, 0.0, 0.0, 0.0).state, SafetyState::Clear);
 }
 

@@ -35,7 +35,7 @@ def ring(distance_ahead=None):
 def test_parameters_by_name_and_their_errors():
     layer = SafetyLayer(stop_margin=0.08, horizon=1.5)
     assert layer.params.stop_margin == 0.08 and layer.params.horizon == 1.5
-    assert layer.params.slow_margin == 0.30           # the core's default
+    assert layer.params.slow_margin == 0.15           # the core's default
     assert set(SAFETY_PARAM_NAMES) >= {"stop_margin", "slow_margin", "horizon", "scan_timeout"}
     with pytest.raises(TypeError, match="unexpected keyword argument 'stop_margn'"):
         SafetyLayer(stop_margn=0.1)
@@ -199,7 +199,8 @@ def test_with_the_lidars_noise_the_margin_holds_to_within_the_noise():
 
 def test_a_stricter_stop_margin_from_the_config_keeps_more_room():
     log = run_episode(_alley(obstacles=[PERSON_STANDING], lidar=NO_NOISE,
-                             safety_layer={"enabled": True, "stop_margin": 0.25}), 1, planners=StraightAt())
+                             safety_layer={"enabled": True, "stop_margin": 0.25, "slow_margin": 0.4}), 1,
+                      planners=StraightAt())
     assert 0.25 <= np.nanmin(log.min_obstacle_clearance) < 0.35
 
 
