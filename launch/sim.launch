@@ -16,6 +16,7 @@
   <arg name="astar_preset" default="improved" doc="improved | traditional"/>
   <arg name="dwa_preset" default="improved" doc="improved | traditional"/>
   <arg name="sim_params" default="" doc="extra YAML for the simulator (obstacles, robot, lidar)"/>
+  <arg name="safety_layer" default="false" doc="true: orchard_safety_node between the navigation node (cmd_vel_in) and the simulator (cmd_vel)"/>
 
   <param name="/use_sim_time" value="true"/>
 
@@ -32,6 +33,7 @@
   </node>
 
   <node clear_params="true" pkg="orchard_plugins" type="orchard_nav_node" name="move_base" output="screen">
+    <remap if="$(arg safety_layer)" from="cmd_vel" to="cmd_vel_in"/>
     <rosparam file="$(find orchard_plugins)/config/costmap.yaml" command="load" ns="global_costmap"/>
     <rosparam file="$(find orchard_plugins)/config/costmap.yaml" command="load" ns="local_costmap"/>
     <rosparam file="$(find orchard_plugins)/config/global_costmap.yaml" command="load"/>
@@ -44,5 +46,9 @@
     <param name="global_frame" value="$(arg map_frame)"/>
     <param name="robot_base_frame" value="$(arg base_frame)"/>
     <param name="sensor_timeout" value="$(arg sensor_timeout)"/>
+  </node>
+  <node if="$(arg safety_layer)" clear_params="true" pkg="orchard_plugins" type="orchard_safety_node" name="orchard_safety" output="screen">
+    <param name="footprint_param" value="/move_base/local_costmap/footprint"/>
+    <param name="base_frame" value="$(arg base_frame)"/>
   </node>
 </launch>

@@ -197,10 +197,11 @@ def test_the_launch_files_put_the_node_between_move_base_and_the_base(monkeypatc
     import rospkg
     import roslaunch.config
     rospkg.RosPack().list()
-    for name, args in (("robot.launch", []), ("move_base_sim.launch", []), ("move_base.launch", ["safety_layer:=false"])):
+    for name, args in (("robot.launch", []), ("move_base_sim.launch", []), ("move_base.launch", ["safety_layer:=false"]),
+                       ("sim.launch", ["safety_layer:=true"]), ("sim.launch", ["safety_layer:=false"])):
         cfg = roslaunch.config.load_config_default([(str(ROOT / "launch" / name), args)], None)
         nodes = {n.name: n for n in cfg.nodes}
-        on = "safety_layer:=false" not in args
+        on = "safety_layer:=false" not in args and (name != "sim.launch" or "safety_layer:=true" in args)
         assert ("orchard_safety" in nodes) == on, name
         remaps = dict(nodes["move_base"].remap_args) if "move_base" in nodes else {}
         assert (remaps.get("cmd_vel") == "cmd_vel_in") == on, name
@@ -266,3 +267,31 @@ def test_node_takes_the_costmaps_footprint_and_the_laser_pose_from_tf(rospy_node
             s.unregister()
         log = stop_node(proc)
     assert "Traceback" not in log, log
+
+
+@pytest.mark.ros
+@pytest.mark.slow
+def test_sim_launch_with_the_layer_reaches_a_goal(roscore, rospy_node, tmp_path):
+    """sim.launch safety_layer:=true: the navigation node's commands go through the layer to
+    the simulator, and a goal 5 m down the alley is reached without a stop."""
+    from std_msgs.msg import String
+    from test_ros_nav_sim import Launch, Robot, ahead
+
+    states = []
+    sub = rospy_node.Subscriber("/orchard_safety/state", String, lambda m: states.append(m.data))
+    launch = Launch(tmp_path, "sensor_timeout:=1.0", "safety_layer:=true")
+    try:
+        robot = Robot(rospy_node, launch)
+        try:
+            gx = ahead(robot, 5.0)
+            robot.goal(gx, 2.0)
+            state, text, GoalStatus = robot.wait(60.0)
+            assert state == GoalStatus.SUCCEEDED, "state %d: %s\n%s" % (state, text, launch.tail())
+            assert robot.collisions == 0
+            assert "clear" in states
+            assert not any(s.startswith("stop: stop zone") for s in states), set(states)
+        finally:
+            robot.close()
+    finally:
+        sub.unregister()
+        launch.stop()

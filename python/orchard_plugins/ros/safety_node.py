@@ -200,6 +200,8 @@ def main(argv=None):
         send(logic.tick(rospy.get_time()))
         try:
             rate.sleep()
+        except rospy.exceptions.ROSTimeMovedBackwardsException:
+            continue   # a simulator restarted its clock: its new scans and commands come in
         except rospy.ROSInterruptException:
             break
     return 0
