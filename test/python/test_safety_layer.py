@@ -183,7 +183,8 @@ def test_a_planner_driving_straight_at_a_person_is_stopped_short_of_them(person)
     assert log.outcome == "timeout"            # never through the person, never into them
     assert np.nanmin(log.min_obstacle_clearance) >= 0.05   # the stop margin, on the true geometry
     s = log.safety_layer
-    assert s["stop_events"] >= 1 and s["stop_cycles"] > 0
+    # held at the margin it flickers between slow and stop from cycle to cycle: one event
+    assert s["stop_events"] == 1 and s["stop_cycles"] > 10
     assert np.all(log.cmd[:, 0] <= 0.5 + 1e-12)
     # the robot got close: the layer stopped it at its margin, not far away
     assert np.nanmin(log.min_obstacle_clearance) < 0.15

@@ -108,16 +108,27 @@ class SimSafetyLayer:
         self.nearest.append(np.nan if r.nearest is None else r.nearest[2])
         return r.v, r.w, r.state == "stop"
 
-    def summary(self) -> Dict[str, Any]:
-        """Counts of the episode. An event is a change into a state; ``stop_events`` count the
-        stops the zones made (the robot near a point), ``sensor_stop_cycles`` the cycles
-        stopped for want of a usable scan (none yet at the start, stale, invalid)."""
+    def summary(self, gap: float = 1.0) -> Dict[str, Any]:
+        """Counts of the episode. An event is an entry into a state after at least ``gap``
+        seconds out of it (a robot held at the stop margin flickers between slow and stop from
+        one cycle to the next: that is one event). ``stop_events`` / ``stop_cycles`` count the
+        stops the zones made (the robot near a point), ``sensor_stop_cycles`` the cycles stopped
+        for want of a usable scan (none yet at the start, stale, invalid)."""
         s = self.states
         zone = [x == "stop" and r.startswith("stop zone") for x, r in zip(s, self._reasons)]
-        slow_events = sum(1 for i, x in enumerate(s) if x == "slow" and (i == 0 or s[i - 1] != "slow"))
-        stop_events = sum(1 for i, z in enumerate(zone) if z and (i == 0 or not zone[i - 1]))
-        return {"cycles": len(s), "slow_cycles": s.count("slow"), "stop_cycles": sum(zone),
-                "slow_events": slow_events, "stop_events": stop_events,
+        slow = [x == "slow" for x in s]
+
+        def events(flags):
+            n, last = 0, -np.inf
+            for t, f in zip(self.times, flags):
+                if f:
+                    if t - last > gap + 1e-9:
+                        n += 1
+                    last = t
+            return n
+
+        return {"cycles": len(s), "slow_cycles": sum(slow), "stop_cycles": sum(zone),
+                "slow_events": events(slow), "stop_events": events(zone),
                 "sensor_stop_cycles": s.count("stop") - sum(zone),
                 "reasons": dict(self.reasons), "t": np.array(self.times),
                 "state": np.array(s, dtype=object), "nearest": np.array(self.nearest)}
