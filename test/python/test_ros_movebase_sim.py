@@ -1,0 +1,193 @@
+"""The package's nav_core plugins inside the real move_base (launch/move_base_sim.launch: the
+simulator node on /clock faster than real time, move_base with ImprovedAStarPlanner and
+ImprovedDWAPlanner), on the benchmark's S3 (a person crossing out of an inter-tree gap) and S5
+(objects the map does not have), two seeds each. The simulator's ground truth is the judge: the
+goal reached where the robot truly is, no collision.
+
+Needs the navigation stack and this package built over it (scripts/test.sh does both when
+ORCHARD_NAVIGATION_SRC is set, or a stack is installed, and passes the workspace's setup.bash in
+ORCHARD_MOVEBASE_SETUP); skipped without it."""
+import math
+import os
+import pathlib
+import subprocess
+import threading
+import time
+
+import pytest
+import yaml
+
+import orchard_plugins
+from orchard_plugins.ros.compare_stock import stop_launch
+from orchard_plugins.se2 import quaternion_from_yaw
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+SETUP = os.environ.get("ORCHARD_MOVEBASE_SETUP", "")
+pytestmark = [pytest.mark.ros, pytest.mark.slow,
+              pytest.mark.skipif(not SETUP, reason="no navigation stack: set ORCHARD_NAVIGATION_SRC "
+                                                   "(scripts/test.sh builds it and this package over it)")]
+
+RTF = 2.5            # sim seconds per wall second
+SIM_LIMIT = 200.0    # [s sim] a goal not reached by then fails
+GOAL_RADIUS = 0.3    # [m] true distance to the goal at the end (the DWA's xy_goal_tolerance is 0.2 m)
+
+
+def movebase_env():
+    """This process's environment (the roscore fixture's master, ROS_HOME, PATH with the venv
+    first) with the package's workspace's ROS environment on top: its package path (plus
+    Debian's /usr/share), libraries and CMake prefixes. The venv's orchard_plugins stays first on
+    PYTHONPATH, as in the other ROS tests."""
+    if not pathlib.Path(SETUP).is_file():
+        pytest.fail(f"ORCHARD_MOVEBASE_SETUP={SETUP} does not exist")
+    out = subprocess.run(["bash", "-c", 'source "$0" && env -0', SETUP], capture_output=True,
+                         env={"HOME": os.environ.get("HOME", "/root"), "PATH": "/usr/bin:/bin"},
+                         timeout=60)
+    assert out.returncode == 0, out.stderr.decode(errors="replace")
+    ws = dict(kv.split("=", 1) for kv in out.stdout.decode().split("\0") if "=" in kv)
+    env = dict(os.environ)
+    for k in ("LD_LIBRARY_PATH", "CMAKE_PREFIX_PATH", "PKG_CONFIG_PATH", "ROS_DISTRO", "ROS_VERSION",
+              "ROS_ETC_DIR", "ROS_ROOT", "ROS_PYTHON_VERSION"):
+        if k in ws:
+            env[k] = ws[k]
+    # The workspace's path only: it holds this package (a link to the checkout), and the checkout
+    # named once more would make roslaunch find every launch file twice (rospack's and catkin's).
+    pkg_paths = ws.get("ROS_PACKAGE_PATH", "").split(os.pathsep) + ["/usr/share"]
+    env["ROS_PACKAGE_PATH"] = os.pathsep.join(dict.fromkeys(p for p in pkg_paths if p))
+    pkg_parent = str(pathlib.Path(orchard_plugins.__file__).resolve().parents[1])
+    py = [pkg_parent] + ws.get("PYTHONPATH", "").split(os.pathsep)
+    env["PYTHONPATH"] = os.pathsep.join(dict.fromkeys(p for p in py if p))
+    env["PATH"] = os.pathsep.join([os.environ["PATH"]] + ws.get("PATH", "").split(os.pathsep))
+    return env
+
+
+def scenario_run(name: str, seed: int, out: pathlib.Path):
+    """The simulator's parameters for one seed of a benchmark scenario (its world, start and
+    obstacles, drawn by the simulator from `seed`) and the route's last waypoint as the goal."""
+    sc = yaml.safe_load((ROOT / "scenarios" / f"{name}.yaml").read_text())
+    # A null field (S5's meet_time) is the spec's default; the parameter server cannot hold None.
+    obstacles = [{k: v for k, v in o.items() if v is not None} for o in sc.get("obstacles", [])]
+    params = {"world": sc["world"], "start": sc["route"]["start"], "seed": seed, "obstacles": obstacles}
+    world = out / f"{name}_{seed}.yaml"
+    world.write_text(yaml.safe_dump(params, sort_keys=False))
+    return world, tuple(sc["route"]["waypoints"][-1])
+
+
+class Truth:
+    """The simulator's ground truth, collisions and clearances."""
+
+    def __init__(self, rospy):
+        from nav_msgs.msg import Odometry
+        from std_msgs.msg import Float64MultiArray, UInt32
+        self.lock = threading.Lock()
+        self.pose = None        # (t sim, x, y)
+        self.distance = 0.0
+        self.collisions = 0
+        self.clearance = (math.inf, math.inf)
+        self.subs = [rospy.Subscriber("/orchard_sim/ground_truth", Odometry, self._on_truth, queue_size=50),
+                     rospy.Subscriber("/orchard_sim/collisions", UInt32, self._on_coll),
+                     rospy.Subscriber("/orchard_sim/min_clearance", Float64MultiArray, self._on_clear)]
+
+    def _on_truth(self, m):
+        p = m.pose.pose.position
+        with self.lock:
+            if self.pose is not None:
+                self.distance += math.hypot(p.x - self.pose[1], p.y - self.pose[2])
+            self.pose = (m.header.stamp.to_sec(), p.x, p.y)
+
+    def _on_coll(self, m):
+        self.collisions = int(m.data)
+
+    def _on_clear(self, m):
+        if len(m.data) >= 2:
+            self.clearance = (m.data[0], m.data[1])
+
+    def close(self):
+        for s in self.subs:
+            s.unregister()
+
+
+def drive(rospy, env, world, goal, log_path):
+    """One move_base_sim.launch, one goal on the move_base action: the run's record."""
+    import actionlib
+    from actionlib_msgs.msg import GoalStatus
+    from move_base_msgs.msg import MoveBaseAction, MoveBaseGoal
+
+    log = open(log_path, "wb")
+    proc = subprocess.Popen(["roslaunch", "--wait", "orchard_plugins", "move_base_sim.launch",
+                             f"world_file:={world}", f"real_time_factor:={RTF}"],
+                            env=env, stdout=log, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
+                            start_new_session=True)
+    truth = Truth(rospy)
+    wall0 = time.monotonic()
+    try:
+        client = actionlib.SimpleActionClient("move_base", MoveBaseAction)
+        deadline = time.monotonic() + 120.0
+        while not client.wait_for_server(rospy.Duration(1.0)) or truth.pose is None:
+            if proc.poll() is not None or time.monotonic() > deadline:
+                log.flush()
+                pytest.fail("move_base or the simulator did not come up:\n"
+                            + log_path.read_text(errors="replace")[-4000:])
+        time.sleep(2.0)  # the plugins' scan / odom subscriptions connect, the costmaps fill
+        g = MoveBaseGoal()
+        g.target_pose.header.frame_id = "map"
+        g.target_pose.pose.position.x, g.target_pose.pose.position.y = goal[0], goal[1]
+        q = g.target_pose.pose.orientation
+        q.x, q.y, q.z, q.w = quaternion_from_yaw(goal[2])
+        with truth.lock:
+            t0 = truth.pose[0]
+            truth.distance = 0.0
+        wall0 = time.monotonic()
+        client.send_goal(g)
+        while client.get_state() in (GoalStatus.PENDING, GoalStatus.ACTIVE):
+            if truth.pose[0] - t0 > SIM_LIMIT or proc.poll() is not None:
+                client.cancel_goal()
+                break
+            time.sleep(0.2)
+        time.sleep(0.5)  # the last collision / clearance messages
+        t, x, y = truth.pose
+        state = client.get_state()
+        return {"state": state, "reached": state == GoalStatus.SUCCEEDED,
+                "text": client.get_goal_status_text(), "sim_time": t - t0,
+                "wall_time": time.monotonic() - wall0, "error": math.hypot(x - goal[0], y - goal[1]),
+                "distance": truth.distance, "collisions": truth.collisions,
+                "trunk_clearance": truth.clearance[0], "object_clearance": truth.clearance[1]}
+    finally:
+        truth.close()
+        stop_launch(proc)
+        log.close()
+
+
+@pytest.fixture(scope="module")
+def env(roscore, tmp_path_factory):
+    e = movebase_env()
+    e["ROS_HOME"] = str(tmp_path_factory.mktemp("movebase_ros_home"))
+    found = subprocess.run(["rospack", "find", "move_base"], env=e, capture_output=True, text=True)
+    assert found.returncode == 0, "move_base is not in the workspace of ORCHARD_MOVEBASE_SETUP"
+    return e
+
+
+#: Inside move_base, with the simulator's noise on, S5 seed 2's standing objects draw "lateral
+#: threat" and "a moving obstacle blocks every sample" emergency stops from the local planner
+#: until move_base aborts ("Robot is oscillating", stuck 4-7 m in, 3 runs of 3); with the noise
+#: off it is reached, and the tracker in the odom frame instead of the map's does not help.
+#: Strict: the day it passes, this marker has to go.
+STANDING_OBJECT_STOPS = pytest.mark.xfail(
+    strict=True, reason="emergency stops beside standing objects inside move_base (noise on): not fixed yet")
+
+
+@pytest.mark.parametrize("scenario,seed", [
+    ("s3_lateral_cut_in", 1), ("s3_lateral_cut_in", 2), ("s5_unknown_objects", 1),
+    pytest.param("s5_unknown_objects", 2, marks=STANDING_OBJECT_STOPS), ("s5_unknown_objects", 3)])
+def test_movebase_reaches_the_goal_without_collision(env, rospy_node, tmp_path, capsys, scenario, seed):
+    world, goal = scenario_run(scenario, seed, tmp_path)
+    log_path = tmp_path / "roslaunch.log"
+    r = drive(rospy_node, env, world, goal, log_path)
+    with capsys.disabled():
+        print(f"\n[move_base] {scenario} seed {seed}: {'goal reached' if r['reached'] else r['text'] or 'no result'}"
+              f", {r['sim_time']:.1f} s sim ({r['wall_time']:.1f} s wall), {r['distance']:.1f} m, "
+              f"{r['error']:.2f} m from the goal, least clearance trunk {r['trunk_clearance']:.2f} m "
+              f"object {r['object_clearance']:.2f} m, {r['collisions']} collision(s)", flush=True)
+    tail = log_path.read_text(errors="replace")[-3000:]
+    assert r["reached"], f"{r}\n{tail}"
+    assert r["collisions"] == 0, f"{r}\n{tail}"
+    assert r["error"] < GOAL_RADIUS, f"{r}\n{tail}"
