@@ -35,7 +35,7 @@ def node_types(config):
 def test_every_launch_file_is_covered():
     assert {p.name for p in LAUNCH.glob("*.launch")} == {
         "robot.launch", "drivers.launch", "move_base.launch", "sim.launch", "move_base_sim.launch",
-        "cover.launch"}
+        "cover.launch", "amcl_sim.launch"}
 
 
 def test_robot_launch_brings_up_the_paper_stack():
@@ -159,7 +159,7 @@ def test_cover_launch_wires_the_cover_node():
 
 
 @pytest.mark.parametrize("name", ["robot.launch", "drivers.launch", "move_base.launch", "sim.launch",
-                                  "move_base_sim.launch", "cover.launch"])
+                                  "move_base_sim.launch", "cover.launch", "amcl_sim.launch"])
 def test_nodes_with_private_parameters_clear_them_first(name):
     """Every node that reads private parameters starts from the launch file's values only:
     roslaunch leaves a stopped launch's parameters on a running roscore, so a simulator started
