@@ -52,6 +52,29 @@ def test_planner_params_put_the_preset_into_both_planners():
     assert sc.configs["improved"].planner_params() == {"ImprovedAStarPlanner": {}, "ImprovedDWAPlanner": {}}
 
 
+
+def test_a_configuration_switches_the_safety_layer_and_its_fingerprint_says_so():
+    """`safety_layer: true` in a configuration turns the layer on for it alone, with the sim
+    section's parameters; a configuration without the key keeps its former fingerprint."""
+    from orchard_plugins.bench.sim_adapter import config_of
+    from orchard_plugins.bench.store import fingerprint
+
+    data = _base()
+    data["sim"] = {"safety_layer": {"enabled": False, "stop_margin": 0.07}}
+    data["configs"]["guarded"] = {"safety_layer": True}
+    sc = parse_scenario(data, "s3.yaml")
+    on, off = config_of(sc, "guarded").safety_layer, config_of(sc, "improved").safety_layer
+    assert on.enabled and on.params == {"stop_margin": 0.07}
+    assert not off.enabled
+    assert fingerprint(sc, "guarded") != fingerprint(sc, "improved")
+    plain = parse_scenario(_base(), "s3.yaml")
+    data = _base()
+    data["configs"]["improved"] = {"safety_layer": False}
+    assert fingerprint(parse_scenario(data, "s3.yaml"), "improved") != fingerprint(plain, "improved")
+    data["configs"]["improved"] = {"safety_layer": "yes"}
+    with pytest.raises(ScenarioError, match=r"configs\.improved\.safety_layer: expected true or false"):
+        parse_scenario(data, "s3.yaml")
+
 def _base():
     return yaml.safe_load(S3.read_text())
 

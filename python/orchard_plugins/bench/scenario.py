@@ -124,6 +124,9 @@ class PlannerConfig:
     preset: Optional[str] = None
     planners: Dict[str, Dict[str, Any]] = field(default_factory=dict)
     perception: Optional[str] = None   #: "sensor" | "ground_truth" (None: the sim section's)
+    #: the independent safety layer on (True) or off (False) for this configuration, with the
+    #: sim section's parameters (None: the sim section's ``safety_layer.enabled``)
+    safety_layer: Optional[bool] = None
 
     def __post_init__(self):
         unknown = [k for k in self.planners if k not in SECTIONS]
@@ -234,6 +237,7 @@ def _parse_reference(sec: Section) -> Reference:
 def _parse_config(name: str, sec: Section) -> PlannerConfig:
     preset = sec.string("preset", None)
     perception = sec.string("perception", None, choices=("sensor", "ground_truth"))
+    safety_layer = sec.boolean("safety_layer") if sec.has("safety_layer") else None
     legacy = [k for k in LEGACY_SECTIONS if sec.has(k)]
     if legacy and any(sec.has(s) for s in SECTIONS):
         sec.fail(legacy[0], f"the former section next to {' / '.join(SECTIONS)}: use only the latter")
@@ -251,7 +255,7 @@ def _parse_config(name: str, sec: Section) -> PlannerConfig:
             tracker = psec.section(TRACKER)
             _check_values(tracker, list(tracker.data))
     sec.finish()
-    return PlannerConfig(name, preset, planners, perception)
+    return PlannerConfig(name, preset, planners, perception, safety_layer)
 
 
 def _check_values(sec: Section, keys) -> None:

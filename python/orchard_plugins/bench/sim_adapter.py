@@ -7,6 +7,8 @@
 """
 from __future__ import annotations
 
+import dataclasses
+
 from typing import Any, Dict, List, Optional, Tuple
 
 import numpy as np
@@ -180,10 +182,14 @@ def trace_from_log(log) -> Dict[str, Any]:
 
 
 def config_of(scenario, config: str):
-    """The EpisodeConfig of one configuration (the scenario's, with its ``perception``)."""
+    """The EpisodeConfig of one configuration (the scenario's, with its ``perception`` and its
+    ``safety_layer`` switch)."""
     cfg = episode_config(scenario)
-    if scenario.configs[config].perception is not None:
-        cfg.perception = scenario.configs[config].perception
+    pc = scenario.configs[config]
+    if pc.perception is not None:
+        cfg.perception = pc.perception
+    if getattr(pc, "safety_layer", None) is not None:
+        cfg.safety_layer = dataclasses.replace(cfg.safety_layer, enabled=bool(pc.safety_layer))
     return cfg
 
 

@@ -65,6 +65,11 @@ def fingerprint(scenario, config: str) -> str:
         "nominal_speed", "time_limit_factor", "goal_tolerance_xy", "goal_tolerance_yaw", "world",
         "robot", "sensor", "costmap", "sim", "route", "reference", "obstacles", "safety")}
     doc["planner"] = _planner_arguments(cfg.planner_params())
+    # what a configuration sets beside its planners (absent: the sim section's, already above;
+    # left out then, so the fingerprints of configurations without them stay what they were)
+    for key in ("perception", "safety_layer"):
+        if getattr(cfg, key, None) is not None:
+            doc[key] = getattr(cfg, key)
     text = json.dumps(clean(_plain(doc)), sort_keys=True, default=str)
     return hashlib.sha1(text.encode()).hexdigest()[:16]
 
