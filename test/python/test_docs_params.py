@@ -26,6 +26,7 @@ STRUCTS = {name: getattr(_core, name) for name in dir(_core)
 EXPECTED = [
     ("docs/global_planner.md", "AStarParams", set()),
     ("docs/local_planner.md", "DWAParams", set()),
+    ("docs/local_planner.md", "SafetyLayerParams", set()),
     ("docs/local_planner.md", "ObstacleTrackerParams", set()),
     ("docs/ros.md", "AStarParams", {"preset", "publish_clearance", "footprint_from_costmap"}),
 ]
