@@ -32,13 +32,14 @@ movebase_checks() {
   echo "[test] move_base plugins: catkin build over $(dirname "$nav_setup")"
   t0=$(date +%s)
   log="$ws/catkin.log"
-  if ! in_ws "$nav_setup" catkin_make -C "$ws" -DPYTHON_EXECUTABLE="$VENV/bin/python" \
+  # --force-cmake: configured every run, so the log always says what CMake found.
+  if ! in_ws "$nav_setup" catkin_make --force-cmake -C "$ws" -DPYTHON_EXECUTABLE="$VENV/bin/python" \
       -DCMAKE_BUILD_TYPE=Release -DORCHARD_BUILD_PYTHON=OFF -DORCHARD_BUILD_TESTS=OFF \
       -DCATKIN_ENABLE_TESTING=ON -j"$jobs" all tests > "$log" 2>&1; then
     tail -60 "$log"; echo "[test] catkin build with the navigation stack FAILED"; exit 1
   fi
   grep -q "navigation stack found, building the move_base plugins" "$log" \
-    || { grep "orchard_plugins:" "$log"; echo "[test] the move_base plugins were not configured"; exit 1; }
+    || { grep "orchard_plugins:" "$log" || true; echo "[test] the move_base plugins were not configured"; exit 1; }
   grep -q "dynamic_reconfigure configs: ON" "$log" \
     || { echo "[test] dynamic_reconfigure configs were not generated"; exit 1; }
   for f in "$ws/devel/lib/liborchard_global_planner.so" "$ws/devel/lib/liborchard_local_planner.so" \
