@@ -12,8 +12,8 @@
 #                                    /opt/ros/<distro> with move_base) is used as it is.
 #
 # Prints the setup.bash to source (the only line on stdout; progress goes to stderr). Exit code
-# 3: no stack found and no sources given (callers skip what needs the stack); any other non-zero
-# code is a failure.
+# 3: no stack found and no sources given (callers skip what needs the stack; with
+# --quiet-if-missing without a message); any other non-zero code is a failure.
 #
 #   ORCHARD_CACHE    cache root (default ~/.cache/orchard_plugins); the workspace is
 #                    $ORCHARD_CACHE/navigation-<hash>
@@ -60,7 +60,8 @@ if [ -z "${ORCHARD_NAVIGATION_SRC:-}" ]; then
     echo "$setup"
     exit 0
   fi
-  log "no navigation stack installed and ORCHARD_NAVIGATION_SRC not set"
+  # (the caller that skips on 3 says so itself)
+  [ "${1:-}" = "--quiet-if-missing" ] || log "no navigation stack installed and ORCHARD_NAVIGATION_SRC not set"
   exit 3
 fi
 

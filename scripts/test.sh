@@ -88,7 +88,7 @@ ctest --test-dir build/core --output-on-failure --no-tests=error -j"$jobs"
 # pytest's other tests keep Debian's ROS alone.
 echo "[test] navigation stack"
 set +e
-nav_setup="$(bash scripts/navigation.sh)"
+nav_setup="$(bash scripts/navigation.sh --quiet-if-missing)"
 nav_rc=$?
 set -e
 unset ORCHARD_MOVEBASE_SETUP
