@@ -167,7 +167,8 @@ def _print_scenario(bench, doc, out_dir, figures, plots):
 
 
 def _run(scenario_path, *, episodes, jobs, out, configs, bags, plots, progress, command,
-         figures=None, resume=None, ray=None, classify=True, failure_plots=3) -> int:
+         figures=None, resume=None, ray=None, classify=True, failure_plots=3,
+         seed_range=None) -> int:
     from .engines import EngineError
     from .report import write_all
     from .runner import run_benchmark
@@ -176,6 +177,17 @@ def _run(scenario_path, *, episodes, jobs, out, configs, bags, plots, progress, 
     from .suite import load_any
 
     try:
+        from .checked_yaml import read_yaml
+        from .family import is_family
+
+        if is_family(read_yaml(scenario_path)):
+            return _run_family(scenario_path, episodes=episodes, jobs=jobs, out=out,
+                               configs=configs, plots=plots, progress=progress, command=command,
+                               resume=resume, ray=ray, classify=classify,
+                               seed_range=seed_range or "holdout")
+        if seed_range is not None:
+            return _fail(f"{scenario_path}: --seed-range is for family files (a top-level "
+                         f"'family' key); a scenario runs its own seeds")
         suite, scenario = load_any(scenario_path)
     except ScenarioError as exc:
         return _fail(exc)
@@ -206,6 +218,41 @@ def _run(scenario_path, *, episodes, jobs, out, configs, bags, plots, progress, 
     doc = write_all(bench, out_dir, plots=plots, command=command, goals=scenario.goals,
                     failure_plots=fplots)
     _print_scenario(bench, doc, out_dir, figures, plots)
+    if bench.partial:
+        print(f"PARTIAL: interrupted; {out_dir / 'episodes.jsonl'} keeps every finished episode; "
+              f"continue with: {command} --resume {out_dir}", file=sys.stderr)
+        return INTERRUPTED
+    return 0
+
+
+def _run_family(path, *, episodes, jobs, out, configs, plots, progress, command, resume, ray,
+                classify, seed_range) -> int:
+    """A scenario family: every configuration on the first seeds of its hold-out (or tuning)
+    range, each seed its own drawn episode; report.md adds the by-draw tables."""
+    from .engines import EngineError, capped_jobs
+    from .family import load_family, run_family, write_family
+    from .runner import select_configs
+    from .scenario import ScenarioError
+    from .store import StoreError, run_identity
+
+    try:
+        fam = load_family(path)
+        seeds = fam.seeds(seed_range, episodes)
+        first = fam.episode(seeds[0]).scenario
+        names = _config_names(configs, [first])
+        identity = run_identity("bench", f"{fam.name}:{seed_range}",
+                                [(first, select_configs(first, names))])
+        out_dir, store = _out_and_store(out, resume, pathlib.Path("reports") / fam.name,
+                                        identity)
+        with store, _engine(jobs, ray) as engine:
+            bench, drawn = run_family(fam, seed_range=seed_range, episodes=episodes,
+                                      configs=names, engine=engine, store=store,
+                                      progress=progress, classify=classify,
+                                      jobs=capped_jobs(jobs)[0])
+    except (ValueError, EngineError, StoreError, ScenarioError) as exc:
+        return _fail(exc)
+    doc = write_family(fam, bench, drawn, seed_range, out_dir, plots=plots, command=command)
+    _print_scenario(bench, doc, out_dir, None, plots)
     if bench.partial:
         print(f"PARTIAL: interrupted; {out_dir / 'episodes.jsonl'} keeps every finished episode; "
               f"continue with: {command} --resume {out_dir}", file=sys.stderr)
@@ -296,10 +343,10 @@ def _command_line(name: str, args) -> str:
     parts = ["orchard-nav", name]
     if name == "bench":
         parts.append(str(args.scenario))
-    for opt in ("episodes", "jobs", "out", "configs", "bags", "ray"):
+    for opt in ("episodes", "jobs", "out", "configs", "bags", "ray", "seed_range"):
         value = getattr(args, opt, None)
         if value is not None and not (opt == "bags" and value == 0):
-            parts += [f"--{opt}", str(value)]
+            parts += [f"--{opt.replace('_', '-')}", str(value)]
     if getattr(args, "no_plots", False):
         parts.append("--no-plots")
     if getattr(args, "no_classify", False):
@@ -314,7 +361,8 @@ def cmd_bench(args) -> int:
     return _run(args.scenario, episodes=args.episodes, jobs=args.jobs, out=args.out,
                 configs=args.configs, bags=args.bags, plots=not args.no_plots,
                 progress=not args.quiet, command=command, resume=args.resume, ray=args.ray,
-                classify=not args.no_classify, failure_plots=args.failure_plots)
+                classify=not args.no_classify, failure_plots=args.failure_plots,
+                seed_range=getattr(args, "seed_range", None))
 
 
 def cmd_demo(args) -> int:
@@ -366,6 +414,9 @@ def register(subparsers) -> None:
     bench.add_argument("--failure-plots", type=_count, default=3,
                        help="pictures of the N worst failures per classified configuration "
                             "(default 3)")
+    bench.add_argument("--seed-range", choices=("holdout", "tuning"), default=None,
+                       help="a family file's seeds to run: the hold-out range (default; every "
+                            "reported figure is on it) or the tuning range (for development)")
     bench.set_defaults(func=cmd_bench)
 
     demo = subparsers.add_parser(
