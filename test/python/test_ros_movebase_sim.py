@@ -106,7 +106,7 @@ class Truth:
             s.unregister()
 
 
-def drive(rospy, env, world, goal, log_path):
+def drive(rospy, env, world, goal, log_path, extra_args=()):
     """One move_base_sim.launch, one goal on the move_base action: the run's record."""
     import actionlib
     from actionlib_msgs.msg import GoalStatus
@@ -114,7 +114,7 @@ def drive(rospy, env, world, goal, log_path):
 
     log = open(log_path, "wb")
     proc = subprocess.Popen(["roslaunch", "--wait", "orchard_plugins", "move_base_sim.launch",
-                             f"world_file:={world}", f"real_time_factor:={RTF}"],
+                             f"world_file:={world}", f"real_time_factor:={RTF}", *extra_args],
                             env=env, stdout=log, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
                             start_new_session=True)
     truth = Truth(rospy)
@@ -182,12 +182,42 @@ def test_movebase_reaches_the_goal_without_collision(env, rospy_node, tmp_path, 
     world, goal = scenario_run(scenario, seed, tmp_path)
     log_path = tmp_path / "roslaunch.log"
     r = drive(rospy_node, env, world, goal, log_path)
-    with capsys.disabled():
-        print(f"\n[move_base] {scenario} seed {seed}: {'goal reached' if r['reached'] else r['text'] or 'no result'}"
-              f", {r['sim_time']:.1f} s sim ({r['wall_time']:.1f} s wall), {r['distance']:.1f} m, "
-              f"{r['error']:.2f} m from the goal, least clearance trunk {r['trunk_clearance']:.2f} m "
-              f"object {r['object_clearance']:.2f} m, {r['collisions']} collision(s)", flush=True)
+    report(capsys, f"{scenario} seed {seed}", r)
     tail = log_path.read_text(errors="replace")[-3000:]
     assert r["reached"], f"{r}\n{tail}"
     assert r["collisions"] == 0, f"{r}\n{tail}"
     assert r["error"] < GOAL_RADIUS, f"{r}\n{tail}"
+
+
+def report(capsys, what, r):
+    with capsys.disabled():
+        print(f"\n[move_base] {what}: {'goal reached' if r['reached'] else r['text'] or 'no result'}"
+              f", {r['sim_time']:.1f} s sim ({r['wall_time']:.1f} s wall), {r['distance']:.1f} m, "
+              f"{r['error']:.2f} m from the goal, least clearance trunk {r['trunk_clearance']:.2f} m "
+              f"object {r['object_clearance']:.2f} m, {r['collisions']} collision(s)", flush=True)
+
+
+#: docs/ros.md's stock-comparison route `parked`: alley 0 of the 40 x 20 m lattice blocked by a
+#: parked 1.5 x 1.2 m tractor the map does not have; the way is through an inter-tree gap.
+PARKED_TRACTOR = {"world": {"rows": 10, "trees_per_row": 19, "row_spacing": 2.0, "plant_spacing": 2.0,
+                            "trunk_diameter": 0.15, "headland_x": 2.0, "headland_y": 1.0,
+                            "extra_objects": [{"name": "tractor", "x": 9.0, "y": 2.0, "length": 1.5,
+                                               "width": 1.2, "known": False}]},
+                  "start": [1.0, 2.0, 0.0], "seed": 0}
+
+
+@STANDING_OBJECT_STOPS
+def test_movebase_passes_a_parked_tractor_at_0_5_m_s(env, rospy_node, tmp_path, capsys):
+    """The stock DWA's speed for ours (target_vel_x 0.5 m/s): by hand this once touched the
+    tractor (least clearance -0.21 m). Here it has not: "lateral threat" stops beside the
+    standing tractor stall it 7 m in, no goal after 200 s sim."""
+    world = tmp_path / "parked.yaml"
+    world.write_text(yaml.safe_dump(PARKED_TRACTOR, sort_keys=False))
+    log_path = tmp_path / "roslaunch.log"
+    r = drive(rospy_node, env, world, (20.0, 2.0, 0.0), log_path,
+              ["max_vel_x:=0.5", "max_vel_theta:=1.0", "acc_lim_x:=0.5", "acc_lim_theta:=1.5",
+               "target_vel_x:=0.5"])
+    report(capsys, "parked tractor at 0.5 m/s", r)
+    tail = log_path.read_text(errors="replace")[-3000:]
+    assert r["reached"], f"{r}\n{tail}"
+    assert r["collisions"] == 0, f"{r}\n{tail}"
