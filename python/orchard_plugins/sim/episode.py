@@ -56,6 +56,11 @@ class EpisodeConfig:
                                         #: "ground_truth" (true obstacle states, sim/ground_truth.py)
     safety_layer: SafetyLayerSpec = field(default_factory=SafetyLayerSpec)  #: the independent
                                         #: safety layer between the planner and the wheels (sim/safety.py)
+    scan_persistence: int = 0           #: a return reaches the costmaps and the tracker only when
+                                        #: each of this many previous scans had one within
+                                        #: scan_persistence_radius (sim/scan_filter.py; 0: off):
+                                        #: the robot's filter for the lidar's grass clutter
+    scan_persistence_radius: float = 0.08  #: [m] (a person at 0.5 m/s moves 6 cm a revolution)
 
     def validate(self):
         if not isinstance(self.safety_layer, SafetyLayerSpec):   # a plain mapping given
@@ -74,6 +79,12 @@ class EpisodeConfig:
             v = getattr(self, n)
             if not (np.isfinite(v) and v > 0):
                 raise ValueError(f"EpisodeConfig.{n} must be finite and > 0, got {v!r}")
+        if not (isinstance(self.scan_persistence, int) and 0 <= self.scan_persistence <= 10):
+            raise ValueError(f"EpisodeConfig.scan_persistence must be an integer in [0, 10], "
+                             f"got {self.scan_persistence!r}")
+        if not (np.isfinite(self.scan_persistence_radius) and self.scan_persistence_radius > 0):
+            raise ValueError(f"EpisodeConfig.scan_persistence_radius must be > 0, got "
+                             f"{self.scan_persistence_radius!r}")
         if self.perception not in PERCEPTIONS:
             raise ValueError(f"EpisodeConfig.perception must be one of {PERCEPTIONS}, "
                              f"got {self.perception!r}")

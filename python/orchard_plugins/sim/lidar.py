@@ -34,6 +34,16 @@ class LidarSpec:
     mount_y: float = 0.0          #: [m]
     mount_yaw: float = 0.0        #: [rad]
     angle_min: float = -np.pi     #: [rad] angle of beam 0 in the laser frame
+    #: Clutter: returns from grass and weeds that reach the scan plane (0: off, the default).
+    #: Crossings of grass stems per metre of beam path [1/m]. A 2D lidar 0.2-0.4 m above an
+    #: orchard floor meets the tops of stems that reach its plane: a mown alley with weeds has
+    #: some 2-10 such stems per m^2, 3-6 mm across, so a beam crosses n * w = 0.006-0.06 of
+    #: them per metre; 0.02 is a weedy alley, 0.05 an unmown one.
+    clutter_density: float = 0.0
+    clutter_near: float = 0.4     #: [m] no clutter closer: the robot's body and bumper keep
+                                  #: the grass under and just ahead of it down
+    clutter_range: float = 2.5    #: [m] no clutter farther: with the robot's pitch of a few
+                                  #: degrees the plane clears the grass tops beyond a few metres
 
     def validate(self):
         if int(self.beams) < 1:
@@ -51,6 +61,12 @@ class LidarSpec:
             raise ValueError("LidarSpec.dropout must be in [0, 1]")
         if self.noise_fraction < 0 or self.noise_min < 0:
             raise ValueError("LidarSpec noise must be >= 0")
+        if not (np.isfinite(self.clutter_density) and 0.0 <= self.clutter_density <= 10.0):
+            raise ValueError(f"LidarSpec.clutter_density must be in [0, 10] per m, got "
+                             f"{self.clutter_density!r}")
+        if not (np.isfinite(self.clutter_near) and np.isfinite(self.clutter_range)
+                and 0.0 <= self.clutter_near < self.clutter_range):
+            raise ValueError("LidarSpec.clutter_near must be in [0, clutter_range)")
 
     @classmethod
     def from_dict(cls, d: dict) -> "LidarSpec":
@@ -152,6 +168,26 @@ class Lidar:
         n = int(self.spec.beams)
         self._angles = self.spec.angle_min + np.arange(n) * self.spec.angle_increment
         self._dt = np.arange(n) * self.spec.time_increment
+        self._clutter_rng = None
+
+    def clutter(self, r: np.ndarray) -> np.ndarray:
+        """Ranges ``r`` with grass returns: each beam meets its first stem at ``clutter_near``
+        plus an exponential distance (rate ``clutter_density``), drawn anew every revolution
+        (grass sways in and out of the plane: a return lives one scan); the stem is seen when
+        it is nearer than both the true return and ``clutter_range``.
+
+        The draws come from a stream of their own, spawned from the lidar's Generator's seed
+        only when clutter is on, so with clutter off no draw is taken and every scan is what it
+        was without the model."""
+        s = self.spec
+        if s.clutter_density <= 0.0:
+            return r
+        if self._clutter_rng is None:
+            seq = getattr(self.rng.bit_generator, "seed_seq", None)
+            self._clutter_rng = np.random.default_rng(
+                seq.spawn(1)[0] if seq is not None else None)
+        d = s.clutter_near + self._clutter_rng.exponential(1.0 / s.clutter_density, size=r.size)
+        return np.where((d < r) & (d <= s.clutter_range), d, r)
 
     def true_ranges(self, poses: np.ndarray, discs: np.ndarray, boxes: np.ndarray = None,
                     moving_discs: np.ndarray = None, moving_boxes: Sequence[np.ndarray] = ()):
@@ -206,7 +242,7 @@ class Lidar:
                 n = times.size
                 mboxes.append(np.concatenate([p, np.full((n, 1), o.half_length), np.full((n, 1), o.half_width),
                                               np.full((n, 1), o.heading(stamp))], axis=1))
-        r = self.true_ranges(poses, discs, boxes, md, mboxes)
+        r = self.clutter(self.true_ranges(poses, discs, boxes, md, mboxes))
         sigma = np.maximum(s.noise_fraction * np.where(np.isfinite(r), r, 0.0), s.noise_min)
         noise = self.rng.normal(0.0, 1.0, size=r.size) * sigma
         drop = self.rng.random(r.size) < s.dropout

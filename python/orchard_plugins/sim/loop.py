@@ -31,6 +31,7 @@ from .episode import EpisodeConfig, EpisodeLog, SafetySeries
 from .ground_truth import GroundTruthPerception
 from .safety import SimSafetyLayer
 from .lidar import Lidar
+from .scan_filter import ScanPersistence
 from .obstacles import MovingObstacle, draw_obstacles
 from .physics import Physics
 from .planners import DefaultPlanners, LocalCommand, PlanFailed, smooth_joined_path, tracker_param_default
@@ -139,6 +140,8 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
     P.reset()
     # the independent safety layer between the planner's command and the wheels (raw scan)
     guard = SimSafetyLayer(config.safety_layer, config.robot, config.lidar) if config.safety_layer.enabled else None
+    persist = (ScanPersistence(config.scan_persistence, config.scan_persistence_radius)
+               if config.scan_persistence else None)   # the robot's filter for grass returns
 
     dt_c = 1.0 / config.controller_hz
     n_sub = int(round(config.physics_hz / config.controller_hz))
@@ -267,10 +270,11 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
             bt = sc.stamp + np.arange(sc.ranges.size) * sc.time_increment
             od = physics.odom_history.at(bt)
             beams = compose(compose(sp[None, :], relative(od[0], od)), mount[None, :])
+            seen = persist.filter(sc, beams) if persist is not None else sc   # (the bag: raw)
             if track_layer:   # the tracks so far; this scan's ray-tracing clears what it sees
                 cms.mark_standing_tracks(tracks, track_min_age, track_max_speed, beams)
-            cms.update_scan(sc.ranges, sc.angle_min, sc.angle_increment, beams, sc.range_min)
-            tracks = P.track(sc, beams, cms.static_costmap)
+            cms.update_scan(seen.ranges, seen.angle_min, seen.angle_increment, beams, seen.range_min)
+            tracks = P.track(seen, beams, cms.static_costmap)
             if record:
                 scans_log.append((sc.stamp, sc.ranges.copy()))
         if truth is not None and record:
