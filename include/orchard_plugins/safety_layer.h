@@ -16,12 +16,13 @@ namespace orchard_plugins {
 /// The layer's parameters. Defaults for the reference robot (0.60 x 0.50 m, 0.5 m/s, latency
 /// 0.1 s, acc 0.5 m/s^2, braking 1.0 m/s^2): the stop margin sits below the planners' 0.10 m
 /// trunk floor, so the layer acts only where the planner has already failed. The slow margin
-/// is 0.15 m, not 0.30 m: at 0.30 m every detour past a trunk at the planners' 0.10-0.30 m was
-/// slowed (S5, S6: up to +19 s of 70-80 s, S2 slowed on 3 seeds of 5); at 0.15 m the times
-/// stay the planners' and only a pass nearer than the floor plus 5 cm is slowed.
+/// is the floor itself, 0.10 m: wider zones slowed the planners' own passes at their floor
+/// (at 0.30 m every detour past a trunk: S5, S6 up to +19 s of 70-80 s; at 0.15 m, passes at
+/// 0.10-0.15 m of an object, and a robot slowed there beside a bin wedged itself: a timeout on
+/// one of our S5 seeds that succeeds at 0.10 m).
 struct SafetyLayerParams {
   double stop_margin = 0.05;     ///< [m] clearance the footprint must keep to every scan point
-  double slow_margin = 0.15;     ///< [m] clearance below which the speed is scaled down
+  double slow_margin = 0.10;     ///< [m] clearance below which the speed is scaled down
   double slow_min_scale = 0.3;   ///< [-] speed fraction at the inner edge (stop_margin) of the slow zone
   double horizon = 1.0;          ///< [s] how long the command is rolled forward from now
   double latency = 0.1;          ///< [s] cmd_vel to wheels: the current twist is kept this long

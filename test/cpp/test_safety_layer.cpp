@@ -39,7 +39,7 @@ TEST(SafetyLayerParams, DefaultsAndValidate) {
   SafetyLayerParams p;
   EXPECT_EQ(p.validate(), "");
   EXPECT_DOUBLE_EQ(p.stop_margin, 0.05);
-  EXPECT_DOUBLE_EQ(p.slow_margin, 0.15);
+  EXPECT_DOUBLE_EQ(p.slow_margin, 0.10);
   EXPECT_DOUBLE_EQ(p.horizon, 1.0);
   EXPECT_DOUBLE_EQ(p.scan_timeout, 0.5);
   p.stop_margin = -0.1;

@@ -35,7 +35,7 @@ def ring(distance_ahead=None):
 def test_parameters_by_name_and_their_errors():
     layer = SafetyLayer(stop_margin=0.08, horizon=1.5)
     assert layer.params.stop_margin == 0.08 and layer.params.horizon == 1.5
-    assert layer.params.slow_margin == 0.15           # the core's default
+    assert layer.params.slow_margin == 0.10           # the core's default
     assert set(SAFETY_PARAM_NAMES) >= {"stop_margin", "slow_margin", "horizon", "scan_timeout"}
     with pytest.raises(TypeError, match="unexpected keyword argument 'stop_margn'"):
         SafetyLayer(stop_margn=0.1)

@@ -13,7 +13,7 @@ the laser's pose in ``~base_frame`` is known (``~laser_pose``, else TF) every co
 
 Private parameters (defaults): ~footprint (costmap_2d's format: "[[0.30, 0.25], [0.30, -0.25],
 [-0.30, -0.25], [-0.30, 0.25]]"), ~robot_radius (0: use ~footprint), ~stop_margin (0.05 m),
-~slow_margin (0.15 m), ~slow_min_scale (0.3), ~horizon (1.0 s), ~latency (0.1 s), ~accel_v
+~slow_margin (0.10 m), ~slow_min_scale (0.3), ~horizon (1.0 s), ~latency (0.1 s), ~accel_v
 (0.5 m/s^2), ~accel_w (1.5 rad/s^2), ~brake_decel (1.0 m/s^2), ~sim_dt (0.02 s), ~scan_timeout
 (0.5 s), ~max_invalid_fraction (0.25), ~bisection_steps (10), ~cmd_timeout (0.5 s), ~odom_timeout
 (0.5 s), ~rate (20 Hz), ~base_frame (base_link), ~laser_pose ([]: from TF; else [x, y, yaw] of
