@@ -36,4 +36,5 @@ goals:                    # docs/benchmark_definition.md goals, judged on the me
 configs:
   traditional:
     preset: traditional
-  improved: {}
+  improved:
+    safety_layer: true    # the independent safety layer on the raw scan, as move_base.launch runs it

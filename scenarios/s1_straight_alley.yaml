@@ -25,6 +25,7 @@ reference:
 obstacles: []
 figures: [max_lateral_deviation_m, mean_lateral_deviation_m, oscillations_per_10m]
 goals:                    # docs/benchmark_definition.md goals, judged on the mean of `improved`
+  safe_success_rate: ">= 1"
   max_lateral_deviation_m: "<= 0.05"
   oscillation_reduction: ">= 0.9"
   decision_ms_median: "<= 1"
@@ -32,4 +33,5 @@ goals:                    # docs/benchmark_definition.md goals, judged on the me
 configs:
   traditional:
     preset: traditional   # the paper's baseline A*-DWA: improvements switched off
-  improved: {}            # the planners' defaults: improved A* (eq. 5-7) + improved DWA (eq. 8-10)
+  improved:            # the planners' defaults: improved A* (eq. 5-7) + improved DWA (eq. 8-10)
+    safety_layer: true    # the independent safety layer on the raw scan, as move_base.launch runs it

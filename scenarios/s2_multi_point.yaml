@@ -24,10 +24,12 @@ reference:
 obstacles: []
 figures: [mean_tracking_error_m, max_tracking_error_m, min_clearance_m]
 goals:                    # docs/benchmark_definition.md goals, judged on the mean of `improved`
+  safe_success_rate: ">= 1"
   mean_tracking_error_m: "<= 0.025"
   trunk_collisions: "<= 0"
   decision_ms_median: "<= 1"
 configs:
   traditional:
     preset: traditional
-  improved: {}
+  improved:
+    safety_layer: true    # the independent safety layer on the raw scan, as move_base.launch runs it

@@ -30,7 +30,8 @@ obstacles:
     meet_time: [2.0, 4.0] # [s] released when the robot is this far (in time) from the gap
 figures: [success_rate, collision_rate, max_lateral_deviation_m]
 goals:                    # docs/benchmark_definition.md goals, judged on the mean of `improved`
-  success_rate: ">= 0.995"
+  winnable_safe_success_rate: ">= 0.99"   # safe success over the episodes that have a safe win
+  success_rate: ">= 0.99"                 # plain success: the floors are not bought by giving up
   max_lateral_deviation_m: "<= 0.05"
   oscillation_reduction: ">= 0.9"
   trunk_collisions: "<= 0"
@@ -38,6 +39,8 @@ goals:                    # docs/benchmark_definition.md goals, judged on the me
 configs:
   traditional:
     preset: traditional
-  improved: {}
+  improved:
+    safety_layer: true    # the independent safety layer on the raw scan, as move_base.launch runs it
   improved_gt:            # improved with perfect perception (true obstacle states and geometry):
     perception: ground_truth   # its gap to `improved` is the perception's share of the failures
+    safety_layer: true

@@ -31,10 +31,14 @@ obstacles:
     travel: 24.0          # [m] walks past the robot to the far headland
 figures: [success_rate, min_clearance_m, stops]
 goals:                    # docs/benchmark_definition.md goals, judged on the mean of `improved`
+  winnable_safe_success_rate: ">= 0.99"   # safe success over the episodes that have a safe win
+  success_rate: ">= 0.99"                 # plain success: the floors are not bought by giving up
   trunk_collisions: "<= 0"
 configs:
   traditional:
     preset: traditional
-  improved: {}
+  improved:
+    safety_layer: true    # the independent safety layer on the raw scan, as move_base.launch runs it
   improved_gt:            # improved with perfect perception (true obstacle states and geometry):
     perception: ground_truth   # its gap to `improved` is the perception's share of the failures
+    safety_layer: true

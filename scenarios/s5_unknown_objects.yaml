@@ -29,10 +29,14 @@ obstacles:
     meet_time: null
 figures: [success_rate, replans, min_clearance_m]
 goals:                    # docs/benchmark_definition.md goals, judged on the mean of `improved`
+  winnable_safe_success_rate: ">= 0.99"   # safe success over the episodes that have a safe win
+  success_rate: ">= 0.99"                 # plain success: the floors are not bought by giving up
   trunk_collisions: "<= 0"
 configs:
   traditional:
     preset: traditional
-  improved: {}
+  improved:
+    safety_layer: true    # the independent safety layer on the raw scan, as move_base.launch runs it
   improved_gt:            # improved with perfect perception (true obstacle states and geometry):
     perception: ground_truth   # its gap to `improved` is the perception's share of the failures
+    safety_layer: true

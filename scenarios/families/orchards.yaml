@@ -26,6 +26,9 @@ route:
 sensor:
   noise_fraction: {uniform: [0.005, 0.02]}
   dropout: {uniform: [0.0, 0.05]}
+  clutter_density: {uniform: [0.0, 0.03]}   # [1/m] grass in the laser's plane (bare to weedy)
+sim:
+  scan_persistence: 3                       # the robot's grass filter (sim/scan_filter.py)
 robot:
   loc_sigma_xy: {uniform: [0.01, 0.05]}     # [m]
   slip_sigma: {uniform: [0.01, 0.08]}

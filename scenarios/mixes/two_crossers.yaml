@@ -41,6 +41,8 @@ figures: [success_rate, collision_rate]
 configs:
   traditional:
     preset: traditional
-  improved: {}
+  improved:
+    safety_layer: true    # the independent safety layer on the raw scan, as move_base.launch runs it
   improved_gt:
     perception: ground_truth
+    safety_layer: true

@@ -63,14 +63,16 @@ def test_a_configuration_switches_the_safety_layer_and_its_fingerprint_says_so()
     data["sim"] = {"safety_layer": {"enabled": False, "stop_margin": 0.07}}
     data["configs"]["guarded"] = {"safety_layer": True}
     sc = parse_scenario(data, "s3.yaml")
-    on, off = config_of(sc, "guarded").safety_layer, config_of(sc, "improved").safety_layer
+    on, off = config_of(sc, "guarded").safety_layer, config_of(sc, "traditional").safety_layer
     assert on.enabled and on.params == {"stop_margin": 0.07}
-    assert not off.enabled
-    assert fingerprint(sc, "guarded") != fingerprint(sc, "improved")
+    assert not off.enabled          # no key: the sim section's
     plain = parse_scenario(_base(), "s3.yaml")
     data = _base()
     data["configs"]["improved"] = {"safety_layer": False}
-    assert fingerprint(parse_scenario(data, "s3.yaml"), "improved") != fingerprint(plain, "improved")
+    data["configs"]["bare"] = {}
+    other = parse_scenario(data, "s3.yaml")
+    assert fingerprint(other, "improved") != fingerprint(plain, "improved")
+    assert fingerprint(other, "bare") != fingerprint(other, "improved")
     data["configs"]["improved"] = {"safety_layer": "yes"}
     with pytest.raises(ScenarioError, match=r"configs\.improved\.safety_layer: expected true or false"):
         parse_scenario(data, "s3.yaml")

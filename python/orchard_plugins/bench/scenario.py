@@ -57,8 +57,10 @@ REFERENCE_KINDS = ("alley", "line", "global_path")
 REQUIRED_CONFIGS = ("traditional", "improved")
 #: A goal is a comparison with a number: ``"<= 0.05"``, ``">= 0.995"``.
 GOAL_PATTERN = re.compile(r"^\s*(<=|>=|<|>)\s*([-+]?[0-9]*\.?[0-9]+(?:[eE][-+]?[0-9]+)?)\s*$")
-#: Goal figures derived from two configurations: 1 - improved / traditional oscillations.
-GOAL_ONLY_FIGURES = ("oscillation_reduction",)
+#: Goal figures that are not per-episode figures: ``oscillation_reduction`` (1 - improved /
+#: traditional oscillations) and ``winnable_safe_success_rate`` (safe success over the episodes
+#: that have a safe win: it needs the failure classes, so a run with --no-classify leaves it open).
+GOAL_ONLY_FIGURES = ("oscillation_reduction", "winnable_safe_success_rate")
 #: Robot footprint half-width (m) used by the "impossible geometry" checks when the scenario's
 #: robot section does not give a footprint: the benchmark definition's reference robot is 0.50 m wide.
 DEFAULT_HALF_WIDTH = 0.25
