@@ -42,7 +42,7 @@ def test_shipped_families_load_and_keep_tuning_apart_from_holdout(path):
 
 
 def test_shipped_families_are_the_three_of_the_benchmarks():
-    assert {p.stem for p in FAMILIES} >= {"orchards", "people"}
+    assert {p.stem for p in FAMILIES} >= {"orchards", "people", "clutter"}
 
 
 def test_a_seed_draws_the_same_episode_every_time_and_seeds_differ():
@@ -184,6 +184,17 @@ def test_people_draws_the_shipped_mixes_as_members():
         assert {o["kind"] for o in sc.obstacles} <= {"crosser", "walker", "stop_and_go"}
 
 
+def test_clutter_is_a_static_orchard_with_grass_and_the_sensor_ranges():
+    fam = load_family(ROOT / "scenarios" / "families" / "clutter.yaml")
+    densities = []
+    for s in fam.seeds("tuning", 10):
+        sc = fam.episode(s).scenario
+        assert sc.obstacles == () and sc.sim["scan_persistence"] == 3
+        densities.append(sc.sensor["clutter_density"])
+    assert 0.0 <= min(densities) < max(densities) <= 0.05
+    assert {"improved", "improved_gt"} <= set(fam.episode(fam.holdout[0]).scenario.configs)
+
+
 def test_a_bad_family_file_is_one_line_from_the_cli(tmp_path, capsys):
     from orchard_plugins.bench.cli import main
 
@@ -265,3 +276,15 @@ def test_a_family_bench_writes_the_by_draw_tables_on_the_holdout_seeds(tmp_path)
     report = (out / "report.md").read_text()
     assert "figures on the **holdout** seeds 100..101" in report
     assert "## By what was drawn" in report and "| route | alley | 2 |" in report
+
+
+def test_a_sim_section_does_not_rename_the_scenario():
+    """parse_scenario once reused the name variable for the sim section's keys, so a scenario
+    (and every drawn family episode) with a sim section was named after its last sim key."""
+    from orchard_plugins.bench.scenario import parse_scenario
+
+    data = yaml.safe_load((ROOT / "scenarios" / "s1_straight_alley.yaml").read_text())
+    data["sim"] = {"scan_persistence": 3}
+    assert parse_scenario(data, "s1.yaml").name == "s1_straight_alley"
+    fam = load_family(ROOT / "scenarios" / "families" / "clutter.yaml")
+    assert fam.episode(fam.holdout[0]).scenario.name == "clutter"

@@ -308,10 +308,10 @@ def parse_scenario(data: Any, source: str = "<scenario>", *, geometry: bool = Tr
     for key in ("world", "robot", "sensor", "costmap", "sim"):
         raw = top.mapping(key, REQUIRED if key == "world" else {})
         if key == "sim":
-            for name in raw:
-                if name in sim_adapter.SCENARIO_KEYS:
-                    top.fail(f"sim.{name}", f"set by the scenario's "
-                                            f"'{sim_adapter.SCENARIO_KEYS[name]}' key instead")
+            for sim_key in raw:
+                if sim_key in sim_adapter.SCENARIO_KEYS:
+                    top.fail(f"sim.{sim_key}", f"set by the scenario's "
+                                               f"'{sim_adapter.SCENARIO_KEYS[sim_key]}' key instead")
         cls = targets.get(key)
         sections[key] = check_fields(raw, cls, source, key) if cls is not None else raw
     route = _parse_route(top.section("route"))
