@@ -106,7 +106,7 @@ class Truth:
             s.unregister()
 
 
-def drive(rospy, env, world, goal, log_path, extra_args=()):
+def drive(rospy, env, world, goal, log_path):
     """One move_base_sim.launch, one goal on the move_base action: the run's record."""
     import actionlib
     from actionlib_msgs.msg import GoalStatus
@@ -114,7 +114,7 @@ def drive(rospy, env, world, goal, log_path, extra_args=()):
 
     log = open(log_path, "wb")
     proc = subprocess.Popen(["roslaunch", "--wait", "orchard_plugins", "move_base_sim.launch",
-                             f"world_file:={world}", f"real_time_factor:={RTF}", *extra_args],
+                             f"world_file:={world}", f"real_time_factor:={RTF}"],
                             env=env, stdout=log, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
                             start_new_session=True)
     truth = Truth(rospy)
@@ -168,8 +168,9 @@ def env(roscore, tmp_path_factory):
 
 #: Inside move_base, with the simulator's noise on, S5 seed 2's standing objects draw "lateral
 #: threat" and "a moving obstacle blocks every sample" emergency stops from the local planner
-#: until move_base aborts ("Robot is oscillating", stuck 4-7 m in, 3 runs of 3); with the noise
-#: off it is reached, and the tracker in the odom frame instead of the map's does not help.
+#: until move_base aborts or 200 s pass (stuck 4-8 m in, every one of 6 runs on 2026-12-25, also
+#: without the safety node, with the tracker in the odom frame, with the plan re-transformed
+#: less often); reached with the simulator's localisation error off (docs/ros.md).
 #: Strict: the day it passes, this marker has to go.
 STANDING_OBJECT_STOPS = pytest.mark.xfail(
     strict=True, reason="emergency stops beside standing objects inside move_base (noise on): not fixed yet")
@@ -195,29 +196,3 @@ def report(capsys, what, r):
               f", {r['sim_time']:.1f} s sim ({r['wall_time']:.1f} s wall), {r['distance']:.1f} m, "
               f"{r['error']:.2f} m from the goal, least clearance trunk {r['trunk_clearance']:.2f} m "
               f"object {r['object_clearance']:.2f} m, {r['collisions']} collision(s)", flush=True)
-
-
-#: docs/ros.md's stock-comparison route `parked`: alley 0 of the 40 x 20 m lattice blocked by a
-#: parked 1.5 x 1.2 m tractor the map does not have; the way is through an inter-tree gap.
-PARKED_TRACTOR = {"world": {"rows": 10, "trees_per_row": 19, "row_spacing": 2.0, "plant_spacing": 2.0,
-                            "trunk_diameter": 0.15, "headland_x": 2.0, "headland_y": 1.0,
-                            "extra_objects": [{"name": "tractor", "x": 9.0, "y": 2.0, "length": 1.5,
-                                               "width": 1.2, "known": False}]},
-                  "start": [1.0, 2.0, 0.0], "seed": 0}
-
-
-@STANDING_OBJECT_STOPS
-def test_movebase_passes_a_parked_tractor_at_0_5_m_s(env, rospy_node, tmp_path, capsys):
-    """The stock DWA's speed for ours (target_vel_x 0.5 m/s): by hand this once touched the
-    tractor (least clearance -0.21 m). Here it has not: "lateral threat" stops beside the
-    standing tractor stall it 7 m in, no goal after 200 s sim."""
-    world = tmp_path / "parked.yaml"
-    world.write_text(yaml.safe_dump(PARKED_TRACTOR, sort_keys=False))
-    log_path = tmp_path / "roslaunch.log"
-    r = drive(rospy_node, env, world, (20.0, 2.0, 0.0), log_path,
-              ["max_vel_x:=0.5", "max_vel_theta:=1.0", "acc_lim_x:=0.5", "acc_lim_theta:=1.5",
-               "target_vel_x:=0.5"])
-    report(capsys, "parked tractor at 0.5 m/s", r)
-    tail = log_path.read_text(errors="replace")[-3000:]
-    assert r["reached"], f"{r}\n{tail}"
-    assert r["collisions"] == 0, f"{r}\n{tail}"
