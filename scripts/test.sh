@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # The whole test suite: gtests of the core (a core-only CMake build, no ROS), a catkin build
 # of the package against Debian's ROS, and pytest (bindings, simulator, drivers on pseudo-
-# terminals, ROS nodes against a roscore the tests start and stop themselves).
+# terminals, ROS nodes against a roscore the tests start and stop themselves). With the ROS 1
+# navigation stack (ORCHARD_NAVIGATION_SRC=<folder of its upstream tarballs>, or installed:
+# scripts/navigation.sh) also the move_base plugins built, gtested and run inside move_base.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$here"
