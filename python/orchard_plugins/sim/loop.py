@@ -57,6 +57,18 @@ def build_world(config: EpisodeConfig, seed: int):
     return world, obstacles
 
 
+def _guard_scans(persist, scans, odom_history, mount):
+    """The scans the safety layer gets: as cast, or through the grass filter (beam poses in the
+    odometry frame, which is continuous from one scan to the next)."""
+    if persist is None:
+        return scans
+    out = []
+    for sc in scans:
+        od = odom_history.at(sc.stamp + np.arange(sc.ranges.size) * sc.time_increment)
+        out.append(persist.filter(sc, compose(od, np.asarray(mount)[None, :])))
+    return out
+
+
 def _nearest_index(path: np.ndarray, xy) -> int:
     d = (path[:, 0] - xy[0]) ** 2 + (path[:, 1] - xy[1]) ** 2
     return int(np.argmin(d))
@@ -142,6 +154,10 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
     guard = SimSafetyLayer(config.safety_layer, config.robot, config.lidar) if config.safety_layer.enabled else None
     persist = (ScanPersistence(config.scan_persistence, config.scan_persistence_radius)
                if config.scan_persistence else None)   # the robot's filter for grass returns
+    # the grass filter is a laser filter: the safety layer reads its output too (its own
+    # history, in the odometry frame, whatever the perception)
+    guard_persist = (ScanPersistence(config.scan_persistence, config.scan_persistence_radius)
+                     if config.scan_persistence and guard is not None else None)
 
     dt_c = 1.0 / config.controller_hz
     n_sub = int(round(config.physics_hz / config.controller_hz))
@@ -358,7 +374,8 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
             v_cmd, w_cmd = 0.0, 0.0
         brake = cmd.mode in ("stop", "no_valid_command", "no_plan")
         if guard is not None:   # whatever the planner decided: the latest raw scan has the last word
-            guard.update(pending_scans, physics.odom_history)
+            guard.update(_guard_scans(guard_persist, pending_scans, physics.odom_history,
+                                      lidar_mount), physics.odom_history)
             v_cmd, w_cmd, stopped = guard.filter(t, v_cmd, w_cmd, (robot.enc_v, robot.enc_w))
             brake = brake or stopped
         robot.command(t, v_cmd, w_cmd, brake)
