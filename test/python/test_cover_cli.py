@@ -46,7 +46,6 @@ def test_cover_rows_file_overrides_detection(small_map, tmp_path):
 
 @pytest.mark.parametrize("argv,msg", [
     (["missing.yaml"], "not found"),
-    (["MAP", "--sim"], "--sim needs a simulator world"),
     (["MAP", "--reach", "0.4"], "reach"),
     (["MAP", "--interrupt-at", "-1"], "--interrupt-at"),
 ])
@@ -70,6 +69,29 @@ def test_cover_sim_covers_every_row(tmp_path):
     assert min(rep["rows"]) >= 0.99
     assert rep["trunk_collisions"] == 0
     assert abs(rep["distance_over_route"] - 1.0) <= 0.05
+
+
+@pytest.mark.slow
+def test_cover_sim_rehearses_the_job_on_a_map(tmp_path):
+    """A grower's own map_server map: the simulator's world is built from it (the trunks are
+    its occupied blobs), so the job runs without a job file."""
+    world = OrchardWorld(OrchardSpec(rows=3, trees_per_row=6), np.random.default_rng(1))
+    _, yml = world.write_map(str(tmp_path / "map"))
+    out = tmp_path / "out"
+    assert main(["cover", yml, "--out", str(out), "--sim", "--no-progress", "--no-plot",
+                 "--tool-side", "left", "--start", "1.0", "1.0", "0.0"]) == 0
+    rep = yaml.safe_load((out / "coverage.yaml").read_text())
+    assert rep["outcome"] == "success" and min(rep["rows"]) >= 0.99
+    assert rep["trunk_collisions"] == 0
+
+
+def test_cover_sim_refuses_a_map_without_rows(tmp_path, capsys):
+    (tmp_path / "m.pgm").write_bytes(b"P5\n4 4\n255\n" + bytes([254]) * 16)
+    (tmp_path / "m.yaml").write_text("image: m.pgm\nresolution: 0.05\norigin: [0, 0, 0]\n"
+                                     "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n")
+    assert main(["cover", str(tmp_path / "m.yaml"), "--sim", "--out", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "tree row" in err
 
 
 @pytest.mark.slow

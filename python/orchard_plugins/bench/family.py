@@ -218,7 +218,15 @@ class Family:
             world["row_bend"] = float(draw(self.orchard["row_bend_fraction"], seed,
                                            "orchard.row_bend_fraction")) * world["row_spacing"] / 2
         world.pop("row_bend_fraction", None)
-        geo = _Geometry(world)
+        if world.get("map"):         # the map's detected layout, not the lattice defaults
+            from ..sim.world import map_layout
+
+            lay = map_layout(world["map"])
+            geo = _Geometry({**world, **lay["layout"]}, lay["row_ys"])
+            world_draw = {**world, **lay["layout"]}
+        else:
+            geo = _Geometry(world)
+            world_draw = world
         route, reference, alley, x_span = self._route(seed, geo)
         obstacles, kinds, mix = self._events(seed, geo, alley, x_span, route["kind"])
         data = {"name": self.name, "description": f"{self.name} seed {seed}",
@@ -228,8 +236,9 @@ class Family:
                 "costmap": {k: draw(v, seed, f"costmap.{k}") for k, v in self.costmap.items()},
                 "sim": {k: draw(v, seed, f"sim.{k}") for k, v in self.sim.items()},
                 "route": route["route"], "reference": reference, "obstacles": obstacles}
-        d = Draw(route["kind"], float(world["row_spacing"]), float(world["plant_spacing"]),
-                 float(world["trunk_diameter"]), tuple(kinds), mix)
+        d = Draw(route["kind"], float(world_draw["row_spacing"]),
+                 float(world_draw["plant_spacing"]), float(world_draw["trunk_diameter"]),
+                 tuple(kinds), mix)
         return data, d
 
     def episode(self, seed: int) -> DrawnEpisode:
@@ -337,8 +346,9 @@ class Family:
 class _Geometry:
     """The drawn orchard's layout (as sim/world.py lays it out) for the route and events."""
 
-    def __init__(self, world):
-        self.rows = int(world["rows"])
+    def __init__(self, world, row_ys=None):
+        self.row_ys = None if row_ys is None else [float(y) for y in row_ys]
+        self.rows = int(world["rows"]) if row_ys is None else len(self.row_ys)
         self.trees = int(world["trees_per_row"])
         self.row_spacing = float(world["row_spacing"])
         self.plant_spacing = float(world["plant_spacing"])
@@ -350,6 +360,8 @@ class _Geometry:
         return self.hx + i * self.plant_spacing
 
     def alley_y(self, k):
+        if self.row_ys is not None:
+            return 0.5 * (self.row_ys[k] + self.row_ys[k + 1])
         return self.hy + (k + 0.5) * self.row_spacing
 
 
@@ -419,7 +431,10 @@ def parse_family(data: Any, source: str = "<family>") -> Family:
                           f"range {holdout[0]}..{holdout[1]}")
     episodes = top.number("episodes", 20, integer=True, minimum=1)
     targets = sim_adapter.section_targets()
-    orchard = _check_section(top.mapping("orchard", {}), targets["world"], source, "orchard",
+    from .scenario import resolve_world_map
+
+    orchard = _check_section(resolve_world_map(top.mapping("orchard", {}), source),
+                             targets["world"], source, "orchard",
                              extra=("row_length", "row_bend_fraction"))
     for key in ("row_length",):
         if key in orchard:

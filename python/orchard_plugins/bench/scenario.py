@@ -46,6 +46,7 @@ __all__ = [
     "check_fields",
     "check_geometry",
     "seeds_of",
+    "resolve_world_map",
     "REFERENCE_KINDS",
     "REQUIRED_CONFIGS",
 ]
@@ -283,6 +284,15 @@ def _parse_safety(sec: Section):
     return floors
 
 
+def resolve_world_map(world: Dict[str, Any], source: str) -> Dict[str, Any]:
+    """``world: {map: FILE.yaml}`` with FILE relative to the file that names it (as a suite
+    names its scenarios), so the run does not depend on the working directory."""
+    value = world.get("map") if isinstance(world, dict) else None
+    if isinstance(value, str) and value.strip() and not pathlib.Path(value).is_absolute():
+        world = dict(world, map=str(pathlib.Path(source).parent / value))
+    return world
+
+
 def parse_scenario(data: Any, source: str = "<scenario>", *, geometry: bool = True) -> Scenario:
     """Check a scenario mapping (as read from YAML) and build a :class:`Scenario`.
 
@@ -312,6 +322,8 @@ def parse_scenario(data: Any, source: str = "<scenario>", *, geometry: bool = Tr
                 if sim_key in sim_adapter.SCENARIO_KEYS:
                     top.fail(f"sim.{sim_key}", f"set by the scenario's "
                                                f"'{sim_adapter.SCENARIO_KEYS[sim_key]}' key instead")
+        if key == "world":
+            raw = resolve_world_map(raw, source)
         cls = targets.get(key)
         sections[key] = check_fields(raw, cls, source, key) if cls is not None else raw
     route = _parse_route(top.section("route"))

@@ -218,8 +218,13 @@ def _run(args) -> int:
         kind, job = load_job(args.map)
     except ValueError as err:
         return _fail(str(err))
-    if args.sim and kind != "job":
-        return _fail("--sim needs a simulator world: give a cover job YAML (see scenarios/cover/), not a map_server map")
+    if args.sim and kind != "job":   # rehearse the job on the grower's own map
+        from .job import CoverJob
+        kind, job = "job", CoverJob(str(args.map), {"map": str(Path(args.map).resolve())})
+        try:
+            job.orchard_spec()
+        except ValueError as err:
+            return _fail(str(err))
     m = None
     if kind == "map":
         try:

@@ -80,7 +80,11 @@ def parse_job(data: Any, source: str = "<job>") -> CoverJob:
     name = top.string("name", "")
     top.string("description", "")
     seed = top.number("seed", 0, integer=True, minimum=0)
-    world = check_fields(top.raw("world"), sim_adapter.section_targets()["world"], source, "world")
+    from ..bench.scenario import resolve_world_map
+
+    raw_world = top.raw("world")
+    world = check_fields(resolve_world_map(raw_world, source) if isinstance(raw_world, dict) else raw_world,
+                         sim_adapter.section_targets()["world"], source, "world")
     start = top.point("start", None, size=(3,))
     end = top.point("end", None, size=(3,))
     tsec = top.section("tool", {})

@@ -11,6 +11,7 @@ Every random draw comes from the ``numpy.random.Generator`` handed in, so one se
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 import os
 from dataclasses import dataclass, field
@@ -19,7 +20,7 @@ from typing import ClassVar, List, Optional, Tuple
 import numpy as np
 
 __all__ = ["StaticObject", "OrchardSpec", "OrchardWorld", "draw_value", "polyline_distance",
-           "rasterize_static"]
+           "rasterize_static", "map_layout"]
 
 
 def draw_value(rng: np.random.Generator, value):
@@ -106,8 +107,19 @@ class OrchardSpec:
     headland_y: float = 2.0          #: [m] free margin outside the outer rows
     extra_objects: List[StaticObject] = field(default_factory=list)  #: fixed extra objects
     resolution: float = 0.05         #: [m/cell] map and costmap resolution
+    #: a map_server map YAML: the world is the map's (its lower-left corner at (0, 0)); the
+    #: trunks are its occupied blobs no wider than MAP_MAX_TRUNK, as the row detector finds
+    #: them, each the disc whose raster has the blob's area; wider blobs are known boxes (their
+    #: bounding rectangles); positions are from the map's corner; the rows, trees and
+    #: spacings above are then the detected layout's, for alley indices and gaps
+    map: Optional[str] = None
+    MAP_MAX_TRUNK: ClassVar[float] = 0.6
 
     def validate(self):
+        if self.map is not None:
+            if not isinstance(self.map, str) or not self.map.strip():
+                raise ValueError(f"OrchardSpec.map must be a map_server YAML file, got {self.map!r}")
+            map_layout(self.map)      # the map must read and hold a world
         if int(self.rows) < 2:
             raise ValueError("OrchardSpec.rows must be >= 2 (an alley needs two rows)")
         if int(self.rows) > self.MAX_ROWS:
@@ -173,6 +185,10 @@ class OrchardWorld:
         spec.validate()
         self.spec = spec
         self._bend = float(spec.row_bend)
+        self._row_ys = None
+        if spec.map is not None:
+            self._from_map(spec)
+            return
         rng = np.random.default_rng(0) if rng is None else rng
         nr, nt = int(spec.rows), int(spec.trees_per_row)
         rows, idx = np.meshgrid(np.arange(nr), np.arange(nt), indexing="ij")
@@ -196,6 +212,21 @@ class OrchardWorld:
         self.width = 2.0 * spec.headland_x + (nt - 1) * spec.plant_spacing
         self.height = 2.0 * spec.headland_y + (nr - 1) * spec.row_spacing
 
+    def _from_map(self, spec: OrchardSpec) -> None:
+        """The world of a map_server map: its trunks, its wide blobs as known boxes, its size;
+        ``spec`` becomes the detected layout (rows along x) so alley indices and gaps mean
+        what they mean in a drawn orchard."""
+        lay = map_layout(spec.map)
+        self.trunks = lay["trunks"].copy()
+        self.trunk_rc = lay["trunk_rc"].copy()
+        self.objects = [dataclasses.replace(o) for o in lay["objects"]]
+        self.objects += [dataclasses.replace(o, name=o.name or f"object{i}")
+                         for i, o in enumerate(spec.extra_objects)]
+        self.width, self.height = lay["width"], lay["height"]
+        self._row_ys = lay["row_ys"]
+        self.spec = dataclasses.replace(spec, **lay["layout"])
+        self._bend = 0.0
+
     # ----------------------------------------------------------------- geometry helpers
     @property
     def resolution(self) -> float:
@@ -203,10 +234,14 @@ class OrchardWorld:
 
     @property
     def n_alleys(self) -> int:
+        if self._row_ys is not None:
+            return max(len(self._row_ys) - 1, 0)
         return int(self.spec.rows) - 1
 
     def row_y(self, j: int) -> float:
         """[m] y of tree row ``j``."""
+        if self._row_ys is not None:
+            return float(self._row_ys[j])
         return self.spec.headland_y + j * self.spec.row_spacing
 
     def bend_offset(self, i) -> np.ndarray:
@@ -228,6 +263,8 @@ class OrchardWorld:
         """[m] y of the centre line of alley ``k`` (between rows k and k+1)."""
         if not 0 <= k < self.n_alleys:
             raise ValueError(f"alley index {k} out of range 0..{self.n_alleys - 1}")
+        if self._row_ys is not None:
+            return 0.5 * float(self._row_ys[k] + self._row_ys[k + 1])
         return self.spec.headland_y + (k + 0.5) * self.spec.row_spacing
 
     def tree_x(self, i: float) -> float:
@@ -368,3 +405,85 @@ def rasterize_static(discs, boxes, width_m, height_m, res, origin):
     if len(boxes):
         occ = occ | rasterize_boxes(boxes, width_m, height_m, res, origin)
     return occ
+
+
+def map_layout(path: str) -> dict:
+    """What a map_server map gives the simulator (cached per file and modification time): the
+    trunks (N, 3) x, y, r [m] with the map's lower-left corner at (0, 0), their (row, index),
+    the wide blobs as known boxes, the world's size, the detected rows' y and the layout
+    fields of OrchardSpec (rows, trees_per_row, spacings, trunk diameter, headlands). Raises
+    ValueError ("OrchardSpec.map ...") for a map that cannot be read or holds no orchard."""
+    try:
+        mtime = os.stat(path).st_mtime_ns
+    except OSError as exc:
+        raise ValueError(f"OrchardSpec.map cannot read {path} ({exc.strerror})") from None
+    return _map_layout(os.path.abspath(path), mtime)
+
+
+@functools.lru_cache(maxsize=8)
+def _map_layout(path: str, mtime: int) -> dict:
+    from scipy import ndimage
+
+    from ..analysis.mapio import MapError, load_map
+    from ..cover.rows import RowError, RowParams, rows_from_points, trunk_blobs
+
+    try:
+        m = load_map(path)
+    except MapError as exc:
+        raise ValueError(f"OrchardSpec.map {exc}") from None
+    if abs(float(m.origin[2])) > 1e-9:
+        raise ValueError("OrchardSpec.map has a rotated origin, which the simulator does not "
+                         "support (rotate the image instead)")
+    occ = np.asarray(m.occupied, dtype=bool)
+    res = float(m.resolution)
+    h, w = occ.shape
+    if h * w > OrchardSpec.MAX_MAP_CELLS:
+        raise ValueError(f"OrchardSpec.map has {h * w} cells, more than the limit "
+                         f"{OrchardSpec.MAX_MAP_CELLS:.3g}")
+    max_d = OrchardSpec.MAP_MAX_TRUNK
+    lab, nlab = ndimage.label(occ, structure=np.ones((3, 3), dtype=bool))
+    objs = ndimage.find_objects(lab) if nlab else []
+    ext = np.array([[sl[0].stop - sl[0].start, sl[1].stop - sl[1].start] for sl in objs],
+                   dtype=float).reshape(-1, 2) * res
+    small = np.nonzero(ext.max(axis=1) <= max_d + res)[0] + 1 if nlab else np.zeros(0, int)
+    centers = trunk_blobs(occ, res, (0.0, 0.0, 0.0), max_d)      # the row detector's trunks
+    cells = np.asarray(ndimage.sum(occ, lab, small), dtype=float).reshape(-1)
+    # the disc whose raster (every cell it touches, as write_map and a marking costmap draw
+    # it) has the blob's area A: pi r^2 + 4 r res + res^2 = A
+    area = cells * res * res
+    radii = np.maximum((-4 * res + np.sqrt(16 * res * res - 4 * np.pi * (res * res - area)))
+                       / (2 * np.pi), res / 2)
+    trunks = np.column_stack([centers.reshape(-1, 2), radii]) if len(radii) else np.zeros((0, 3))
+    objects = []
+    for i, sl in enumerate(objs):
+        if i + 1 in set(small.tolist()):
+            continue
+        x0, x1 = sl[1].start * res, sl[1].stop * res
+        y0, y1 = sl[0].start * res, sl[0].stop * res
+        objects.append(StaticObject(x=(x0 + x1) / 2, y=(y0 + y1) / 2, radius=None,
+                                    length=x1 - x0, width=y1 - y0, known=True,
+                                    name=f"map_object{len(objects)}"))
+    try:
+        rows = rows_from_points(trunks[:, :2], RowParams(), angle=0.0) if len(trunks) else []
+    except RowError:
+        rows = []
+    if len(rows) < 2:
+        raise ValueError(f"OrchardSpec.map {path}: {len(rows)} tree row(s) along x found in "
+                         f"its {len(trunks)} trunk blob(s); the simulator needs two rows for "
+                         f"an alley")
+    row_ys = np.array(sorted(float(np.mean(r.trunks[:, 1])) for r in rows))
+    rc = np.zeros((len(trunks), 2), dtype=int)
+    for j, y in enumerate(row_ys):
+        rc[np.abs(trunks[:, 1] - y) < 0.5 * float(np.min(np.diff(row_ys))), 0] = j
+    xs = np.sort(np.concatenate([r.trunks[:, 0] for r in rows]))
+    steps = np.concatenate([np.diff(np.sort(r.trunks[:, 0])) for r in rows])
+    plant = float(np.median(steps)) if len(steps) else 2.0
+    row_spacing = float(np.median(np.diff(row_ys)))
+    diameter = float(min(2.0 * np.median(radii), 0.9 * min(plant, row_spacing)))
+    layout = {"rows": len(row_ys), "row_spacing": row_spacing, "plant_spacing": plant,
+              "trees_per_row": int(round((xs[-1] - xs[0]) / plant)) + 1,
+              "trunk_diameter": diameter, "trunk_diameter_sigma": 0.0, "position_jitter": 0.0,
+              "row_bend": 0.0, "missing_probability": 0.0,
+              "headland_x": float(xs[0]), "headland_y": float(row_ys[0])}
+    return {"trunks": trunks, "trunk_rc": rc, "objects": objects, "width": w * res,
+            "height": h * res, "row_ys": row_ys, "layout": layout}
