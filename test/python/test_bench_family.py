@@ -288,3 +288,29 @@ def test_a_sim_section_does_not_rename_the_scenario():
     assert parse_scenario(data, "s1.yaml").name == "s1_straight_alley"
     fam = load_family(ROOT / "scenarios" / "families" / "clutter.yaml")
     assert fam.episode(fam.holdout[0]).scenario.name == "clutter"
+
+
+def _tiny(tmp_path):
+    data = {"family": "tiny", "seeds": {"tuning": [0, 9], "holdout": [100, 109]}, "episodes": 1,
+            "orchard": {"rows": 3, "row_length": 10.0}, "route": {"kind": "alley"},
+            "configs": {"traditional": {"preset": "traditional"}, "improved": {}}}
+    path = tmp_path / "tiny.yaml"
+    path.write_text(yaml.safe_dump(data))
+    return path
+
+
+def test_a_family_run_resumes_and_refuses_the_other_seed_range(tmp_path, capsys):
+    from orchard_plugins.bench.cli import main
+
+    path, out = _tiny(tmp_path), tmp_path / "out"
+    common = ["--configs", "improved", "--jobs", "1", "--quiet", "--no-plots", "--no-classify"]
+    assert main(["bench", str(path), "--out", str(out), "--bags", "1", *common]) == 0
+    assert (out / "bags" / "improved_seed100.bag").is_file()
+    assert main(["bench", str(path), "--episodes", "2", "--resume", str(out), *common]) == 0
+    lines = (out / "episodes.jsonl").read_text().splitlines()
+    assert [json.loads(x)["seed"] for x in lines] == [100, 101]    # seed 100 not run again
+    capsys.readouterr()
+    assert main(["bench", str(path), "--seed-range", "tuning", "--resume", str(out), *common]) == 2
+    assert "tiny:holdout, not of tiny:tuning" in capsys.readouterr().err
+    doc = json.loads((out / "results.json").read_text())
+    assert doc["family"]["seed_range"] == "holdout"

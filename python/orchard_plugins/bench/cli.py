@@ -184,7 +184,7 @@ def _run(scenario_path, *, episodes, jobs, out, configs, bags, plots, progress, 
             return _run_family(scenario_path, episodes=episodes, jobs=jobs, out=out,
                                configs=configs, plots=plots, progress=progress, command=command,
                                resume=resume, ray=ray, classify=classify,
-                               seed_range=seed_range or "holdout")
+                               seed_range=seed_range or "holdout", bags=bags)
         if seed_range is not None:
             return _fail(f"{scenario_path}: --seed-range is for family files (a top-level "
                          f"'family' key); a scenario runs its own seeds")
@@ -226,7 +226,7 @@ def _run(scenario_path, *, episodes, jobs, out, configs, bags, plots, progress, 
 
 
 def _run_family(path, *, episodes, jobs, out, configs, plots, progress, command, resume, ray,
-                classify, seed_range) -> int:
+                classify, seed_range, bags=0) -> int:
     """A scenario family: every configuration on the first seeds of its hold-out (or tuning)
     range, each seed its own drawn episode; report.md adds the by-draw tables."""
     from .engines import EngineError, capped_jobs
@@ -248,7 +248,8 @@ def _run_family(path, *, episodes, jobs, out, configs, plots, progress, command,
             bench, drawn = run_family(fam, seed_range=seed_range, episodes=episodes,
                                       configs=names, engine=engine, store=store,
                                       progress=progress, classify=classify,
-                                      jobs=capped_jobs(jobs)[0])
+                                      jobs=capped_jobs(jobs)[0], bags=bags,
+                                      bag_dir=str(out_dir / "bags"))
     except (ValueError, EngineError, StoreError, ScenarioError) as exc:
         return _fail(exc)
     doc = write_family(fam, bench, drawn, seed_range, out_dir, plots=plots, command=command)

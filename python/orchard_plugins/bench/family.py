@@ -587,7 +587,8 @@ def by_draw_markdown(tables: Dict[str, Any]) -> str:
 # --------------------------------------------------------------------------------------------
 def run_family(fam: Family, *, seed_range: str = "holdout", episodes: Optional[int] = None,
                configs: Optional[Sequence[str]] = None, engine=None, store=None,
-               progress: bool = True, classify: bool = True, jobs: int = 1):
+               progress: bool = True, classify: bool = True, jobs: int = 1, bags: int = 0,
+               bag_dir: Optional[str] = None):
     """Every selected configuration on the first ``episodes`` seeds of ``seed_range``; returns
     (BenchResult over the whole family, {seed: DrawnEpisode}). The BenchResult's scenario is
     the first seed's (its route is the one the trajectory plot shows); each episode runs its
@@ -604,8 +605,10 @@ def run_family(fam: Family, *, seed_range: str = "holdout", episodes: Optional[i
     drawn = {s: fam.episode(s) for s in seeds}
     first = drawn[seeds[0]].scenario
     names = select_configs(first, configs)
-    tasks = [Task(drawn[s].scenario, c, s, None, i == 0) for i, s in enumerate(seeds)
-             for c in names]
+    if bags and not bag_dir:
+        raise ValueError("bags > 0 needs a bag_dir")
+    tasks = [Task(drawn[s].scenario, c, s, f"{bag_dir}/{c}_seed{s}.bag" if i < bags else None,
+                  i == 0) for i, s in enumerate(seeds) for c in names]
     start = time.perf_counter()
     results, interrupted = run_tasks(tasks, engine=engine, store=store, progress=progress,
                                      desc=fam.name)
