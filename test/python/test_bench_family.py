@@ -244,6 +244,11 @@ def test_by_draw_tables_count_each_kind_band_and_route():
     assert t["trunk_diameter_m"]["0.08-0.15"]["episodes"] == 1
     assert t["trunk_diameter_m"]["0.22-0.3"]["episodes"] == 2
     assert t["route"]["alley"]["episodes"] == 2
+    assert "clutter_per_m" not in t                          # no seed drew grass
+    draws[2] = Draw("serpentine", 3.5, 1.5, 0.25, (), None, 0.04)
+    t2 = by_draw_tables(draws, results)["improved"]
+    assert t2["clutter_per_m"]["0.03-0.05"]["episodes"] == 1
+    assert t2["clutter_per_m"]["0-0.01"]["episodes"] == 3
     md = by_draw_markdown({"improved": t})
     assert "| event | crosser | 1 | 0.0 % | 100.0 % |" in md
     assert "| row_spacing_m | 3.2-4 | 2 | 50.0 % | 50.0 % |" in md

@@ -82,6 +82,8 @@ EVENT_DEFAULTS: Dict[str, Dict[str, Any]] = {
 #: The band edges of the by-draw tables (row spacing and trunk diameter [m]).
 ROW_BANDS = (1.8, 2.5, 3.2, 4.0)
 TRUNK_BANDS = (0.08, 0.15, 0.22, 0.30)
+#: [1/m] grass clutter bands: bare, weedy, unmown (a table only when some seed drew clutter)
+CLUTTER_BANDS = (0.0, 0.01, 0.03, 0.05)
 #: Free width [m] a blocking box leaves on each side (S6's: the 0.5 m robot cannot pass).
 BLOCK_GAP = 0.33
 
@@ -156,12 +158,13 @@ class Draw:
     trunk_diameter: float
     events: Tuple[str, ...]
     mix: Optional[str] = None
+    clutter: float = 0.0          #: [1/m] the lidar's grass clutter density
 
     def as_dict(self) -> Dict[str, Any]:
         return {"route": self.route, "row_spacing": round(self.row_spacing, 4),
                 "plant_spacing": round(self.plant_spacing, 4),
                 "trunk_diameter": round(self.trunk_diameter, 4), "events": list(self.events),
-                "mix": self.mix}
+                "mix": self.mix, "clutter": round(self.clutter, 5)}
 
 
 @dataclass(frozen=True)
@@ -238,7 +241,7 @@ class Family:
                 "route": route["route"], "reference": reference, "obstacles": obstacles}
         d = Draw(route["kind"], float(world_draw["row_spacing"]),
                  float(world_draw["plant_spacing"]), float(world_draw["trunk_diameter"]),
-                 tuple(kinds), mix)
+                 tuple(kinds), mix, float(data["sensor"].get("clutter_density", 0.0)))
         return data, d
 
     def episode(self, seed: int) -> DrawnEpisode:
@@ -552,6 +555,9 @@ def by_draw_tables(draws: Dict[int, Draw], results: Dict[str, Sequence[Any]]) ->
             cells["row_spacing_m"].setdefault(_band(d.row_spacing, ROW_BANDS), []).append(ok)
             cells["trunk_diameter_m"].setdefault(_band(d.trunk_diameter, TRUNK_BANDS), []).append(ok)
             cells["route"].setdefault(d.route, []).append(ok)
+            if any(x.clutter > 0 for x in draws.values()):
+                cells.setdefault("clutter_per_m", {}).setdefault(
+                    _band(d.clutter, CLUTTER_BANDS), []).append(ok)
         out[config] = {by: {k: {"episodes": len(v),
                                 "safe_success_rate": float(np.mean([a for a, _ in v])),
                                 "success_rate": float(np.mean([b for _, b in v]))}
