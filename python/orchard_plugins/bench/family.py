@@ -45,7 +45,7 @@ from typing import Any, Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 
-from .checked_yaml import (REQUIRED, ScenarioError, Section, check_number, describe, is_number,
+from .checked_yaml import (ScenarioError, Section, check_number, describe,
                            plain_name, read_yaml)
 
 __all__ = ["Family", "Draw", "DrawnEpisode", "is_family", "load_family", "parse_family",
