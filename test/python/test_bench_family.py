@@ -4,6 +4,7 @@ import copy
 import json
 import pathlib
 
+import numpy as np
 import pytest
 import yaml
 
@@ -319,3 +320,20 @@ def test_a_family_run_resumes_and_refuses_the_other_seed_range(tmp_path, capsys)
     assert "tiny:holdout, not of tiny:tuning" in capsys.readouterr().err
     doc = json.loads((out / "results.json").read_text())
     assert doc["family"]["seed_range"] == "holdout"
+
+
+def test_a_standing_person_stands_in_the_lane_then_steps_out_of_it():
+    from orchard_plugins.sim.obstacles import ObstacleSpec, draw_obstacles
+    from orchard_plugins.sim.world import OrchardSpec, OrchardWorld
+
+    fam = parse(base())
+    ep = next(fam.episode(s) for s in range(200) if "standing" in fam.episode(s).draw.events)
+    spec = next(o for o in ep.scenario.obstacles if o["name"].startswith("standing"))
+    world = OrchardWorld(OrchardSpec.from_dict(dict(ep.scenario.world)))
+    (person,) = draw_obstacles([ObstacleSpec.from_dict(dict(spec, count=1))], world,
+                               np.random.default_rng(0))
+    yc = world.alley_y(spec["alley"])
+    start = float(spec["start_time"])
+    half = world.spec.row_spacing / 2
+    assert abs(person.position(start - 0.1)[1] - yc) < half      # in the lane until released
+    assert abs(person.position(start + 60.0)[1] - yc) >= half - 1e-6   # then out of it
