@@ -337,3 +337,14 @@ def test_a_standing_person_stands_in_the_lane_then_steps_out_of_it():
     half = world.spec.row_spacing / 2
     assert abs(person.position(start - 0.1)[1] - yc) < half      # in the lane until released
     assert abs(person.position(start + 60.0)[1] - yc) >= half - 1e-6   # then out of it
+
+
+def test_a_serpentine_in_an_orchard_of_one_alley_is_an_alley_route():
+    data = base()
+    data["orchard"]["rows"] = 2
+    data["route"]["kind"] = "serpentine"
+    data["events"]["kind"] = {"choice": ["crosser", "blocked"]}
+    fam = parse(data)
+    for seed in range(6):
+        ep = fam.episode(seed)
+        assert ep.draw.route == "alley" and "blocked" not in ep.draw.events

@@ -261,6 +261,8 @@ class Family:
         kind = draw(self.route.get("kind", "alley"), seed, "route.kind")
         n_alleys = geo.rows - 1
         xa, xb = geo.tree_x(0) + 1.0, geo.tree_x(geo.trees - 1) - 1.0
+        if kind == "serpentine" and n_alleys < 2:
+            kind = "alley"            # one alley: nothing to turn into
         if kind == "serpentine":
             m = int(draw(self.route.get("alleys", 2), seed, "route.alleys"))
             m = max(2, min(m, n_alleys))
