@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""Benchmark of the coverage route planner on a big block (issue 15: 60 rows x 300 m in < 1 s).
+"""Benchmark of the coverage route planner on a big block (target: the route of 60 rows
+x 300 m in < 1 s).
 
 Draws an orchard (rows x trees, 2 m rows, 2 m trees by default, 0.05 m map), detects its rows in
 the occupancy grid, and plans the route (items, order, every headland transition with the

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Benchmark of the improved A* global planner (issue 2): prints figures, asserts nothing.
+"""Benchmark of the improved A* global planner: prints figures, asserts nothing.
 
 Maps: orchard lattices at 0.05 m, 0.15 m trunks on a 2 m x 2 m lattice (x = 2, 4, ...; y = 1, 3,
 ...). 40 x 20 m from (1, 2) to (39, 18) and 200 x 100 m from (1, 2) to (199, 98). For the improved

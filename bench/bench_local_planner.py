@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Decision time of one DWA cycle, traditional vs improved (issue 3's benchmark).
+"""Decision time of one DWA cycle, traditional vs improved.
 
 One cycle = distance field of the local costmap (recomputed: the window moves with the robot, so
 its contents change every cycle) + sampling, eq. 2 rollouts and scoring. Setting: 20 x 40 samples,

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Benchmark of the device codecs (issue 6): prints figures, asserts nothing.
+"""Benchmark of the device codecs: prints figures, asserts nothing.
 
 Through ``orchard_plugins._devices`` from Python, i.e. including the pybind11 call and the numpy
 output the drivers pay:

@@ -1,5 +1,6 @@
 """A throw-away Ray cluster on 127.0.0.1 (a head and worker nodes, one CPU each) for the tests
-and bench/bench_sweep.py; real clusters are started by hand (docs/benchmarks.md, "On a cluster").
+and bench/bench_sweep.py; real clusters are started by hand (docs/benchmarks.md, "On a Ray
+cluster").
 
 Every node is a ``ray start --block`` in its own process group, so stopping the cluster ends
 exactly the processes it started (never ``ray stop``, which ends every Ray process on the

@@ -1,4 +1,4 @@
-"""The weeding job: cover every tree row of an orchard block (issue 15).
+"""The weeding job: cover every tree row of an orchard block.
 
 map -> rows (``rows``) -> passes, order and direction, headland transitions (``route``) ->
 execution in the simulator (``execute``) -> coverage from the driven trajectory (``coverage``).
