@@ -17,7 +17,8 @@ import time
 import pytest
 import yaml
 
-import orchard_plugins
+from orchard_plugins.bench import movebase_executive
+from orchard_plugins.bench.scenario import load_scenario
 from orchard_plugins.ros.compare_stock import stop_launch
 from orchard_plugins.se2 import quaternion_from_yaw
 
@@ -34,42 +35,23 @@ GOAL_RADIUS = 0.3    # [m] true distance to the goal at the end (the DWA's xy_go
 
 def movebase_env():
     """This process's environment (the roscore fixture's master, ROS_HOME, PATH with the venv
-    first) with the package's workspace's ROS environment on top: its package path (plus
-    Debian's /usr/share), libraries and CMake prefixes. The venv's orchard_plugins stays first on
-    PYTHONPATH, as in the other ROS tests."""
-    if not pathlib.Path(SETUP).is_file():
-        pytest.fail(f"ORCHARD_MOVEBASE_SETUP={SETUP} does not exist")
-    out = subprocess.run(["bash", "-c", 'source "$0" && env -0', SETUP], capture_output=True,
-                         env={"HOME": os.environ.get("HOME", "/root"), "PATH": "/usr/bin:/bin"},
-                         timeout=60)
-    assert out.returncode == 0, out.stderr.decode(errors="replace")
-    ws = dict(kv.split("=", 1) for kv in out.stdout.decode().split("\0") if "=" in kv)
-    env = dict(os.environ)
-    for k in ("LD_LIBRARY_PATH", "CMAKE_PREFIX_PATH", "PKG_CONFIG_PATH", "ROS_DISTRO", "ROS_VERSION",
-              "ROS_ETC_DIR", "ROS_ROOT", "ROS_PYTHON_VERSION"):
-        if k in ws:
-            env[k] = ws[k]
-    # The workspace's path only: it holds this package (a link to the checkout), and the checkout
-    # named once more would make roslaunch find every launch file twice (rospack's and catkin's).
-    pkg_paths = ws.get("ROS_PACKAGE_PATH", "").split(os.pathsep) + ["/usr/share"]
-    env["ROS_PACKAGE_PATH"] = os.pathsep.join(dict.fromkeys(p for p in pkg_paths if p))
-    pkg_parent = str(pathlib.Path(orchard_plugins.__file__).resolve().parents[1])
-    py = [pkg_parent] + ws.get("PYTHONPATH", "").split(os.pathsep)
-    env["PYTHONPATH"] = os.pathsep.join(dict.fromkeys(p for p in py if p))
-    env["PATH"] = os.pathsep.join([os.environ["PATH"]] + ws.get("PATH", "").split(os.pathsep))
-    return env
+    first) with the package's workspace's ROS environment on top (the benchmark's harness,
+    bench/movebase_executive.py)."""
+    try:
+        return movebase_executive.movebase_env(movebase_executive.setup_path())
+    except movebase_executive.MoveBaseUnavailable as exc:
+        pytest.fail(str(exc))
 
 
 def scenario_run(name: str, seed: int, out: pathlib.Path):
     """The simulator's parameters for one seed of a benchmark scenario (its world, start and
-    obstacles, drawn by the simulator from `seed`) and the route's last waypoint as the goal."""
-    sc = yaml.safe_load((ROOT / "scenarios" / f"{name}.yaml").read_text())
-    # A null field (S5's meet_time) is the spec's default; the parameter server cannot hold None.
-    obstacles = [{k: v for k, v in o.items() if v is not None} for o in sc.get("obstacles", [])]
-    params = {"world": sc["world"], "start": sc["route"]["start"], "seed": seed, "obstacles": obstacles}
+    obstacles, drawn by the simulator from `seed`, as the benchmark's move_base executive hands
+    them over) and the route's last waypoint as the goal."""
+    sc = load_scenario(ROOT / "scenarios" / f"{name}.yaml")
+    params = movebase_executive.sim_params(sc, seed)
     world = out / f"{name}_{seed}.yaml"
     world.write_text(yaml.safe_dump(params, sort_keys=False))
-    return world, tuple(sc["route"]["waypoints"][-1])
+    return world, tuple(sc.route.poses()[-1])
 
 
 class Truth:

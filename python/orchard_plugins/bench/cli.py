@@ -53,6 +53,19 @@ def _positive_int(text: str) -> int:
     return value
 
 
+def _positive_float(text: str) -> float:
+    import argparse
+    import math
+
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+    if not (math.isfinite(value) and value > 0):
+        raise argparse.ArgumentTypeError(f"must be finite and > 0, got {text}")
+    return value
+
+
 def _count(text: str) -> int:
     import argparse
 
@@ -168,7 +181,7 @@ def _print_scenario(bench, doc, out_dir, figures, plots):
 
 def _run(scenario_path, *, episodes, jobs, out, configs, bags, plots, progress, command,
          figures=None, resume=None, ray=None, classify=True, failure_plots=3,
-         seed_range=None) -> int:
+         seed_range=None, executive="sim", rtf=None) -> int:
     from .engines import EngineError
     from .report import write_all
     from .runner import run_benchmark
@@ -180,6 +193,9 @@ def _run(scenario_path, *, episodes, jobs, out, configs, bags, plots, progress, 
         from .checked_yaml import read_yaml
         from .family import is_family
 
+        if executive != "sim" and is_family(read_yaml(scenario_path)):
+            return _fail(f"{scenario_path}: --executive {executive} runs one scenario file "
+                         f"(not a family or a suite)")
         if is_family(read_yaml(scenario_path)):
             return _run_family(scenario_path, episodes=episodes, jobs=jobs, out=out,
                                configs=configs, plots=plots, progress=progress, command=command,
@@ -191,6 +207,9 @@ def _run(scenario_path, *, episodes, jobs, out, configs, bags, plots, progress, 
         suite, scenario = load_any(scenario_path)
     except ScenarioError as exc:
         return _fail(exc)
+    if suite is not None and executive != "sim":
+        return _fail(f"{scenario_path}: --executive {executive} runs one scenario file "
+                     f"(not a family or a suite)")
     if suite is not None:
         return _run_suite(suite, episodes=episodes, jobs=jobs, out=out, configs=configs,
                           plots=plots, progress=progress, command=command, resume=resume,
@@ -201,14 +220,38 @@ def _run(scenario_path, *, episodes, jobs, out, configs, bags, plots, progress, 
         names = _config_names(configs, [scenario])
         from .store import run_identity
 
-        identity = run_identity("bench", scenario.name,
-                                [(scenario, select_configs(scenario, names))])
+        kind = "bench"
+        if executive == "move_base":   # the real move_base (bench/movebase_executive.py)
+            from .movebase_executive import MoveBaseUnavailable, prepare
+
+            if bags:
+                return _fail("--bags: the move_base executive records no bags yet")
+            try:
+                scenario, names, skipped = prepare(scenario, names)
+            except MoveBaseUnavailable as exc:
+                return _fail(exc)
+            if skipped:
+                print(f"orchard-nav: move_base runs {', '.join(names)}; left out (the stand-in "
+                      f"loop's only): {', '.join(skipped)}", file=sys.stderr)
+            if rtf is not None:
+                os.environ["ORCHARD_MOVEBASE_RTF"] = str(rtf)
+            classify, kind = False, "bench:move_base"   # the oracle re-runs the stand-in loop
+        else:
+            stock = [n for n, c in scenario.configs.items()
+                     if getattr(c, "executive_planners", None) == "stock"]
+            if names and set(names) & set(stock):
+                return _fail(f"{scenario.source}: configuration "
+                             f"{', '.join(n for n in names if n in stock)} runs the stock "
+                             f"planners, which only --executive move_base has")
+            names = select_configs(scenario, names or [n for n in scenario.configs
+                                                       if n not in stock])
+        identity = run_identity(kind, scenario.name, [(scenario, names)])
         out_dir, store = _out_and_store(out, resume, pathlib.Path("reports") / scenario.name,
                                         identity)
         with store, _engine(jobs, ray) as engine:
             bench = run_benchmark(scenario, episodes=episodes, configs=names, bags=bags,
                                   bag_dir=str(out_dir / "bags"), traces=1, progress=progress,
-                                  store=store, engine=engine)
+                                  store=store, engine=engine, executive=executive)
     except (ValueError, EngineError, StoreError) as exc:
         return _fail(exc)
     from .engines import capped_jobs
@@ -344,10 +387,12 @@ def _command_line(name: str, args) -> str:
     parts = ["orchard-nav", name]
     if name == "bench":
         parts.append(str(args.scenario))
-    for opt in ("episodes", "jobs", "out", "configs", "bags", "ray", "seed_range"):
+    for opt in ("episodes", "jobs", "out", "configs", "bags", "ray", "seed_range", "rtf"):
         value = getattr(args, opt, None)
         if value is not None and not (opt == "bags" and value == 0):
             parts += [f"--{opt.replace('_', '-')}", str(value)]
+    if getattr(args, "executive", "sim") != "sim":
+        parts += ["--executive", args.executive]
     if getattr(args, "no_plots", False):
         parts.append("--no-plots")
     if getattr(args, "no_classify", False):
@@ -363,7 +408,8 @@ def cmd_bench(args) -> int:
                 configs=args.configs, bags=args.bags, plots=not args.no_plots,
                 progress=not args.quiet, command=command, resume=args.resume, ray=args.ray,
                 classify=not args.no_classify, failure_plots=args.failure_plots,
-                seed_range=getattr(args, "seed_range", None))
+                seed_range=getattr(args, "seed_range", None),
+                executive=getattr(args, "executive", "sim"), rtf=getattr(args, "rtf", None))
 
 
 def cmd_demo(args) -> int:
@@ -418,6 +464,13 @@ def register(subparsers) -> None:
     bench.add_argument("--seed-range", choices=("holdout", "tuning"), default=None,
                        help="a family file's seeds to run: the hold-out range (default; every "
                             "reported figure is on it) or the tuning range (for development)")
+    bench.add_argument("--executive", choices=("sim", "move_base"), default="sim",
+                       help="what drives the robot: sim (the stand-in loop, default) or move_base "
+                            "(the real move_base with the plugins, on the simulator node; needs "
+                            "ORCHARD_MOVEBASE_SETUP; adds a stock-planner configuration)")
+    bench.add_argument("--rtf", type=_positive_float, default=None,
+                       help="--executive move_base: simulated seconds per wall second "
+                            "(default 4)")
     bench.set_defaults(func=cmd_bench)
 
     demo = subparsers.add_parser(

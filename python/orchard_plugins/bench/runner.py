@@ -111,15 +111,16 @@ def run_tasks(tasks: Sequence[Task], *, engine=None, store=None, progress: bool 
 
 def scenario_tasks(scenario: Scenario, *, seeds: Sequence[int], configs: Sequence[str],
                    bags: int = 0, bag_dir: Optional[str] = None, traces: int = 1,
-                   planners=None) -> List[Task]:
-    """Every (configuration, seed) task of one scenario, seed by seed."""
+                   planners=None, executive: str = "sim") -> List[Task]:
+    """Every (configuration, seed) task of one scenario, seed by seed (``executive``: "sim" or
+    "move_base", see :class:`Task`)."""
     if bags and not bag_dir:
         raise ValueError("bags > 0 needs a bag_dir")
     tasks = []
     for i, seed in enumerate(seeds):
         for name in configs:
             bag = f"{bag_dir}/{name}_seed{seed}.bag" if i < bags else None
-            tasks.append(Task(scenario, name, int(seed), bag, i < traces, planners))
+            tasks.append(Task(scenario, name, int(seed), bag, i < traces, planners, executive))
     return tasks
 
 
@@ -142,7 +143,8 @@ def collect(scenario: Scenario, seeds, configs, tasks, results, *, interrupted: 
 def run_benchmark(scenario: Scenario, *, episodes: Optional[int] = None, jobs: int = 2,
                   configs: Optional[Sequence[str]] = None, bags: int = 0,
                   bag_dir: Optional[str] = None, traces: int = 1,
-                  progress: bool = True, planners=None, store=None, engine=None) -> BenchResult:
+                  progress: bool = True, planners=None, store=None, engine=None,
+                  executive: str = "sim") -> BenchResult:
     """Run ``episodes`` seeds (default: the scenario's) of every selected configuration.
 
     Args:
@@ -157,13 +159,15 @@ def run_benchmark(scenario: Scenario, *, episodes: Optional[int] = None, jobs: i
         store: an :class:`~.store.EpisodeStore`: finished episodes are appended to it, the ones
             already in it are not run again.
         engine: an engine of :mod:`.engines` (default: ``LocalEngine(jobs)``).
+        executive: "sim" (the stand-in loop) or "move_base" (the real move_base; ``configs``
+            are then the ones :func:`~.movebase_executive.runnable_configs` chose).
     """
     from .engines import LocalEngine
 
-    names = select_configs(scenario, configs)
+    names = select_configs(scenario, configs) if executive == "sim" else list(configs)
     seeds = scenario.seeds(episodes)
     tasks = scenario_tasks(scenario, seeds=seeds, configs=names, bags=bags, bag_dir=bag_dir,
-                           traces=traces, planners=planners)
+                           traces=traces, planners=planners, executive=executive)
     own = engine is None
     engine = engine or LocalEngine(jobs)
     start = time.perf_counter()

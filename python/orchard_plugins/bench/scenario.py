@@ -130,6 +130,10 @@ class PlannerConfig:
     #: the independent safety layer on (True) or off (False) for this configuration, with the
     #: sim section's parameters (None: the sim section's ``safety_layer.enabled``)
     safety_layer: Optional[bool] = None
+    #: the planners this configuration runs inside move_base (``--executive move_base``):
+    #: None / "ours" the package's plugins, "stock" global_planner + dwa_local_planner on the
+    #: same robot and limits (the stand-in loop has no stock planners and refuses it)
+    executive_planners: Optional[str] = None
 
     def __post_init__(self):
         unknown = [k for k in self.planners if k not in SECTIONS]
@@ -241,6 +245,7 @@ def _parse_config(name: str, sec: Section) -> PlannerConfig:
     preset = sec.string("preset", None)
     perception = sec.string("perception", None, choices=("sensor", "ground_truth"))
     safety_layer = sec.boolean("safety_layer") if sec.has("safety_layer") else None
+    executive_planners = sec.string("executive_planners", None, choices=("ours", "stock"))
     legacy = [k for k in LEGACY_SECTIONS if sec.has(k)]
     if legacy and any(sec.has(s) for s in SECTIONS):
         sec.fail(legacy[0], f"the former section next to {' / '.join(SECTIONS)}: use only the latter")
@@ -258,7 +263,7 @@ def _parse_config(name: str, sec: Section) -> PlannerConfig:
             tracker = psec.section(TRACKER)
             _check_values(tracker, list(tracker.data))
     sec.finish()
-    return PlannerConfig(name, preset, planners, perception, safety_layer)
+    return PlannerConfig(name, preset, planners, perception, safety_layer, executive_planners)
 
 
 def _check_values(sec: Section, keys) -> None:

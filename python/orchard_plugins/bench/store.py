@@ -67,7 +67,7 @@ def fingerprint(scenario, config: str) -> str:
     doc["planner"] = _planner_arguments(cfg.planner_params())
     # what a configuration sets beside its planners (absent: the sim section's, already above;
     # left out then, so the fingerprints of configurations without them stay what they were)
-    for key in ("perception", "safety_layer"):
+    for key in ("perception", "safety_layer", "executive_planners"):
         if getattr(cfg, key, None) is not None:
             doc[key] = getattr(cfg, key)
     text = json.dumps(clean(_plain(doc)), sort_keys=True, default=str)

@@ -39,6 +39,8 @@ class Task:
     bag: Optional[str] = None
     keep_trace: bool = False
     planners: Optional[Callable] = None
+    #: "sim" (the stand-in loop) or "move_base" (the real move_base, bench/movebase_executive.py)
+    executive: str = "sim"
 
 
 def run_task(task: Task) -> EpisodeResult:
@@ -47,9 +49,16 @@ def run_task(task: Task) -> EpisodeResult:
 
     start, cpu = time.perf_counter(), time.process_time()
     try:
-        figures, trace, decision_ms, bag = sim_adapter.run_one(
-            task.scenario, task.config, task.seed, bag_path=task.bag, keep_trace=task.keep_trace,
-            planners=task.planners)
+        if task.executive == "move_base":
+            from . import movebase_executive
+
+            figures, trace, decision_ms, bag = movebase_executive.run_one(
+                task.scenario, task.config, task.seed)
+            trace = trace if task.keep_trace else None
+        else:
+            figures, trace, decision_ms, bag = sim_adapter.run_one(
+                task.scenario, task.config, task.seed, bag_path=task.bag,
+                keep_trace=task.keep_trace, planners=task.planners)
     except Exception as exc:  # the episode is reported with its cause, never dropped
         last = traceback.extract_tb(exc.__traceback__)[-1]
         figures = sim_adapter.error_figures(
