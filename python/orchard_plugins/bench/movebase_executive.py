@@ -512,7 +512,7 @@ def episode_main(spec_path: str, out_path: str) -> int:
         tmp.write_text(json.dumps(result))
         os.replace(tmp, out_path)
         for p in reversed(procs):
-            _kill_tree(p, grace=10.0)
+            _kill_tree(p, grace=3.0)   # nothing of the episode is kept: no need to wait long
     return 0
 
 
