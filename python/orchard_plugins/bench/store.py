@@ -63,7 +63,12 @@ def fingerprint(scenario, config: str) -> str:
     cfg = scenario.configs[config]
     doc = {k: getattr(scenario, k) for k in (
         "nominal_speed", "time_limit_factor", "goal_tolerance_xy", "goal_tolerance_yaw", "world",
-        "robot", "sensor", "costmap", "sim", "route", "reference", "obstacles", "safety")}
+        "robot", "sensor", "costmap", "sim", "route", "reference", "obstacles")}
+    # the floors that judge a safe success, when they are not the defaults (left out then, so
+    # folders written before the floors existed resume under the default floors)
+    safety = getattr(scenario, "safety", None)
+    if safety is not None and safety != type(safety)():
+        doc["safety"] = safety
     doc["planner"] = _planner_arguments(cfg.planner_params())
     # what a configuration sets beside its planners (absent: the sim section's, already above;
     # left out then, so the fingerprints of configurations without them stay what they were)
