@@ -23,6 +23,7 @@ builds the stack itself).
 """
 from __future__ import annotations
 
+import functools
 import json
 import math
 import os
@@ -83,6 +84,22 @@ def setup_path() -> pathlib.Path:
     return path
 
 
+@functools.lru_cache(maxsize=4)
+def _sourced(setup: str) -> Dict[str, str]:
+    """The environment the workspace's setup.bash makes (once per process: a worker runs many
+    episodes, and sourcing takes about a second)."""
+    try:
+        out = subprocess.run(["bash", "-c", 'source "$0" && env -0', setup],
+                             capture_output=True, timeout=60,
+                             env={"HOME": os.environ.get("HOME", "/root"), "PATH": "/usr/bin:/bin"})
+    except subprocess.TimeoutExpired:
+        raise MoveBaseUnavailable(f"sourcing {setup} took over 60 s") from None
+    if out.returncode != 0:
+        last = (out.stderr.decode(errors="replace").strip().splitlines() or ["?"])[-1]
+        raise MoveBaseUnavailable(f"sourcing {setup} failed: {last}")
+    return dict(kv.split("=", 1) for kv in out.stdout.decode().split("\0") if "=" in kv)
+
+
 def movebase_env(setup: Optional[pathlib.Path] = None, base: Optional[Dict[str, str]] = None
                  ) -> Dict[str, str]:
     """``base`` (default this process's environment) with the workspace's ROS environment on
@@ -91,16 +108,7 @@ def movebase_env(setup: Optional[pathlib.Path] = None, base: Optional[Dict[str, 
     import orchard_plugins
 
     setup = setup or setup_path()
-    try:
-        out = subprocess.run(["bash", "-c", 'source "$0" && env -0', str(setup)],
-                             capture_output=True, timeout=60,
-                             env={"HOME": os.environ.get("HOME", "/root"), "PATH": "/usr/bin:/bin"})
-    except subprocess.TimeoutExpired:
-        raise MoveBaseUnavailable(f"sourcing {setup} took over 60 s") from None
-    if out.returncode != 0:
-        last = (out.stderr.decode(errors="replace").strip().splitlines() or ["?"])[-1]
-        raise MoveBaseUnavailable(f"sourcing {setup} failed: {last}")
-    ws = dict(kv.split("=", 1) for kv in out.stdout.decode().split("\0") if "=" in kv)
+    ws = _sourced(str(setup))
     env = dict(os.environ if base is None else base)
     for k in ("LD_LIBRARY_PATH", "CMAKE_PREFIX_PATH", "PKG_CONFIG_PATH", "ROS_DISTRO",
               "ROS_VERSION", "ROS_ETC_DIR", "ROS_ROOT", "ROS_PYTHON_VERSION"):
@@ -367,6 +375,7 @@ def figures_from_record(scenario, rec):
         if k.startswith("time_under_"):
             figs[k] = None
     figs.update(outcome=outcome, cause=cause, goal_error_m=err, wall_episode_s=rec.get("wall"),
+                bringup_wall_s=(rec.get("timing") or {}).get("stack_up"),
                 real_time_factor=(elapsed / rec["wall"]) if rec.get("wall") else None)
     trace = {"seed": int(rec.get("seed", 0)), "outcome": outcome, "cause": cause, "t": t,
              "x": xy[:, 0], "y": xy[:, 1], "s": cumulative_distance(xy) if len(xy) else np.zeros(0),
@@ -459,6 +468,7 @@ def episode_main(spec_path: str, out_path: str) -> int:
     spec = json.loads(pathlib.Path(spec_path).read_text())
     work = pathlib.Path(spec_path).parent
     result: Dict[str, Any] = {"seed": spec["sim"]["seed"]}
+    timing = {"start": time.monotonic()}   # [s wall] where an episode's wall time goes
     procs = []
     terminated = []
 
@@ -501,22 +511,27 @@ def episode_main(spec_path: str, out_path: str) -> int:
             ["roslaunch", "orchard_plugins", "move_base_sim.launch", f"world_file:={world}",
              f"real_time_factor:={spec['rtf']}"] + list(spec["launch_args"]),
             stdout=launch_log, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL, start_new_session=True))
-        result.update(drive(spec, procs[-1]))
+        timing["launch"] = time.monotonic()
+        result.update(drive(spec, procs[-1], timing))
+        timing["driven"] = time.monotonic()
     except SystemExit:
         result["error"] = "interrupted"
         raise
     except Exception as exc:
         result["error"] = f"{type(exc).__name__}: {exc}"
     finally:
+        result["timing"] = {k: v - timing["start"] for k, v in timing.items()}
         tmp = pathlib.Path(out_path + ".tmp")
         tmp.write_text(json.dumps(result))
         os.replace(tmp, out_path)
         for p in reversed(procs):
-            _kill_tree(p, grace=3.0)   # nothing of the episode is kept: no need to wait long
+            _kill_tree(p, grace=0.5)   # nothing of the episode is kept: no need to wait long
+        timing["stopped"] = time.monotonic()
+        (work / "timing.json").write_text(json.dumps({k: v - timing["start"] for k, v in timing.items()}))
     return 0
 
 
-def drive(spec, launch) -> Dict[str, Any]:
+def drive(spec, launch, timing) -> Dict[str, Any]:
     """Send the route's goals one by one on move_base's action and record until the last one
     ends, the sim-time limit passes or the launch dies."""
     import rospy
@@ -536,6 +551,7 @@ def drive(spec, launch) -> Dict[str, Any]:
         if time.monotonic() > deadline:
             raise RuntimeError(f"move_base or the simulator did not come up within {STACK_TIMEOUT_S:g} s")
         time.sleep(0.1)
+    timing["stack_up"] = time.monotonic()
     t_ready = rec.last[0]
     wall_deadline = time.monotonic() + 60.0
     while rec.last[0] - t_ready < SETTLE_S:   # sim seconds
