@@ -454,12 +454,14 @@ class Recorder:
     def _on_cmd(self, m):
         with self.lock:
             if self.recording and self.last is not None:
-                self.cmd.append([self.rospy.get_time(), m.linear.x, m.angular.z])
+                # stamped with the simulator's time: this node may have read /use_sim_time
+                # before roslaunch set it, and its own clock is then the wall's
+                self.cmd.append([self.last[0], m.linear.x, m.angular.z])
 
     def _on_plan(self, m):
         with self.lock:
-            if self.recording and m.poses:
-                self.plans.append([self.rospy.get_time(),
+            if self.recording and m.poses and self.last is not None:
+                self.plans.append([self.last[0],
                                    [[ps.pose.position.x, ps.pose.position.y] for ps in m.poses]])
 
 
@@ -570,7 +572,7 @@ def drive(spec, launch, timing) -> Dict[str, Any]:
     for gx, gy, gyaw in spec["goals"]:
         g = MoveBaseGoal()
         g.target_pose.header.frame_id = "map"
-        g.target_pose.header.stamp = rospy.Time.now()
+        g.target_pose.header.stamp = rospy.Time(0)   # the latest transform (see Recorder._on_cmd)
         g.target_pose.pose.position.x, g.target_pose.pose.position.y = gx, gy
         q = g.target_pose.pose.orientation
         q.x, q.y, q.z, q.w = quaternion_from_yaw(gyaw if math.isfinite(gyaw) else 0.0)
