@@ -126,3 +126,34 @@ def test_smoke_two_seeds_of_s3_through_move_base(tmp_path):
     r = bench(S3, "--executive", "move_base", "--configs", "improved", "--episodes", "2",
               "--resume", out, "--quiet", "--no-plots", timeout=120)
     assert r.returncode == 0, r.stdout + r.stderr
+
+
+def _record(states, collisions=0, stop=(30.0, 32.0)):
+    """A move_base episode's raw record: 20 m down S3's alley at 0.3 m/s, standing for ``stop``."""
+    import numpy as np
+
+    t = np.arange(0.0, 70.0, 0.05)
+    moving = ~((t >= stop[0]) & (t < stop[1]))
+    v = np.where(moving, 0.3, 0.0)
+    x = 4.0 + np.concatenate([[0.0], np.cumsum(v[:-1] * 0.05)])
+    truth = [[ti, xi, 5.0, 0.0, vi, 0.0] for ti, xi, vi in zip(t, x, v)]
+    cmd = [[ti, vi, 0.0] for ti, vi in zip(t[::2], v[::2])]
+    clearance = [[ti, 0.6, 0.5] for ti in t[::2]]
+    return {"seed": 3000, "truth": truth, "cmd": cmd, "clearance": clearance, "collisions": collisions,
+            "plans": [], "replans": 0, "states": states, "text": "Robot is oscillating." if "ABORTED" in states else "",
+            "elapsed": float(t[-1] - t[0]), "wall": 20.0, "timing": {"stack_up": 5.0}}
+
+
+def test_figures_from_the_ground_truth_record():
+    sc = load_scenario(S3)
+    figs, trace = mbx.figures_from_record(sc, _record(["SUCCEEDED"]))
+    assert figs["outcome"] == "success" and figs["success_rate"] == 1.0 and figs["safe_success_rate"] == 1.0
+    assert figs["stops"] == 1                       # the 2 s stand in the alley, on the sim clock
+    assert figs["time_to_goal_s"] == pytest.approx(69.95)
+    assert figs["max_lateral_deviation_m"] == pytest.approx(0.0, abs=1e-9)   # on alley 1's centre line
+    assert figs["min_trunk_clearance_m"] == pytest.approx(0.6)
+    assert figs["real_time_factor"] == pytest.approx(69.95 / 20.0) and figs["bringup_wall_s"] == 5.0
+    figs, _ = mbx.figures_from_record(sc, _record(["ABORTED"]))
+    assert figs["success_rate"] == 0.0 and figs["cause"].startswith("move_base:aborted: Robot is oscillating")
+    figs, _ = mbx.figures_from_record(sc, _record(["TIMEOUT"], collisions=1))
+    assert figs["outcome"] == "collision" and figs["collision_rate"] == 1.0 and figs["trunk_collisions"] == 0
