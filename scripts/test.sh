@@ -107,10 +107,45 @@ else
 fi
 
 echo "[test] Python: pytest"
-# Exit code 5 (no tests collected) is a failure here, as every other non-zero code.
+# The independent tests run on every core (pytest-xdist, a test file per worker: a file's
+# fixtures are built once); the ROS tests (marker `ros`: roscores, launch files, closed loops
+# against the clock) after them, one at a time, so that no two closed loops share the cores.
+# Arguments go to one plain pytest run instead. Exit code 5 (no tests collected) is a failure
+# here, as every other non-zero code.
+if [ $# -gt 0 ]; then
+  set +e
+  "$VENV/bin/python" -m pytest -p no:cacheprovider "$@"
+  rc=$?
+  set -e
+  if [ $rc -eq 5 ]; then echo "[test] pytest collected no tests: failing"; exit 1; fi
+  exit $rc
+fi
+reports="$(mktemp -d)"
+trap 'rm -rf "$reports"' EXIT
 set +e
-"$VENV/bin/python" -m pytest -p no:cacheprovider "$@"
-rc=$?
+"$VENV/bin/python" -m pytest -p no:cacheprovider -n "$jobs" --dist loadfile -m "not ros" \
+  --junitxml="$reports/parallel.xml"
+rc_parallel=$?
+"$VENV/bin/python" -m pytest -p no:cacheprovider -m ros --junitxml="$reports/ros.xml"
+rc_ros=$?
 set -e
-if [ $rc -eq 5 ]; then echo "[test] pytest collected no tests: failing"; exit 1; fi
-exit $rc
+# One closing line for both runs (each run's own summary is above).
+"$VENV/bin/python" - "$reports/parallel.xml" "$reports/ros.xml" <<'PY'
+import sys
+import xml.etree.ElementTree as ET
+n = {"tests": 0, "failures": 0, "errors": 0, "skipped": 0}
+for path in sys.argv[1:]:
+    try:
+        root = ET.parse(path).getroot()
+    except (OSError, ET.ParseError):
+        continue
+    for suite in ([root] if root.tag == "testsuite" else root.iter("testsuite")):
+        for k in n:
+            n[k] += int(suite.get(k, 0))
+failed = n["failures"] + n["errors"]
+print(f"pytest: {n['tests'] - failed - n['skipped']} passed, {failed} failed, {n['skipped']} skipped")
+PY
+for rc in $rc_parallel $rc_ros; do
+  if [ $rc -eq 5 ]; then echo "[test] a pytest run collected no tests: failing"; exit 1; fi
+done
+[ $rc_parallel -eq 0 ] && [ $rc_ros -eq 0 ] || exit 1
