@@ -52,10 +52,22 @@ def test_an_absent_figure_is_a_dash_and_a_present_one_is_shown():
     assert cells[4] == "99.25 % [97.8, 99.7]"
     assert cells[3] == "-"  # safe success not measured
     assert cells[5] == "-"  # no main figure besides success
-    assert cells[8] == ">= 99 %: met"
+    assert cells[8] == "-"  # no clearances measured
+    assert cells[9] == ">= 99 %: met"
     row = dict(ROW, safe_success_rate=0.97, safe_success_rate_ci95=[0.948, 0.983])
     cells = [c.strip() for c in table.render(summary(row)).splitlines()[2].strip("|").split("|")]
     assert cells[3] == "97 % [94.8, 98.3]"
+
+
+def test_the_worst_clearances_and_the_episodes_with_no_safe_win_are_shown():
+    row = dict(ROW, safe_success_rate=0.99, safe_success_rate_ci95=[0.975, 0.996], no_safe_win=3,
+               min_trunk_clearance_worst_m=0.1141, min_person_clearance_approach_worst_m=None,
+               winnable_safe_success_rate=0.985,
+               goals=[["winnable_safe_success_rate", ">=", 0.99]])
+    cells = [c.strip() for c in table.render(summary(row)).splitlines()[2].strip("|").split("|")]
+    assert cells[3] == "99 % [97.5, 99.6], 3 with no safe win"
+    assert cells[8] == "0.114 m / -"
+    assert cells[9] == ">= 99 %: NOT met"  # judged on the winnable episodes' rate
 
 
 def test_a_goal_is_judged_on_the_row():
@@ -96,7 +108,9 @@ def _results(success, episodes, ttg):
                         "success_rate_ci95": [success - 0.02, min(1.0, success + 0.01)],
                         "safe_success_rate": success - 0.01, "safe_success_rate_ci95": None,
                         "time_to_goal_s": ttg, "trunk_collisions_total": 0,
-                        "max_lateral_deviation_m": 0.3}}
+                        "max_lateral_deviation_m": 0.3, "winnable_safe_success_rate": success,
+                        "no_safe_win": 1, "min_trunk_clearance_m_worst": 0.2,
+                        "min_person_clearance_approach_m_worst": 0.31}}
 
 
 def test_a_run_updates_its_rows_and_keeps_their_goals(tmp_path):
@@ -121,6 +135,9 @@ def test_a_run_updates_its_rows_and_keeps_their_goals(tmp_path):
     assert s3["goals"] == ROW["goals"] and s3["label"] == "S3 lateral cut-in"
     assert s3["commit"] == "abc1234" and s3["success_rate"] == 0.995
     assert s3["safe_success_rate"] == pytest.approx(0.985)
+    assert s3["winnable_safe_success_rate"] == 0.995 and s3["no_safe_win"] == 1
+    assert s3["min_trunk_clearance_worst_m"] == 0.2
+    assert s3["min_person_clearance_approach_worst_m"] == 0.31
     # S3's route is 20 m at 0.3 m/s: 66.7 s nominal
     assert s3["time_to_goal_ratio"] == pytest.approx(70.0 / (20.0 / 0.3), abs=1e-3)
     assert rows["s4_head_on", "improved"]["command"] == (

@@ -12,6 +12,9 @@ at and the command that reproduces it::
      "safe_success_rate": null, "safe_success_rate_ci95": null,
      "main": null,                      # or {"figure": "max_lateral_deviation_m", "mean", "ci95"}
      "time_to_goal_ratio": 1.12, "trunk_collisions_total": 0,
+     "winnable_safe_success_rate": 0.99, "no_safe_win": 0,   # the oracle's safe-win count
+     "min_trunk_clearance_worst_m": 0.114,                   # the worst episode's least clearance
+     "min_person_clearance_approach_worst_m": 0.266,         # ... to a person it drove toward
      "goals": [["success_rate", ">=", 0.99]],   # the benchmark definition's, judged here
      "commit": "b0e1bfd", "date": "2026-12-24",
      "command": "orchard-nav bench scenarios/s3_lateral_cut_in.yaml --configs improved --jobs 2"}
@@ -60,12 +63,16 @@ FIGURES = {
     "mean_tracking_error_m": ("mean tracking error", "m", 1.0, 3),
     "max_tracking_error_m": ("max tracking error", "m", 1.0, 3),
     "min_clearance_m": ("min trunk clearance", "m", 1.0, 3),
+    "winnable_safe_success_rate": ("safe success where a safe win exists", "%", 100.0, 2),
+    "min_trunk_clearance_worst_m": ("least trunk clearance", "m", 1.0, 3),
+    "min_person_clearance_approach_worst_m": ("least person clearance approaching", "m", 1.0, 3),
     "time_to_goal_ratio": ("time / nominal", "x", 1.0, 2),
     "trunk_collisions_total": ("trunk collisions", "", 1.0, 0),
 }
 
 HEADER = ["scenario", "configuration", "episodes", "safe success [95 %]", "success [95 %]",
-          "main figure", "time / nominal", "trunk collisions", "goal", "measured at", "command"]
+          "main figure", "time / nominal", "trunk collisions",
+          "least clearance: trunk / person approaching", "goal", "measured at", "command"]
 
 OPS = {">=": lambda a, b: a >= b, "<=": lambda a, b: a <= b}
 
@@ -135,6 +142,25 @@ def _goal(row) -> str:
     return f"{', '.join(parts)}: {'met' if met else 'NOT met'}"
 
 
+def _least(row) -> str:
+    """The worst episode's trunk clearance and clearance to a person the robot drove toward."""
+    trunk = row.get("min_trunk_clearance_worst_m")
+    person = row.get("min_person_clearance_approach_worst_m")
+    if trunk is None and person is None:
+        return "-"
+    show = lambda name, v: "-" if v is None else _value(name, v)  # noqa: E731
+    return (f"{show('min_trunk_clearance_worst_m', trunk)} / "
+            f"{show('min_person_clearance_approach_worst_m', person)}")
+
+
+def _safe(row) -> str:
+    """Safe success, and how many episodes had no safe win at all (the oracle's count)."""
+    text = _rate(row, "safe_success_rate")
+    if row.get("no_safe_win"):
+        text += f", {int(row['no_safe_win'])} with no safe win"
+    return text
+
+
 def _cells(row, through: bool) -> List[str]:
     label = row.get("label") or row["scenario"]
     cells = [label, f"`{row['config']}`"]
@@ -142,10 +168,10 @@ def _cells(row, through: bool) -> List[str]:
         cells.append(row.get("through", "sim"))
     trunk = row.get("trunk_collisions_total")
     ratio = row.get("time_to_goal_ratio")
-    cells += [str(row.get("episodes", "-")), _rate(row, "safe_success_rate"),
+    cells += [str(row.get("episodes", "-")), _safe(row),
               _rate(row, "success_rate"), _main(row),
               "-" if ratio is None else _value("time_to_goal_ratio", ratio),
-              "-" if trunk is None else str(int(trunk)), _goal(row),
+              "-" if trunk is None else str(int(trunk)), _least(row), _goal(row),
               f"`{row.get('commit', '?')}` {row.get('date', '')}".rstrip(),
               f"`{row['command']}`" if row.get("command") else "-"]
     return cells
@@ -228,6 +254,10 @@ def _row_from(name: str, config: str, s: Dict[str, Any], old: Dict[str, Any], fi
     ttg = s.get("time_to_goal_s")
     row["time_to_goal_ratio"] = round(ttg / nominal, 4) if ttg is not None and nominal else None
     row["trunk_collisions_total"] = s.get("trunk_collisions_total")
+    row["winnable_safe_success_rate"] = s.get("winnable_safe_success_rate")
+    row["no_safe_win"] = s.get("no_safe_win")
+    row["min_trunk_clearance_worst_m"] = s.get("min_trunk_clearance_m_worst")
+    row["min_person_clearance_approach_worst_m"] = s.get("min_person_clearance_approach_m_worst")
     row["goals"] = old.get("goals", [])
     row["commit"], row["date"] = commit, date
     row["command"] = old.get("command") or (
