@@ -170,3 +170,18 @@ def test_the_command_writes_checks_and_updates(tmp_path, capsys):
     assert cli.main(["bench-table", "--summary", str(tmp_path / "missing.json")]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 2 and all(e.startswith("orchard-nav bench-table: error:") for e in err)
+
+
+def test_the_summary_and_scenarios_are_the_current_checkouts(tmp_path, monkeypatch):
+    """An installed package is not inside its checkout (pip install . copies it into the venv):
+    the summary and the scenario files come from the folder the command runs in when it has a
+    summary, as bench-table is run from the checkout."""
+    (tmp_path / "docs" / "results").mkdir(parents=True)
+    (tmp_path / "docs" / "results" / "summary.json").write_text(json.dumps(summary(ROW)))
+    (tmp_path / "scenarios").mkdir()
+    (tmp_path / "scenarios" / "s3_lateral_cut_in.yaml").write_text(
+        (ROOT / "scenarios" / "s3_lateral_cut_in.yaml").read_text())
+    monkeypatch.chdir(tmp_path)
+    assert table.checkout_root() == tmp_path
+    assert table.load_summary()["rows"][0]["commit"] == "b0e1bfd"
+    assert table._scenario_file("s3_lateral_cut_in", None) == tmp_path / "scenarios" / "s3_lateral_cut_in.yaml"

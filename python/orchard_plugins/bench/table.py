@@ -48,8 +48,21 @@ from typing import Any, Dict, Iterable, List, Optional, Sequence
 
 __all__ = ["load_summary", "render", "replace_blocks", "update_from_results", "register", "main"]
 
-ROOT = pathlib.Path(__file__).resolve().parents[3]
-DEFAULT_SUMMARY = ROOT / "docs" / "results" / "summary.json"
+SUMMARY = pathlib.Path("docs") / "results" / "summary.json"
+
+
+def checkout_root() -> pathlib.Path:
+    """The checkout the summary, the scenarios and the docs are in: the current folder when it
+    has the summary (an installed package is not inside its checkout), else the source tree
+    this module was loaded from."""
+    cwd = pathlib.Path.cwd()
+    if (cwd / SUMMARY).is_file():
+        return cwd
+    return pathlib.Path(__file__).resolve().parents[3]
+
+
+def default_summary() -> pathlib.Path:
+    return checkout_root() / SUMMARY
 
 BEGIN = re.compile(r"<!-- figures:begin(?P<opts>[^>]*?)\s*-->")
 END = "<!-- figures:end -->"
@@ -77,7 +90,8 @@ HEADER = ["scenario", "configuration", "episodes", "safe success [95 %]", "succe
 OPS = {">=": lambda a, b: a >= b, "<=": lambda a, b: a <= b}
 
 
-def load_summary(path=DEFAULT_SUMMARY) -> Dict[str, Any]:
+def load_summary(path=None) -> Dict[str, Any]:
+    path = default_summary() if path is None else path
     doc = json.loads(pathlib.Path(path).read_text(encoding="utf-8"))
     if not isinstance(doc, dict) or not isinstance(doc.get("rows"), list):
         raise ValueError(f"{path}: expected an object with a 'rows' list")
@@ -222,9 +236,10 @@ def replace_blocks(text: str, summary: Dict[str, Any], source: str = "<text>") -
 
 # ------------------------------------------------------------------ updating from a run's output
 def _scenario_file(name: str, hint: Optional[str]) -> Optional[pathlib.Path]:
-    if hint and (ROOT / hint).is_file():
-        return ROOT / hint
-    for path in sorted((ROOT / "scenarios").rglob("*.yaml")):
+    root = checkout_root()
+    if hint and (root / hint).is_file():
+        return root / hint
+    for path in sorted((root / "scenarios").rglob("*.yaml")):
         if path.stem == name:
             return path
     return None
@@ -241,7 +256,7 @@ def _nominal_time(path: Optional[pathlib.Path]) -> Optional[float]:
 def _row_from(name: str, config: str, s: Dict[str, Any], old: Dict[str, Any], file_hint,
               commit: str, date: str, through: str) -> Dict[str, Any]:
     path = _scenario_file(name, file_hint or old.get("file"))
-    rel = str(path.relative_to(ROOT)) if path else old.get("file")
+    rel = str(path.relative_to(checkout_root())) if path else old.get("file")
     row = {"scenario": name, "label": old.get("label", name), "file": rel, "config": config,
            "through": through, "episodes": s.get("episodes")}
     for fig in ("success_rate", "safe_success_rate"):
@@ -300,7 +315,7 @@ def update_from_results(summary: Dict[str, Any], dirs: Sequence, *, commit: str,
 
 def _head_commit() -> str:
     try:
-        return subprocess.run(["git", "-C", str(ROOT), "rev-parse", "--short", "HEAD"],
+        return subprocess.run(["git", "-C", str(checkout_root()), "rev-parse", "--short", "HEAD"],
                               capture_output=True, text=True, check=True).stdout.strip()
     except (OSError, subprocess.CalledProcessError):
         return "unknown"
@@ -314,12 +329,13 @@ def _write_atomic(path: pathlib.Path, text: str) -> None:
 
 def cmd_table(args) -> int:
     try:
-        summary = load_summary(args.summary)
+        summary_path = pathlib.Path(args.summary) if args.summary else default_summary()
+        summary = load_summary(summary_path)
         if args.dirs:
             summary = update_from_results(
                 summary, args.dirs, commit=args.commit or _head_commit(),
                 date=args.date or datetime.date.today().isoformat())
-            _write_atomic(pathlib.Path(args.summary),
+            _write_atomic(summary_path,
                           json.dumps(summary, indent=1, ensure_ascii=False) + "\n")
         stale = []
         for f in args.write or []:
@@ -351,7 +367,7 @@ def register(subparsers) -> None:
                     "results summary (docs/results/summary.json).")
     p.add_argument("dirs", nargs="*", metavar="REPORT_DIR",
                    help="bench output folders whose results.json update the summary")
-    p.add_argument("--summary", default=str(DEFAULT_SUMMARY),
+    p.add_argument("--summary", default=None,
                    help="the results summary (default docs/results/summary.json)")
     p.add_argument("--commit", default=None, help="commit the runs were made at (default HEAD)")
     p.add_argument("--date", default=None, help="date of the runs (default today)")
