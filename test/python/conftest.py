@@ -81,6 +81,25 @@ def roscore():
         shutil.rmtree(ros_home, ignore_errors=True)
 
 
+@pytest.fixture(autouse=True)
+def _wall_clock_after_a_ros_test(request):
+    """The session's master keeps the parameters a test's launch file set: a `/use_sim_time`
+    left behind puts every later test's nodes on a /clock nobody publishes (their time stays 0,
+    their timers never fire). Each test that used the master leaves it on wall time."""
+    yield
+    if "roscore" not in request.fixturenames:
+        return
+    import rosgraph
+
+    uri = request.getfixturevalue("roscore")
+    master = rosgraph.Master("/orchard_test_cleanup", master_uri=uri)
+    try:
+        if master.hasParam("/use_sim_time"):
+            master.deleteParam("/use_sim_time")
+    except Exception:   # a master a test stopped on purpose: nothing to clean
+        pass
+
+
 @pytest.fixture(scope="session")
 def rospy_node(roscore):
     """This test process as one rospy node (rospy allows a single init_node per process)."""
