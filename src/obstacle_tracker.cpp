@@ -205,6 +205,7 @@ Obstacle ObstacleTracker::toObstacle(const Track& t, double stamp) const {
   o.vx = t.x(2);
   o.vy = t.x(3);
   o.standing = params_.use_standing_test && t.standing;
+  o.walked = t.walked;
   o.radius = t.radius;
   o.age = stamp - t.first_stamp;
   o.hits = t.hits;
@@ -215,6 +216,7 @@ Obstacle ObstacleTracker::toObstacle(const Track& t, double stamp) const {
 void ObstacleTracker::classify(Track& t, double stamp, double dt) const {
   const double speed = t.x.tail<2>().norm();
   const Eigen::Vector2d pos = t.x.head<2>();
+  if (!t.walked && (pos - t.birth).norm() >= params_.moving_displacement) t.walked = true;
   if (t.standing) {
     const bool old_enough = stamp - t.speed_trust_stamp >= params_.moving_min_age - 1e-9;
     t.fast_updates = old_enough && speed >= params_.moving_speed_on ? t.fast_updates + 1 : 0;
@@ -383,7 +385,7 @@ TrackerResult ObstacleTracker::updateFrom(const float* ranges, int n, double ang
     const int limit = t.confirmed ? params_.death_misses : std::min(2, params_.death_misses);
     if (t.misses < limit) tracks_[keep++] = t;
     else if (t.confirmed && !t.standing && params_.use_standing_test && params_.rebirth_time > 0.0)
-      lost_.push_back(Lost{t.x.head<2>(), t.x.tail<2>(), stamp, t.first_stamp, t.id});
+      lost_.push_back(Lost{t.x.head<2>(), t.x.tail<2>(), stamp, t.first_stamp, t.id, t.walked});
   }
   tracks_.resize(keep);
   lost_.erase(std::remove_if(lost_.begin(), lost_.end(),
@@ -401,7 +403,7 @@ TrackerResult ObstacleTracker::updateFrom(const float* ranges, int n, double ang
     t.radius = clusters_[ci].radius;
     t.first_stamp = t.speed_trust_stamp = stamp;
     t.hits = 1;
-    t.anchor = c;  // born standing, where it is first seen
+    t.anchor = t.birth = c;  // born standing, where it is first seen
     t.anchor_hits = 1;
     t.confirmed = params_.birth_hits <= 1;
     // Re-birth: the nearest remembered moving track whose constant-velocity prediction is within
@@ -419,6 +421,7 @@ TrackerResult ObstacleTracker::updateFrom(const float* ranges, int n, double ang
       t.x.tail<2>() = lost_[li].v;
       t.first_stamp = t.speed_trust_stamp = lost_[li].first_stamp;
       t.id = lost_[li].id;  // the same object: the lane choice keeps what it saw of it
+      t.walked = lost_[li].walked;
       t.standing = false;
       t.fast_updates = params_.moving_confirm_scans;
       lost_.erase(lost_.begin() + static_cast<std::ptrdiff_t>(li));

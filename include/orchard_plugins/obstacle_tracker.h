@@ -36,6 +36,13 @@ struct Obstacle {
   /// threat (dwa/threat.h). The DWA's rollout prediction and terminal check still use vx, vy.
   /// Obstacles given by hand: false.
   bool standing = false;
+  /// True for a track the tracker has seen walk: its centre has been at least
+  /// ObstacleTrackerParams::moving_displacement from where the track was born (a bin's centre
+  /// wanders by less than its radius as the robot drives past; the standing test's fast-update
+  /// flips do not count). A person who stops is still a person: the DWA keeps
+  /// min_person_clearance to it while it drives toward it, standing or not
+  /// (ClearanceCritic::person_floor). Obstacles given by hand: false.
+  bool walked = false;
 
   Obstacle() = default;
   Obstacle(double px, double py, double pvx, double pvy, double r)
@@ -172,6 +179,9 @@ class ObstacleTracker {
     int anchor_hits = 1;
     int fast_updates = 0;
     double slow_since = -1.0;
+    /// Where it was born, and whether it has been moving_displacement from there (Obstacle::walked).
+    Eigen::Vector2d birth = Eigen::Vector2d::Zero();
+    bool walked = false;
   };
   struct Cluster {
     Eigen::Vector2d mean;  // centroid of the returns
@@ -188,6 +198,7 @@ class ObstacleTracker {
     double stamp;
     double first_stamp;
     int id;
+    bool walked;
   };
   void predict(double dt);
   /// `poses`: one pose (per_beam false) or n (one per beam).

@@ -994,6 +994,14 @@ class Obstacle:
     def vy(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def walked(self) -> bool:
+        """
+        the tracker has seen it walk (moving_displacement from where its track was born; a person who stops stays one): the DWA keeps min_person_clearance to it while approaching, standing or not
+        """
+    @walked.setter
+    def walked(self, arg0: bool) -> None:
+        ...
+    @property
     def x(self) -> float:
         """
         [m]

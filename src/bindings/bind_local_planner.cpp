@@ -215,6 +215,7 @@ void defineLocalPlanner(py::module& m) {
       .def_readwrite("hits", &Obstacle::hits)
       .def_readwrite("covariance", &Obstacle::covariance, "4x4 covariance of (x, y, vx, vy)")
       .def_readwrite("standing", &Obstacle::standing, "the tracker's standing test holds it standing (lane choice and blocked-path tests ignore its velocity)")
+      .def_readwrite("walked", &Obstacle::walked, "the tracker has seen it walk (moving_displacement from where its track was born; a person who stops stays one): the DWA keeps min_person_clearance to it while approaching, standing or not")
       .def_property_readonly("speed", [](const Obstacle& o) { return std::hypot(o.vx, o.vy); })
       .def("__repr__", [](const Obstacle& o) {
         std::ostringstream s;

@@ -56,6 +56,7 @@ void ClearanceCritic::prepare(const CriticContext& ctx) {
   // Keep the obstacles whose constant-velocity path comes within reach of the robot.
   dyn_.clear();
   moving_.clear();
+  person_.clear();
   dyn_floor_.clear();
   floor_rejections_ = 0;
   const TrajPose start = toTrajPose(ctx.robot);
@@ -77,6 +78,7 @@ void ClearanceCritic::prepare(const CriticContext& ctx) {
       if (d <= reach + o.radius) {
         dyn_.push_back(o);
         moving_.push_back(moving ? 1 : 0);
+        person_.push_back(moving || o.walked ? 1 : 0);
         // A standing object keeps the trunk floor; a robot that starts inside it keeps what it has.
         double f = fp_->padding;
         if (!moving && trunk_floor > fp_->padding) {
@@ -275,14 +277,14 @@ double ClearanceCritic::score(const Trajectory& traj, const CriticContext& /*ctx
         last_min_clearance_ = c;
         return -1.0;
       }
-      if (moving_[i] && person_floor > 0.0) {
+      if (person_[i] && person_floor > 0.0) {
         // The person floor holds while this pose drives toward the track: its speed here (a
         // pass-ahead rollout ramps from v to v_end) along the line of sight to the track.
         const double vk = traj.v_end > traj.v ? traj.v + (traj.v_end - traj.v) * (k + 1) / traj.n : traj.v;
         const double n = std::hypot(rx, ry);
         const double toward = n > 1e-9 ? vk * (p.c * rx + p.s * ry) / n : std::fabs(vk);
         if (toward > kApproachSpeed &&
-            fp.distanceTo(p, ox, oy) - o.radius - moving_margin < person_floor) {
+            fp.distanceTo(p, ox, oy) - o.radius - (moving_[i] ? moving_margin : 0.0) < person_floor) {
           ++floor_rejections_;
           last_min_clearance_ = c;
           return -1.0;

@@ -311,6 +311,8 @@ TEST(ObstacleTracker, StandingTestABinSeenFromADrivingRobotStands) {
             for (const Obstacle& tr : res.tracks) {
               ++reported;
               EXPECT_TRUE(tr.standing) << "seed " << seed << " t " << t << " speed " << std::hypot(tr.vx, tr.vy);
+              // nor seen to walk: the person floor is for people, a bin keeps the trunk floor
+              EXPECT_FALSE(tr.walked) << "seed " << seed << " t " << t;
             }
           });
     EXPECT_GT(reported, 50) << "seed " << seed;
@@ -379,6 +381,23 @@ TEST(ObstacleTracker, StandingTestAWalkerWhoStopsStandsAgainAndTheTestCanBeOff) 
   EXPECT_TRUE(moved);
   EXPECT_TRUE(last_standing);
   EXPECT_LE(t_standing - t_stop, tracker.params().standing_time + 1.0);
+
+  // It walked 1.5 m: standing again, it is still a person (Obstacle::walked stays); before its
+  // first 0.5 m from where its track was born (moving_displacement, 0.5 m/s: 1 s), not yet.
+  {
+    ObstacleTracker again;
+    std::mt19937 rng3(400);
+    bool walked_early = false, walked_end = false;
+    drive(again, o, rng3, 0.0, t_stop + 3.0, [](double) { return Pose2D(0.0, 0.0, 0.0); },
+          [&](double t) { return std::vector<Disc>{{2.0 + 0.5 * std::min(t, t_stop), -0.5, 0.25}}; },
+          [&](double t, const TrackerResult& res) {
+            if (res.tracks.empty()) return;
+            if (t < 0.6) walked_early = walked_early || res.tracks[0].walked;
+            walked_end = res.tracks[0].walked && res.tracks[0].standing;
+          });
+    EXPECT_FALSE(walked_early);
+    EXPECT_TRUE(walked_end);
+  }
 
   ObstacleTrackerParams off;
   off.use_standing_test = false;

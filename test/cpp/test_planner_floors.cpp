@@ -113,6 +113,35 @@ TEST(PlannerFloors, ThePersonFloorHoldsWhileTheRobotApproaches) {
   EXPECT_GE(c.score(single(stand, 0.0), s.ctx), 0.0);
 }
 
+// A person who walked and stopped (the tracker's Obstacle::walked, zero velocity) is still a
+// person: driving at them the robot keeps the person floor, not the trunk floor; a standing
+// object never seen to walk keeps the trunk floor only.
+TEST(PlannerFloors, APersonWhoStoppedKeepsThePersonFloor) {
+  test_support::CriticScene s;
+  s.fp.radius = 0.3;
+  s.prepare();
+  std::vector<TrajPose> drive;
+  for (int k = 1; k <= 20; ++k) drive.push_back(tp(0.03 * k, 0.0, 0.0));  // ends at x = 0.6
+  ClearanceCritic c;
+  c.trunk_floor = 0.10;
+  c.person_floor = 0.30;
+  Obstacle stopped(1.3, 0.0, 0.0, 0.0, 0.2);  // ends 0.2 m apart: the trunk floor is kept
+  s.obstacles = {stopped};
+  c.prepare(s.ctx);
+  EXPECT_GE(c.score(single(drive, 0.3), s.ctx), 0.0);
+  stopped.walked = true;
+  s.obstacles = {stopped};
+  c.prepare(s.ctx);
+  EXPECT_LT(c.score(single(drive, 0.3), s.ctx), 0.0);
+  EXPECT_EQ(c.floorRejections(), 1);
+  // Standing 0.25 m from them, inside the person floor (no speed toward them) is admissible.
+  std::vector<TrajPose> stand(20, tp(0.0, 0.0, 0.0));
+  s.obstacles = {Obstacle(0.75, 0.0, 0.0, 0.0, 0.2)};
+  s.obstacles[0].walked = true;
+  c.prepare(s.ctx);
+  EXPECT_GE(c.score(single(stand, 0.0), s.ctx), 0.0);
+}
+
 // The rectangle robot at 0.3 m/s; a gap 0.3 m ahead of its front whose lethal cells leave 0.075 m
 // to each side of the footprint: every normal rollout enters it.
 TEST(PlannerFloors, NoSampleKeepsTheFloorAStopThatSaysSo) {

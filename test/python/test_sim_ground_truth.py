@@ -62,13 +62,20 @@ def test_ground_truth_tracks_are_the_true_states():
     assert P.scans == 0                                  # the tracker is never fed
     assert len(P.seen) == len(log.t) - (log.outcome == "success")
     names = list(log.obstacle_names)
-    checked = moving = 0
+    checked = moving = walked = 0
     for k, (tracks, _) in enumerate(P.seen):
         for tr in tracks:
             if tr.id - 1 < 1:                            # the unknown static object "bin"
                 assert (tr.x, tr.y, tr.radius, tr.vx, tr.vy) == (11.0, 4.6, 0.15, 0.0, 0.0)
+                assert not tr.walked                     # never seen to walk
                 continue
             j = tr.id - 2
+            # walked: once 0.5 m (the tracker's moving_displacement) from where it was first
+            # tracked, and from then on (a person who stops stays one)
+            first = next(k0 for k0, (tk, _) in enumerate(P.seen) if any(q.id == tr.id for q in tk))
+            far = np.hypot(*(log.obstacle_xy[:k + 1, j] - log.obstacle_xy[first, j]).T).max()
+            assert tr.walked == (far >= 0.5 - 1e-9), (names[j], k, far)
+            walked += tr.walked
             # position: exactly the true centre at the cycle time (no delay, no noise)
             assert (tr.x, tr.y) == tuple(log.obstacle_xy[k, j]), names[j]
             assert tr.radius == pytest.approx(log.obstacle_radii[j])
@@ -82,7 +89,7 @@ def test_ground_truth_tracks_are_the_true_states():
                     assert (tr.vx, tr.vy) == pytest.approx(tuple(d2[j] / 0.1), abs=1e-6)
                     moving += bool(np.hypot(*d2[j]) > 1e-3)
             checked += 1
-    assert checked > 50 and moving > 10
+    assert checked > 50 and moving > 10 and walked > 0
 
 
 def test_ground_truth_costmap_is_the_true_geometry():

@@ -49,7 +49,8 @@ class ClearanceCritic : public TrajectoryCritic {
   /// closer than this or the padding, whichever is larger, is inadmissible; a robot that starts
   /// closer is wedged (above) against that floor instead of the padding. 0: the padding alone.
   double trunk_floor = 0.0;
-  /// [m] floor to a moving track while the pose approaches it (DWAParams::min_person_clearance):
+  /// [m] floor to a person while the pose approaches it (DWAParams::min_person_clearance): a
+  /// moving track, or one the tracker has seen walk (Obstacle::walked: a person who stopped);
   /// the robot's speed toward the track's predicted centre above kApproachSpeed and its
   /// footprint closer than this to the track's disc (radius and obstacle margin) rejects the
   /// rollout. 0: off.
@@ -97,6 +98,7 @@ class ClearanceCritic : public TrajectoryCritic {
   double robot_speed_ = 0.0;
   std::vector<Obstacle> dyn_;  // obstacles that can reach the robot within the horizon
   std::vector<char> moving_;   // per dyn_ entry: fast enough for the margin and terminal check
+  std::vector<char> person_;   // per dyn_ entry: moving or walked (the person floor holds)
   /// Per dyn_ entry, the footprint clearance a standing one must keep: trunk_floor, or (the
   /// robot already closer at the start) just below the start's clearance, never below the padding.
   std::vector<double> dyn_floor_;

@@ -13,7 +13,9 @@ Each control cycle, instead of the scans going into the obstacle layer and the t
 * the tracks are the perceived objects' true centres, bounding radii and velocities at the cycle
   time (no tracker delay, no velocity error; zero covariance; a yielding obstacle reports zero
   velocity). Objects wider than the tracker's ``max_cluster_radius`` are left to the costmap,
-  as the tracker leaves them.
+  as the tracker leaves them. A track is ``walked`` once its object has been ``walk_distance``
+  (the tracker's ``moving_displacement``, 0.5 m) from where it was first tracked, as the tracker
+  marks a person who walked (a person who stops stays one).
 
 The difference between a configuration and its ground-truth twin is then the perception's
 (tracker's and obstacle layer's) share of the failures.
@@ -49,7 +51,7 @@ class GroundTruthPerception:
     """
 
     def __init__(self, world, obstacles: Sequence, costmaps, mark_range: float, track_range: float,
-                 max_track_radius: float = math.inf):
+                 max_track_radius: float = math.inf, walk_distance: float = 0.5):
         self.world = world
         self.obstacles = list(obstacles)
         self.cms = costmaps
@@ -60,6 +62,9 @@ class GroundTruthPerception:
         n = len(self.unknown) + len(self.obstacles)
         self._marked = np.zeros(n, dtype=bool)
         self._tracked_since = np.full(n, np.nan)
+        self.walk_distance = float(walk_distance)
+        self._first_xy = np.full((n, 2), np.nan)   # where each object was first tracked
+        self._walked = np.zeros(n, dtype=bool)
 
     def _geometries(self, t: float):
         """(discs (N, 3) or None per object, boxes (5,) or None per object), unknown objects
@@ -80,7 +85,7 @@ class GroundTruthPerception:
 
     def update(self, t: float, laser_xy) -> List[SimpleNamespace]:
         """Rebuilds the obstacle layer at time ``t`` and returns the tracks (objects with x, y,
-        vx, vy, radius, id, age, hits, covariance) for a laser at ``laser_xy`` (true pose)."""
+        vx, vy, radius, id, age, hits, covariance, walked) for a laser at ``laser_xy`` (true pose)."""
         geoms = self._geometries(t)
         for i, g in enumerate(geoms):
             if self._marked[i] and not math.isnan(self._tracked_since[i]):
@@ -112,8 +117,13 @@ class GroundTruthPerception:
             else:
                 o = self.obstacles[i - n_unknown]
                 vel = np.zeros(2) if getattr(o, "yielding", False) else o.velocity(t)
+            if np.isnan(self._first_xy[i, 0]):
+                self._first_xy[i] = g[0:2]
+            elif math.hypot(g[0] - self._first_xy[i, 0], g[1] - self._first_xy[i, 1]) >= self.walk_distance:
+                self._walked[i] = True
             tracks.append(SimpleNamespace(x=float(g[0]), y=float(g[1]), vx=float(vel[0]),
                                           vy=float(vel[1]), radius=radius, id=i + 1,
                                           age=float(t - since), hits=1_000_000,
-                                          covariance=np.zeros((4, 4))))
+                                          covariance=np.zeros((4, 4)),
+                                          walked=bool(self._walked[i])))
         return tracks

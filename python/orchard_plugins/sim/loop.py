@@ -222,7 +222,8 @@ def run_episode(config: EpisodeConfig, seed: int, planner_params: Optional[dict]
     truth = None
     if config.perception == "ground_truth":
         truth = GroundTruthPerception(world, obstacles, cms, config.costmap.obstacle_range,
-                                      config.lidar.range_max, _max_track_radius(planner_params))
+                                      config.lidar.range_max, _max_track_radius(planner_params),
+                                      _tracker_param(planner_params, "moving_displacement"))
     lidar_mount = np.array([config.lidar.mount_x, config.lidar.mount_y, config.lidar.mount_yaw])
 
     junction: Optional[int] = None   # index of waypoint wp_i in `path` when it is driven through

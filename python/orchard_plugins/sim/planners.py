@@ -116,9 +116,9 @@ class DefaultPlanners:
 
     def _as_obstacle(self, t):
         """A core Obstacle from any object with x, y, vx, vy, radius (and, when it has them,
-        id, age, hits and covariance: the ground-truth tracks)."""
+        id, age, hits, covariance and walked: the ground-truth tracks)."""
         o = self._Obstacle(float(t.x), float(t.y), float(t.vx), float(t.vy), float(t.radius))
-        for name in ("id", "age", "hits", "covariance"):
+        for name in ("id", "age", "hits", "covariance", "walked"):
             if hasattr(t, name):
                 setattr(o, name, getattr(t, name))
         return o
