@@ -121,7 +121,7 @@ ImprovedDWAPlanner:
     moving_min_age: 1.0             # [s] a younger track moves only by its displacement
     moving_speed_on: 0.15           # [m/s] an older standing track this fast ...
     moving_confirm_scans: 2         # ... in this many consecutive updates is moving
-    moving_displacement: 0.5        # [m] a standing track this far from where it stands is moving
+    moving_displacement: 0.5        # [m] a standing track this far from where it stands is moving; this far from its birth: it walked (the person floor holds)
     standing_anchor_time: 2.0       # [s] time constant of where it stands (mean position)
     standing_speed_off: 0.08        # [m/s] a moving track slower than this ...
     standing_time: 1.0              # [s] ... for this long is standing again
