@@ -142,6 +142,30 @@ TEST(PlannerFloors, APersonWhoStoppedKeepsThePersonFloor) {
   EXPECT_GE(c.score(single(stand, 0.0), s.ctx), 0.0);
 }
 
+// The planner's approach threshold is half the benchmark's 0.05 m/s: creeping at 0.04 m/s toward
+// a person 0.2 m away is approaching them (a sample just under the benchmark's threshold is not
+// the robot's true speed toward them); 0.02 m/s is not.
+TEST(PlannerFloors, CreepingTowardAPersonInsideTheFloorIsApproaching) {
+  EXPECT_LT(ClearanceCritic::kApproachSpeed, 0.05);
+  test_support::CriticScene s;
+  s.fp.radius = 0.3;
+  s.prepare();
+  ClearanceCritic c;
+  c.person_floor = 0.30;
+  Obstacle person(0.7, 0.0, 0.0, 0.0, 0.2);  // 0.2 m from the robot's disc, standing
+  person.walked = true;
+  s.obstacles = {person};
+  c.prepare(s.ctx);
+  auto creep = [](double v) {
+    std::vector<TrajPose> poses;
+    for (int k = 1; k <= 20; ++k) poses.push_back(tp(v * 0.1 * k, 0.0, 0.0));
+    return poses;
+  };
+  const std::vector<TrajPose> at4 = creep(0.04), at2 = creep(0.02);
+  EXPECT_LT(c.score(single(at4, 0.04), s.ctx), 0.0);
+  EXPECT_GE(c.score(single(at2, 0.02), s.ctx), 0.0);
+}
+
 // The rectangle robot at 0.3 m/s; a gap 0.3 m ahead of its front whose lethal cells leave 0.075 m
 // to each side of the footprint: every normal rollout enters it.
 TEST(PlannerFloors, NoSampleKeepsTheFloorAStopThatSaysSo) {

@@ -55,9 +55,11 @@ class ClearanceCritic : public TrajectoryCritic {
   /// footprint closer than this to the track's disc (radius and obstacle margin) rejects the
   /// rollout. 0: off.
   double person_floor = 0.0;
-  /// [m/s] the speed toward a track above which the robot approaches it (the benchmark's own
-  /// threshold for the person floor).
-  static constexpr double kApproachSpeed = 0.05;
+  /// [m/s] the speed toward a track above which the robot approaches it: half the benchmark's
+  /// 0.05 m/s (safety.approach_speed). A sample's speed toward a person is not the robot's true
+  /// one (command latency, slip, the pose estimate): a planner that picks samples just under the
+  /// benchmark's own threshold, turning away as it creeps on, drives toward them faster than it.
+  static constexpr double kApproachSpeed = 0.025;
   /// [m] the static clearance to lethal cell centres every pose must keep when not wedged:
   /// max(padding, trunk_floor + half a cell), 0 floor: the padding.
   double staticRequired() const;
