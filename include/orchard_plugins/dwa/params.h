@@ -38,8 +38,9 @@ struct DWAParams {
   /// footprint_padding, whichever is larger) is rejected; a robot already closer may only take
   /// rollouts that lead out (as wedged). 0: the padding alone (the traditional preset)
   double min_trunk_clearance = 0.10;
-  /// [m] hard floor to a moving track while the robot approaches it (its speed toward the track
-  /// above 0.05 m/s): a rollout pose closer than this to the track's predicted disc is rejected;
+  /// [m] hard floor to a person (a moving track, or a standing one seen walking: Obstacle::walked)
+  /// while the robot approaches them (its speed toward them above ClearanceCritic::kApproachSpeed,
+  /// 0.025 m/s, half the benchmark's): a rollout pose closer than this to their predicted disc is rejected;
   /// with min_vel_x < 0 a stopped robot a track keeps closing on backs away where the space
   /// behind keeps min_trunk_clearance. 0: off (the traditional preset)
   double min_person_clearance = 0.30;
