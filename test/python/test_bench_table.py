@@ -185,3 +185,11 @@ def test_the_summary_and_scenarios_are_the_current_checkouts(tmp_path, monkeypat
     assert table.checkout_root() == tmp_path
     assert table.load_summary()["rows"][0]["commit"] == "b0e1bfd"
     assert table._scenario_file("s3_lateral_cut_in", None) == tmp_path / "scenarios" / "s3_lateral_cut_in.yaml"
+
+
+def test_without_failure_classes_safe_success_is_the_winnable_rates_lower_bound():
+    goals = [["winnable_safe_success_rate", ">=", 0.99]]
+    row = dict(ROW, goals=goals, safe_success_rate=0.995, winnable_safe_success_rate=None)
+    assert ">= 99 %: met" in table.render(summary(row))
+    row = dict(ROW, goals=goals, safe_success_rate=0.98, winnable_safe_success_rate=None)
+    assert ">= 99 %: NOT met" in table.render(summary(row))

@@ -151,6 +151,10 @@ def _goal(row) -> str:
     for name, op, bound in goals:
         value = row["main"]["mean"] if (row.get("main") or {}).get("figure") == name \
             else row.get(name)
+        if value is None and name == "winnable_safe_success_rate":
+            # a run without a ground-truth twin has no failure classes: safe success over all
+            # episodes is a lower bound of it
+            value = row.get("safe_success_rate")
         parts.append(f"{op} {_value(name, bound)}")
         met = met and value is not None and OPS[op](value, bound)
     return f"{', '.join(parts)}: {'met' if met else 'NOT met'}"
