@@ -261,6 +261,11 @@ def _run(scenario_path, *, episodes, jobs, out, configs, bags, plots, progress, 
     doc = write_all(bench, out_dir, plots=plots, command=command, goals=scenario.goals,
                     failure_plots=fplots)
     _print_scenario(bench, doc, out_dir, figures, plots)
+    return _exit_status(bench, out_dir, command)
+
+
+def _exit_status(bench, out_dir, command) -> int:
+    """0 after a whole run; after Ctrl-C the line that says how to continue, and 130."""
     if bench.partial:
         print(f"PARTIAL: interrupted; {out_dir / 'episodes.jsonl'} keeps every finished episode; "
               f"continue with: {command} --resume {out_dir}", file=sys.stderr)
@@ -297,11 +302,7 @@ def _run_family(path, *, episodes, jobs, out, configs, plots, progress, command,
         return _fail(exc)
     doc = write_family(fam, bench, drawn, seed_range, out_dir, plots=plots, command=command)
     _print_scenario(bench, doc, out_dir, None, plots)
-    if bench.partial:
-        print(f"PARTIAL: interrupted; {out_dir / 'episodes.jsonl'} keeps every finished episode; "
-              f"continue with: {command} --resume {out_dir}", file=sys.stderr)
-        return INTERRUPTED
-    return 0
+    return _exit_status(bench, out_dir, command)
 
 
 def _run_suite(suite, *, episodes, jobs, out, configs, plots, progress, command, resume, ray,
